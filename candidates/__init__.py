@@ -1,0 +1,1 @@
+"""Implementations under test that speak the conformance protocol; judged by reference.conform."""

@@ -1,0 +1,1 @@
+"""numpy twin of reference/_generated, written by derivations/."""

@@ -1,0 +1,5 @@
+"""``python -m reference`` is the ``eo-reference`` command."""
+
+from .cli import main
+
+raise SystemExit(main())

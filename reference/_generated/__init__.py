@@ -1,0 +1,1 @@
+"""Code written by derivations/; never edited by hand."""

@@ -1,0 +1,123 @@
+"""Case files (DESIGN.md "Case files"): JSON in, exact values out, clear refusals.
+
+Conventions
+-----------
+* Every number is a JSON string holding a decimal; a bare JSON number is accepted and read
+  through its own text (reference.numbers.loads_exact), never through ``float``.
+* Structure is checked with JSON Schema (``jsonschema``); a violation is ``bad-case`` naming
+  the field by its path (``control_points[2].xyz``).  Numbers and angles that do not parse are
+  ``number-syntax`` and ``dms-syntax``, also naming the field.
+* Lengths are in the case's ``length_unit`` (default ``m``), which the output echoes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+
+from .angles import parse_angle
+from .errors import EOError
+from .numbers import loads_exact, parse_decimal
+from .tacheometer import MODELS, TacheometerCase
+
+_NUMBER = {"type": "string"}
+_TRIPLE = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
+_ANGLE = {"type": "string"}
+
+TACHEOMETER_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["kind", "control_points", "horizontal_angle", "zenith_distance", "zenith_place", "calibration"],
+    "properties": {
+        "kind": {"const": "tacheometer"},
+        "control_points": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["id", "xyz"],
+                "properties": {"id": {"type": "string", "minLength": 1}, "xyz": _TRIPLE},
+            },
+        },
+        "station": _TRIPLE,
+        "camera_offset": {"oneOf": [_TRIPLE, {"type": "null"}]},
+        "camera_centre": {"oneOf": [_TRIPLE, {"type": "null"}]},
+        "horizontal_angle": _ANGLE,
+        "zenith_distance": _ANGLE,
+        "zenith_place": _ANGLE,
+        "calibration": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["d_alpha", "d_omega", "d_kappa"],
+            "properties": {"d_alpha": _ANGLE, "d_omega": _ANGLE, "d_kappa": _ANGLE},
+        },
+        "model": {"enum": list(MODELS)},
+        "length_unit": {"type": "string", "minLength": 1},
+        "angle_unit": {"enum": ["dms", "deg", "gon"]},
+    },
+}
+
+
+def _field(path: Any) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text or "(case)"
+
+
+def validate(data: Any, schema: dict) -> None:
+    """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``."""
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
+    if errors:
+        err = jsonschema.exceptions.best_match(errors)
+        raise EOError("bad-case", f"{_field(err.absolute_path)}: {err.message}")
+
+
+def read_json(source: str | Path) -> Any:
+    """Parse a case file (path) exactly; ``bad-case`` if it is not JSON."""
+    try:
+        text = Path(source).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise EOError("bad-case", f"cannot read {source}: {exc.strerror}") from None
+    try:
+        return loads_exact(text)
+    except ValueError as exc:
+        raise EOError("bad-case", f"{source}: not valid JSON ({exc})") from None
+
+
+def _triple(values: list[str], field: str):
+    return tuple(parse_decimal(v, f"{field}[{i}]") for i, v in enumerate(values))
+
+
+def tacheometer_case(data: Any) -> TacheometerCase:
+    """A validated tacheometer case (DESIGN.md) as exact values."""
+    validate(data, TACHEOMETER_SCHEMA)
+    unit = data.get("angle_unit", "dms")
+    points = []
+    seen = set()
+    for i, p in enumerate(data["control_points"]):
+        if p["id"] in seen:
+            raise EOError("bad-case", f"control_points[{i}].id: duplicate id {p['id']!r}")
+        seen.add(p["id"])
+        points.append((p["id"], _triple(p["xyz"], f"control_points[{i}].xyz")))
+    offset = data.get("camera_offset")
+    centre = data.get("camera_centre")
+    if offset is None and centre is None:
+        raise EOError("bad-case", "camera_offset: give camera_offset (with station) or camera_centre")
+    cal = data["calibration"]
+    return TacheometerCase(
+        control_points=points,
+        station=_triple(data.get("station", ["0", "0", "0"]), "station"),
+        camera_offset=_triple(offset, "camera_offset") if offset is not None else None,
+        camera_centre=_triple(centre, "camera_centre") if centre is not None else None,
+        horizontal_angle=parse_angle(data["horizontal_angle"], unit, "horizontal_angle"),
+        zenith_distance=parse_angle(data["zenith_distance"], unit, "zenith_distance"),
+        zenith_place=parse_angle(data["zenith_place"], unit, "zenith_place"),
+        d_alpha=parse_angle(cal["d_alpha"], unit, "calibration.d_alpha"),
+        d_omega=parse_angle(cal["d_omega"], unit, "calibration.d_omega"),
+        d_kappa=parse_angle(cal["d_kappa"], unit, "calibration.d_kappa"),
+        model=data.get("model", "additive"),
+    )

@@ -1,0 +1,35 @@
+"""Stable error codes of eo-reference.
+
+Every refusal of the oracle is an :class:`EOError` carrying a code from :data:`CODES`.
+The command line prints ``error: <code>: <message>`` on stderr (or a JSON object with
+``--json``) and exits with status 2; the codes are part of the public contract and are
+never renamed.
+"""
+
+from __future__ import annotations
+
+#: code -> one-line meaning; the contract users match on.
+CODES = {
+    "dms-syntax": "angle text does not parse, or minutes/seconds are 60 or more",
+    "number-syntax": "a number is not a decimal string",
+    "too-few-points": "fewer points than the unknowns need",
+    "degenerate-plane": "control points coincide or are collinear: no unique plane",
+    "camera-on-plane": "the camera centre lies on the facade plane: no nadir direction",
+    "undefined-direction": "a direction with no horizontal component has no rhumb",
+    "out-of-range": "a value lies outside its domain",
+    "bad-case": "a case file is malformed",
+    "uncertified": "fewer digits than required survive the two-precision comparison",
+    "usage": "the command line is misused",
+    "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",
+}
+
+
+class EOError(Exception):
+    """A refusal with a stable code (see :data:`CODES`) and a human message."""
+
+    def __init__(self, code: str, message: str):
+        if code not in CODES:
+            raise ValueError(f"unknown error code {code!r}")
+        super().__init__(f"{code}: {message}")
+        self.code = code
+        self.message = message

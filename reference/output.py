@@ -1,0 +1,31 @@
+"""Machine output: certified results as JSON-ready data (every number a decimal string).
+
+Conventions: a :class:`~reference.precision.Certified` becomes its certified decimal text;
+an angle becomes ``{"deg", "rad", "dms"}``; lengths stay in the input's unit.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from .angles import AngleValue, render_angle
+from .precision import Certified
+
+
+def render(obj: Any, normalise_dms: bool = False) -> Any:
+    """Replace certified leaves by text, angles by {deg, rad, dms}, recursively."""
+    if isinstance(obj, AngleValue):
+        return render_angle(obj, normalise_dms=normalise_dms)
+    if isinstance(obj, Certified):
+        return obj.text
+    if isinstance(obj, dict):
+        return {k: render(v, normalise_dms) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [render(v, normalise_dms) for v in obj]
+    return obj
+
+
+def dumps(obj: Any) -> str:
+    """Deterministic JSON text (UTF-8 characters kept, keys in insertion order)."""
+    return json.dumps(obj, ensure_ascii=False, indent=2)

@@ -1,0 +1,207 @@
+"""Working precision and certified digits.
+
+Conventions
+-----------
+* Precision is counted in significant *decimal* digits (mpmath's ``dps``).
+* No module of ``reference`` changes mpmath's global precision.  Every computation runs
+  inside :func:`working_precision`, which sets the precision for the block and restores the
+  previous one on exit, also on error.
+* Inputs are exact: ``int`` or :class:`fractions.Fraction` (decimal text is read into a
+  Fraction by :mod:`reference.numbers`).  :func:`to_mpf` rounds an exact input once, correctly,
+  to the working precision.  ``float`` is refused.
+* A published value is *certified* (DESIGN.md): the whole computation, from the exact inputs,
+  runs at ``p`` digits and again at ``2p`` digits.  With ``err = |v_p - v_2p|`` the value
+  ``v_2p`` is published rounded (half-even, exactly, by integer arithmetic) to the decimal
+  place ``10**q`` with ``10**(q-1) >= err``, i.e. the discarded disagreement is at most a
+  tenth of the last published unit, and never to more than ``p`` significant digits.
+  A value must keep at least :data:`MIN_CERTIFIED_DIGITS` significant digits, or, when it is
+  near zero, its last place must be at most :data:`ABSOLUTE_FLOOR` in the field's own unit
+  (metres, radians or degrees); otherwise :class:`~reference.errors.EOError`
+  ``uncertified`` is raised naming the field.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Callable, Iterator
+
+import mpmath
+from mpmath import libmp, mp
+
+from .errors import EOError
+
+#: Working precision when the caller names none, in significant decimal digits.
+DEFAULT_DIGITS = 50
+#: Fewest significant digits a published value may keep (DESIGN.md).
+MIN_CERTIFIED_DIGITS = 30
+#: Absolute floor for values near zero, in the field's unit: last place at most 1e-30.
+ABSOLUTE_FLOOR_EXPONENT = -30
+ABSOLUTE_FLOOR = Fraction(1, 10**30)
+
+
+@contextlib.contextmanager
+def working_precision(digits: int) -> Iterator[int]:
+    """Run the block at ``digits`` significant decimal digits; restore the previous on exit.
+
+    >>> with working_precision(60):
+    ...     mp.dps
+    60
+    """
+    if not isinstance(digits, int) or isinstance(digits, bool) or digits < 15:
+        raise EOError("out-of-range", f"working precision must be an integer >= 15 digits, got {digits!r}")
+    with mp.workdps(digits):
+        yield digits
+
+
+def to_mpf(value: int | Fraction | mpmath.mpf) -> mpmath.mpf:
+    """Exact input -> mpf, correctly rounded once to the working precision.
+
+    ``float`` is refused: a binary float has already lost the decimal the user wrote.
+    """
+    if isinstance(value, mpmath.mpf):
+        return +value
+    if isinstance(value, bool) or isinstance(value, float):
+        raise TypeError(f"exact input required (int or Fraction), got {type(value).__name__}")
+    if isinstance(value, int):
+        return mp.make_mpf(libmp.from_int(value, mp.prec, "n"))
+    if isinstance(value, Fraction):
+        return mp.make_mpf(libmp.from_rational(value.numerator, value.denominator, mp.prec, "n"))
+    raise TypeError(f"exact input required (int or Fraction), got {type(value).__name__}")
+
+
+def fraction_of(x: mpmath.mpf) -> Fraction:
+    """The exact rational value of a (finite) mpf."""
+    sign, man, exp, _ = x._mpf_
+    if not man and exp:
+        raise ValueError(f"not a finite number: {x}")
+    value = Fraction(int(man)) * Fraction(2) ** int(exp)
+    return -value if sign else value
+
+
+def decimal_text(x: mpmath.mpf, q: int) -> str:
+    """``x`` rounded half-even to a multiple of ``10**q``, as exact decimal text.
+
+    The rounding is done on the exact binary value of ``x`` with integers, so the text is the
+    correctly rounded decimal (no intermediate binary-to-decimal conversion).
+
+    >>> decimal_text(mpmath.mpf(2) ** -3, -2)   # 0.125 -> half-even
+    '0.12'
+    """
+    value = fraction_of(x)
+    scaled = value * Fraction(10) ** (-q)
+    n = _round_half_even(abs(scaled.numerator), scaled.denominator)
+    return _place_point(-n if scaled < 0 else n, q)
+
+
+def _round_half_even(num: int, den: int) -> int:
+    quotient, remainder = divmod(num, den)
+    twice = 2 * remainder
+    if twice > den or (twice == den and quotient % 2 == 1):
+        quotient += 1
+    return quotient
+
+
+def _place_point(n: int, q: int) -> str:
+    sign = "-" if n < 0 else ""
+    digits = str(abs(n))
+    if q >= 0:
+        return sign + digits + "0" * q if n else "0"
+    width = -q
+    digits = digits.rjust(width + 1, "0")
+    text = digits[:-width] + "." + digits[-width:]
+    return sign + text if n else text
+
+
+@dataclass(frozen=True)
+class Certified:
+    """A published number: its certified decimal text and how it was certified.
+
+    ``text``   the value rounded to its last certified place ``10**place``;
+    ``digits`` significant digits in ``text`` (0 for an exact zero);
+    ``value``  the high-precision value it was rounded from (for further exact formatting);
+    ``err``    ``|v_p - v_2p|``, the disagreement between the two precisions.
+    """
+
+    text: str
+    digits: int
+    place: int
+    value: mpmath.mpf
+    err: mpmath.mpf
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def _floor_log10(x: mpmath.mpf) -> int:
+    """floor(log10|x|) for x != 0, exact at decade boundaries."""
+    e = int(mpmath.floor(mpmath.log10(abs(x))))
+    # log10 may land a hair off at exact powers of ten; settle by exact comparison.
+    with mp.workprec(mp.prec + 20):
+        while abs(x) >= mpmath.mpf(10) ** (e + 1):
+            e += 1
+        while abs(x) < mpmath.mpf(10) ** e:
+            e -= 1
+    return e
+
+
+def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) -> Certified:
+    """Certify one value from its evaluations at ``low_digits`` and at >= twice that."""
+    err = abs(high - low)
+    if high == 0 and err == 0:
+        return Certified("0", 0, 0, high, err)
+    cap = (_floor_log10(high) - low_digits + 1) if high != 0 else None
+    if err == 0:
+        place = cap
+    else:
+        place = _floor_log10(err) + 2  # 10**(place-1) > err: a tenth of the last unit
+        if cap is not None:
+            place = max(place, cap)
+    text = decimal_text(high, place)
+    significant = len(text.lstrip("-").replace(".", "").lstrip("0"))
+    if significant < MIN_CERTIFIED_DIGITS and place > ABSOLUTE_FLOOR_EXPONENT:
+        raise EOError(
+            "uncertified",
+            f"{path}: only {significant} significant digits (last place 1e{place}) agree between "
+            f"{low_digits} and {2 * low_digits} working digits; at least {MIN_CERTIFIED_DIGITS} "
+            f"digits or an absolute last place of 1e{ABSOLUTE_FLOOR_EXPONENT} are required "
+            "(the problem is too ill-conditioned for this working precision; raise --digits)",
+        )
+    return Certified(text, significant, place, high, err)
+
+
+def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS) -> Any:
+    """Evaluate ``compute()`` at ``digits`` and at ``2*digits``; certify every number.
+
+    ``compute`` must build its result from exact inputs inside the call (so that the second
+    evaluation really is at the higher precision).  The result may nest dicts (any dict
+    subclass is preserved), lists and tuples; mpf leaves become :class:`Certified`; other
+    leaves (str, int, bool, None) must be equal at both precisions, or the discrete answer
+    (a quarter, a branch) is itself uncertain and ``uncertified`` is raised.
+    """
+    with working_precision(digits):
+        low = compute()
+    with working_precision(2 * digits):
+        high = compute()
+    return _walk(low, high, digits, "")
+
+
+def _walk(low: Any, high: Any, digits: int, path: str) -> Any:
+    if isinstance(high, mpmath.mpf):
+        return certify_leaf(low, high, digits, path or "value")
+    if isinstance(high, dict):
+        if set(low) != set(high):
+            raise EOError("uncertified", f"{path}: result structure differs between precisions")
+        out = type(high)()
+        for key in high:
+            out[key] = _walk(low[key], high[key], digits, f"{path}.{key}" if path else str(key))
+        return out
+    if isinstance(high, (list, tuple)):
+        if len(low) != len(high):
+            raise EOError("uncertified", f"{path}: result length differs between precisions")
+        items = [_walk(a, b, digits, f"{path}[{i}]") for i, (a, b) in enumerate(zip(low, high))]
+        return type(high)(items) if isinstance(high, list) else tuple(items)
+    if low != high:
+        raise EOError("uncertified", f"{path}: discrete result {low!r} at {digits} digits but {high!r} at {2 * digits}")
+    return high

@@ -1,0 +1,125 @@
+"""Exterior orientation of a total station's overview-camera image: the paper's chain.
+
+Conventions
+-----------
+* Instrument (conditional) system X_Y, Y_Y, Z_Y of the paper, metres, Z_Y up, origin wherever
+  the case puts the station.  Horizontal circle readings γ and direction angles are counted
+  from +X_Y towards +Y_Y in [0°, 360°) (paper (4), (5)).
+* Zenith distance θ in (0°, 180°); the vertical angle is ν = Mz − θ (paper (7)) with the
+  zenith place Mz an explicit input; the paper prints no Mz, and its ν^357 follows from
+  θ_357 with Mz = 90°, which makes ν the elevation of the line of sight.
+* The camera centre S = station + T(γ, ν)·P·(ΔX, ΔY, ΔZ)ᵀ: Table 3's increments are fixed in
+  the telescope and turn with it (see derivations/telescope.py for the frame, which is the
+  one that reproduces paper Table 7's X_S, Y_S, Z_S).  A case may instead give S directly.
+* The façade plane is the orthogonal least-squares plane of the control points with its
+  unit normal pointing towards S (reference.plane); N is the foot of the perpendicular
+  from S; the photogrammetric Y axis is the horizontal direction S → N.
+* Model ``additive`` (the paper's procedure): α = γ_{Y−V} + Δα (6), ω = ν − Δω (8), κ = Δκ.
+  Angles α, γ_Y, γ_{Y−V} and the rhumb are in [0°, 360°); ν and ω in (−90°, 90°) when
+  Mz = 90°.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
+
+import mpmath
+from mpmath import mp
+
+from . import plane as planes
+from ._generated.telescope import camera_offset
+from .angles import ExactAngle, angle_value, direction_from_increments, normalise
+from .errors import EOError
+from .precision import to_mpf
+
+MODELS = ("additive",)
+
+
+@dataclass(frozen=True)
+class TacheometerCase:
+    """A station, its readings and calibration, all exact (see reference.casefile)."""
+
+    control_points: Sequence[tuple[str, tuple[Fraction, Fraction, Fraction]]]
+    station: tuple[Fraction, Fraction, Fraction]
+    camera_offset: tuple[Fraction, Fraction, Fraction] | None
+    camera_centre: tuple[Fraction, Fraction, Fraction] | None
+    horizontal_angle: ExactAngle
+    zenith_distance: ExactAngle
+    zenith_place: ExactAngle
+    d_alpha: ExactAngle
+    d_omega: ExactAngle
+    d_kappa: ExactAngle
+    model: str = "additive"
+
+
+def vertical_angle(zenith_place: ExactAngle, zenith_distance: ExactAngle) -> mpmath.mpf:
+    """ν = Mz − θ — paper (7); θ must lie in (0°, 180°) (``out-of-range``)."""
+    theta = zenith_distance.radians()
+    if not (0 < theta < mp.pi):
+        raise EOError("out-of-range", "zenith distance must lie strictly between 0° and 180°")
+    return zenith_place.radians() - theta
+
+
+def camera_centre(case: TacheometerCase, nu: mpmath.mpf) -> list[mpmath.mpf]:
+    """S: given directly, or station + offsets turned with the telescope — paper Table 3, Table 7."""
+    if case.camera_centre is not None:
+        return [to_mpf(x) for x in case.camera_centre]
+    if case.camera_offset is None:
+        raise EOError("bad-case", "camera_offset: needed when camera_centre is not given")
+    gamma = case.horizontal_angle.radians()
+    offset = camera_offset(gamma, nu, *(to_mpf(x) for x in case.camera_offset))
+    return [to_mpf(s) + o for s, o in zip(case.station, offset)]
+
+
+def solve(case: TacheometerCase) -> dict:
+    """The whole chain at the working precision: a dict of mpf leaves (certify it).
+
+    Keys: plane {A, B, C, D, method, residuals {id: m}, max_abs_residual}, camera_centre,
+    nadir {X, Y, Z}, distance (m, S to the plane), increments {dX, dY} (S → N), quarter,
+    axis, and the angles rhumb, gamma_Y, gamma_YV, alpha, nu, omega, kappa.
+    """
+    if case.model not in MODELS:
+        raise EOError("bad-case", f"model: {case.model!r} is not one of {', '.join(MODELS)}")
+    nu = vertical_angle(case.zenith_place, case.zenith_distance)
+    S = camera_centre(case, nu)
+    ids = [pid for pid, _ in case.control_points]
+    points = [[to_mpf(c) for c in xyz] for _, xyz in case.control_points]
+    fitted = planes.fit_plane(points, "orthogonal", towards=S)
+    l = planes.signed_distance(fitted.coefficients, S)
+    scale = max([abs(x) for p in points for x in p] + [abs(x) for x in S] + [mpmath.mpf(1)])
+    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    if l <= scale * tiny:
+        raise EOError("camera-on-plane", "the camera centre lies on the façade plane: the nadir direction is undefined")
+    N = planes.foot(fitted, S)
+    dX, dY = N[0] - S[0], N[1] - S[1]
+    if mpmath.sqrt(dX * dX + dY * dY) <= l * tiny:
+        raise EOError("undefined-direction", "the façade normal is vertical: the direction S→N has no horizontal component")
+    direction = direction_from_increments(dX, dY)
+    gamma = case.horizontal_angle.radians()
+    gamma_YV = normalise(gamma - direction.direction)                      # paper (5)
+    alpha = normalise(gamma_YV + case.d_alpha.radians())                   # paper (6)
+    omega = nu - case.d_omega.radians()                                    # paper (8)
+    kappa = case.d_kappa.radians()                                         # paper Table 7
+    res = planes.residuals(fitted.coefficients, points)
+    return {
+        "plane": {
+            "A": fitted.A, "B": fitted.B, "C": fitted.C, "D": fitted.D, "method": fitted.method,
+            "residuals": dict(zip(ids, res)),
+            "max_abs_residual": max(abs(r) for r in res),
+        },
+        "camera_centre": dict(zip("XYZ", S)),
+        "nadir": dict(zip("XYZ", N)),
+        "distance": l,
+        "increments": {"dX": dX, "dY": dY},
+        "quarter": direction.quarter,
+        "axis": direction.axis,
+        "rhumb": angle_value(direction.rhumb),
+        "gamma_Y": angle_value(direction.direction),
+        "gamma_YV": angle_value(gamma_YV),
+        "alpha": angle_value(alpha),
+        "nu": angle_value(nu),
+        "omega": angle_value(omega),
+        "kappa": angle_value(kappa),
+    }
