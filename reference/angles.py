@@ -131,7 +131,7 @@ def format_dms(degrees: Fraction | mpmath.mpf, places: int = 3, normalise: bool 
 
     ``style`` ``ascii`` gives ``342°41'46.161"``; ``seed`` gives the seeds' ``342°41'46",161``.
 
-    >>> format_dms(Fraction(59) / 60 + Fraction(599995, 10**4) / 3600, 3)   # 0°00'59.9995"
+    >>> format_dms(Fraction(599995, 10**4) / 3600, 3)   # 0°00'59.9995"
     '0°01\\'00.000"'
     """
     if isinstance(degrees, mpmath.mpf):

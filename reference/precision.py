@@ -10,7 +10,7 @@ Conventions
   Fraction by :mod:`reference.numbers`).  :func:`to_mpf` rounds an exact input once, correctly,
   to the working precision.  ``float`` is refused.
 * A published value is *certified* (DESIGN.md): the whole computation, from the exact inputs,
-  runs at ``p`` digits and again at ``2p`` digits.  With ``err = |v_p - v_2p|`` the value
+  runs at ``p + GUARD_DIGITS`` digits and again at twice that (so at >= p and >= 2p).  With ``err = |v_p - v_2p|`` the value
   ``v_2p`` is published rounded (half-even, exactly, by integer arithmetic) to the decimal
   place ``10**q`` with ``10**(q-1) >= err``, i.e. the discarded disagreement is at most a
   tenth of the last published unit, and never to more than ``p`` significant digits.
@@ -34,6 +34,9 @@ from .errors import EOError
 
 #: Working precision when the caller names none, in significant decimal digits.
 DEFAULT_DIGITS = 50
+#: Extra digits carried beyond those to be published, so that ordinary cancellation still
+#: leaves the requested digits certified.
+GUARD_DIGITS = 10
 #: Fewest significant digits a published value may keep (DESIGN.md).
 MIN_CERTIFIED_DIGITS = 30
 #: Absolute floor for values near zero, in the field's unit: last place at most 1e-30.
@@ -147,7 +150,10 @@ def _floor_log10(x: mpmath.mpf) -> int:
 
 
 def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) -> Certified:
-    """Certify one value from its evaluations at ``low_digits`` and at >= twice that."""
+    """Certify one value from its evaluations at >= ``low_digits`` and at >= twice that.
+
+    At most ``low_digits`` significant digits are published.
+    """
     err = abs(high - low)
     if high == 0 and err == 0:
         return Certified("0", 0, 0, high, err)
@@ -164,7 +170,7 @@ def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) 
         raise EOError(
             "uncertified",
             f"{path}: only {significant} significant digits (last place 1e{place}) agree between "
-            f"{low_digits} and {2 * low_digits} working digits; at least {MIN_CERTIFIED_DIGITS} "
+            f"{low_digits + GUARD_DIGITS} and {2 * (low_digits + GUARD_DIGITS)} working digits; at least {MIN_CERTIFIED_DIGITS} "
             f"digits or an absolute last place of 1e{ABSOLUTE_FLOOR_EXPONENT} are required "
             "(the problem is too ill-conditioned for this working precision; raise --digits)",
         )
@@ -172,7 +178,10 @@ def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) 
 
 
 def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS) -> Any:
-    """Evaluate ``compute()`` at ``digits`` and at ``2*digits``; certify every number.
+    """Evaluate ``compute()`` at ``digits + GUARD_DIGITS`` and at twice that; certify every number.
+
+    At most ``digits`` significant digits are published; at least :data:`MIN_CERTIFIED_DIGITS`
+    must survive.
 
     ``compute`` must build its result from exact inputs inside the call (so that the second
     evaluation really is at the higher precision).  The result may nest dicts (any dict
@@ -180,9 +189,12 @@ def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS) -> Any:
     leaves (str, int, bool, None) must be equal at both precisions, or the discrete answer
     (a quarter, a branch) is itself uncertain and ``uncertified`` is raised.
     """
-    with working_precision(digits):
+    if not isinstance(digits, int) or digits < MIN_CERTIFIED_DIGITS:
+        raise EOError("out-of-range", f"digits must be an integer >= {MIN_CERTIFIED_DIGITS}, got {digits!r}")
+    low_digits = digits + GUARD_DIGITS
+    with working_precision(low_digits):
         low = compute()
-    with working_precision(2 * digits):
+    with working_precision(2 * low_digits):
         high = compute()
     return _walk(low, high, digits, "")
 
