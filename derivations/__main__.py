@@ -1,17 +1,34 @@
-"""``python -m derivations [--root DIR]``: regenerate every generated file under DIR (default: the repo)."""
+"""``python -m derivations [--root DIR]``: regenerate every generated file under DIR (default: the repo).
+
+Each derivation module offers ``all_facts()`` (claims proved symbolically, checked before
+anything is written), ``functions(backend)`` (function sources for the mpmath and numpy
+backends), ``markdown()`` (the formulas in readable form) and optionally ``data()``
+(plain data emitted beside the functions).
+"""
 
 from __future__ import annotations
 
 import argparse
+import pprint
 from pathlib import Path
 
-from . import telescope
+from . import collinearity, conventions, telescope
 from .codegen import module_source, write_folder
 
 MODULES = {
     "telescope": (telescope, "derivations/telescope.py",
                   "Telescope frame and camera-centre offset of the total station (see derivations/telescope.py)."),
+    "rotation": (conventions, "derivations/conventions.py",
+                 "Rotation matrices of every registry convention, and the registry as data (see derivations/conventions.py)."),
+    "collinearity": (collinearity, "derivations/collinearity.py",
+                     "Collinearity (object ↔ image), its Jacobians and the horizontal-image transformation, per camera convention."),
 }
+
+
+def _data_source(module) -> str:
+    if not hasattr(module, "data"):
+        return ""
+    return "\n\n" + "\n\n".join(f"{k} = {pprint.pformat(v, width=110, sort_dicts=False)}\n" for k, v in module.data().items())
 
 
 def generated_files() -> dict[str, dict[str, str]]:
@@ -20,11 +37,12 @@ def generated_files() -> dict[str, dict[str, str]]:
     cand: dict[str, str] = {"__init__.py": '"""numpy twin of reference/_generated, written by derivations/."""\n'}
     out: dict[str, str] = {}
     for name, (module, script, doc) in MODULES.items():
-        for claim, ok in module.facts().items():
+        for claim, ok in module.all_facts().items():
             if not ok:
                 raise SystemExit(f"derivation {name}: could not prove: {claim}")
-        ref[f"{name}.py"] = module_source(script, doc, [src for _, src in module.functions("mpmath")], "mpmath")
-        cand[f"{name}.py"] = module_source(script, doc, [src for _, src in module.functions("numpy")], "numpy")
+        data = _data_source(module)
+        ref[f"{name}.py"] = module_source(script, doc, module.functions("mpmath"), "mpmath") + data
+        cand[f"{name}.py"] = module_source(script, doc, module.functions("numpy"), "numpy") + data
         out[f"{name}.md"] = module.markdown()
     return {"reference/_generated": ref, "candidates/_generated": cand, "derivations/out": out}
 

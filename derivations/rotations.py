@@ -26,8 +26,34 @@ def elementary(axis: int, t: sp.Expr) -> sp.Matrix:
     return sp.simplify(sp.eye(3) + sp.sin(t) * K + (1 - sp.cos(t)) * K * K)
 
 
+def trig_zero(expr: sp.Expr) -> bool:
+    """Decide expr ≡ 0 for a polynomial in sines and cosines of independent angles.
+
+    Exact and complete: after expanding sums of angles, sin t and cos t become variables
+    S_t, C_t, and the polynomial is reduced modulo S_t² + C_t² − 1 (these relations form a
+    Gröbner basis, their leading terms being coprime); the identity holds iff the remainder is 0.
+    """
+    expr = sp.expand(sp.expand_trig(sp.expand(expr)))
+    angles = sorted({a for f in expr.atoms(sp.sin, sp.cos) for a in f.args}, key=str)
+    if any(not a.is_Symbol for a in angles):
+        return sp.simplify(expr) == 0
+    subs, relations, gens = {}, [], []
+    for a in angles:
+        S, C = sp.Symbol(f"S_{a}"), sp.Symbol(f"C_{a}")
+        subs[sp.sin(a)], subs[sp.cos(a)] = S, C
+        relations.append(S**2 + C**2 - 1)
+        gens += [S, C]
+    poly = sp.expand(expr.subs(subs))
+    if not gens:
+        return sp.simplify(poly) == 0
+    if poly.free_symbols - set(gens) - set(angles):
+        others = sorted(poly.free_symbols - set(gens), key=str)
+        gens = gens + others
+    _, remainder = sp.reduced(poly, relations, *gens, order="lex")
+    return sp.expand(remainder) == 0
+
+
 def is_rotation(R: sp.Matrix) -> bool:
-    """RᵀR = I and det R = +1, proved by simplification to exact zero."""
-    orth = sp.simplify(R.T * R - sp.eye(3)) == sp.zeros(3, 3)
-    det = sp.simplify(R.det() - 1) == 0
-    return bool(orth and det)
+    """RᵀR = I and det R = +1, proved exactly (see :func:`trig_zero`)."""
+    residue = list(R.T * R - sp.eye(3)) + [R.det() - 1]
+    return all(trig_zero(e) for e in residue)

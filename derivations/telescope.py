@@ -39,7 +39,7 @@ def camera_offset() -> sp.Matrix:
     return sp.simplify(telescope_frame() * OFFSET_PERMUTATION * sp.Matrix([dX, dY, dZ]))
 
 
-def facts() -> dict[str, bool]:
+def all_facts() -> dict[str, bool]:
     """What the derivation proves symbolically (asserted before any file is written)."""
     T = telescope_frame()
     return {
@@ -51,18 +51,18 @@ def facts() -> dict[str, bool]:
     }
 
 
-def functions(backend: str) -> list[tuple[str, str]]:
+def functions(backend: str) -> list[str]:
     from .codegen import function_source
 
     return [
-        ("telescope_frame", function_source(
+        function_source(
             "telescope_frame", [gamma, nu], telescope_frame(),
             "T(γ, ν) = R_Z(γ)·R_Y(−ν), instrument ← telescope, by rows; columns: sight, trunnion axis, up. Radians.",
-            backend)),
-        ("camera_offset", function_source(
+            backend),
+        function_source(
             "camera_offset", [gamma, nu, dX, dY, dZ], list(camera_offset()),
             "S − I (instrument system) from paper Table 3's ΔX, ΔY, ΔZ at circle readings γ, ν (radians) — paper Table 7.",
-            backend)),
+            backend),
     ]
 
 
@@ -72,5 +72,5 @@ def markdown() -> str:
     lines = ["# Telescope frame and camera-centre offset", "",
              "T(γ, ν) = R_Z(γ)·R_Y(−ν) (instrument ← telescope):", "", "```", sp.pretty(T, use_unicode=True), "```", "",
              "S − I = T·P·(ΔX, ΔY, ΔZ)ᵀ:", "", "```", sp.pretty(off, use_unicode=True), "```", "", "Proved:", ""]
-    lines += [f"- {k}: {'yes' if v else 'NO'}" for k, v in facts().items()]
+    lines += [f"- {k}: {'yes' if v else 'NO'}" for k, v in all_facts().items()]
     return "\n".join(lines) + "\n"

@@ -18,6 +18,8 @@ CODES = {
     "undefined-direction": "a direction with no horizontal component has no rhumb",
     "out-of-range": "a value lies outside its domain",
     "bad-case": "a case file is malformed",
+    "unknown-convention": "the convention is not in the registry",
+    "not-rotation": "a matrix is not a rotation within the tolerance (or is improper)",
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",
