@@ -12,7 +12,7 @@ import argparse
 import pprint
 from pathlib import Path
 
-from . import collinearity, conventions, telescope
+from . import audit, collinearity, conventions, telescope
 from .codegen import module_source, write_folder
 
 MODULES = {
@@ -20,6 +20,8 @@ MODULES = {
                   "Telescope frame and camera-centre offset of the total station (see derivations/telescope.py)."),
     "rotation": (conventions, "derivations/conventions.py",
                  "Rotation matrices of every registry convention, and the registry as data (see derivations/conventions.py)."),
+    "audit": (audit, "derivations/audit.py",
+              "The audit of every seed formula against the derivation, as data (see derivations/audit.py)."),
     "collinearity": (collinearity, "derivations/collinearity.py",
                      "Collinearity (object ↔ image), its Jacobians and the horizontal-image transformation, per camera convention."),
 }
@@ -42,7 +44,9 @@ def generated_files() -> dict[str, dict[str, str]]:
                 raise SystemExit(f"derivation {name}: could not prove: {claim}")
         data = _data_source(module)
         ref[f"{name}.py"] = module_source(script, doc, module.functions("mpmath"), "mpmath") + data
-        cand[f"{name}.py"] = module_source(script, doc, module.functions("numpy"), "numpy") + data
+        numpy_functions = module.functions("numpy")
+        if numpy_functions:   # data-only derivations (the audit) have no numpy twin
+            cand[f"{name}.py"] = module_source(script, doc, numpy_functions, "numpy") + data
         out[f"{name}.md"] = module.markdown()
     return {"reference/_generated": ref, "candidates/_generated": cand, "derivations/out": out}
 

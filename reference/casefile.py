@@ -60,6 +60,21 @@ TACHEOMETER_SCHEMA = {
 }
 
 
+IDENTIFY_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["pairs"],
+    "properties": {
+        "unit": {"enum": ["dms", "deg", "rad", "gon"]},
+        "tolerance": _NUMBER,
+        "pairs": {"type": "array", "minItems": 1, "items": {
+            "type": "object", "additionalProperties": False, "required": ["angles", "matrix"],
+            "properties": {"angles": _TRIPLE,
+                           "matrix": {"type": "array", "minItems": 3, "maxItems": 3, "items": _TRIPLE}}}},
+    },
+}
+
+
 def _field(path: Any) -> str:
     text = ""
     for part in path:

@@ -30,6 +30,35 @@ def _common(p: argparse.ArgumentParser) -> None:
                    help=f"working precision, significant decimal digits (default {DEFAULT_DIGITS}); certified at twice this")
 
 
+_SEP = "\x1f"
+
+
+def _tokens(n: int):
+    """argparse type for an option whose n values were gathered by :func:`_gather` (negatives allowed)."""
+    def parse(text: str) -> list[str]:
+        values = text.split(_SEP)
+        if len(values) != n:
+            raise EOError("usage", f"expected {n} values, got {len(values)}")
+        return values
+    return parse
+
+
+def _gather(argv: list[str], option: str, n: int) -> list[str]:
+    """Join the tokens after ``option`` into one, so values such as -0°07'38.6" are not taken for options."""
+    out, i = [], 0
+    while i < len(argv):
+        if argv[i] == option:
+            j = i + 1
+            while j < len(argv) and j - i - 1 < n and not argv[j].startswith("--"):
+                j += 1
+            out.append(option + "=" + _SEP.join(argv[i + 1:j]))
+            i = j
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="eo-reference", description="Verified reference for the exterior orientation of single images.")
     parser.add_argument("--version", action="version", version=f"eo-reference {__version__}")
@@ -42,6 +71,23 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("solve", help="the whole chain for your own case")
     p.add_argument("kind", choices=["tacheometer"])
     p.add_argument("--input", required=True, type=Path, help="case file (DESIGN.md format)")
+    _common(p)
+
+    p = sub.add_parser("rotation", help="the matrix for angles, or every angle solution for a matrix")
+    p.add_argument("--convention", required=True, help="a registry name (see `eo-reference conventions`)")
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--angles", type=_tokens(3), metavar="A B C", help="three angles")
+    what.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="nine entries, by rows")
+    p.add_argument("--unit", choices=["dms", "deg", "rad", "gon"], default="deg", help="unit of --angles (default deg)")
+    p.add_argument("--tolerance", default="1e-9", help="largest |MᵀM − I| accepted for --matrix (default 1e-9)")
+    _common(p)
+
+    p = sub.add_parser("conventions", help="list the registry, or identify the convention behind angle→matrix pairs")
+    p.add_argument("action", nargs="?", choices=["list", "identify"], default="list")
+    p.add_argument("--input", type=Path, help="for identify: {\"unit\", \"tolerance\", \"pairs\": [{\"angles\", \"matrix\"}]}")
+    _common(p)
+
+    p = sub.add_parser("audit", help="every formula printed in the seeds, held against the derivation")
     _common(p)
 
     p = sub.add_parser("report", help="rewrite REPORT.md from live computation")
@@ -119,14 +165,112 @@ def _refuse(code: str, message: str, want_json: bool, status: int) -> int:
     return status
 
 
-COMMANDS = {"example": _example, "solve": _solve, "report": _report}
+def _rotation(args) -> tuple[object, str]:
+    from . import rotation
+    from .angles import angle_value, parse_angle
+    from .numbers import parse_decimal
+    from .precision import certify, to_mpf
+
+    conv = rotation.convention(args.convention)
+    names = conv["angles"]
+    if args.angles is not None:
+        angles = [parse_angle(t, args.unit, f"--angles[{i}]") for i, t in enumerate(args.angles)]
+
+        def compute():
+            rad = [a.radians() for a in angles]
+            return {"angles": {n: angle_value(r) for n, r in zip(names, rad)},
+                    "matrix": [list(row) for row in rotation.matrix_from_angles(args.convention, rad)]}
+    else:
+        entries = [parse_decimal(t, f"--matrix[{i}]") for i, t in enumerate(args.matrix)]
+        tolerance = parse_decimal(args.tolerance, "--tolerance")
+
+        def compute():
+            M = [[to_mpf(entries[3 * i + j]) for j in range(3)] for i in range(3)]
+            R, defect = rotation.nearest_rotation(M, to_mpf(tolerance))
+            sol = rotation.angles_from_matrix(args.convention, R)
+            solutions = [{n: angle_value(a) for n, a in zip(names, s)} for s in sol.solutions]
+            return {"angles": solutions[0], "solutions": solutions, "gimbal_lock": sol.gimbal_lock,
+                    "matrix": [list(row) for row in R], "orthogonality_defect": defect}
+    result = render(certify(compute, args.digits))
+    data = {"convention": args.convention, "maps": conv["maps"], **result}
+    lines = [f"{args.convention} ({conv['maps']}; {conv['description']})", ""]
+    lines += ["matrix (by rows):"] + ["  " + "  ".join(v[:22].ljust(22) for v in row) for row in result["matrix"]]
+    for i, sol in enumerate(result.get("solutions", [result["angles"]])):
+        label = "angles" if "solutions" not in result else f"solution {i + 1}"
+        lines.append(f"{label}: " + ", ".join(f"{n} = {_short_dms(sol[n]['deg'])}" for n in names))
+    if result.get("gimbal_lock"):
+        lines.append(f"gimbal lock: only {result['gimbal_lock']} is determined (reported with {names[2]} = 0)")
+    return data, "\n".join(lines)
+
+
+def _short_dms(deg_text: str) -> str:
+    """A certified angle for a human: DMS with seconds to 4 decimals (exact rounding)."""
+    from .angles import format_dms
+    from .numbers import parse_decimal
+
+    return format_dms(parse_decimal(deg_text), 4)
+
+
+def _conventions(args) -> tuple[object, str]:
+    from . import rotation
+
+    if args.action == "list":
+        data = [{"name": n, **{k: v for k, v in c.items() if k not in ("extraction", "matrix_function")}}
+                for n, c in rotation.REGISTRY.items()]
+        text = "\n".join(f"{d['name']:22s} {', '.join(d['angles']):20s} {d['maps']:16s} {d['description']}" for d in data)
+        return data, text
+    return _identify(args)
+
+
+def _identify(args) -> tuple[object, str]:
+    from . import casefile, rotation
+    from .angles import parse_angle
+    from .numbers import parse_decimal
+    from .precision import to_mpf, working_precision
+
+    if args.input is None:
+        raise EOError("usage", "conventions identify needs --input FILE")
+    data = casefile.read_json(args.input)
+    casefile.validate(data, casefile.IDENTIFY_SCHEMA)
+    unit = data.get("unit", "deg")
+    tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
+    pairs_exact = [([parse_angle(a, unit, f"pairs[{i}].angles") for a in p["angles"]],
+                    [[parse_decimal(v, f"pairs[{i}].matrix") for v in row] for row in p["matrix"]])
+                   for i, p in enumerate(data["pairs"])]
+    with working_precision(args.digits):
+        pairs = [([a.radians() for a in angles], [[to_mpf(v) for v in row] for row in M]) for angles, M in pairs_exact]
+        ranked = rotation.identify(pairs, to_mpf(tol))
+        from mpmath import nstr
+        rows = [{"convention": r["convention"], "variant": r["variant"], "worst": nstr(r["worst"], 3),
+                 "matches": r["matches"]} for r in ranked]
+    matches = [r for r in rows if r["matches"]]
+    out = {"matches": matches, "nearest": rows[:5], "pairs": str(len(pairs))}
+    if matches:
+        text = "\n".join(f"matches {r['convention']} ({r['variant']}); worst entry deviation {r['worst']}" for r in matches)
+    else:
+        text = "no registry convention matches; nearest:\n" + "\n".join(
+            f"  {r['convention']} ({r['variant']}): worst {r['worst']}" for r in rows[:5])
+    return out, text
+
+
+def _audit(args) -> tuple[object, str]:
+    from .audit import counts, entries
+
+    data = entries()
+    lines = [f"{e['ref']:34s} {e['verdict']:42s} {e['correction'][:70]}" for e in data]
+    lines += ["", ", ".join(f"{v}: {n}" for v, n in counts().items())]
+    return data, "\n".join(lines)
+
+
+COMMANDS = {"example": _example, "solve": _solve, "report": _report, "rotation": _rotation,
+            "conventions": _conventions, "audit": _audit}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
         data, text = COMMANDS[args.command](args)
     except EOError as exc:
         return _refuse(exc.code, exc.message, want_json, 2)

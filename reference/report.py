@@ -123,9 +123,40 @@ def rows_by(rows: list[dict], ref: str) -> dict:
     return next(r for r in rows if r["ref"] == ref)
 
 
+def audit_section() -> str:
+    from .audit import AUDIT, SMALL_ANGLE_RANGE_DEG, counts
+
+    c = counts()
+    rows = [[e["ref"], e["verdict"], e["correction"] or "—"] for e in AUDIT]
+    wrong = [e for e in AUDIT if e["verdict"] not in ("holds",)]
+    out = [
+        "## 2. Every formula of the seeds, audited",
+        "",
+        "Each formula the two sources print was transcribed exactly as printed (derivations/seed_formulas.py, "
+        "transcription damage noted, never repaired) and held against the derivation: rotation matrices built "
+        "from elementary rotations by Rodrigues' formula, identities proved exactly (sines and cosines reduced "
+        "modulo sin² + cos² = 1), rotation orders found by searching all 27 registry conventions and every "
+        "assignment of the angles, small-angle forms by series with a proved truncation bound "
+        f"(majorant series, stated for |α|, |ω|, |κ| ≤ {SMALL_ANGLE_RANGE_DEG}°), the paper's arithmetic in exact "
+        "rationals. `eo-reference audit` prints this table; `--json` adds what was printed, what was derived and why.",
+        "",
+        "Verdicts: " + ", ".join(f"{v} {n}" for v, n in c.items()) + ".",
+        "",
+        _table(["formula", "verdict", "smallest correction"], rows),
+        "",
+        "### What a reader of the lecture should know",
+        "",
+    ]
+    out += [f"- **{e['ref']}** — {e['verdict']}: {e['detail']}" for e in wrong if e["ref"].startswith("lecture")]
+    out += ["", "### And of the paper", ""]
+    out += [f"- **{e['ref']}** — {e['verdict']}: {e['detail']}" for e in wrong if e["ref"].startswith("paper")]
+    out.append("")
+    return "\n".join(out)
+
+
 def certification_section(digits: int) -> str:
     return "\n".join([
-        "## How the digits are certified",
+        "## 3. How the digits are certified",
         "",
         f"Every number eo-reference publishes is computed from the exact decimal inputs at a working precision "
         f"p (default {DEFAULT_DIGITS} significant digits) and again at 2p. Only the digits on which both "
@@ -152,6 +183,7 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
         f"{digits} working digits; a test fails when this file is stale. Do not edit by hand.",
         "",
         paper_section(digits),
+        audit_section(),
         certification_section(digits),
     ]
     return "\n".join(parts).rstrip() + "\n"
