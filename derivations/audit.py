@@ -25,6 +25,8 @@ from .collinearity import x as cx
 from .collinearity import y as cy
 from .conventions import REGISTRY, matrix, t1, t2, t3
 from .rotations import elementary, is_rotation, trig_zero
+from .small_angle import bound_text as _up
+from .small_angle import taylor, truncation_bound
 
 VERDICTS = (
     "holds",
@@ -125,55 +127,6 @@ def _matrix_check(ref, name, P, derived, derived_name, damage=""):
                  (f"equals {', '.join(hits)} of the registry. " if hits else "matches no registry convention. ") + damage)
 
 
-# ---- majorant bounds -----------------------------------------------------------------------
-
-def _majorant(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    expr = sp.expand(sp.expand_trig(expr))
-    total = sp.Integer(0)
-    for term in sp.Add.make_args(expr):
-        coeff, rest = term.as_coeff_Mul()
-        g = abs(coeff)
-        for fac in sp.Mul.make_args(rest):
-            base, power = fac.as_base_exp()
-            if base.func == sp.sin:
-                g *= sp.sinh(s) ** power
-            elif base.func == sp.cos:
-                g *= sp.cosh(s) ** power
-            elif base in (al, om, ka):
-                g *= s**power
-            elif fac != 1:
-                raise ValueError(f"cannot majorise {fac}")
-        total += g
-    return total
-
-
-def taylor(expr: sp.Expr, order: int) -> sp.Expr:
-    """Multivariate Taylor polynomial of total degree ≤ order in α, ω, κ."""
-    s = sp.Symbol("s")
-    scaled = expr.subs({al: s * al, om: s * om, ka: s * ka}, simultaneous=True)
-    return sp.expand(sp.series(scaled, s, 0, order + 1).removeO().subs(s, 1))
-
-
-def truncation_bound(expr: sp.Expr, order: int, h: sp.Expr) -> sp.Expr:
-    """Proved bound on |expr − taylor(expr, order)| for |α|, |ω|, |κ| ≤ h."""
-    s = sp.Symbol("s", positive=True)
-    G = _majorant(expr, s)
-    T = sp.series(G, s, 0, order + 1).removeO()
-    return (G - T).subs(s, h)
-
-
-def _up(v: sp.Expr) -> str:
-    """Round a positive bound up to 3 significant digits, as text."""
-    val = sp.N(v, 40)
-    e = sp.floor(sp.log(val, 10))
-    q = sp.ceiling(val / sp.Integer(10) ** (e - 2))
-    return f"{sp.N(q * sp.Integer(10) ** (e - 2), 3)}"
-
-
-def _h() -> sp.Expr:
-    return sp.pi * SMALL_H_DEG / 180
-
-
 # ---- the audit ------------------------------------------------------------------------------
 
 def lecture_q2() -> list[dict]:
@@ -251,7 +204,7 @@ def lecture_q4() -> list[dict]:
     reversed_alpha = taylor_matrix(A.subs(al, -al), 1) * vec
     wrong = [k for k in first if not same(sp.expand(S.FIRST_ORDER[k]), sp.expand(first[k]))]
     follows_second = all(same(sp.expand(S.FIRST_ORDER[k]), sp.expand(v)) for k, v in zip(first, reversed_alpha))
-    h = _h()
+    h = sp.pi * SMALL_H_DEG / 180
     bound1 = max((truncation_bound(e, 1, h) for e in A), key=lambda b: sp.N(b, 30))
     out.append(entry(
         "lecture.Q4.first_order", "; ".join(f"{k} = {txt(v)}" for k, v in S.FIRST_ORDER.items()), derived_text,
