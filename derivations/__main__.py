@@ -12,7 +12,7 @@ import argparse
 import pprint
 from pathlib import Path
 
-from . import audit, collinearity, conventions, small_angle, telescope
+from . import audit, collinearity, conventions, resection, small_angle, telescope
 from .codegen import module_source, write_folder
 
 MODULES = {
@@ -20,6 +20,8 @@ MODULES = {
                   "Telescope frame and camera-centre offset of the total station (see derivations/telescope.py)."),
     "rotation": (conventions, "derivations/conventions.py",
                  "Rotation matrices of every registry convention, and the registry as data (see derivations/conventions.py)."),
+    "resection": (resection, "derivations/resection.py",
+                  "Closed forms for space resection: Grunert's P3P quartic and the lecture's (9.1) residual."),
     "small_angle": (small_angle, "derivations/small_angle.py",
                     "Small-angle (first- and second-order) forms of the camera conventions' matrices, with proved bounds."),
     "audit": (audit, "derivations/audit.py",

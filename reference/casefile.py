@@ -75,6 +75,31 @@ IDENTIFY_SCHEMA = {
 }
 
 
+RESECTION_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["kind", "convention", "camera", "points"],
+    "properties": {
+        "kind": {"const": "resection"},
+        "convention": {"type": "string"},
+        "camera": {"type": "object", "additionalProperties": False, "required": ["f"],
+                   "properties": {"f": _NUMBER, "x0": _NUMBER, "y0": _NUMBER}},
+        "points": {"type": "array", "items": {
+            "type": "object", "additionalProperties": False, "required": ["id", "image", "object"],
+            "properties": {"id": {"type": "string", "minLength": 1},
+                           "image": {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2},
+                           "object": _TRIPLE, "weight": _NUMBER}}},
+        "initial": {"oneOf": [{"type": "null"}, {
+            "type": "object", "additionalProperties": False, "required": ["position", "angles"],
+            "properties": {"position": _TRIPLE, "angles": _TRIPLE}}]},
+        "angle_unit": {"enum": ["dms", "deg", "rad", "gon"]},
+        "unknowns": {"enum": ["exterior", "exterior+interior"]},
+        "image_unit": {"type": "string"},
+        "object_unit": {"type": "string"},
+    },
+}
+
+
 def _field(path: Any) -> str:
     text = ""
     for part in path:
@@ -105,6 +130,32 @@ def read_json(source: str | Path) -> Any:
 
 def _triple(values: list[str], field: str):
     return tuple(parse_decimal(v, f"{field}[{i}]") for i, v in enumerate(values))
+
+
+def resection_case(data: Any):
+    """A validated resection case (DESIGN.md) as exact values."""
+    from .resection import ControlPoint, ResectionCase
+
+    validate(data, RESECTION_SCHEMA)
+    unit = data.get("angle_unit", "deg")
+    cam = data["camera"]
+    points, seen = [], set()
+    for i, p in enumerate(data["points"]):
+        if p["id"] in seen:
+            raise EOError("bad-case", f"points[{i}].id: duplicate id {p['id']!r}")
+        seen.add(p["id"])
+        points.append(ControlPoint(p["id"], tuple(parse_decimal(v, f"points[{i}].image") for v in p["image"]),
+                                   _triple(p["object"], f"points[{i}].object"),
+                                   parse_decimal(p.get("weight", "1"), f"points[{i}].weight")))
+    init = data.get("initial")
+    return ResectionCase(
+        convention=data["convention"],
+        f=parse_decimal(cam["f"], "camera.f"), x0=parse_decimal(cam.get("x0", "0"), "camera.x0"),
+        y0=parse_decimal(cam.get("y0", "0"), "camera.y0"), points=points,
+        initial_position=_triple(init["position"], "initial.position") if init else None,
+        initial_angles=tuple(parse_angle(a, unit, f"initial.angles[{i}]") for i, a in enumerate(init["angles"])) if init else None,
+        interior=data.get("unknowns", "exterior") == "exterior+interior",
+    )
 
 
 def tacheometer_case(data: Any) -> TacheometerCase:

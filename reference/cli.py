@@ -73,6 +73,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--input", required=True, type=Path, help="case file (DESIGN.md format)")
     _common(p)
 
+    p = sub.add_parser("resect", help="single-image space resection (lecture Q7–Q9)")
+    p.add_argument("--input", required=True, type=Path, help="resection case file (DESIGN.md format)")
+    p.add_argument("--method", choices=["gauss-newton", "separate"], default="gauss-newton")
+    _common(p)
+
     p = sub.add_parser("rotation", help="the matrix for angles, or every angle solution for a matrix")
     p.add_argument("--convention", required=True, help="a registry name (see `eo-reference conventions`)")
     what = p.add_mutually_exclusive_group(required=True)
@@ -163,6 +168,49 @@ def _refuse(code: str, message: str, want_json: bool, status: int) -> int:
     else:
         print(f"error: {code}: {message}", file=sys.stderr)
     return status
+
+
+def _resect(args) -> tuple[object, str]:
+    from . import casefile
+    from .resection import resect_certified
+
+    case = casefile.resection_case(casefile.read_json(args.input))
+    data = resect_certified(case, args.method, args.digits)
+    return data, _resection_text(data)
+
+
+def _brief(text: str, digits: int = 4) -> str:
+    """A certified decimal for a human: ``digits`` significant digits (exact rounding via mpmath at 40 digits)."""
+    from mpmath import nstr
+
+    from .numbers import parse_decimal
+    from .precision import to_mpf, working_precision
+
+    with working_precision(40):
+        return nstr(to_mpf(parse_decimal(text)), digits)
+
+
+def _resection_text(d: dict) -> str:
+    lines = [f"space resection, {d['convention']}, method {d['method']}: converged in {d['iterations']} iterations"]
+    lines += [f"  {k}_S = {v}" for k, v in d["position"].items()]
+    lines += [f"  {k} = {_short_dms(a['deg'])}   ({a['deg']}°)" for k, a in d["angles"].items()]
+    if d.get("interior"):
+        lines += [f"  {k} = {v}" for k, v in d["interior"].items()]
+    sigma0 = _brief(d["sigma0"]) if d["sigma0"] is not None else "undefined (no redundancy)"
+    lines.append(f"sigma0 = {sigma0} (redundancy {d['redundancy']}); scaled condition number {_brief(d['condition_number'])}")
+    if d.get("std"):
+        lines.append("std: " + ", ".join(f"{k} {_brief(v, 3)}" for k, v in d["std"].items()))
+    lines.append("residuals (vx, vy): " + "; ".join(f"{k}: {_brief(v['vx'], 3)}, {_brief(v['vy'], 3)}" for k, v in d["residuals"].items()))
+    if d.get("difference_from_gauss_newton"):
+        g = d["difference_from_gauss_newton"]
+        lines.append(f"difference from Gauss–Newton: position {_brief(g['position'], 3)}, angles {_brief(g['angles'], 3)} rad")
+    if d.get("ambiguous"):
+        lines.append(f"AMBIGUOUS: {len(d['solutions'])} poses fit three points exactly:")
+        lines += [f"  S = ({_brief(s['position']['X'], 12)}, {_brief(s['position']['Y'], 12)}, {_brief(s['position']['Z'], 12)})"
+                  for s in d["solutions"]]
+    for w in d.get("warnings", []):
+        lines.append(f"warning: {w['code']}: {w['message']}")
+    return "\n".join(lines)
 
 
 def _rotation(args) -> tuple[object, str]:
@@ -262,7 +310,7 @@ def _audit(args) -> tuple[object, str]:
     return data, "\n".join(lines)
 
 
-COMMANDS = {"example": _example, "solve": _solve, "report": _report, "rotation": _rotation,
+COMMANDS = {"example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
             "conventions": _conventions, "audit": _audit}
 
 

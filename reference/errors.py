@@ -20,6 +20,8 @@ CODES = {
     "bad-case": "a case file is malformed",
     "unknown-convention": "the convention is not in the registry",
     "not-rotation": "a matrix is not a rotation within the tolerance (or is improper)",
+    "degenerate-geometry": "control points that determine no pose: coincident, collinear, or behind the camera",
+    "not-converged": "an iteration did not converge within its cap",
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",

@@ -149,7 +149,16 @@ def _floor_log10(x: mpmath.mpf) -> int:
     return e
 
 
-def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) -> Certified:
+@dataclass(frozen=True)
+class Info:
+    """A leaf reported as computed at the working precision and not compared between the two runs
+    (an iteration count, a correction history): it describes the computation, it is no result."""
+
+    value: Any
+
+
+def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str,
+                 minimum: int = MIN_CERTIFIED_DIGITS) -> Certified:
     """Certify one value from its evaluations at >= ``low_digits`` and at >= twice that.
 
     At most ``low_digits`` significant digits are published.
@@ -166,18 +175,18 @@ def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str) 
             place = max(place, cap)
     text = decimal_text(high, place)
     significant = len(text.lstrip("-").replace(".", "").lstrip("0"))
-    if significant < MIN_CERTIFIED_DIGITS and place > ABSOLUTE_FLOOR_EXPONENT:
+    if significant < minimum and place > ABSOLUTE_FLOOR_EXPONENT:
         raise EOError(
             "uncertified",
             f"{path}: only {significant} significant digits (last place 1e{place}) agree between "
-            f"{low_digits + GUARD_DIGITS} and {2 * (low_digits + GUARD_DIGITS)} working digits; at least {MIN_CERTIFIED_DIGITS} "
+            f"{low_digits + GUARD_DIGITS} and {2 * (low_digits + GUARD_DIGITS)} working digits; at least {minimum} "
             f"digits or an absolute last place of 1e{ABSOLUTE_FLOOR_EXPONENT} are required "
             "(the problem is too ill-conditioned for this working precision; raise --digits)",
         )
     return Certified(text, significant, place, high, err)
 
 
-def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS) -> Any:
+def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS, minimum: int = MIN_CERTIFIED_DIGITS) -> Any:
     """Evaluate ``compute()`` at ``digits + GUARD_DIGITS`` and at twice that; certify every number.
 
     At most ``digits`` significant digits are published; at least :data:`MIN_CERTIFIED_DIGITS`
@@ -196,23 +205,25 @@ def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS) -> Any:
         low = compute()
     with working_precision(2 * low_digits):
         high = compute()
-    return _walk(low, high, digits, "")
+    return _walk(low, high, digits, "", minimum)
 
 
-def _walk(low: Any, high: Any, digits: int, path: str) -> Any:
+def _walk(low: Any, high: Any, digits: int, path: str, minimum: int = MIN_CERTIFIED_DIGITS) -> Any:
+    if isinstance(high, Info):
+        return low.value
     if isinstance(high, mpmath.mpf):
-        return certify_leaf(low, high, digits, path or "value")
+        return certify_leaf(low, high, digits, path or "value", minimum)
     if isinstance(high, dict):
         if set(low) != set(high):
             raise EOError("uncertified", f"{path}: result structure differs between precisions")
         out = type(high)()
         for key in high:
-            out[key] = _walk(low[key], high[key], digits, f"{path}.{key}" if path else str(key))
+            out[key] = _walk(low[key], high[key], digits, f"{path}.{key}" if path else str(key), minimum)
         return out
     if isinstance(high, (list, tuple)):
         if len(low) != len(high):
             raise EOError("uncertified", f"{path}: result length differs between precisions")
-        items = [_walk(a, b, digits, f"{path}[{i}]") for i, (a, b) in enumerate(zip(low, high))]
+        items = [_walk(a, b, digits, f"{path}[{i}]", minimum) for i, (a, b) in enumerate(zip(low, high))]
         return type(high)(items) if isinstance(high, list) else tuple(items)
     if low != high:
         raise EOError("uncertified", f"{path}: discrete result {low!r} at {digits} digits but {high!r} at {2 * digits}")

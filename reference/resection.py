@@ -1,0 +1,460 @@
+"""Single-image space resection: Gauss–Newton (lecture Q7–Q8) and separate determination (Q9).
+
+Conventions
+-----------
+* Unknowns: the centre (X_S, Y_S, Z_S) in object units, the three angles of the case's
+  convention in radians, and optionally f, x0, y0 (image units).  Observations: image
+  coordinates (x, y) of control points with known object coordinates, each with a weight
+  (default 1; the same weight for x and y).  Collinearity, its Jacobian and the P3P quartic
+  come from reference._generated (SymPy); the rotation of a pose is R = object ← camera.
+* Gauss–Newton: each step solves the weighted normal equations N·δ = Jᵀ·P·v (v = observed −
+  computed); iteration stops when max|δ| ≤ 10^(8 − digits)·(1 + max|p|), the threshold set by
+  the working precision, or after :data:`MAX_ITERATIONS` (``not-converged``).  At the end:
+  σ0 = √(vᵀPv / r) with redundancy r = 2n − u, the covariance σ0²·N⁻¹, standard deviations and
+  correlations (from N⁻¹, so that they are defined on error-free data too), residuals per point,
+  and the condition number of N after scaling it to unit diagonal.
+* No guess needed: with ``initial`` null the start is the best P3P pose (Grunert's quartic, the
+  absolute orientation of the three points by SVD) over well-spread triples, judged by the
+  weighted reprojection error of all points.  With exactly three points every P3P pose that
+  refines to an exact fit is returned and the answer is flagged ambiguous.
+* Separate determination (lecture Q9): the centre from the equal-angle equations (9.1) over all
+  n(n−1)/2 pairs (image rays taken from the principal point, the audit's correction of (9.1)),
+  solved by Gauss–Newton; then the rotation as the orthogonal best fit of the unit rays
+  (9.3) by SVD; then the angles by the registry's formulas (for lecture-first-system these are
+  the lecture's α = atan2(a3, c3), ω = asin(−b3), κ = atan2(b1, b2)).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
+
+import mpmath
+from mpmath import mp
+
+from . import rotation
+from ._generated import collinearity as gen
+from ._generated import resection as closed
+from .angles import ExactAngle, angle_value
+from .errors import EOError
+from .precision import Info, to_mpf
+
+MAX_ITERATIONS = 100
+ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
+
+
+@dataclass(frozen=True)
+class ControlPoint:
+    id: str
+    image: tuple[Fraction, Fraction]
+    object: tuple[Fraction, Fraction, Fraction]
+    weight: Fraction = Fraction(1)
+
+
+@dataclass(frozen=True)
+class ResectionCase:
+    convention: str
+    f: Fraction
+    x0: Fraction
+    y0: Fraction
+    points: Sequence[ControlPoint]
+    initial_position: tuple[Fraction, Fraction, Fraction] | None = None
+    initial_angles: tuple[ExactAngle, ExactAngle, ExactAngle] | None = None
+    interior: bool = False
+
+
+def _fns(convention: str):
+    conv = rotation.convention(convention)
+    if conv["camera"] is None:
+        raise EOError("bad-case", f"convention: {convention!r} is a rotation convention without a camera model; "
+                      f"use one of {', '.join(gen.CAMERA_CONVENTIONS)}")
+    n = convention.replace("-", "_")
+    return conv, getattr(gen, f"image_from_object_{n}"), getattr(gen, f"image_D_params_{n}")
+
+
+def _sub(a, b):
+    return [x - y for x, y in zip(a, b)]
+
+
+def _dot(a, b):
+    return mpmath.fsum(x * y for x, y in zip(a, b))
+
+
+def _norm(a):
+    return mpmath.sqrt(_dot(a, a))
+
+
+def _camera_vector(conv: dict, xi, eta, f):
+    cam = conv["camera"]
+    r = [mpmath.mpf(0)] * 3
+    r[cam["xi"]], r[cam["eta"]], r[cam["depth"]] = xi, eta, cam["depth_sign"] * f
+    return r
+
+
+def _mat_vec(R, v):
+    return [_dot(R[i], v) for i in range(3)]
+
+
+def _transpose(R):
+    return [[R[j][i] for j in range(3)] for i in range(3)]
+
+
+def _svd_rotation(H):
+    """The rotation R maximising trace(R·H) (Kabsch/Wahba), H = Σ w·p·qᵀ (3×3) — R·q ≈ p."""
+    U, _, W = mpmath.svd_r(mpmath.matrix(H))
+    # H = U·diag·W; R = U·D·W with D fixing det R = +1
+    d = mpmath.det(U * W)
+    D = mpmath.diag([1, 1, 1 if d > 0 else -1])
+    R = U * D * W
+    return [[R[i, j] for j in range(3)] for i in range(3)]
+
+
+def _check_geometry(P):
+    n = len(P)
+    c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
+    M = mpmath.matrix(3, 3)
+    for p in P:
+        d = _sub(p, c)
+        for i in range(3):
+            for j in range(3):
+                M[i, j] += d[i] * d[j]
+    ev = sorted(mp.eigsy(M)[0])
+    scale = max([abs(x) for p in P for x in p] + [mpmath.mpf(1)]) ** 2
+    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    if ev[2] <= scale * tiny:
+        raise EOError("degenerate-geometry", "the control points coincide")
+    if ev[1] <= ev[2] * tiny:
+        raise EOError("degenerate-geometry", "the control points are collinear: the pose is not determined")
+
+
+class _Problem:
+    """The case at the working precision."""
+
+    def __init__(self, case: ResectionCase):
+        self.case = case
+        self.conv, self.forward, self.jacobian = _fns(case.convention)
+        self.ids = [p.id for p in case.points]
+        self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
+        self.P = [[to_mpf(v) for v in p.object] for p in case.points]
+        self.w = [to_mpf(p.weight) for p in case.points]
+        self.f, self.x0, self.y0 = to_mpf(case.f), to_mpf(case.x0), to_mpf(case.y0)
+        self.u = 9 if case.interior else 6
+        n = len(self.P)
+        if 2 * n < self.u:
+            raise EOError("too-few-points", f"{self.u} unknowns need at least {(self.u + 1) // 2} points, got {n}")
+        if any(w <= 0 for w in self.w):
+            raise EOError("bad-case", "points: weights must be positive")
+        _check_geometry(self.P)
+
+    def interior(self, p):
+        return (p[6], p[7], p[8]) if self.case.interior else (self.f, self.x0, self.y0)
+
+    def residuals(self, p):
+        f, x0, y0 = self.interior(p)
+        out = []
+        for (x, y), P in zip(self.obs, self.P):
+            cx, cy = self.forward(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
+            out.append((x - cx, y - cy))
+        return out
+
+    def in_front(self, p) -> list[bool]:
+        R = rotation.matrix_from_angles(self.case.convention, p[3:6])
+        R = _transpose(R) if self.conv["transpose"] else R           # object ← camera
+        cam = self.conv["camera"]
+        out = []
+        for P in self.P:
+            v = _mat_vec(_transpose(R), _sub(P, p[:3]))
+            out.append(cam["depth_sign"] * v[cam["depth"]] > 0)
+        return out
+
+    def normal(self, p):
+        f, x0, y0 = self.interior(p)
+        N = mpmath.matrix(self.u, self.u)
+        g = mpmath.matrix(self.u, 1)
+        vtpv = mpmath.mpf(0)
+        for (x, y), P, w in zip(self.obs, self.P, self.w):
+            cx, cy = self.forward(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
+            J = self.jacobian(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
+            for row, v in ((J[0], x - cx), (J[1], y - cy)):
+                a = row[: self.u]
+                for i in range(self.u):
+                    g[i] += w * a[i] * v
+                    for j in range(self.u):
+                        N[i, j] += w * a[i] * a[j]
+                vtpv += w * v * v
+        return N, g, vtpv
+
+    # --- the start ------------------------------------------------------------------------
+    def bearings(self):
+        out = []
+        for x, y in self.obs:
+            r = _camera_vector(self.conv, x - self.x0, y - self.y0, self.f)
+            L = _norm(r)
+            out.append([c / L for c in r])
+        return out
+
+    def pose_from_rotation(self, R, S):
+        published = _transpose(R) if self.conv["transpose"] else R
+        sol = rotation.angles_from_matrix(self.case.convention, published)
+        p = list(S) + list(sol.solutions[0])
+        if self.case.interior:
+            p += [self.f, self.x0, self.y0]
+        return p
+
+    def p3p(self, idx) -> list[list[mpmath.mpf]]:
+        j = [self.bearings()[i] for i in idx]
+        P = [self.P[i] for i in idx]
+        a2 = _dot(_sub(P[1], P[2]), _sub(P[1], P[2]))
+        b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
+        c2 = _dot(_sub(P[0], P[1]), _sub(P[0], P[1]))
+        ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
+        coeffs = closed.p3p_quartic(a2, b2, c2, ca, cb, cg)
+        poses = []
+        try:
+            roots = mpmath.polyroots(coeffs, maxsteps=200, extraprec=2 * mp.prec)
+        except mpmath.libmp.NoConvergence:
+            return poses
+        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        for root in roots:
+            if abs(mpmath.im(root)) > tiny * (1 + abs(root)):
+                continue
+            v = mpmath.re(root)
+            if v <= 0 or abs(ca * v - cg) <= tiny:
+                continue
+            u = closed.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
+            den = 1 + u * u - 2 * u * cg
+            if u <= 0 or den <= 0:
+                continue
+            s1 = mpmath.sqrt(c2 / den)
+            s = [s1, u * s1, v * s1]
+            Q = [[s[k] * c for c in j[k]] for k in range(3)]
+            qc = [mpmath.fsum(q[i] for q in Q) / 3 for i in range(3)]
+            pc = [mpmath.fsum(p[i] for p in P) / 3 for i in range(3)]
+            H = [[mpmath.fsum((P[k][a] - pc[a]) * (Q[k][b] - qc[b]) for k in range(3)) for b in range(3)] for a in range(3)]
+            R = _svd_rotation(H)
+            S = _sub(pc, _mat_vec(R, qc))
+            poses.append(self.pose_from_rotation(R, S))
+        return poses
+
+    def cost(self, p):
+        res = self.residuals(p)
+        behind = sum(1 for ok in self.in_front(p) if not ok)
+        return (behind, mpmath.fsum(w * (vx * vx + vy * vy) for w, (vx, vy) in zip(self.w, res)))
+
+    def triples(self):
+        n = len(self.P)
+        if n <= 7:
+            chosen = list(range(n))
+        else:   # farthest-point sampling from the centroid: a deterministic, well-spread subset
+            c = [mpmath.fsum(p[i] for p in self.P) / n for i in range(3)]
+            chosen = [max(range(n), key=lambda i: (_norm(_sub(self.P[i], c)), -i))]
+            while len(chosen) < 7:
+                chosen.append(max((i for i in range(n) if i not in chosen),
+                                  key=lambda i: (min(_norm(_sub(self.P[i], self.P[k])) for k in chosen), -i)))
+        return list(itertools.combinations(sorted(chosen), 3))
+
+    def starts(self) -> list[list[mpmath.mpf]]:
+        if self.case.initial_position is not None:
+            p = [to_mpf(v) for v in self.case.initial_position] + [a.radians() for a in self.case.initial_angles]
+            if self.case.interior:
+                p += [self.f, self.x0, self.y0]
+            return [p]
+        candidates = []
+        for t in self.triples():
+            candidates.extend(self.p3p(t))
+        if not candidates:
+            raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
+                          "(all behind the camera, or on a critical configuration)")
+        candidates.sort(key=self.cost)
+        if self.cost(candidates[0])[0] == len(self.P):
+            raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
+        return candidates
+
+
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged)."""
+    history = []
+    for it in range(1, MAX_ITERATIONS + 1):
+        N, g, _ = prob.normal(p)
+        try:
+            delta = mpmath.lu_solve(N, g)
+        except ZeroDivisionError:
+            raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose") from None
+        p = [a + delta[i] for i, a in enumerate(p)]
+        step = max(abs(delta[i]) for i in range(prob.u))
+        history.append(step)
+        if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
+            return p, it, history, True
+    return p, MAX_ITERATIONS, history, False
+
+
+def _unknown_names(prob: _Problem) -> list[str]:
+    names = ["X_S", "Y_S", "Z_S", *prob.conv["angles"]]
+    return names + (["f", "x0", "y0"] if prob.case.interior else [])
+
+
+def _statistics(prob: _Problem, p) -> dict:
+    N, _, vtpv = prob.normal(p)
+    n = len(prob.P)
+    r = 2 * n - prob.u
+    Q = mpmath.inverse(N)
+    sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
+    names = _unknown_names(prob)
+    std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
+    corr = {a: {b: Q[i, j] / mpmath.sqrt(Q[i, i] * Q[j, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
+    d = [1 / mpmath.sqrt(N[i, i]) for i in range(prob.u)]
+    scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
+    ev = mp.eigsy(scaled)[0]
+    cond = max(ev) / min(ev)
+    res = prob.residuals(p)
+    return {
+        "sigma0": sigma0, "redundancy": str(r), "std": std, "correlations": corr, "condition_number": cond,
+        "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
+    }
+
+
+def _pose_result(prob: _Problem, p) -> dict:
+    names = prob.conv["angles"]
+    published = rotation.matrix_from_angles(prob.case.convention, p[3:6])
+    # report the angles in the registry's principal range
+    sol = rotation.angles_from_matrix(prob.case.convention, published)
+    angles = sol.solutions[0]
+    out = {
+        "position": dict(zip("XYZ", p[:3])),
+        "angles": {k: angle_value(a) for k, a in zip(names, angles)},
+        "rotation_matrix": [list(row) for row in published],
+    }
+    if prob.case.interior:
+        out["interior"] = {"f": p[6], "x0": p[7], "y0": p[8]}
+    return out
+
+
+def _same_pose(a, b, scale) -> bool:
+    tol = mpmath.mpf(10) ** (-(mp.dps // 2))
+    return (max(abs(x - y) for x, y in zip(a[:3], b[:3])) <= tol * scale
+            and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
+
+
+def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
+    """Resection at the working precision (certify the result). ``method``: gauss-newton | separate."""
+    if method not in ("gauss-newton", "separate"):
+        raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
+    prob = _Problem(case)
+    starts = prob.starts()
+    scale = 1 + max(abs(x) for P in prob.P for x in P)
+    if len(prob.P) == 3 and not case.interior and case.initial_position is None:
+        solutions = []
+        for s in starts:
+            p, it, hist, ok = gauss_newton(prob, s)
+            if ok and prob.cost(p)[0] == 0 and not any(_same_pose(p, q[0], scale) for q in solutions):
+                solutions.append((p, it, hist))
+        if not solutions:
+            raise EOError("not-converged", "no P3P pose refines to a fit of the three points")
+        solutions.sort(key=lambda s: [mpmath.nstr(v, 20) for v in s[0][:3]])
+        p, it, hist = solutions[0]
+        out = _assemble(prob, p, it, hist, method="gauss-newton")
+        out["ambiguous"] = len(solutions) > 1
+        out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
+        return out
+    p, it, hist, ok = gauss_newton(prob, starts[0])
+    if not ok:
+        raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
+                      + ", ".join(mpmath.nstr(h, 3) for h in hist[-5:]))
+    if method == "gauss-newton":
+        return _assemble(prob, p, it, hist, method)
+    return separate(prob, starts[0], p)
+
+
+def _assemble(prob, p, iterations, history, method) -> dict:
+    out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
+           "iterations": Info(str(iterations)), "converged": True,
+           "history": Info([mpmath.nstr(h, 3) for h in history])}
+    out.update(_statistics(prob, p))
+    out["unknowns"] = _unknown_names(prob)
+    return out
+
+
+def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> dict:
+    """Lecture Q9: centre from (9.1) over all pairs, then the rotation by SVD (9.3), then the angles."""
+    if prob.case.interior:
+        raise EOError("usage", "the separate determination solves the exterior orientation only (no f, x0, y0)")
+    rays = prob.bearings()
+    n = len(prob.P)
+    pairs = list(itertools.combinations(range(n), 2))
+    S = list(start[:3])
+    history = []
+    converged = False
+    for it in range(1, MAX_ITERATIONS + 1):
+        N = mpmath.matrix(3, 3)
+        g = mpmath.matrix(3, 1)
+        for a, b in pairs:
+            cos_img = _dot(rays[a], rays[b])
+            F, gx, gy, gz = closed.q9_residual(*S, *prob.P[a], *prob.P[b], cos_img)
+            grad = (gx, gy, gz)
+            for i in range(3):
+                g[i] -= grad[i] * F
+                for j in range(3):
+                    N[i, j] += grad[i] * grad[j]
+        try:
+            delta = mpmath.lu_solve(N, g)
+        except ZeroDivisionError:
+            raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
+        S = [S[i] + delta[i] for i in range(3)]
+        step = max(abs(delta[i]) for i in range(3))
+        history.append(step)
+        if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(v) for v in S)):
+            converged = True
+            break
+    if not converged:
+        raise EOError("not-converged", "the equal-angle equations (9.1) did not converge; last corrections "
+                      + ", ".join(mpmath.nstr(h, 3) for h in history[-5:]))
+    # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
+    H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
+          for k in range(3)] for i in range(3)]
+    R = _svd_rotation(H)
+    p = prob.pose_from_rotation(R, S)
+    out = _assemble(prob, p, it, history, "separate")
+    out["pairs"] = str(len(pairs))
+    out["difference_from_gauss_newton"] = {
+        "position": max(abs(a - b) for a, b in zip(p[:3], gn[:3])),
+        "angles": max(abs(mpmath.sin((a - b) / 2)) * 2 for a, b in zip(p[3:6], gn[3:6])),
+    }
+    return out
+
+
+def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: int = 50) -> dict:
+    """Solve, certify at two precisions, render; warn ``ill-conditioned`` where digits are lost.
+
+    Ill-conditioned cases keep only their certified digits (possibly fewer than 30): the
+    warning names the condition number and the fewest digits published.
+    """
+    from .output import render
+    from .precision import MIN_CERTIFIED_DIGITS, Certified, certify
+
+    result = certify(lambda: solve(case, method), digits, minimum=1)
+    fewest = _fewest_digits(result)
+    warnings = []
+    cond = result["condition_number"]
+    if cond.value > ILL_CONDITIONED or fewest < MIN_CERTIFIED_DIGITS:
+        warnings.append({"code": "ill-conditioned", "message":
+                         f"scaled condition number {mpmath.nstr(cond.value, 3)}; the fewest certified significant digits "
+                         f"of a published value: {fewest} (points near the critical cylinder, or too little spread)"})
+    out = render(result)
+    out["warnings"] = warnings
+    return out
+
+
+def _fewest_digits(obj, skip=("residuals", "sigma0", "std", "difference_from_gauss_newton", "correlations")) -> int:
+    from .precision import ABSOLUTE_FLOOR_EXPONENT, Certified
+
+    if isinstance(obj, Certified):
+        return obj.digits if obj.place > ABSOLUTE_FLOOR_EXPONENT else 10**6
+    if isinstance(obj, dict):
+        vals = [_fewest_digits(v, skip) for k, v in obj.items() if k not in skip]
+        return min(vals) if vals else 10**6
+    if isinstance(obj, (list, tuple)):
+        vals = [_fewest_digits(v, skip) for v in obj]
+        return min(vals) if vals else 10**6
+    return 10**6
