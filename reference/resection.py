@@ -362,6 +362,11 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
     if not ok:
         raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
                       + ", ".join(mpmath.nstr(h, 3) for h in hist[-5:]))
+    behind = sum(1 for ok in prob.in_front(p) if not ok)
+    if behind:
+        raise EOError("degenerate-geometry", f"{behind} of {len(prob.P)} control points lie behind the camera at the "
+                      "solution (the collinearity equations also fit the mirror image through S): give a start "
+                      "that faces the points, or none")
     if method == "gauss-newton":
         return _assemble(prob, p, it, hist, method)
     return separate(prob, starts[0], p)
