@@ -36,6 +36,7 @@ report: $(STAMP)
 	$(BIN)/eo-reference report
 
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[speed]"
 	$(BIN)/python -m benchmarks
 
 clean:

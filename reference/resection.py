@@ -42,6 +42,7 @@ from .errors import EOError
 from .precision import Info, to_mpf
 
 MAX_ITERATIONS = 100
+START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 
@@ -109,6 +110,26 @@ def _svd_rotation(H):
     D = mpmath.diag([1, 1, 1 if d > 0 else -1])
     R = U * D * W
     return [[R[i, j] for j in range(3)] for i in range(3)]
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _triad(A):
+    """Orthonormal frame of a triangle: e1 along A1 − A0, e3 normal to the triangle, e2 = e3 × e1 (columns)."""
+    u, w = _sub(A[1], A[0]), _sub(A[2], A[0])
+    e1 = [c / _norm(u) for c in u]
+    n = _cross(u, w)
+    e3 = [c / _norm(n) for c in n]
+    e2 = _cross(e3, e1)
+    return [[e1[i], e2[i], e3[i]] for i in range(3)]
+
+
+def _triad_rotation(Q, P):
+    """The rotation taking triangle Q onto the congruent triangle P (R·(Q_k − Q_0) = P_k − P_0): R = F_P·F_Qᵀ."""
+    FP, FQ = _triad(P), _triad(Q)
+    return [[_dot(FP[i], FQ[j]) for j in range(3)] for i in range(3)]
 
 
 def _check_geometry(P):
@@ -230,11 +251,8 @@ class _Problem:
             s1 = mpmath.sqrt(c2 / den)
             s = [s1, u * s1, v * s1]
             Q = [[s[k] * c for c in j[k]] for k in range(3)]
-            qc = [mpmath.fsum(q[i] for q in Q) / 3 for i in range(3)]
-            pc = [mpmath.fsum(p[i] for p in P) / 3 for i in range(3)]
-            H = [[mpmath.fsum((P[k][a] - pc[a]) * (Q[k][b] - qc[b]) for k in range(3)) for b in range(3)] for a in range(3)]
-            R = _svd_rotation(H)
-            S = _sub(pc, _mat_vec(R, qc))
+            R = _triad_rotation(Q, P)
+            S = _sub(P[0], _mat_vec(R, Q[0]))
             poses.append(self.pose_from_rotation(R, S))
         return poses
 
@@ -253,7 +271,10 @@ class _Problem:
             while len(chosen) < 7:
                 chosen.append(max((i for i in range(n) if i not in chosen),
                                   key=lambda i: (min(_norm(_sub(self.P[i], self.P[k])) for k in chosen), -i)))
-        return list(itertools.combinations(sorted(chosen), 3))
+        triples = list(itertools.combinations(sorted(chosen), 3))
+        area = lambda t: _norm(_cross(_sub(self.P[t[1]], self.P[t[0]]), _sub(self.P[t[2]], self.P[t[0]])))  # noqa: E731
+        triples.sort(key=lambda t: (-area(t), t))
+        return triples[:START_TRIPLES]
 
     def starts(self) -> list[list[mpmath.mpf]]:
         if self.case.initial_position is not None:
@@ -267,10 +288,10 @@ class _Problem:
         if not candidates:
             raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
                           "(all behind the camera, or on a critical configuration)")
-        candidates.sort(key=self.cost)
-        if self.cost(candidates[0])[0] == len(self.P):
+        scored = sorted(((self.cost(c), k) for k, c in enumerate(candidates)), key=lambda t: (t[0], t[1]))
+        if scored[0][0][0] == len(self.P):
             raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
-        return candidates
+        return [candidates[k] for _, k in scored]
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
