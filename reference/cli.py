@@ -95,6 +95,27 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("audit", help="every formula printed in the seeds, held against the derivation")
     _common(p)
 
+    p = sub.add_parser("golden", help="write or re-check the golden files")
+    p.add_argument("action", choices=["generate", "verify"])
+    p.add_argument("--family", action="append", help="a family (repeatable; default all)")
+    p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
+                   help="generate: up to this tier (default full); verify: check this tier (default full)")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
+    p.add_argument("--no-progress", action="store_true")
+    _common(p)
+
+    p = sub.add_parser("conform", help="judge an implementation against the golden data")
+    p.add_argument("--family", required=True)
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--cmd", help="the candidate's command line (reads cases on stdin, writes outputs on stdout)")
+    src.add_argument("--outputs", type=Path, help="a file of the candidate's output lines")
+    p.add_argument("--tier", choices=["smoke", "ci", "full"], default="ci")
+    p.add_argument("--timeout", type=float, default=600, help="seconds for the whole candidate run")
+    p.add_argument("--report", type=Path, help="also write the summary as JSON here")
+    p.add_argument("--dir", type=Path, default=None, help="golden folder")
+    _common(p)
+
     p = sub.add_parser("report", help="rewrite REPORT.md from live computation")
     p.add_argument("--output", type=Path, default=Path("REPORT.md"))
     _common(p)
@@ -310,7 +331,45 @@ def _audit(args) -> tuple[object, str]:
     return data, "\n".join(lines)
 
 
-COMMANDS = {"example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
+def _golden(args) -> tuple[object, str]:
+    from .golden import generate, verify
+
+    if args.action == "generate":
+        manifest = generate.generate(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
+        text = "\n".join(f"{k}: {v['cases']} ({v['bytes']} bytes)" for k, v in manifest["files"].items())
+        return manifest, text
+    try:
+        counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
+    except verify.VerifyError as exc:
+        raise EOError("golden-altered", str(exc)) from None
+    total = sum(counts.values())
+    return {"verified": counts, "cases": str(total)}, "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + \
+        f"\n{total} cases verified"
+
+
+class _Exit(Exception):
+    def __init__(self, status: int, data, text):
+        self.status, self.data, self.text = status, data, text
+
+
+def _conform(args) -> tuple[object, str]:
+    from . import conform
+
+    try:
+        summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir)
+    except conform.ConformError as exc:
+        summary = {"family": args.family, "cases": 0, "passed": 0, "failed": 1, "fields": {}, "failures": [],
+                   "run_error": str(exc)}
+        text = f"conformance, family {args.family}: FAILED: {exc}\n0 passed, 1 failed"
+    else:
+        text = conform.summary_text(summary)
+    if args.report:
+        args.report.write_text(dumps(summary) + "\n", encoding="utf-8")
+    status = 0 if summary["failed"] == 0 and summary["cases"] > 0 else 1
+    raise _Exit(status, summary, text)
+
+
+COMMANDS = {"golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
             "conventions": _conventions, "audit": _audit}
 
 
@@ -320,6 +379,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
         data, text = COMMANDS[args.command](args)
+    except _Exit as done:
+        print(dumps(done.data) if args.json else done.text)
+        return done.status
     except EOError as exc:
         return _refuse(exc.code, exc.message, want_json, 2)
     except Exception as exc:  # a bug, not bad input: still one line, and a distinct status

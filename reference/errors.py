@@ -22,6 +22,7 @@ CODES = {
     "not-rotation": "a matrix is not a rotation within the tolerance (or is improper)",
     "degenerate-geometry": "control points that determine no pose: coincident, collinear, or behind the camera",
     "not-converged": "an iteration did not converge within its cap",
+    "golden-altered": "a golden file, case or digit differs from its manifest, schema or the oracle",
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",

@@ -164,8 +164,8 @@ def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str,
     At most ``low_digits`` significant digits are published.
     """
     err = abs(high - low)
-    if high == 0 and err == 0:
-        return Certified("0", 0, 0, high, err)
+    if high == 0 and err == 0:   # exactly zero at both precisions: every digit agrees
+        return Certified("0", low_digits, -2 * low_digits, high, err)
     cap = (_floor_log10(high) - low_digits + 1) if high != 0 else None
     if err == 0:
         place = cap

@@ -1,0 +1,83 @@
+"""IEEE 754 binary64 by exact integer arithmetic (no float on the oracle path).
+
+``nearest(q)`` is the correctly rounded (half-even) binary64 value of the rational q, as an
+exact Fraction; ``hex_of`` spells it exactly as Python's ``float.hex`` (``0x1.8000000000000p+1``), which C's
+``strtod``/``%a`` read too;
+``ulp`` is the spacing of binary64 at a value; ``decimal_of`` writes a binary64 value's exact
+decimal expansion (every binary64 number has a finite one).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+MANT = 52
+EMIN = -1022
+EMAX = 1023
+
+
+def _split(q: Fraction) -> tuple[int, Fraction]:
+    """q = 2**e · m with 1 <= m < 2 (q > 0)."""
+    e = q.numerator.bit_length() - q.denominator.bit_length()
+    m = q / (Fraction(2) ** e)
+    if m >= 2:
+        e, m = e + 1, m / 2
+    elif m < 1:
+        e, m = e - 1, m * 2
+    return e, m
+
+
+def nearest(q: Fraction) -> Fraction:
+    """The binary64 value nearest to q (ties to even); OverflowError beyond the largest finite value."""
+    if q == 0:
+        return Fraction(0)
+    sign = -1 if q < 0 else 1
+    q = abs(q)
+    e, _ = _split(q)
+    e = max(e, EMIN)                      # subnormals share the quantum of the smallest normal binade
+    quantum = Fraction(2) ** (e - MANT)
+    n, r = divmod(q, quantum)
+    n = int(n)
+    twice = 2 * r
+    if twice > quantum or (twice == quantum and n % 2 == 1):
+        n += 1
+    value = n * quantum
+    if value >= Fraction(2) ** (EMAX + 1):
+        raise OverflowError("beyond binary64")
+    return sign * value
+
+
+def ulp(q: Fraction) -> Fraction:
+    """Spacing of binary64 numbers at |q| (the quantum of its binade)."""
+    if q == 0:
+        return Fraction(2) ** (EMIN - MANT)
+    e, _ = _split(abs(nearest(q)) or abs(q))
+    return Fraction(2) ** (max(e, EMIN) - MANT)
+
+
+def hex_of(q: Fraction) -> str:
+    """%a spelling of a binary64 value (q must already be one, e.g. from :func:`nearest`)."""
+    if q == 0:
+        return "0x0.0p+0"
+    sign = "-" if q < 0 else ""
+    q = abs(q)
+    e, m = _split(q)
+    if e < EMIN:
+        frac = q / Fraction(2) ** EMIN
+        digits = int(frac * 2**MANT)
+        return f"{sign}0x0.{digits:013x}p{EMIN:+d}"
+    digits = int((m - 1) * 2**MANT)
+    return f"{sign}0x1.{digits:013x}p{e:+d}"
+
+
+def decimal_of(q: Fraction) -> str:
+    """Exact decimal text of a dyadic rational (a binary64 value)."""
+    num, den = q.numerator, q.denominator
+    k = den.bit_length() - 1
+    assert den == 1 << k, "not a dyadic rational"
+    scaled = abs(num) * 5**k           # q = scaled / 10**k
+    digits = str(scaled).rjust(k + 1, "0")
+    text = digits if k == 0 else digits[:-k] + "." + digits[-k:]
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return ("-" if num < 0 else "") + text

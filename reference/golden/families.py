@@ -1,0 +1,171 @@
+"""The golden families: what each case's inputs are, what the oracle computes, in which units.
+
+Conventions
+-----------
+* Inputs are JSON with every number a decimal string (angles in decimal degrees unless the
+  family says otherwise); :func:`compute` evaluates the oracle at the working precision and
+  returns the expected fields as mpf (numbers) or str (text fields, compared exactly).
+* Units (:data:`UNITS`): ``deg`` degrees; ``angle`` degrees compared on the circle (mod 360);
+  ``m`` object length unit (metres for the paper); ``image`` image length unit (mm); ``1``
+  dimensionless; ``mixed`` a Jacobian entry (image unit per unit of the parameter); ``text``.
+* A refusal of the oracle (an :class:`~reference.errors.EOError`) is the case's expected error.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import mpmath
+from mpmath import mp
+
+from .. import casefile, plane, rotation, tacheometer
+from .._generated import collinearity as gen
+from ..angles import direction_from_increments, format_dms, parse_dms
+from ..errors import EOError
+from ..numbers import parse_decimal
+from ..precision import to_mpf
+from .. import resection as res
+
+
+def _v(text: str, field: str = "value") -> mpmath.mpf:
+    return to_mpf(parse_decimal(text, field))
+
+
+def _deg(rad: mpmath.mpf) -> mpmath.mpf:
+    return rad * 180 / mp.pi
+
+
+def _rad(text: str) -> mpmath.mpf:
+    return _v(text) * mp.pi / 180
+
+
+def dms(inp: dict) -> dict:
+    deg = parse_dms(inp["text"], "text")
+    places = int(inp["places"])
+    return {"deg": to_mpf(deg), "dms": format_dms(deg, places, normalise=bool(inp["normalise"]))}
+
+
+def direction(inp: dict) -> dict:
+    d = direction_from_increments(_v(inp["dX"]), _v(inp["dY"]))
+    return {"rhumb": _deg(d.rhumb), "direction": _deg(d.direction), "quarter": d.quarter, "axis": d.axis or ""}
+
+
+def plane_fit(inp: dict) -> dict:
+    pts = [[_v(c) for c in p] for p in inp["points"]]
+    towards = [_v(c) for c in inp["towards"]]
+    p = plane.fit_plane(pts, "orthogonal", towards=towards)
+    r = plane.residuals(p.coefficients, pts)
+    return {"A": p.A, "B": p.B, "C": p.C, "D": p.D, "max_abs_residual": max(abs(x) for x in r)}
+
+
+def nadir(inp: dict) -> dict:
+    A, B, C, D = (_v(c) for c in inp["plane"])
+    if A == 0 and B == 0 and C == 0:
+        raise EOError("degenerate-plane", "the plane's normal (A, B, C) is zero")
+    n = mpmath.sqrt(A * A + B * B + C * C)
+    unit = [A / n, B / n, C / n, D / n]
+    P = [_v(c) for c in inp["point"]]
+    l = plane.signed_distance(unit, P)
+    N = plane.foot_paper(unit, P)
+    return {"distance": l, "X": N[0], "Y": N[1], "Z": N[2]}
+
+
+def tacheometer_chain(inp: dict) -> dict:
+    case = casefile.tacheometer_case(inp)
+    r = tacheometer.solve(case)
+    out = {f"{k}_S": r["camera_centre"][k] for k in "XYZ"}
+    out.update({f"{k}_N": r["nadir"][k] for k in "XYZ"})
+    out["distance"] = r["distance"]
+    for k in ("rhumb", "gamma_Y", "gamma_YV", "alpha", "nu", "omega", "kappa"):
+        out[k] = r[k]["deg"]
+    out["quarter"] = r["quarter"]
+    return out
+
+
+def rotation_family(inp: dict) -> dict:
+    name = inp["convention"]
+    if inp["mode"] == "angles-to-matrix":
+        M = rotation.matrix_from_angles(name, [_rad(a) for a in inp["angles"]])
+        return {f"m{i + 1}{j + 1}": M[i][j] for i in range(3) for j in range(3)}
+    M = [[_v(c) for c in row] for row in inp["matrix"]]
+    R, _ = rotation.nearest_rotation(M, mpmath.mpf(10) ** -9)
+    sol = rotation.angles_from_matrix(name, R)
+    a = sol.solutions[0]
+    return {"angle1": _deg(a[0]), "angle2": _deg(a[1]), "angle3": _deg(a[2]), "gimbal": sol.gimbal_lock or ""}
+
+
+def _pose(inp: dict):
+    conv = rotation.convention(inp["convention"])
+    if conv["camera"] is None:
+        raise EOError("bad-case", f"convention {inp['convention']!r} has no camera model")
+    cam = inp["camera"]
+    return ([_v(c) for c in inp["position"]], [_rad(a) for a in inp["angles"]],
+            _v(cam["f"]), _v(cam["x0"]), _v(cam["y0"]), inp["convention"].replace("-", "_"))
+
+
+def collinearity(inp: dict) -> dict:
+    S, ang, f, x0, y0, n = _pose(inp)
+    if inp["mode"] == "object-to-image":
+        x, y = getattr(gen, f"image_from_object_{n}")(*S, *ang, f, x0, y0, *(_v(c) for c in inp["object"]))
+        return {"x": x, "y": y}
+    X, Y, Z = getattr(gen, f"object_from_image_{n}")(*S, *ang, f, x0, y0, *(_v(c) for c in inp["image"]), _v(inp["plane"]))
+    return {"X": mpmath.mpf(X), "Y": mpmath.mpf(Y), "Z": mpmath.mpf(Z)}
+
+
+JACOBIAN_PARAMETERS = gen.PARAMETERS
+
+
+def jacobian(inp: dict) -> dict:
+    S, ang, f, x0, y0, n = _pose(inp)
+    J = getattr(gen, f"image_D_params_{n}")(*S, *ang, f, x0, y0, *(_v(c) for c in inp["object"]))
+    return {f"d{'xy'[r]}_d{p}": mpmath.mpf(J[r][k]) for r in range(2) for k, p in enumerate(JACOBIAN_PARAMETERS)}
+
+
+def _resection(inp: dict, method: str) -> dict:
+    case = casefile.resection_case(inp)
+    r = res.solve(case, method)
+    out = {f"{k}_S": r["position"][k] for k in "XYZ"}
+    for k, a in r["angles"].items():
+        out[k] = a["deg"]
+    out["sigma0"] = r["sigma0"] if r["sigma0"] is not None else mpmath.mpf(0)
+    return out
+
+
+def resection_gn(inp: dict) -> dict:
+    return _resection(inp, "gauss-newton")
+
+
+def separate(inp: dict) -> dict:
+    return _resection(inp, "separate")
+
+
+FAMILIES: dict[str, Callable[[dict], dict]] = {
+    "dms": dms, "direction": direction, "plane": plane_fit, "nadir": nadir, "tacheometer": tacheometer_chain,
+    "rotation": rotation_family, "collinearity": collinearity, "jacobian": jacobian,
+    "resection": resection_gn, "separate": separate,
+}
+
+_ANGLES = {"alpha", "omega", "kappa", "phi"}
+UNITS: dict[str, dict[str, str]] = {
+    "dms": {"deg": "deg", "dms": "text"},
+    "direction": {"rhumb": "deg", "direction": "angle", "quarter": "text", "axis": "text"},
+    "plane": {"A": "1", "B": "1", "C": "1", "D": "m", "max_abs_residual": "m"},
+    "nadir": {"distance": "m", "X": "m", "Y": "m", "Z": "m"},
+    "tacheometer": {**{f"{k}_S": "m" for k in "XYZ"}, **{f"{k}_N": "m" for k in "XYZ"}, "distance": "m",
+                    "rhumb": "deg", "gamma_Y": "angle", "gamma_YV": "angle", "alpha": "angle", "nu": "deg",
+                    "omega": "deg", "kappa": "deg", "quarter": "text"},
+    "rotation": {**{f"m{i}{j}": "1" for i in (1, 2, 3) for j in (1, 2, 3)},
+                 "angle1": "angle", "angle2": "angle", "angle3": "angle", "gimbal": "text"},
+    "collinearity": {"x": "image", "y": "image", "X": "m", "Y": "m", "Z": "m"},
+    "jacobian": {f"d{c}_d{p}": "mixed" for c in "xy" for p in JACOBIAN_PARAMETERS},
+    "resection": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
+    "separate": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
+}
+
+
+def compute(family: str, inputs: dict) -> dict:
+    return FAMILIES[family](inputs)
+
+
+def unit(family: str, field: str) -> str:
+    return UNITS[family][field]

@@ -1,0 +1,255 @@
+"""``eo-reference golden generate``: draw cases, compute certified expectations and tolerances.
+
+Conventions
+-----------
+* Cases are drawn by the Hypothesis strategies of reference.golden.strategies, derandomised
+  (the same cases for the same Hypothesis, Python and strategy code; the versions are recorded
+  in the manifest), plus the named categories; duplicates (same id) are dropped.
+* Expected values are certified (reference.precision.certify at 50 digits: computed at 60 and
+  120) and published with every certified digit, with the correctly rounded binary64 value in
+  hex beside each.  Inputs are echoed as binary64 hex too (``inputs_binary64``).
+* Tolerance for float64 candidates, per numeric field, from the case's own conditioning:
+  S = the largest change of the field over three deterministic ±1-ulp perturbations of every
+  numeric input together (evaluated by the oracle at 30 digits), and
+  tol = 32·S + 8·ulp(expected), rounded up to 3 significant digits; absolute, in the field's
+  unit; angles (unit ``angle``) compared on the circle.  The factor 32 allows a backward-stable
+  float64 algorithm a few ulps of backward error on each input; 8 ulp covers its final roundings.
+* The same inputs give the same bytes: generation is deterministic and parallel only over
+  cases, whose order is fixed before the pool starts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+import random
+from concurrent.futures import ProcessPoolExecutor
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import mpmath
+
+from .. import __version__
+from ..errors import EOError
+from ..numbers import parse_decimal
+from ..precision import Certified, certify, decimal_text, fraction_of, working_precision
+from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
+from . import binary64
+from .families import FAMILIES, UNITS, compute
+
+#: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
+COUNTS = {
+    "dms": (10, 100, 1500), "direction": (10, 100, 1500), "plane": (10, 100, 800), "nadir": (10, 100, 1000),
+    "tacheometer": (10, 100, 800), "rotation": (10, 100, 2000), "collinearity": (10, 100, 1200),
+    "jacobian": (10, 100, 600), "resection": (10, 60, 400), "separate": (10, 40, 200),
+}
+#: keys whose string values are never numbers (ids, names, DMS text, modes)
+NON_NUMERIC = {"id", "text", "convention", "mode", "kind", "model", "angle_unit", "places", "unknowns",
+               "image_unit", "object_unit", "length_unit", "normalise"}
+DIGITS = 50
+SENSITIVITY_DIGITS = 30
+PERTURBATIONS = 3
+
+
+def _map_numbers(obj: Any, fn, key: str | None = None) -> Any:
+    """Apply fn to every numeric decimal string in the inputs (by key, see NON_NUMERIC)."""
+    if isinstance(obj, dict):
+        return {k: _map_numbers(v, fn, k) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_map_numbers(v, fn, key) for v in obj]
+    if isinstance(obj, str) and key not in NON_NUMERIC:
+        try:
+            q = parse_decimal(obj)
+        except EOError:
+            return obj
+        return fn(q)
+    return obj
+
+
+def _hexes(inputs: dict) -> dict:
+    return _map_numbers(inputs, lambda q: binary64.hex_of(binary64.nearest(q)))
+
+
+def _perturbed(inputs: dict, rnd: random.Random) -> dict:
+    def bump(q: Fraction) -> str:
+        x = binary64.nearest(q)
+        step = binary64.ulp(x)
+        return binary64.decimal_of(x + step if rnd.getrandbits(1) else x - step)
+    return _map_numbers(inputs, bump)
+
+
+def _circular(a: Fraction, b: Fraction) -> Fraction:
+    d = (a - b) % 360
+    return min(d, 360 - d)
+
+
+def _round_up(q: Fraction) -> str:
+    """A positive rational rounded up to 3 significant digits, as decimal text ``NNNeK``."""
+    if q <= 0:
+        return "0"
+    e = len(str(q.numerator)) - len(str(q.denominator))
+    while Fraction(10) ** e > q:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= q:
+        e += 1
+    k = e - 2
+    n = -((-q) // (Fraction(10) ** k))      # ceiling
+    if n >= 1000:
+        n, k = -((-n) // 10), k + 1
+    return f"{n}e{k}"
+
+
+def build(task: tuple) -> dict:
+    """One case line (runs in a worker process)."""
+    family, inputs, tags, tier, strategy = task
+    cid = case_id(family, inputs)
+    line = {"id": cid, "family": family, "tier": tier, "inputs": inputs, "inputs_binary64": _hexes(inputs)}
+    try:
+        expected = certify(lambda: compute(family, inputs), DIGITS)
+    except EOError as exc:
+        line.update(expected=None, expected_binary64=None, expected_error=exc.code, tolerance=None, certified_digits=None)
+        if "expected-error" not in tags:
+            tags = tags + ["expected-error"]
+    else:
+        units = UNITS[family]
+        numeric = {k: v for k, v in expected.items() if isinstance(v, Certified)}
+        sens = {k: Fraction(0) for k in numeric}
+        rnd = random.Random(int(hashlib.sha256(cid.encode()).hexdigest()[:16], 16))
+        for _ in range(PERTURBATIONS):
+            try:
+                with working_precision(SENSITIVITY_DIGITS):
+                    moved = compute(family, _perturbed(inputs, rnd))
+            except EOError:
+                continue
+            for k in numeric:
+                if k in moved and isinstance(moved[k], mpmath.mpf):
+                    a, b = fraction_of(moved[k]), fraction_of(numeric[k].value)
+                    d = _circular(a, b) if units[k] == "angle" else abs(a - b)
+                    sens[k] = max(sens[k], d)
+        line["expected"] = {k: (v.text if isinstance(v, Certified) else v) for k, v in expected.items()}
+        line["expected_binary64"] = {k: binary64.hex_of(binary64.nearest(parse_decimal(v.text))) for k, v in numeric.items()}
+        line["expected_error"] = None
+        line["tolerance"] = {}
+        for k, v in numeric.items():
+            q = parse_decimal(v.text)
+            tol = 32 * sens[k] + 8 * binary64.ulp(binary64.nearest(q))
+            line["tolerance"][k] = {"abs": _round_up(tol), "unit": units[k],
+                                    "norm": "circular" if units[k] == "angle" else "absolute"}
+        line["certified_digits"] = {k: v.digits for k, v in numeric.items()}
+    line["tags"] = tags
+    line["provenance"] = {"generator": "hypothesis" if "random" in tags else "named", "strategy": strategy,
+                          "reference": __version__}
+    return line
+
+
+def draw(family: str, n: int) -> list[tuple[dict, list[str]]]:
+    """n examples of the family's strategy, derandomised (deterministic)."""
+    from hypothesis import HealthCheck, Phase, given, settings
+
+    from .strategies import STRATEGIES
+
+    strategy, _ = STRATEGIES[family]
+    out: list = []
+
+    @settings(max_examples=n, derandomize=True, database=None, phases=[Phase.generate], deadline=None,
+              suppress_health_check=list(HealthCheck))
+    @given(strategy)
+    def collect(x):
+        out.append(x)
+
+    collect()
+    return out
+
+
+def plan(family: str, tier: str) -> list[tuple]:
+    """The ordered tasks of a family up to ``tier``.
+
+    smoke: half its quota from the named cases, the rest drawn; ci: the other named cases and
+    drawn ones up to the ci count; full: drawn ones up to the full count.
+    """
+    from .strategies import STRATEGIES
+
+    quota = dict(zip(TIERS, COUNTS[family]))
+    seen: set[str] = set()
+
+    def fresh(items):
+        for inputs, tags in items:
+            cid = case_id(family, inputs)
+            if cid not in seen:
+                seen.add(cid)
+                yield inputs, tags
+
+    named = list(fresh(STRATEGIES[family][1]()))
+    n_named_smoke = min(len(named), quota["smoke"] // 2)
+    # at least half of every tier beyond smoke is drawn at random, however many named cases there are
+    need = max(quota[tier] - len(named), quota[tier] // 2) if tier != "smoke" else quota["smoke"] - n_named_smoke
+    drawn = list(fresh(draw(family, max(need, 0) * 2 + 20)))[: max(need, 0)]
+    tasks = [(family, i, t, "smoke", f"named.{family}") for i, t in named[:n_named_smoke]]
+    n_drawn_smoke = quota["smoke"] - n_named_smoke
+    tasks += [(family, i, t, "smoke", f"strategies.{family}") for i, t in drawn[:n_drawn_smoke]]
+    if tier == "smoke":
+        return tasks
+    tasks += [(family, i, t, "ci", f"named.{family}") for i, t in named[n_named_smoke:]]
+    rest = drawn[n_drawn_smoke:]
+    n_ci = max(quota["ci"] - len(named), quota["ci"] // 2) - n_drawn_smoke
+    tasks += [(family, i, t, "ci", f"strategies.{family}") for i, t in rest[:n_ci]]
+    if tier == "ci":
+        return tasks
+    tasks += [(family, i, t, "full", f"strategies.{family}") for i, t in rest[n_ci:]]
+    return tasks
+
+
+def write_family(family: str, lines: list[dict], folder: Path) -> dict:
+    order = {t: i for i, t in enumerate(TIERS)}
+    lines = sorted(lines, key=lambda l: order[l["tier"]])          # stable: generation order within a tier
+    text = "".join(canonical(l) + "\n" for l in lines)
+    path = folder / f"{family}.jsonl"
+    path.write_text(text, encoding="utf-8")
+    counts = {t: sum(1 for l in lines if order[l["tier"]] <= order[t]) for t in TIERS}
+    return {"path": path.name, "sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(), "cases": counts,
+            "bytes": len(text.encode("utf-8"))}
+
+
+def versions() -> dict:
+    import hypothesis
+    import sympy
+
+    return {"eo-reference": __version__, "hypothesis": hypothesis.__version__, "mpmath": mpmath.__version__,
+            "sympy": sympy.__version__, "python": platform.python_version()}
+
+
+def generate(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
+             progress: bool = True) -> dict:
+    from .schema import write_schemas
+
+    folder = folder or golden_dir()
+    folder.mkdir(parents=True, exist_ok=True)
+    families = families or list(FAMILIES)
+    manifest_path = folder / "MANIFEST.json"
+    manifest = json.loads(manifest_path.read_text(encoding="utf-8")) if manifest_path.exists() else {"files": {}}
+    write_schemas(folder / "schema")
+    for family in families:
+        tasks = plan(family, tier)
+        if jobs > 1:
+            with ProcessPoolExecutor(max_workers=jobs) as pool:
+                results = pool.map(build, tasks, chunksize=4)
+                lines = list(_bar(results, len(tasks), family, progress))
+        else:
+            lines = list(_bar(map(build, tasks), len(tasks), family, progress))
+        manifest["files"][family] = write_family(family, lines, folder)
+    manifest.update({"schema_version": SCHEMA_VERSION, "data_version": DATA_VERSION, "generator": versions(),
+                     "tier_generated": tier})
+    manifest["files"] = dict(sorted(manifest["files"].items()))
+    manifest_path.write_text(json.dumps(manifest, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    from .readme import write_readme
+    write_readme(folder, manifest)
+    return manifest
+
+
+def _bar(iterable, total: int, family: str, progress: bool):
+    if not progress:
+        return iterable
+    from tqdm import tqdm
+    return tqdm(iterable, total=total, desc=family, unit="case", leave=False)
