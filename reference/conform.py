@@ -71,11 +71,11 @@ def _from_hex(text: str) -> Fraction:
     return sign * value * Fraction(2) ** int(exp or "0")
 
 
-def run_candidate(cmd: str, cases: list[dict], timeout: float) -> str:
+def run_candidate(cmd: str, cases: list[dict], timeout: float, cwd: Path | None = None) -> str:
     payload = "".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
                       for c in cases)
     try:
-        proc = subprocess.run(shlex.split(cmd), input=payload, capture_output=True, text=True, timeout=timeout)
+        proc = subprocess.run(shlex.split(cmd), input=payload, capture_output=True, text=True, timeout=timeout, cwd=cwd)
     except subprocess.TimeoutExpired:
         raise ConformError(f"the candidate did not finish within {timeout} s") from None
     except OSError as exc:
@@ -190,13 +190,13 @@ def summary_text(s: dict) -> str:
 
 
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
-            timeout: float = 600, folder: Path | None = None) -> dict:
+            timeout: float = 600, folder: Path | None = None, cwd: Path | None = None) -> dict:
     cases = load_cases(family, tier, folder)
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     if (cmd is None) == (outputs is None):
         raise EOError("usage", "give exactly one of --cmd and --outputs")
-    text = run_candidate(cmd, cases, timeout) if cmd else Path(outputs).read_text(encoding="utf-8")
+    text = run_candidate(cmd, cases, timeout, cwd) if cmd else Path(outputs).read_text(encoding="utf-8")
     return judge(family, cases, text)
 
 

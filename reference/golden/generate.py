@@ -11,9 +11,13 @@ Conventions
 * Tolerance for float64 candidates, per numeric field, from the case's own conditioning:
   S = the largest change of the field over three deterministic ±1-ulp perturbations of every
   numeric input together (evaluated by the oracle at 30 digits), and
-  tol = 32·S + 8·ulp(expected), rounded up to 3 significant digits; absolute, in the field's
-  unit; angles (unit ``angle``) compared on the circle.  The factor 32 allows a backward-stable
-  float64 algorithm a few ulps of backward error on each input; 8 ulp covers its final roundings.
+  tol = 128·S + 16·ulp(scale) + 8·ulp(expected), rounded up to 3 significant digits; absolute,
+  in the field's unit; angles (unit ``angle``) compared on the circle.  128·S allows a float64
+  algorithm the backward error of a long chain (eigenvectors, iterations) on every input; the
+  scale term — 16 ulp of the largest input of the field's kind (lengths, image coordinates,
+  360° for angles, 1 for direction cosines) — covers results found by cancellation (a residual
+  of exactly coplanar points is 0 whatever the inputs, but float64 computes it from numbers of
+  that size); 8 ulp covers the final rounding.
 * The same inputs give the same bytes: generation is deterministic and parallel only over
   cases, whose order is fixed before the pool starts.
 """
@@ -51,6 +55,10 @@ NON_NUMERIC = {"id", "text", "convention", "mode", "kind", "model", "angle_unit"
 DIGITS = 50
 SENSITIVITY_DIGITS = 30
 PERTURBATIONS = 3
+SENSITIVITY_FACTOR = 128     # tol = 128·S + 16·ulp(scale of the field) + 8·ulp(value)
+#: input keys holding lengths in the object unit (the scale of a length field's rounding)
+LENGTH_KEYS = {"points", "point", "towards", "xyz", "station", "camera_offset", "camera_centre", "position", "object", "plane"}
+IMAGE_KEYS = {"image", "f", "x0", "y0"}
 
 
 def _map_numbers(obj: Any, fn, key: str | None = None) -> Any:
@@ -78,6 +86,33 @@ def _perturbed(inputs: dict, rnd: random.Random) -> dict:
         step = binary64.ulp(x)
         return binary64.decimal_of(x + step if rnd.getrandbits(1) else x - step)
     return _map_numbers(inputs, bump)
+
+
+def _scales(inputs: dict) -> dict[str, Fraction]:
+    """The largest magnitude among the inputs of each kind: the size of the numbers a float64
+    algorithm must combine, whose roundings bound the error of a result found by cancellation."""
+    found = {"m": Fraction(0), "image": Fraction(0)}
+
+    def visit(obj, key=None):
+        if isinstance(obj, dict):
+            for k, v in obj.items():
+                visit(v, k)
+        elif isinstance(obj, list):
+            for v in obj:
+                visit(v, key)
+        elif isinstance(obj, str) and key not in NON_NUMERIC:
+            try:
+                q = abs(parse_decimal(obj))
+            except EOError:
+                return
+            if key in LENGTH_KEYS:
+                found["m"] = max(found["m"], q)
+            elif key in IMAGE_KEYS:
+                found["image"] = max(found["image"], q)
+
+    visit(inputs)
+    return {"m": found["m"], "image": found["image"], "deg": Fraction(360), "angle": Fraction(360), "1": Fraction(1),
+            "mixed": Fraction(0)}
 
 
 def _circular(a: Fraction, b: Fraction) -> Fraction:
@@ -132,9 +167,12 @@ def build(task: tuple) -> dict:
         line["expected_binary64"] = {k: binary64.hex_of(binary64.nearest(parse_decimal(v.text))) for k, v in numeric.items()}
         line["expected_error"] = None
         line["tolerance"] = {}
+        scales = _scales(inputs)
         for k, v in numeric.items():
             q = parse_decimal(v.text)
-            tol = 32 * sens[k] + 8 * binary64.ulp(binary64.nearest(q))
+            scale = scales[units[k]]
+            tol = (SENSITIVITY_FACTOR * sens[k] + 8 * binary64.ulp(binary64.nearest(q))
+                   + (16 * binary64.ulp(binary64.nearest(scale)) if scale else 0))
             line["tolerance"][k] = {"abs": _round_up(tol), "unit": units[k],
                                     "norm": "circular" if units[k] == "angle" else "absolute"}
         line["certified_digits"] = {k: v.digits for k, v in numeric.items()}

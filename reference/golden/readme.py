@@ -49,9 +49,10 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "- `expected_error` — null, or the stable error code an implementation must answer with.",
         "- `certified_digits` — significant digits certified per field (at least 30, or a last place at most "
         "1e-30 for values near zero).",
-        "- `tolerance` — per numeric field `{abs, unit, norm}` for float64 implementations: 32 × the largest "
+        "- `tolerance` — per numeric field `{abs, unit, norm}` for float64 implementations: 128 × the largest "
         "change of the field over three ±1-ulp perturbations of all numeric inputs (the case's own conditioning, "
-        "measured by the oracle) + 8 ulp of the value; `norm` circular for angles.",
+        "measured by the oracle) + 16 ulp of the largest input of the field's kind (the rounding floor of results "
+        "found by cancellation) + 8 ulp of the value; `norm` circular for angles.",
         "- `tags` — categories: random, boundary (axis, quarter-edge, azimuth-wrap, dms-carry, gimbal-lock, "
         "kappa-near-180, omega-near-90, …), near-degenerate, seed-example, expected-error.",
         "- `provenance` — generator (hypothesis or named), strategy, reference version.",

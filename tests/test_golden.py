@@ -1,0 +1,247 @@
+"""Golden data and the conformance runner: integrity, determinism, strictness, and judging candidates."""
+
+from __future__ import annotations
+
+import json
+import math
+import random
+import shutil
+import sys
+from fractions import Fraction
+
+import jsonschema
+import pytest
+
+from reference import conform
+from reference.golden import binary64, case_id, cases, generate, golden_dir, parametrize, verify
+from reference.golden.families import UNITS
+from reference.golden.schema import line_schema
+
+from .conftest import ROOT, run_cli
+
+FAMILIES = list(UNITS)
+CANDIDATE = f"{sys.executable} -m candidates.numpy_f64"
+
+
+def test_binary64_agrees_with_the_platform_float():
+    """Independent route: Python's own correctly rounded float() and float.hex()."""
+    rnd = random.Random(7)
+    for _ in range(3000):
+        text = f"{rnd.randint(-10**9, 10**9)}.{rnd.randint(0, 10**9)}e{rnd.randint(-320, 300)}"
+        x = float(text)
+        if math.isinf(x):
+            continue
+        q = binary64.nearest(Fraction(text))
+        assert Fraction(x) == q and binary64.hex_of(q) == x.hex() and binary64.ulp(q) == Fraction(math.ulp(x))
+        assert Fraction(binary64.decimal_of(q)) == q
+
+
+def test_manifest_and_files_are_consistent():
+    manifest = json.loads((golden_dir() / "MANIFEST.json").read_text(encoding="utf-8"))
+    assert set(manifest["files"]) == set(FAMILIES)
+    total = sum(v["cases"]["full"] for v in manifest["files"].values())
+    size = sum(v["bytes"] for v in manifest["files"].values())
+    assert total >= 10_000 and size < 40 * 2**20
+    assert sum(v["cases"]["smoke"] for v in manifest["files"].values()) <= 100
+
+
+def test_every_family_has_named_boundary_and_error_cases():
+    for family in FAMILIES:
+        tags = {t for c in cases(family, "ci") for t in c["tags"]}
+        assert "random" in tags, family
+        assert "expected-error" in tags or family in ("jacobian",), family
+        assert tags & {"boundary", "near-degenerate", "seed-example"}, family
+
+
+def test_the_paper_357_is_a_tacheometer_case():
+    from reference import paper
+    ids = {c["id"] for c in cases("tacheometer", "smoke")}
+    assert case_id("tacheometer", paper.case_357_json()) in ids
+
+
+def test_schema_is_strict():
+    line = next(cases("plane", "smoke"))
+    schema = line_schema("plane")
+    jsonschema.validate(line, schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({**line, "surprise": 1}, schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({**line, "expected": {**(line["expected"] or {}), "E": "1"}}, schema)
+
+
+def test_generation_is_deterministic(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for d in (a, b):
+        generate.generate(["direction", "rotation"], "smoke", 1, d, progress=False)
+    for f in ("direction.jsonl", "rotation.jsonl", "MANIFEST.json"):
+        assert (a / f).read_bytes() == (b / f).read_bytes()
+    # and the committed data holds the same smoke cases
+    ours = [json.loads(l) for l in (a / "rotation.jsonl").read_text(encoding="utf-8").splitlines()]
+    committed = {c["id"]: c for c in cases("rotation", "smoke")}
+    assert all(committed[c["id"]] == c for c in ours)
+
+
+def _copy_golden(tmp_path):
+    dst = tmp_path / "golden"
+    shutil.copytree(golden_dir(), dst)
+    return dst
+
+
+def test_verify_passes_on_the_committed_smoke_tier():
+    counts = verify.verify(None, "smoke", 1, progress=False)
+    assert sum(counts.values()) > 0
+
+
+def test_verify_catches_an_altered_byte(tmp_path):
+    g = _copy_golden(tmp_path)
+    p = g / "nadir.jsonl"
+    data = bytearray(p.read_bytes())
+    data[200] = ord("7") if data[200] != ord("7") else ord("8")
+    p.write_bytes(bytes(data))
+    with pytest.raises(verify.VerifyError, match="sha256"):
+        verify.verify(["nadir"], "smoke", 1, g, progress=False)
+
+
+def test_verify_catches_an_altered_digit_even_with_a_forged_manifest(tmp_path):
+    """Change one expected digit and re-hash the manifest: the recomputation names the case."""
+    import hashlib
+    g = _copy_golden(tmp_path)
+    p = g / "direction.jsonl"
+    lines = p.read_text(encoding="utf-8").splitlines()
+    k = next(i for i, l in enumerate(lines) if json.loads(l)["expected"] and len(json.loads(l)["expected"]["rhumb"]) > 30)
+    case = json.loads(lines[k])
+    field = "rhumb"
+    text = case["expected"][field]
+    case["expected"][field] = text[:-3] + ("1" if text[-3] != "1" else "2") + text[-2:]   # two places from the end
+    lines[k] = json.dumps(case, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
+    body = "\n".join(lines) + "\n"
+    p.write_text(body, encoding="utf-8")
+    manifest = json.loads((g / "MANIFEST.json").read_text(encoding="utf-8"))
+    manifest["files"]["direction"]["sha256"] = hashlib.sha256(body.encode("utf-8")).hexdigest()
+    (g / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
+    with pytest.raises(verify.VerifyError, match=case["id"]):
+        verify.verify(["direction"], "full", 1, g, progress=False)
+
+
+def test_golden_verify_cli_reports_altered_files(tmp_path):
+    g = _copy_golden(tmp_path)
+    (g / "dms.jsonl").write_text("{}\n", encoding="utf-8")
+    r = run_cli("golden", "verify", "--family", "dms", "--dir", str(g), "--no-progress")
+    assert r.returncode == 2 and r.stderr.startswith("error: golden-altered: ")
+
+
+# --- the candidate and the runner ---------------------------------------------------------------
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_numpy_candidate_passes_the_ci_tier(family):
+    s = conform.conform(family, "ci", CANDIDATE, cwd=ROOT)
+    assert s["failed"] == 0 and s["passed"] == s["cases"] > 0, conform.summary_text(s)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family", FAMILIES)
+def test_numpy_candidate_passes_the_full_tier(family):
+    s = conform.conform(family, "full", CANDIDATE, cwd=ROOT)
+    assert s["failed"] == 0 and s["passed"] == s["cases"], conform.summary_text(s)
+
+
+def _answers(family, tier="smoke"):
+    out = conform.run_candidate(CANDIDATE, list(cases(family, tier)), 300, ROOT)
+    return [json.loads(l) for l in out.splitlines()]
+
+
+def _judge_lines(family, lines):
+    return conform.judge(family, list(cases(family, "smoke")), "".join(json.dumps(l) + "\n" for l in lines))
+
+
+def test_runner_fails_on_missing_duplicated_unknown_and_malformed():
+    good = _answers("plane")
+    with pytest.raises(conform.ConformError, match="unanswered"):
+        _judge_lines("plane", good[1:])
+    with pytest.raises(conform.ConformError, match="duplicated"):
+        _judge_lines("plane", good + good[:1])
+    with pytest.raises(conform.ConformError, match="unknown id"):
+        _judge_lines("plane", good + [{"id": "plane-0000000000000000", "outputs": {}}])
+    with pytest.raises(conform.ConformError, match="malformed"):
+        _judge_lines("plane", good[:-1] + [{"id": good[-1]["id"]}])
+    with pytest.raises(conform.ConformError, match="not JSON"):
+        conform.judge("plane", list(cases("plane", "smoke")), "{not json\n")
+    with pytest.raises(conform.ConformError, match="zero cases"):
+        conform.judge("plane", [], "")
+
+
+def test_runner_fails_on_error_for_value_and_value_for_error():
+    good = _answers("direction")
+    cs = list(cases("direction", "smoke"))
+    value_case = next(i for i, c in enumerate(cs) if c["expected"] is not None)
+    error_case = next(i for i, c in enumerate(cs) if c["expected_error"] is not None)
+    bad = list(good)
+    bad[value_case] = {"id": cs[value_case]["id"], "error": "undefined-direction"}
+    bad[error_case] = {"id": cs[error_case]["id"], "outputs": {"rhumb": "0"}}
+    s = _judge_lines("direction", bad)
+    assert s["failed"] == 2
+
+
+def test_runner_fails_on_crash_and_timeout(tmp_path):
+    fam = "dms"
+    with pytest.raises(conform.ConformError, match="exited with status"):
+        conform.conform(fam, "smoke", f"{sys.executable} -c 'import sys; sys.exit(3)'")
+    with pytest.raises(conform.ConformError, match="did not finish"):
+        conform.conform(fam, "smoke", f"{sys.executable} -c 'import time; time.sleep(30)'", timeout=1)
+
+
+def test_runner_fails_on_an_altered_golden_file(tmp_path):
+    g = _copy_golden(tmp_path)
+    with open(g / "dms.jsonl", "a", encoding="utf-8") as fh:
+        fh.write("\n")
+    with pytest.raises(conform.ConformError, match="altered"):
+        conform.conform("dms", "smoke", CANDIDATE, folder=g, cwd=ROOT)
+
+
+def test_conform_cli_exit_codes_and_report(tmp_path):
+    r = run_cli("conform", "--family", "nadir", "--cmd", CANDIDATE, "--tier", "smoke", "--report", str(tmp_path / "r.json"))
+    assert r.returncode == 0 and "passed, 0 failed" in r.stdout
+    rep = json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))
+    assert rep["failed"] == 0 and "distance" in rep["fields"]
+    (tmp_path / "out.jsonl").write_text("", encoding="utf-8")
+    r = run_cli("conform", "--family", "nadir", "--outputs", str(tmp_path / "out.jsonl"), "--tier", "smoke")
+    assert r.returncode == 1
+    r = run_cli("conform", "--family", "nope", "--outputs", str(tmp_path / "out.jsonl"))
+    assert r.returncode == 2
+
+
+# --- mutation proof -------------------------------------------------------------------------------
+
+MUTANTS = [
+    ("transposed matrix", "rotation", 'return {f"m{i + 1}{j + 1}": M[i, j] for i in range(3) for j in range(3)}',
+     'return {f"m{i + 1}{j + 1}": M[j, i] for i in range(3) for j in range(3)}', "m12"),
+    ("flipped sign of one angle", "rotation", 'M = matrix_of(name, [_rad(a) for a in inp["angles"]])',
+     'M = matrix_of(name, [(-1 if k == 1 else 1) * _rad(a) for k, a in enumerate(inp["angles"])])', "m11"),
+    ("intrinsic/extrinsic swap", "rotation", 'fn = getattr(ROT, REG[name]["matrix_function"])',
+     'fn = getattr(ROT, REG[({"s": "r", "r": "s"}[name[0]] + name[1:]) if len(name) == 4 else name]["matrix_function"])', "m12"),
+    ("degrees read as radians", "collinearity", "return np.radians(_f(deg))", "return _f(deg)", "x"),
+    ("atan for atan2", "rotation", 'return (np.arctan2(s1, c1), t2, np.arctan2(s3, c3)), ""',
+     'return (np.arctan(s1 / c1), t2, np.arctan(s3 / c3)), ""', "angle1"),
+    ("wrong quarter", "direction", 'return r, "III", 180.0 + r, None', 'return r, "III", 180.0 - r, None', "direction"),
+    ("−f for +f", "collinearity", 'x, y = getattr(COL, f"image_from_object_{n}")(*S, *ang, f, x0, y0,',
+     'x, y = getattr(COL, f"image_from_object_{n}")(*S, *ang, -f, x0, y0,', "x"),
+]
+
+
+@pytest.mark.parametrize("label,family,old,new,field", MUTANTS, ids=[m[0] for m in MUTANTS])
+def test_planted_bug_is_caught_with_its_field(tmp_path, label, family, old, new, field):
+    pkg = tmp_path / "mutant"
+    shutil.copytree(ROOT / "candidates", pkg / "candidates", ignore=shutil.ignore_patterns("__pycache__"))
+    src = pkg / "candidates" / "numpy_f64" / "families.py"
+    text = src.read_text(encoding="utf-8")
+    assert text.count(old) == 1, f"mutation point not found once: {old}"
+    src.write_text(text.replace(old, new), encoding="utf-8")
+    s = conform.conform(family, "ci", CANDIDATE, cwd=pkg)
+    assert s["failed"] > 0, label
+    failed_fields = {p["field"] for f in s["failures"] for p in f["problems"]}
+    assert field in failed_fields, (label, failed_fields)
+
+
+@parametrize("nadir", tier="smoke")
+def test_parametrize_helper_yields_cases(case):
+    assert case["family"] == "nadir" and case["id"].startswith("nadir-")
