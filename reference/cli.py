@@ -15,7 +15,9 @@ from typing import Sequence
 
 from . import __version__
 from .errors import EOError
+from .output import brief as _brief
 from .output import dumps, render
+from .output import short_dms as _short_dms
 from .precision import DEFAULT_DIGITS
 
 
@@ -200,17 +202,6 @@ def _resect(args) -> tuple[object, str]:
     return data, _resection_text(data)
 
 
-def _brief(text: str, digits: int = 4) -> str:
-    """A certified decimal for a human: ``digits`` significant digits (exact rounding via mpmath at 40 digits)."""
-    from mpmath import nstr
-
-    from .numbers import parse_decimal
-    from .precision import to_mpf, working_precision
-
-    with working_precision(40):
-        return nstr(to_mpf(parse_decimal(text)), digits)
-
-
 def _resection_text(d: dict) -> str:
     lines = [f"space resection, {d['convention']}, method {d['method']}: converged in {d['iterations']} iterations"]
     lines += [f"  {k}_S = {v}" for k, v in d["position"].items()]
@@ -270,14 +261,6 @@ def _rotation(args) -> tuple[object, str]:
     if result.get("gimbal_lock"):
         lines.append(f"gimbal lock: only {result['gimbal_lock']} is determined (reported with {names[2]} = 0)")
     return data, "\n".join(lines)
-
-
-def _short_dms(deg_text: str) -> str:
-    """A certified angle for a human: DMS with seconds to 4 decimals (exact rounding)."""
-    from .angles import format_dms
-    from .numbers import parse_decimal
-
-    return format_dms(parse_decimal(deg_text), 4)
 
 
 def _conventions(args) -> tuple[object, str]:

@@ -29,3 +29,22 @@ def render(obj: Any, normalise_dms: bool = False) -> Any:
 def dumps(obj: Any) -> str:
     """Deterministic JSON text (UTF-8 characters kept, keys in insertion order)."""
     return json.dumps(obj, ensure_ascii=False, indent=2)
+
+
+def brief(text: str, digits: int = 4) -> str:
+    """A certified decimal for a human: ``digits`` significant digits (via mpmath at 40 digits)."""
+    from mpmath import nstr
+
+    from .numbers import parse_decimal
+    from .precision import to_mpf, working_precision
+
+    with working_precision(40):
+        return nstr(to_mpf(parse_decimal(text)), digits)
+
+
+def short_dms(deg_text: str, places: int = 4) -> str:
+    """A certified angle for a human: DMS with seconds to ``places`` decimals (exact rounding)."""
+    from .angles import format_dms
+    from .numbers import parse_decimal
+
+    return format_dms(parse_decimal(deg_text), places)

@@ -18,14 +18,9 @@ from candidates._generated import collinearity as COL
 from candidates._generated import resection as RES
 from candidates._generated import rotation as ROT
 from candidates._generated import telescope as TEL
+from candidates.protocol import Refusal
 
 REG = ROT.REGISTRY
-
-
-class Refusal(Exception):
-    def __init__(self, code: str):
-        super().__init__(code)
-        self.code = code
 
 
 def _f(text) -> float:

@@ -20,7 +20,9 @@ INPUT_TEXT = {
     "nadir": "`plane` A, B, C, D (any scale), `point` (m); paper (2) and (3) with the normal normalised",
     "tacheometer": "a tacheometer case file (README of the repository); angles in `angle_unit` (deg) or DMS",
     "rotation": "`convention` (registry name), `mode` angles-to-matrix (`angles`, degrees) or matrix-to-angles "
-                "(`matrix`, by rows; the principal solution is expected)",
+                "(`matrix`, by rows). matrix-to-angles expects the principal solution: middle angle in [−90°, 90°] "
+                "(Tait–Bryan sequences) or [0°, 180°] (proper Euler sequences), outer angles in (−180°, 180°]; at "
+                "gimbal lock the third angle is 0 and `gimbal` names the determined combination (e.g. `ai − ak`)",
     "collinearity": "`convention` (camera convention), `position` (m), `angles` (deg), `camera` f, x0, y0 (mm); "
                     "`mode` object-to-image (`object`) or image-to-object (`image`, `plane` the fixed coordinate)",
     "jacobian": "as collinearity object-to-image; fields `d<x|y>_d<parameter>`",

@@ -1,0 +1,89 @@
+"""``python -m benchmarks.conformance [--tier full]``: judge every candidate; write benchmarks/conformance.json.
+
+Candidates: the numpy float64 implementation (every family) and, where installed, the peers —
+scipy Rotation and transforms3d (rotation), OpenCV solvePnP iterative and SQPnP (resection).
+REPORT.md renders the file this writes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import sys
+import time
+from pathlib import Path
+
+from reference import conform
+from reference.golden.families import UNITS
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+PY = sys.executable
+
+CANDIDATES = [
+    ("numpy_f64", f"{PY} -m candidates.numpy_f64", list(UNITS), None),
+    ("scipy Rotation", f"{PY} -m candidates.peers.scipy_rotation", ["rotation"], "scipy"),
+    ("transforms3d", f"{PY} -m candidates.peers.transforms3d_rotation", ["rotation"], "transforms3d"),
+    ("OpenCV solvePnP (iterative)", f"{PY} -m candidates.peers.opencv_pnp iterative", ["resection"], "cv2"),
+    ("OpenCV solvePnP (SQPnP)", f"{PY} -m candidates.peers.opencv_pnp sqpnp", ["resection"], "cv2"),
+]
+
+
+def _version(module: str | None) -> str:
+    if module is None:
+        import numpy
+        return f"numpy {numpy.__version__}"
+    mod = __import__(module)
+    return f"{module} {getattr(mod, '__version__', '?')}"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.conformance")
+    parser.add_argument("--tier", default="full")
+    args = parser.parse_args(argv)
+    results = []
+    for label, cmd, families, module in CANDIDATES:
+        if module and importlib.util.find_spec(module) is None:
+            results.append({"candidate": label, "skipped": f"{module} not installed"})
+            continue
+        for family in families:
+            t = time.perf_counter()
+            try:
+                s = conform.conform(family, args.tier, cmd, cwd=ROOT)
+            except conform.ConformError as exc:
+                s = {"family": family, "cases": 0, "passed": 0, "failed": 1, "fields": {}, "failures": [], "run_error": str(exc)}
+            s["seconds"] = round(time.perf_counter() - t, 2)
+            kinds: dict[str, int] = {}
+            for f in s["failures"]:
+                for p in f["problems"]:
+                    key = "error codes" if p["field"] == "(error)" else p["field"]
+                    kinds[key] = kinds.get(key, 0) + 1
+            s["failures_by_field"] = kinds
+            golden = {c["id"]: c for c in conform.load_cases(family, args.tier)}
+            by_tag: dict[str, int] = {}
+            refused_by_points: dict[str, int] = {}
+            by_convention: dict[str, int] = {}
+            for f in s["failures"]:
+                case = golden[f["id"]]
+                if "convention" in case["inputs"]:
+                    name = case["inputs"]["convention"]
+                    by_convention[name] = by_convention.get(name, 0) + 1
+                for t in case["tags"]:
+                    by_tag[t] = by_tag.get(t, 0) + 1
+                if any("got error" in p["message"] for p in f["problems"]) and "points" in case["inputs"]:
+                    n = str(len(case["inputs"]["points"]))
+                    refused_by_points[n] = refused_by_points.get(n, 0) + 1
+            s["failures_by_tag"] = dict(sorted(by_tag.items(), key=lambda kv: -kv[1]))
+            s["failures_by_convention"] = dict(sorted(by_convention.items(), key=lambda kv: -kv[1]))
+            if refused_by_points:
+                s["refused_by_points"] = refused_by_points
+            s["examples"] = s.pop("failures")[:3]
+            results.append({"candidate": label, "version": _version(module), "tier": args.tier, **s})
+            print(f"{label:30s} {family:13s} {s['passed']}/{s['cases']}", flush=True)
+    (HERE / "conformance.json").write_text(json.dumps(results, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,8 @@
+"""``python -m candidates.peers.transforms3d_rotation``: transforms3d.euler on the rotation family."""
+
+from candidates.protocol import serve
+
+from .rotation_adapters import TRANSFORMS3D
+
+if __name__ == "__main__":
+    raise SystemExit(serve(TRANSFORMS3D))
