@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TESTSTAMP := $(VENV)/.installed-test
 
-.PHONY: demo test test-all derive report bench clean
+.PHONY: demo test test-all derive report bench golden verify conformance clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -36,8 +36,18 @@ report: $(STAMP)
 	$(BIN)/eo-reference report
 
 bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet -e ".[speed]"
+	$(BIN)/python -m pip install --quiet -e ".[speed,peers]"
 	$(BIN)/python -m benchmarks
+
+golden: $(STAMP)
+	$(BIN)/eo-reference golden generate --jobs 2
+
+verify: $(STAMP)
+	$(BIN)/eo-reference golden verify --jobs 2
+
+conformance: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[peers]"
+	$(BIN)/python -m benchmarks.conformance
 
 clean:
 	rm -rf $(VENV) build *.egg-info

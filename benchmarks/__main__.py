@@ -93,10 +93,90 @@ def measure(repeat: int) -> dict:
     return out
 
 
+def golden_timings(full: bool) -> dict:
+    """Seconds to generate and to verify each tier (2 worker processes), and the runner's overhead."""
+    import tempfile
+
+    from reference import conform
+    from reference.golden import generate, golden_dir, verify
+
+    out = {}
+    tiers = ("smoke", "ci", "full") if full else ("smoke", "ci")
+    with tempfile.TemporaryDirectory() as tmp:
+        for tier in tiers:
+            t = time.perf_counter()
+            generate.generate(None, tier, 2, Path(tmp) / tier, progress=False)
+            out[f"golden generate, tier {tier}, 2 jobs (s)"] = round(time.perf_counter() - t, 1)
+    for tier in ("smoke", "ci", "full"):
+        t = time.perf_counter()
+        verify.verify(None, tier, 2, golden_dir(), progress=False)
+        out[f"golden verify, tier {tier}, 2 jobs (s)"] = round(time.perf_counter() - t, 1)
+    # runner overhead: judging recorded answers (no candidate process), per 10,000 cases
+    total_cases, seconds = 0, 0.0
+    for family in ("rotation", "direction", "dms", "nadir", "collinearity"):
+        cases = conform.load_cases(family, "full")
+        answers = conform.run_candidate(f"{sys.executable} -m candidates.numpy_f64", cases, 600, HERE.parent)
+        t = time.perf_counter()
+        conform.judge(family, conform.load_cases(family, "full"), answers)
+        seconds += time.perf_counter() - t
+        total_cases += len(cases)
+    out["conformance runner overhead per 10,000 cases (s)"] = round(seconds / total_cases * 10_000, 2)
+    return out
+
+
+def throughput() -> dict:
+    """numpy_f64 against the peers, side by side in one run."""
+    import numpy as np
+
+    out = {}
+    rng = np.random.default_rng(1)
+    angles = rng.uniform(-np.pi, np.pi, size=(1_000_000, 3))
+    from candidates._generated import rotation as ROT
+    t = time.perf_counter()
+    M = np.array(ROT.matrix_rzyx(angles[:, 0], angles[:, 1], angles[:, 2]))
+    ours = time.perf_counter() - t
+    out["numpy_f64 rotation, 10^6 angle triples (s)"] = round(ours, 3)
+    try:
+        from scipy.spatial.transform import Rotation
+        t = time.perf_counter()
+        S = Rotation.from_euler("ZYX", angles).as_matrix()
+        theirs = time.perf_counter() - t
+        out["scipy Rotation.from_euler().as_matrix(), 10^6 triples (s)"] = round(theirs, 3)
+        out["numpy_f64 / scipy speed ratio (≥ 1 means numpy_f64 faster)"] = round(theirs / ours, 2)
+        assert np.allclose(np.moveaxis(M, 2, 0), S, atol=1e-14)
+    except ImportError:
+        out["scipy"] = "not installed"
+    # resection: numpy_f64 Gauss–Newton with P3P start against OpenCV solvePnP, on the golden cases
+    from candidates.numpy_f64.families import resection
+    from candidates.peers import opencv_pnp
+    from reference.golden import cases
+    items = [c["inputs"] for c in cases("resection", "full") if c["expected_error"] is None]
+    reps = (10_000 + len(items) - 1) // len(items)
+    work = (items * reps)[:10_000]
+    t = time.perf_counter()
+    for inp in work:
+        resection(inp)
+    out["numpy_f64 resection, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
+    try:
+        import cv2  # noqa: F401
+        for method in ("iterative", "sqpnp"):
+            t = time.perf_counter()
+            for inp in work:
+                try:
+                    opencv_pnp.solve(inp, method)
+                except Exception:
+                    pass
+            out[f"OpenCV solvePnP {method}, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
+    except ImportError:
+        out["opencv"] = "not installed"
+    return out
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks")
     parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--quick", action="store_true", help="skip the full-tier generation")
     args = parser.parse_args(argv)
     if args.child:
         print(json.dumps(measure(args.repeat)))
@@ -110,7 +190,10 @@ def main(argv=None) -> int:
         runs[label] = json.loads(r.stdout)
     result = {"machine": runs["gmpy2"]["machine"], "backends": {k: v["machine"]["mpmath_backend"] for k, v in runs.items()},
               "repeat": args.repeat, "ms": {k: v["ms"] for k, v in runs.items()},
-              "targets": {"resection 6 points, one solve at 50 digits": "≤ 50 ms"}}
+              "golden": golden_timings(not args.quick), "throughput": throughput(),
+              "targets": {"resection 6 points, one solve at 50 digits": "≤ 50 ms", "golden verify, tier full": "≤ 60 s",
+                          "conformance runner overhead per 10,000 cases": "≤ 2 s",
+                          "numpy_f64 rotation against scipy": "≥ 1.0×"}}
     (HERE / "results.json").write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     lines = ["# Benchmark results", "", f"Machine: {result['machine']['cpu']}, {result['machine']['cores']} cores, "
              f"Python {result['machine']['python']}, {result['machine']['platform']}.", "",
@@ -118,6 +201,10 @@ def main(argv=None) -> int:
              "", "| job | " + " | ".join(runs) + " |", "|---|" + "---|" * len(runs)]
     for job in runs["gmpy2"]["ms"]:
         lines.append(f"| {job} | " + " | ".join(str(runs[k]["ms"][job]) for k in runs) + " |")
+    lines += ["", "Golden data and the runner (seconds, one run each):", ""]
+    lines += [f"- {k}: {v}" for k, v in result["golden"].items()]
+    lines += ["", "Throughput, side by side in one run:", ""]
+    lines += [f"- {k}: {v}" for k, v in result["throughput"].items()]
     lines += ["", "Targets: " + "; ".join(f"{k} {v}" for k, v in result["targets"].items()) + ".", ""]
     (HERE / "RESULTS.md").write_text("\n".join(lines), encoding="utf-8")
     print("\n".join(lines))

@@ -23,6 +23,7 @@ import sympy as sp
 from .rotations import elementary, is_rotation
 
 gamma, nu = sp.symbols("gamma nu", real=True)
+d_alpha, d_omega, d_kappa = sp.symbols("d_alpha d_omega d_kappa", real=True)
 dX, dY, dZ = sp.symbols("dX dY dZ", real=True)
 
 #: Table 3 components -> telescope-frame components (sight, trunnion axis, up).
@@ -39,6 +40,16 @@ def camera_offset() -> sp.Matrix:
     return sp.simplify(telescope_frame() * OFFSET_PERMUTATION * sp.Matrix([dX, dY, dZ]))
 
 
+def rigid_camera() -> sp.Matrix:
+    """Model ``rigid``: camera axes (columns: optical axis, left, up) = T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ).
+
+    The camera is a rigid body on the telescope: its optical axis is turned from the line of
+    sight by Δα about the telescope's up axis (towards +γ), lowered by Δω, and rolled by Δκ;
+    with Δα = Δω = Δκ = 0 it is the telescope frame.
+    """
+    return sp.simplify(telescope_frame() * elementary(2, d_alpha) * elementary(1, d_omega) * elementary(0, d_kappa))
+
+
 def all_facts() -> dict[str, bool]:
     """What the derivation proves symbolically (asserted before any file is written)."""
     T = telescope_frame()
@@ -48,6 +59,9 @@ def all_facts() -> dict[str, bool]:
             sp.simplify(T[:, 0] - sp.Matrix([sp.cos(nu) * sp.cos(gamma), sp.cos(nu) * sp.sin(gamma), sp.sin(nu)])) == sp.zeros(3, 1),
         "t2 is horizontal": sp.simplify(T[2, 1]) == 0,
         "det P = -1 (Table 3's triple has the opposite handedness)": OFFSET_PERMUTATION.det() == -1,
+        "rigid camera frame is a rotation": is_rotation(rigid_camera()),
+        "rigid camera frame is the telescope frame when Δα = Δω = Δκ = 0":
+            sp.simplify(rigid_camera().subs({d_alpha: 0, d_omega: 0, d_kappa: 0}) - telescope_frame()) == sp.zeros(3, 3),
     }
 
 
@@ -62,6 +76,10 @@ def functions(backend: str) -> list[str]:
         function_source(
             "camera_offset", [gamma, nu, dX, dY, dZ], list(camera_offset()),
             "S − I (instrument system) from paper Table 3's ΔX, ΔY, ΔZ at circle readings γ, ν (radians) — paper Table 7.",
+            backend),
+        function_source(
+            "camera_frame_rigid", [gamma, nu, d_alpha, d_omega, d_kappa], rigid_camera(),
+            "Model rigid: camera axes (columns: optical axis, left, up) = T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ), by rows. Radians.",
             backend),
     ]
 

@@ -132,6 +132,7 @@ def _example(args) -> tuple[object, str]:
         "exact": render(result["exact"]["chain"]),
         "paper": render(result["replay"]["chain"]),
         "printed": result["printed"],
+        "rigid": render(result["rigid"]),
     }
     return data, _figures_table(result["printed"])
 

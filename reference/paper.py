@@ -204,11 +204,18 @@ def _exact() -> dict:
     return {"chain": result, **result_extra}
 
 
+def _rigid() -> dict:
+    import dataclasses
+
+    return tacheometer.solve(dataclasses.replace(case_357(), model="rigid"))
+
+
 def compute(digits: int = DEFAULT_DIGITS) -> dict:
-    """Exact chain and replay, certified at ``digits`` and ``2·digits``: {exact, paper, printed}."""
+    """Exact chain, rigid-model chain and replay, certified: {exact, rigid, replay, printed}."""
     exact = certify(_exact, digits)
     replay = certify(_replay, digits)
-    return {"exact": exact, "replay": replay, "printed": figures(exact, replay)}
+    rigid = certify(_rigid, digits)
+    return {"exact": exact, "rigid": rigid, "replay": replay, "printed": figures(exact, replay)}
 
 
 # --- printed figures against replay and exact ----------------------------------------------

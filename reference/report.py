@@ -15,7 +15,7 @@ from pathlib import Path
 from mpmath import mp
 
 from .angles import parse_dms
-from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
+from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
 
 
 def _table(head: list[str], rows: list[list[str]]) -> str:
@@ -45,6 +45,12 @@ def paper_section(digits: int) -> str:
         shift = f'{decimal_text(shift_deg * 3600, -3)}" of arc'
         across = f"{decimal_text(shift_deg * mp.pi / 180 * ex['distance'].value * 10**6, -1)} µm"
     s_rows = [[k, e["camera_centre"][k], rows_by(rows, f"paper Table 7 {k}_S")["printed"]] for k in "XYZ"]
+    rg = result["rigid"]
+    model_rows = []
+    with working_precision(40):
+        for k in ("alpha", "omega", "kappa"):
+            diff = (rg[k]["deg"].value - ex[k]["deg"].value) * 3600
+            model_rows.append([k, short_dms(ex[k]["deg"].text, 3), short_dms(rg[k]["deg"].text, 3), f'{decimal_text(diff, -3)}"'])
     out = [
         "## 1. The paper's image No. 357, reproduced",
         "",
@@ -112,6 +118,19 @@ def paper_section(digits: int) -> str:
         "For anyone *testing an implementation* against the paper they do: an implementation that agrees with "
         "the printed α to 0.01\" has copied the paper's arithmetic slip, and the 5 mm roughness bound in the "
         "text should not be used as an acceptance threshold — the paper's own points exceed it.",
+        "",
+        "### Two models of the camera on the telescope",
+        "",
+        "The paper adds the calibration angles to the circle readings (α = γ_(Y−V) + Δα, ω = ν − Δω, κ = Δκ). "
+        "If the camera is instead a rigid body on the telescope — its axes T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ), "
+        "with α, ω, κ read off the composed frame (`\"model\": \"rigid\"`) — the two agree for a horizontal "
+        "line of sight and differ for an inclined one. For image 357 (ν ≈ 16.8°):",
+        "",
+        _table(["angle", "additive (the paper's)", "rigid", "rigid − additive"], model_rows),
+        "",
+        "The difference in κ is the roll an azimuth offset acquires when the telescope is tilted "
+        "(about Δα·sin ν); in α it is about Δα·(1/cos ν − 1). Which model the instrument follows is a question "
+        "for its calibration, which the paper does not describe; a user should know the two differ by this much.",
         "",
         "The paper also states that the four coefficients of (1) need four points. They are fixed only up to a "
         "common factor, so three points in general position determine the plane; the paper's five points give "
@@ -307,8 +326,9 @@ def certification_section(digits: int) -> str:
     return "\n".join([
         "## 3. How the digits are certified",
         "",
-        f"Every number eo-reference publishes is computed from the exact decimal inputs at a working precision "
-        f"p (default {DEFAULT_DIGITS} significant digits) and again at 2p. Only the digits on which both "
+        f"Every number eo-reference publishes is computed from the exact decimal inputs at p + {GUARD_DIGITS} "
+        f"significant digits, p being the digits asked for (default {DEFAULT_DIGITS}), and again at twice that. "
+        "Only the digits on which both "
         "agree are published: the value at 2p is rounded, exactly and half-even, to the last decimal place "
         "whose unit is at least ten times the disagreement. A value must keep at least "
         f"{MIN_CERTIFIED_DIGITS} significant digits, or — near zero — a last place of at most "

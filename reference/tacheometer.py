@@ -15,6 +15,9 @@ Conventions
   unit normal pointing towards S (reference.plane); N is the foot of the perpendicular
   from S; the photogrammetric Y axis is the horizontal direction S → N.
 * Model ``additive`` (the paper's procedure): α = γ_{Y−V} + Δα (6), ω = ν − Δω (8), κ = Δκ.
+  Model ``rigid``: the camera is a rigid body on the telescope, its axes
+  T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ); α, ω, κ are read off that frame (:func:`rigid_angles`).
+  The two agree when ν = 0 and differ at second order otherwise (about Δα·(1/cos ν − 1) in α).
   Angles α, γ_Y, γ_{Y−V} and the rhumb are in [0°, 360°); ν and ω in (−90°, 90°) when
   Mz = 90°.
 """
@@ -29,12 +32,12 @@ import mpmath
 from mpmath import mp
 
 from . import plane as planes
-from ._generated.telescope import camera_offset
+from ._generated.telescope import camera_frame_rigid, camera_offset
 from .angles import ExactAngle, angle_value, direction_from_increments, normalise
 from .errors import EOError
 from .precision import to_mpf
 
-MODELS = ("additive",)
+MODELS = ("additive", "rigid")
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,26 @@ def camera_centre(case: TacheometerCase, nu: mpmath.mpf) -> list[mpmath.mpf]:
     return [to_mpf(s) + o for s, o in zip(case.station, offset)]
 
 
+def rigid_angles(gamma, nu, gamma_Y, case: TacheometerCase):
+    """Model ``rigid``: α, ω, κ read off the composed camera frame (derivations/telescope.py).
+
+    o = optical axis, r = image x axis (the camera's right, −left); ω = elevation of o;
+    α = azimuth of o − γ_Y (the sense of (4)–(6)); κ = the turn of r about o from the horizontal
+    h = o × Z/|o × Z| (positive as Δκ is in the additive model).
+    """
+    C = camera_frame_rigid(gamma, nu, case.d_alpha.radians(), case.d_omega.radians(), case.d_kappa.radians())
+    o = [C[i][0] for i in range(3)]
+    r = [-C[i][1] for i in range(3)]
+    omega = mpmath.atan2(o[2], mpmath.hypot(o[0], o[1]))
+    alpha = normalise(mpmath.atan2(o[1], o[0]) - gamma_Y)
+    h = [o[1], -o[0], mpmath.mpf(0)]
+    hn = mpmath.hypot(h[0], h[1])
+    h = [v / hn for v in h]
+    hxr = [h[1] * r[2] - h[2] * r[1], h[2] * r[0] - h[0] * r[2], h[0] * r[1] - h[1] * r[0]]
+    kappa = mpmath.atan2(mpmath.fsum(a * b for a, b in zip(hxr, o)), mpmath.fsum(a * b for a, b in zip(h, r)))
+    return alpha, omega, kappa
+
+
 def solve(case: TacheometerCase) -> dict:
     """The whole chain at the working precision: a dict of mpf leaves (certify it).
 
@@ -99,9 +122,12 @@ def solve(case: TacheometerCase) -> dict:
     direction = direction_from_increments(dX, dY)
     gamma = case.horizontal_angle.radians()
     gamma_YV = normalise(gamma - direction.direction)                      # paper (5)
-    alpha = normalise(gamma_YV + case.d_alpha.radians())                   # paper (6)
-    omega = nu - case.d_omega.radians()                                    # paper (8)
-    kappa = case.d_kappa.radians()                                         # paper Table 7
+    if case.model == "additive":
+        alpha = normalise(gamma_YV + case.d_alpha.radians())               # paper (6)
+        omega = nu - case.d_omega.radians()                                # paper (8)
+        kappa = case.d_kappa.radians()                                     # paper Table 7
+    else:
+        alpha, omega, kappa = rigid_angles(gamma, nu, direction.direction, case)
     res = planes.residuals(fitted.coefficients, points)
     return {
         "plane": {

@@ -22,7 +22,7 @@ def example_json():
 
 
 def test_example_json_has_the_contracted_keys(example_json):
-    assert set(example_json) == {"exact", "paper", "printed"}
+    assert set(example_json) == {"exact", "paper", "printed", "rigid"}
     for mode in ("exact", "paper"):
         chain = example_json[mode]
         assert set(chain["plane"]) >= {"A", "B", "C", "D", "method", "residuals", "max_abs_residual"}
@@ -47,6 +47,15 @@ def test_solve_on_the_357_case_file_equals_the_example_exact(example_json):
     r = run_cli("solve", "tacheometer", "--input", str(ROOT / "examples/tacheometer-357.json"), "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["exact"] == example_json["exact"]
+    data = paper.case_357_json()
+    data["model"] = "rigid"
+    import tempfile, os
+    with tempfile.TemporaryDirectory() as d:
+        p = os.path.join(d, "rigid.json")
+        with open(p, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, ensure_ascii=False)
+        r = run_cli("solve", "tacheometer", "--input", p, "--json")
+    assert json.loads(r.stdout)["exact"] == example_json["rigid"]
 
 
 def test_examples_case_file_is_the_paper_case():

@@ -157,3 +157,34 @@ def test_results_agree_across_precisions_30_50_100():
             ref = fraction_of(runs[100][path].value)
             assert abs(parse_decimal(c.text) - ref) <= Fraction(10) ** c.place, (d, path)
             assert c.digits >= 30 or c.place <= -30, (d, path, c)
+
+
+def test_rigid_model_equals_additive_for_a_horizontal_sight():
+    """At ν = 0 the rigid camera's yaw-pitch-roll read-off is exactly Δα, −Δω, Δκ added to the readings."""
+    import dataclasses
+    from reference.angles import ExactAngle
+    case = dataclasses.replace(paper.case_357(), zenith_distance=ExactAngle(Fraction(90)))
+    a = certify(lambda: tacheometer.solve(case), 40)
+    r = certify(lambda: tacheometer.solve(dataclasses.replace(case, model="rigid")), 40)
+    for k in ("alpha", "omega", "kappa"):
+        assert abs(fraction_of(a[k]["deg"].value) - fraction_of(r[k]["deg"].value)) < Fraction(1, 10**35), k
+
+
+def test_rigid_model_by_direct_composition(result):
+    """The rigid optical axis written out here: R_Z(γ)·R_Y(−ν)·R_Z(Δα)·R_Y(Δω)·e_x, its elevation is ω."""
+    rg = result["rigid"]
+    with working_precision(60):
+        g = to_mpf(parse_dms(paper.T6["gamma"])) * mp.pi / 180
+        nu = (90 - to_mpf(parse_dms(paper.T6["theta"]))) * mp.pi / 180
+        da = to_mpf(parse_dms(paper.T5["d_alpha"])) * mp.pi / 180
+        dw = to_mpf(parse_dms(paper.T5["d_omega"])) * mp.pi / 180
+        # direction in the telescope frame, then lift: sight t1, left t2, up t3
+        local = [mpmath.cos(da) * mpmath.cos(dw), mpmath.sin(da) * mpmath.cos(dw), -mpmath.sin(dw)]
+        t1 = [mpmath.cos(nu) * mpmath.cos(g), mpmath.cos(nu) * mpmath.sin(g), mpmath.sin(nu)]
+        t2 = [-mpmath.sin(g), mpmath.cos(g), 0]
+        t3 = [-mpmath.sin(nu) * mpmath.cos(g), -mpmath.sin(nu) * mpmath.sin(g), mpmath.cos(nu)]
+        o = [local[0] * t1[i] + local[1] * t2[i] + local[2] * t3[i] for i in range(3)]
+        omega = mpmath.asin(o[2])
+        assert abs(omega - rg["omega"]["rad"].value) < mpmath.mpf(10) ** -45
+        alpha = normalise(mpmath.atan2(o[1], o[0]) - rg["gamma_Y"]["rad"].value)
+        assert abs(alpha - rg["alpha"]["rad"].value) < mpmath.mpf(10) ** -45

@@ -27,3 +27,35 @@ def camera_offset(gamma, nu, dX, dY, dZ):
     _x3 = _x2*dX
     _x4 = mpmath.cos(nu)
     return (-_x0*dY - _x1*_x3 + _x1*_x4*dZ, -_x0*_x3 + _x0*_x4*dZ + _x1*dY, _x2*dZ + _x4*dX)
+
+
+def camera_frame_rigid(gamma, nu, d_alpha, d_omega, d_kappa):
+    """Model rigid: camera axes (columns: optical axis, left, up) = T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ), by rows. Radians."""
+    _x0 = mpmath.sin(d_omega)
+    _x1 = mpmath.sin(nu)
+    _x2 = mpmath.cos(gamma)
+    _x3 = mpmath.cos(d_omega)
+    _x4 = mpmath.sin(d_alpha)
+    _x5 = mpmath.sin(gamma)
+    _x6 = _x4*_x5
+    _x7 = mpmath.cos(nu)
+    _x8 = mpmath.cos(d_alpha)
+    _x9 = _x2*_x8
+    _x10 = _x6 - _x7*_x9
+    _x11 = mpmath.cos(d_kappa)
+    _x12 = _x5*_x8
+    _x13 = _x2*_x4
+    _x14 = _x12 + _x13*_x7
+    _x15 = mpmath.sin(d_kappa)
+    _x16 = _x0*_x10 + _x1*_x2*_x3
+    _x17 = _x1*_x5
+    _x18 = _x12*_x7 + _x13
+    _x19 = _x6*_x7 - _x9
+    _x20 = _x0*_x18 - _x17*_x3
+    _x21 = _x1*_x4
+    _x22 = _x0*_x1*_x8 + _x3*_x7
+    return (
+        (_x0*_x1*_x2 - _x10*_x3, -_x11*_x14 - _x15*_x16, -_x11*_x16 + _x14*_x15),
+        (_x0*_x17 + _x18*_x3, -_x11*_x19 + _x15*_x20, _x11*_x20 + _x15*_x19),
+        (-_x0*_x7 + _x1*_x3*_x8, -_x11*_x21 + _x15*_x22, _x11*_x22 + _x15*_x21),
+    )
