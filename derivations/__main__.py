@@ -31,6 +31,16 @@ MODULES = {
 }
 
 
+#: generated modules also written for mpmath's interval context (closed forms only: sin, cos, +, ×, ÷)
+INTERVAL = ("telescope", "rotation", "collinearity")
+
+
+def interval_source(mpmath_source: str) -> str:
+    """The mpmath source with every mpmath function and constant taken from ``mpmath.iv``."""
+    text = mpmath_source.replace("import mpmath\n", "from mpmath import iv\n", 1).replace("mpmath.", "iv.")
+    return text.replace("(run `python -m derivations`).", "(run `python -m derivations`; interval twin).", 1)
+
+
 def _data_source(module) -> str:
     if not hasattr(module, "data"):
         return ""
@@ -48,6 +58,8 @@ def generated_files() -> dict[str, dict[str, str]]:
                 raise SystemExit(f"derivation {name}: could not prove: {claim}")
         data = _data_source(module)
         ref[f"{name}.py"] = module_source(script, doc, module.functions("mpmath"), "mpmath") + data
+        if name in INTERVAL:   # the same closed forms over mpmath's interval context, for enclosures
+            ref[f"{name}_iv.py"] = interval_source(ref[f"{name}.py"].split("\n\n\n" + data.lstrip("\n"))[0] if data else ref[f"{name}.py"])
         numpy_functions = module.functions("numpy")
         if numpy_functions:   # data-only derivations (the audit) have no numpy twin
             cand[f"{name}.py"] = module_source(script, doc, numpy_functions, "numpy") + data

@@ -145,13 +145,12 @@ def judge(family: str, cases: list[dict], output_text: str) -> dict:
                 if units[field] == "angle":
                     err = min(err % 360, 360 - err % 360)
                 tol = parse_decimal(case["tolerance"][field]["abs"])
-                ulp = binary64.ulp(binary64.nearest(e))
                 stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
                                                  "worst_ulps": Fraction(0), "worst_case": None})
                 stat["cases"] += 1
-                if err > stat["worst_error"] or stat["worst_case"] is None:
+                if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
                     stat["worst_error"], stat["worst_case"] = err, cid
-                stat["worst_ulps"] = max(stat["worst_ulps"], err / ulp)
+                    stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
                 if err > tol:
                     stat["failed"] += 1
                     problems.append((field, f"error {_sci(err)} {units[field]} > tolerance {_sci(tol)}"))

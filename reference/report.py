@@ -337,6 +337,12 @@ def certification_section(digits: int) -> str:
         "decimal text to exact rationals to mpmath numbers, and a test fails if any float is converted on the "
         "way.",
         "",
+        "Closed forms are enclosed a second way, by interval arithmetic (mpmath's `iv` context, on interval twins "
+        "of the generated code): the rotation matrices of all 27 conventions, the collinearity equations and the "
+        "camera-centre offset. Evaluated on intervals containing the exact inputs they contain the exact results, "
+        "and the tests require every published value to lie within one unit of its last place of the enclosure "
+        "(reference/enclosure.py).",
+        "",
         "The tests confirm values by independent routes: the direction angle of the Y axis from the plane "
         "normal alone, the nadir's lying on the plane with S − N parallel to the normal, the rhumb and quarter "
         "against a two-argument arctangent, and agreement of the digits shared by runs at 30, 50 and 100 digits.",
