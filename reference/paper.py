@@ -170,27 +170,9 @@ def _replay() -> dict:
         "alpha_from_replayed_gamma_YV": angle_value(alpha_from_replayed),
         "norm2": coeffs[0] ** 2 + coeffs[1] ** 2 + coeffs[2] ** 2,
         "rms_residual": mpmath.sqrt(mpmath.fsum(r * r for r in res) / len(res)),
-        "chain": {
-            "plane": {
-                "A": coeffs[0], "B": coeffs[1], "C": coeffs[2], "D": coeffs[3],
-                "method": "printed (paper Table 2)",
-                "residuals": dict(zip(ids, res)),
-                "max_abs_residual": max(abs(r) for r in res),
-            },
-            "camera_centre": dict(zip("XYZ", S7)),
-            "nadir": dict(zip("XYZ", N)),
-            "distance": l,
-            "increments": {"dX": dX, "dY": dY},
-            "quarter": direction.quarter,
-            "axis": direction.axis,
-            "rhumb": angle_value(direction.rhumb),
-            "gamma_Y": angle_value(gamma_Y),
-            "gamma_YV": angle_value(gamma_YV),
-            "alpha": angle_value(alpha),
-            "nu": angle_value(nu),
-            "omega": angle_value(omega),
-            "kappa": angle_value(_r(T5["d_kappa"])),
-        },
+        "chain": tacheometer.chain_result(
+            coeffs, "printed (paper Table 2)", dict(zip(ids, res)), S7, N, l, (dX, dY), direction, gamma_Y,
+            {"gamma_YV": gamma_YV, "alpha": alpha, "nu": nu, "omega": omega, "kappa": _r(T5["d_kappa"])}),
     }
 
 

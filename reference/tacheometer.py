@@ -129,23 +129,24 @@ def solve(case: TacheometerCase) -> dict:
     else:
         alpha, omega, kappa = rigid_angles(gamma, nu, direction.direction, case)
     res = planes.residuals(fitted.coefficients, points)
+    return chain_result(fitted.coefficients, fitted.method, dict(zip(ids, res)), S, N, l, (dX, dY), direction,
+                        direction.direction, {"gamma_YV": gamma_YV, "alpha": alpha, "nu": nu, "omega": omega,
+                                              "kappa": kappa})
+
+
+def chain_result(coefficients, method: str, residuals: dict, S, N, l, increments, direction, gamma_Y, angles: dict) -> dict:
+    """The chain's result in the contracted shape (the keys of `solve` and of the paper replay)."""
+    A, B, C, D = coefficients
     return {
-        "plane": {
-            "A": fitted.A, "B": fitted.B, "C": fitted.C, "D": fitted.D, "method": fitted.method,
-            "residuals": dict(zip(ids, res)),
-            "max_abs_residual": max(abs(r) for r in res),
-        },
+        "plane": {"A": A, "B": B, "C": C, "D": D, "method": method, "residuals": residuals,
+                  "max_abs_residual": max(abs(r) for r in residuals.values())},
         "camera_centre": dict(zip("XYZ", S)),
         "nadir": dict(zip("XYZ", N)),
         "distance": l,
-        "increments": {"dX": dX, "dY": dY},
+        "increments": {"dX": increments[0], "dY": increments[1]},
         "quarter": direction.quarter,
         "axis": direction.axis,
         "rhumb": angle_value(direction.rhumb),
-        "gamma_Y": angle_value(direction.direction),
-        "gamma_YV": angle_value(gamma_YV),
-        "alpha": angle_value(alpha),
-        "nu": angle_value(nu),
-        "omega": angle_value(omega),
-        "kappa": angle_value(kappa),
+        "gamma_Y": angle_value(gamma_Y),
+        **{k: angle_value(angles[k]) for k in ("gamma_YV", "alpha", "nu", "omega", "kappa")},
     }
