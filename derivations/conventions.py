@@ -147,6 +147,9 @@ class Extraction:
     lock_first_minus: tuple[tuple[int, int, int], tuple[int, int, int]]
     lock_combination: tuple[int, int]  # at the +/− pole: t1 + k·t3 is determined, k = value
 
+    def lock_first_and_minus(self):
+        return (self.lock_first, self.lock_first_minus)
+
 
 _SCREEN = ({t1: sp.Rational(3, 7), t2: sp.Rational(-5, 11), t3: sp.Rational(2, 13), u: sp.Rational(7, 9)},
            {t1: sp.Rational(-9, 8), t2: sp.Rational(4, 5), t3: sp.Rational(13, 6), u: sp.Rational(-1, 3)})
@@ -275,6 +278,21 @@ def functions(backend: str) -> list[str]:
     return out
 
 
+def _formulas(c: Convention, e: Extraction) -> str:
+    """The atan2 forms used to read the angles back, in the convention's angle names."""
+    def m(spec):
+        r, k, sgn = spec
+        return f"{'−' if sgn < 0 else ''}M[{r + 1}][{k + 1}]"
+    a, b, k = c.angles
+    (s1, c1), (s3, c3) = e.first, e.third
+    g = f"hypot({m(s1)}, {m(c1)})"
+    mid = f"{b} = atan2({g}, {m(e.middle)})" if e.proper else f"{b} = atan2({m(e.middle)}, {g})"
+    lock = "; ".join(f"at the {pole} pole {a} = atan2({m(ls)}, {m(lc)}), {k} = 0"
+                     for pole, (ls, lc) in zip(("first", "second"), e.lock_first_and_minus()))
+    return (f"{mid}; {a} = atan2({m(s1)}, {m(c1)}); {k} = atan2({m(s3)}, {m(c3)}); second solution "
+            f"({a} + 180°, {'−' + b if e.proper else '180° − ' + b}, {k} + 180°); {lock}")
+
+
 def markdown() -> str:
     lines = ["# Rotation conventions", "",
              "Each matrix is the product of elementary rotations derived by Rodrigues' formula; "
@@ -292,6 +310,7 @@ def markdown() -> str:
                   f"{'proper Euler (cos)' if e.proper else 'Tait–Bryan (sin)'}; at gimbal lock "
                   f"{c.angles[0]} {'+' if e.lock_combination[0] > 0 else '−'} {c.angles[2]} (first pole) and "
                   f"{c.angles[0]} {'+' if e.lock_combination[1] > 0 else '−'} {c.angles[2]} (second pole) are determined",
+                  f"- angles from M: {_formulas(c, e)}",
                   "", "```", sp.pretty(M.subs(names), use_unicode=True, wrap_line=False), "```", ""]
     lines += ["Proved:", ""] + [f"- {k}: {'yes' if v else 'NO'}" for c in REGISTRY.values() for k, v in facts(c).items()]
     return "\n".join(l for l in lines if l is not None) + "\n"
