@@ -30,6 +30,31 @@ CANDIDATES = [
 ]
 
 
+def classify_resection(failures: list[dict], golden: dict, cmd: str) -> dict:
+    """Sort a resection candidate's failures by kind, from its own σ0 against the least-squares σ0."""
+    ids = [f["id"] for f in failures if not any(p["field"] == "(error)" for p in f["problems"])]
+    kinds = {"refused or wrong error": len(failures) - len(ids), "wrong pose (σ0 ≥ 10× the least-squares σ0)": 0,
+             "noise-free, precision only": 0, "noisy, short of the least-squares optimum (larger σ0)": 0}
+    if not ids:
+        return kinds
+    answers = conform.run_candidate(cmd, [golden[i] for i in ids], 600, ROOT)
+    for line in answers.splitlines():
+        a = json.loads(line)
+        case = golden[a["id"]]
+        if "outputs" not in a:
+            kinds["refused or wrong error"] += 1
+            continue
+        got = float.fromhex(a["outputs"]["sigma0"]) if a["outputs"]["sigma0"].startswith(("0x", "-0x")) else float(a["outputs"]["sigma0"])
+        want = float(case["expected"]["sigma0"])
+        if got >= 10 * want + 1e-6:
+            kinds["wrong pose (σ0 ≥ 10× the least-squares σ0)"] += 1
+        elif "noise-free" in case["tags"]:
+            kinds["noise-free, precision only"] += 1
+        else:
+            kinds["noisy, short of the least-squares optimum (larger σ0)"] += 1
+    return kinds
+
+
 def _version(module: str | None) -> str:
     if module is None:
         import numpy
@@ -75,6 +100,8 @@ def main(argv=None) -> int:
                     n = str(len(case["inputs"]["points"]))
                     refused_by_points[n] = refused_by_points.get(n, 0) + 1
             s["failures_by_tag"] = dict(sorted(by_tag.items(), key=lambda kv: -kv[1]))
+            if family in ("resection", "separate"):
+                s["resection_failures"] = classify_resection(s["failures"], golden, cmd)
             s["failures_by_convention"] = dict(sorted(by_convention.items(), key=lambda kv: -kv[1]))
             if refused_by_points:
                 s["refused_by_points"] = refused_by_points

@@ -319,6 +319,9 @@ def _conformance_note(r: dict) -> str:
     if refused:
         text += " Refused (error where a value was expected) by number of points: " + ", ".join(
             f"{n} points {c}" for n, c in sorted(refused.items())) + "."
+    kinds = r.get("resection_failures")
+    if kinds:
+        text += " Kinds: " + ", ".join(f"{k} {v}" for k, v in kinds.items() if v) + "."
     return text
 
 
