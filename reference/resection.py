@@ -43,6 +43,7 @@ from .precision import Info, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
+START_DIGITS = 25            # the closed-form start is computed at this precision (then refined)
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 
@@ -234,7 +235,7 @@ class _Problem:
         coeffs = closed.p3p_quartic(a2, b2, c2, ca, cb, cg)
         poses = []
         try:
-            roots = mpmath.polyroots(coeffs, maxsteps=200, extraprec=2 * mp.prec)
+            roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
         except mpmath.libmp.NoConvergence:
             return poses
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
@@ -255,6 +256,10 @@ class _Problem:
             S = _sub(P[0], _mat_vec(R, Q[0]))
             poses.append(self.pose_from_rotation(R, S))
         return poses
+
+    def rms(self, p):
+        res = self.residuals(p)
+        return mpmath.sqrt(mpmath.fsum(vx * vx + vy * vy for vx, vy in res) / len(res))
 
     def cost(self, p):
         res = self.residuals(p)
@@ -282,16 +287,27 @@ class _Problem:
             if self.case.interior:
                 p += [self.f, self.x0, self.y0]
             return [p]
-        candidates = []
-        for t in self.triples():
-            candidates.extend(self.p3p(t))
-        if not candidates:
-            raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
-                          "(all behind the camera, or on a critical configuration)")
-        scored = sorted(((self.cost(c), k) for k, c in enumerate(candidates)), key=lambda t: (t[0], t[1]))
-        if scored[0][0][0] == len(self.P):
-            raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
-        return [candidates[k] for _, k in scored]
+        # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
+        # working precision (the same problem, re-read at that precision, is refined from there).
+        outer = mp.dps
+        with mp.workdps(min(outer, START_DIGITS)):
+            coarse = _Problem(self.case)
+            candidates = []
+            extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
+            for t in coarse.triples():
+                candidates.extend(coarse.p3p(t))
+                # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
+                # start; other triples are tried only when no pose of those so far does
+                if any(coarse.cost(c)[0] == 0 and coarse.rms(c) <= extent / 10**4 for c in candidates):
+                    break
+            if not candidates:
+                raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
+                              "(all behind the camera, or on a critical configuration)")
+            scored = sorted(((coarse.cost(c), k) for k, c in enumerate(candidates)), key=lambda t: (t[0], t[1]))
+            if scored[0][0][0] == len(coarse.P):
+                raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
+            ordered = [candidates[k] for _, k in scored]
+        return [[mpmath.mpf(v) for v in c] for c in ordered]
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:

@@ -75,10 +75,17 @@ def test_generation_is_deterministic(tmp_path):
         generate.generate(["direction", "rotation"], "smoke", 1, d, progress=False)
     for f in ("direction.jsonl", "rotation.jsonl", "MANIFEST.json"):
         assert (a / f).read_bytes() == (b / f).read_bytes()
-    # and the committed data holds the same smoke cases
-    ours = [json.loads(l) for l in (a / "rotation.jsonl").read_text(encoding="utf-8").splitlines()]
-    committed = {c["id"]: c for c in cases("rotation", "smoke")}
-    assert all(committed[c["id"]] == c for c in ours)
+
+
+def test_committed_golden_data_is_what_the_code_generates_now(tmp_path):
+    """Regenerate every family's smoke tier: the committed cases must be byte-for-byte the same lines
+    (guards a code change that would silently change the golden data), and the schemas identical."""
+    generate.generate(None, "smoke", 2, tmp_path, progress=False)
+    for family in FAMILIES:
+        ours = (tmp_path / f"{family}.jsonl").read_text(encoding="utf-8").splitlines()
+        committed = set((golden_dir() / f"{family}.jsonl").read_text(encoding="utf-8").splitlines())
+        assert all(line in committed for line in ours), family
+        assert (tmp_path / "schema" / f"{family}.json").read_bytes() == (golden_dir() / "schema" / f"{family}.json").read_bytes()
 
 
 def _copy_golden(tmp_path):
