@@ -138,14 +138,18 @@ class Certified:
 
 
 def _floor_log10(x: mpmath.mpf) -> int:
-    """floor(log10|x|) for x != 0, exact at decade boundaries."""
-    e = int(mpmath.floor(mpmath.log10(abs(x))))
-    # log10 may land a hair off at exact powers of ten; settle by exact comparison.
-    with mp.workprec(mp.prec + 20):
-        while abs(x) >= mpmath.mpf(10) ** (e + 1):
-            e += 1
-        while abs(x) < mpmath.mpf(10) ** e:
-            e -= 1
+    """floor(log10|x|) for x != 0, exactly (on the exact rational value of x).
+
+    Regression: an earlier version compared ``abs(x)`` with powers of ten in mpmath, and
+    ``abs`` rounds to the working precision, so 0.99999999999999999999995 was taken for 1 and
+    given one significant digit too few (found by the enclosure property test).
+    """
+    q = abs(fraction_of(x))
+    e = len(str(q.numerator)) - len(str(q.denominator))
+    while Fraction(10) ** e > q:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= q:
+        e += 1
     return e
 
 
@@ -175,6 +179,10 @@ def certify_leaf(low: mpmath.mpf, high: mpmath.mpf, low_digits: int, path: str,
             place = max(place, cap)
     text = decimal_text(high, place)
     significant = len(text.lstrip("-").replace(".", "").lstrip("0"))
+    if cap is not None and place == cap and significant > low_digits:   # rounding carried into the next decade
+        place += 1
+        text = decimal_text(high, place)
+        significant = len(text.lstrip("-").replace(".", "").lstrip("0"))
     if significant < minimum and place > ABSOLUTE_FLOOR_EXPONENT:
         raise EOError(
             "uncertified",

@@ -121,3 +121,12 @@ def test_direction_is_equivariant_under_rotation_of_the_frame(x, y, milli_deg):
         after = direction_from_increments(rX, rY).direction
         diff = normalise(after - before - theta)
         assert min(diff, 2 * mp.pi - diff) < mpmath.mpf(10) ** -30
+
+
+def test_floor_log10_is_exact_next_to_a_power_of_ten():
+    """Regression: abs() in mpmath rounds to the working precision, which once made 1 − 5e-23 count as 1."""
+    from reference.precision import _floor_log10
+    with working_precision(80):
+        x = 1 - mpmath.mpf("5.3e-23")
+        y = mpmath.mpf(10) ** 5
+    assert _floor_log10(x) == -1 and _floor_log10(y) == 5 and _floor_log10(-y) == 5

@@ -80,7 +80,9 @@ def test_generation_is_deterministic(tmp_path):
 def test_committed_golden_data_is_what_the_code_generates_now(tmp_path):
     """Regenerate every family's smoke tier: the committed cases must be byte-for-byte the same lines
     (guards a code change that would silently change the golden data), and the schemas identical."""
-    generate.generate(None, "smoke", 2, tmp_path, progress=False)
+    # as a user runs it: a fresh process (Hypothesis keeps process-wide state between test functions)
+    r = run_cli("golden", "generate", "--tier", "smoke", "--jobs", "2", "--dir", str(tmp_path), "--no-progress")
+    assert r.returncode == 0, r.stderr
     for family in FAMILIES:
         ours = (tmp_path / f"{family}.jsonl").read_text(encoding="utf-8").splitlines()
         committed = set((golden_dir() / f"{family}.jsonl").read_text(encoding="utf-8").splitlines())

@@ -145,7 +145,7 @@ FAMILIES: dict[str, Callable[[dict], dict]] = {
     "resection": resection_gn, "separate": separate,
 }
 
-_ANGLES = {"alpha", "omega", "kappa", "phi"}
+_ANGLES = ("alpha", "omega", "phi", "kappa")   # a tuple: the schema files must not depend on hash order
 UNITS: dict[str, dict[str, str]] = {
     "dms": {"deg": "deg", "dms": "text"},
     "direction": {"rhumb": "deg", "direction": "angle", "quarter": "text", "axis": "text"},

@@ -19,7 +19,9 @@ Conventions
   of exactly coplanar points is 0 whatever the inputs, but float64 computes it from numbers of
   that size); 8 ulp covers the final rounding.
 * The same inputs give the same bytes: generation is deterministic and parallel only over
-  cases, whose order is fixed before the pool starts.
+  cases, whose order is fixed before the pool starts.  Run it as a command (a fresh process):
+  inside a long-lived process that has already run other Hypothesis tests, Hypothesis' draws
+  were seen to differ.
 """
 
 from __future__ import annotations
@@ -223,7 +225,10 @@ def plan(family: str, tier: str) -> list[tuple]:
     n_named_smoke = min(len(named), quota["smoke"] // 2)
     # at least half of every tier beyond smoke is drawn at random, however many named cases there are
     need = max(quota[tier] - len(named), quota[tier] // 2) if tier != "smoke" else quota["smoke"] - n_named_smoke
-    drawn = list(fresh(draw(family, max(need, 0) * 2 + 20)))[: max(need, 0)]
+    # always draw the full tier's examples, so that every tier is a prefix of the same sequence
+    # (Hypothesis draws a different sequence for a different max_examples)
+    full_need = max(quota["full"] - len(named), quota["full"] // 2)
+    drawn = list(fresh(draw(family, full_need * 2 + 20)))[: max(need, 0)]
     tasks = [(family, i, t, "smoke", f"named.{family}") for i, t in named[:n_named_smoke]]
     n_drawn_smoke = quota["smoke"] - n_named_smoke
     tasks += [(family, i, t, "smoke", f"strategies.{family}") for i, t in drawn[:n_drawn_smoke]]
