@@ -8,6 +8,7 @@ measurement in a child process with ``MPMATH_NOGMPY=1``.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import platform
@@ -15,6 +16,7 @@ import statistics
 import subprocess
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -50,28 +52,23 @@ def median_ms(fn, repeat: int) -> float:
 
 
 def synthetic_resection(n: int):
-    """A deterministic aerial case with n points (noise-free images at 60 digits)."""
-    from fractions import Fraction
-
+    """n points around the worked example's pose (reference.examples), error-free images at 60 digits."""
     import mpmath
     from mpmath import mp
 
-    from reference import resection
-    from reference._generated import collinearity as C
+    from reference import examples, resection
     from reference.precision import fraction_of, working_precision
 
+    pts = []
     with working_precision(60):
-        ang = [mpmath.mpf(2) * mp.pi / 180, -mpmath.mpf(3) / 2 * mp.pi / 180, 100 * mp.pi / 180]
-        S = [1000, 2000, 1500]
-        pts = []
         for k in range(n):
             X = 1000 + 600 * mpmath.cos(2 * mp.pi * k / n) * (1 + (k % 3) / mpmath.mpf(5))
             Y = 2000 + 600 * mpmath.sin(2 * mp.pi * k / n) * (1 + (k % 2) / mpmath.mpf(4))
             Z = mpmath.mpf(20 * (k % 7))
-            x, y = C.image_from_object_lecture_first_system(*S, *ang, mpmath.mpf("153.24"), 0, 0, X, Y, Z)
+            x, y = examples.image((X, Y, Z))
             pts.append(resection.ControlPoint(str(k + 1), (fraction_of(x), fraction_of(y)),
                                               (fraction_of(X), fraction_of(Y), fraction_of(Z))))
-    return resection.ResectionCase("lecture-first-system", Fraction("153.24"), Fraction(0), Fraction(0), pts)
+    return resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
 
 
 def measure(repeat: int) -> dict:
@@ -157,8 +154,7 @@ def throughput() -> dict:
     for inp in work:
         resection(inp)
     out["numpy_f64 resection, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
-    try:
-        import cv2  # noqa: F401
+    if importlib.util.find_spec("cv2") is not None:
         for method in ("iterative", "sqpnp"):
             t = time.perf_counter()
             for inp in work:
@@ -167,7 +163,7 @@ def throughput() -> dict:
                 except Exception:
                     pass
             out[f"OpenCV solvePnP {method}, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
-    except ImportError:
+    else:
         out["opencv"] = "not installed"
     return out
 

@@ -21,8 +21,6 @@ from . import seed_formulas as S
 from .collinearity import horizontal_from_tilted, image_from_object, jacobian, object_from_image
 from .collinearity import PARAMS as CPARAMS
 from .collinearity import c as plane_c
-from .collinearity import x as cx
-from .collinearity import y as cy
 from .conventions import REGISTRY, matrix, t1, t2, t3
 from .rotations import elementary, is_rotation, trig_zero
 from .small_angle import bound_text as _up
@@ -104,7 +102,12 @@ def _sign_fix(P, derived, derived_name) -> str:
     return ""
 
 
-def _matrix_check(ref, name, P, derived, derived_name, damage=""):
+def _matrix_check(ref, name, P, derived, derived_name, damage="", sibling=None):
+    """Verdict on a printed matrix P against the derived one.
+
+    ``sibling`` = (description, matrix) of another printing of the same matrix: if P is the
+    derived matrix's transpose while the sibling equals it, the printings contradict each other.
+    """
     d = P.det()
     dd = sp.simplify(d)
     if same(dd, sp.Integer(-1)):
@@ -116,6 +119,11 @@ def _matrix_check(ref, name, P, derived, derived_name, damage=""):
     if same(P, derived):
         return entry(ref, f"{name} = {txt(P)}", f"{derived_name} = {txt(derived)}", "holds", "",
                      f"equals {derived_name} entry by entry (exact identity). " + damage)
+    if same(P, derived.T) and sibling is not None and same(sibling[1], derived):
+        return entry(ref, f"{name} = {txt(P)}", f"{derived_name} = {txt(derived)}",
+                     "inconsistent with another printed formula", f"{derived_name} = {txt(derived)}",
+                     f"the transpose of {sibling[0]} — {derived_name.replace('(α)', '(−α)')} — so the two printings "
+                     "disagree in the sign of α; the a1…c3 list follows the first. " + damage)
     if same(P, derived.T):
         return entry(ref, f"{name} = {txt(P)}", f"{derived_name} = {txt(derived)}", "sign error",
                      f"{derived_name} = {txt(derived)}",
@@ -146,13 +154,9 @@ def lecture_q2() -> list[dict]:
     out.append(_matrix_check("lecture.Q2.A_kappa", "A_ℵ", S.A_KAPPA, A_kappa, "R_Z(κ)"))
     out.append(_matrix_check("lecture.Q2.A_omega", "A_ω", S.A_OMEGA, A_omega, "R_X(ω)"))
     out.append(_matrix_check("lecture.Q2.A_alpha_first", "A_α (first printing)", S.A_ALPHA_FIRST, A_alpha, "R_Y(α)"))
-    second = _matrix_check("lecture.Q2.A_alpha_second", "A_α (second printing)", S.A_ALPHA_SECOND, A_alpha, "R_Y(α)",
-                           "Row 1 reads \"cos α & 0 − sin α\" in the seed (an & lost); read as (cos α, 0, −sin α).")
-    if second["verdict"] == "sign error" and same(S.A_ALPHA_FIRST, A_alpha):
-        second["verdict"] = "inconsistent with another printed formula"
-        second["detail"] = ("the transpose of the first printed A_α — R_Y(−α) — so the two printings disagree in the "
-                            "sign of α; the a1…c3 list follows the first. " + second["detail"].split("the rotation by the opposite angle. ")[-1])
-    out.append(second)
+    out.append(_matrix_check("lecture.Q2.A_alpha_second", "A_α (second printing)", S.A_ALPHA_SECOND, A_alpha, "R_Y(α)",
+                             "Row 1 reads \"cos α & 0 − sin α\" in the seed (an & lost); read as (cos α, 0, −sin α).",
+                             sibling=("the first printed A_α", S.A_ALPHA_FIRST)))
     first_product = S.A_ALPHA_FIRST * S.A_OMEGA
     second_product = S.A_ALPHA_SECOND * S.A_OMEGA
     aw_first, aw_second = same(S.A_ALPHA_OMEGA, first_product), same(S.A_ALPHA_OMEGA, second_product)
@@ -248,9 +252,8 @@ def _cos_subs() -> dict:
 def lecture_q5_q6() -> list[dict]:
     out = []
     cs = _cos_subs()
-    conv_sub = {t1: al, t2: om, t3: ka}
-    back = object_from_image(LECTURE).subs(conv_sub)
-    fwd = image_from_object(LECTURE).subs(conv_sub)
+    back = object_from_image(LECTURE).subs(ANG)
+    fwd = image_from_object(LECTURE).subs(ANG)
     on_Z = back.subs(plane_c, S.Z)
     px = S.Q5_FORWARD_X.subs(cs)
     ok_x = same_rational(px, on_Z[0])
@@ -283,7 +286,7 @@ def lecture_q5_q6() -> list[dict]:
     out.append(entry("lecture.Q6.horizontal", "X = H·x⁰/f, Y = H·y⁰/f", f"X = {txt(hor)} (α = ω = κ = 0, x0 = y0 = 0, X_S = Y_S = 0)",
                      "holds" if ok else "sign error", "", "the forward collinearity with all angles and the centre's plan "
                      "coordinates zero (H = Z_S − Z)."))
-    ht = horizontal_from_tilted(LECTURE).subs(conv_sub)
+    ht = horizontal_from_tilted(LECTURE).subs(ANG)
     transform_x = S.Q6_TRANSFORM_X0.subs(cs).subs(S.z, -S.f)
     transform_y = S.Q6_TRANSFORM_Y0.subs(cs).subs(S.z, -S.f)
     okx, oky = same_rational(transform_x, ht[0]), same_rational(transform_y, ht[1])
@@ -302,7 +305,6 @@ def lecture_q5_q6() -> list[dict]:
 def lecture_q7_q9() -> list[dict]:
     out = []
     import mpmath
-    conv_sub = {t1: al, t2: om, t3: ka}
     J = jacobian(LECTURE)
     pose = {S.XS: 1000, S.YS: 2000, S.ZS: 1500, t1: sp.Rational(1, 50), t2: sp.Rational(-1, 40), t3: sp.Rational(3, 10),
             S.f: sp.Rational(15324, 100), S.x0: 0, S.y0: 0}
@@ -378,12 +380,18 @@ def lecture_q7_q9() -> list[dict]:
     return out
 
 
+def _dms_text(degrees: sp.Rational, places: int) -> str:
+    """Exact DMS text of a rational angle, with the seed's primes."""
+    from fractions import Fraction
+
+    from reference.angles import format_dms
+    return format_dms(Fraction(int(degrees.p), int(degrees.q)), places).replace("'", "′").replace('"', "″")
+
+
 def paper() -> list[dict]:
     out = []
     T2 = S.TABLE_2
-    pts = [(sp.Rational("-19.550"), sp.Rational("-23.724"), sp.Rational("5.862")),
-           (sp.Rational("-13.637"), sp.Rational("-24.870"), sp.Rational("4.369")),
-           (sp.Rational("-10.701"), sp.Rational("-25.447"), sp.Rational("4.347"))]
+    pts = S.TABLE_1[:3]
     system = sp.Matrix([[p[0], p[1], p[2], 1] for p in pts])
     rank = system.rank()
     out.append(entry("paper.(1)", "A·X_Y + B·Y_Y + C·Z_Y + D = 0 (\"the equation of a straight line\"); four unknowns need four points",
@@ -421,8 +429,8 @@ def paper() -> list[dict]:
     alpha_ok = ar["gamma_YV"] + ar["d_alpha"] - ar["alpha"]
     omega_ok = ar["nu"] - ar["d_omega"] - ar["omega"]
     out.append(entry("paper.Table7.gamma_YV", "γ_{Y−V} = 241°20′44.7″ − 259°00′36.748″ = 342°20′07.961″",
-                     f"342°20′{sp.N((gyv - 342 - sp.Rational(20, 60)) * 3600, 7)}″ (exact, from the printed figures)",
-                     "arithmetic error" if slip != 0 else "holds", "342°20′07.952″",
+                     f"{_dms_text(gyv, 6)} (exact, from the printed figures)",
+                     "arithmetic error" if slip != 0 else "holds", _dms_text(gyv, 3),
                      f"an arithmetic slip of {sp.N(slip, 3)}″ in the paper; it is carried into α."))
     out.append(entry("paper.Table7.alpha", "α = 342°20′07.961″ + 0°21′38.2″ = 342°41′46.16″",
                      "sum of the printed figures", "holds" if abs(alpha_ok * 3600) <= sp.Rational(5, 1000) else "incorrect claim", "",

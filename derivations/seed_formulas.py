@@ -119,17 +119,34 @@ PAPER_7 = Mz - theta
 PAPER_8 = nu - d_omega
 
 
-def dms(d: int, m: int, s: str) -> sp.Rational:
-    """Exact degrees of a printed DMS figure (seconds as decimal text)."""
-    return sp.Integer(d) + sp.Rational(m, 60) + sp.Rational(s) / 3600
+# The paper's printed figures are transcribed once, in reference/paper.py (the seed's text, decimal
+# commas and all); they are read here as exact rationals rather than typed a second time.
+def _q(fraction) -> sp.Rational:
+    return sp.Rational(fraction.numerator, fraction.denominator)
 
 
-TABLE_2 = {"A": sp.Rational("0.1906342"), "B": sp.Rational("0.9816610"), "C": sp.Rational("0.0005888"),
-           "D": sp.Rational("27.00991")}
-TABLE_7_S = (sp.Rational("-0.002732"), sp.Rational("-0.038100"), sp.Rational("0.073941"))
+def _printed_number(text: str) -> sp.Rational:
+    from reference.numbers import parse_decimal
+    return _q(parse_decimal(text))
+
+
+def _printed_dms(text: str) -> sp.Rational:
+    from reference.angles import parse_dms
+    return _q(parse_dms(text))
+
+
+def _paper():
+    from reference import paper
+    return paper
+
+
+TABLE_1 = tuple(tuple(_printed_number(c) for c in xyz) for _, xyz in _paper().TABLE_1)
+TABLE_2 = {k: _printed_number(v) for k, v in _paper().TABLE_2}
+TABLE_7_S = tuple(_printed_number(_paper().T7[k]) for k in ("X_S", "Y_S", "Z_S"))
 TABLE_7_ARITHMETIC = {   # the figures Table 7 combines, as printed
-    "gamma_357": dms(241, 20, "44.7"), "gamma_Y": dms(259, 0, "36.748"), "gamma_YV": dms(342, 20, "07.961"),
-    "d_alpha": dms(0, 21, "38.2"), "alpha": dms(342, 41, "46.16"),
-    "nu": dms(16, 46, "10.4"), "d_omega": dms(0, 7, "38.6"), "omega": dms(16, 38, "31.8"),
-    "theta": dms(73, 13, "49.6"),
+    "gamma_357": _printed_dms(_paper().T6["gamma"]), "gamma_Y": _printed_dms(_paper().T7["gamma_Y"]),
+    "gamma_YV": _printed_dms(_paper().T7["gamma_YV"]), "d_alpha": _printed_dms(_paper().T5["d_alpha"]),
+    "alpha": _printed_dms(_paper().T7["alpha"]), "nu": _printed_dms(_paper().T7["nu"]),
+    "d_omega": _printed_dms(_paper().T5["d_omega"]), "omega": _printed_dms(_paper().T7["omega"]),
+    "theta": _printed_dms(_paper().T6["theta"]),
 }

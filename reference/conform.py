@@ -25,8 +25,8 @@ from pathlib import Path
 from .errors import EOError
 from .golden import golden_dir, in_tier
 from .golden import binary64
-from .golden.families import UNITS
-from .numbers import JsonNumber, loads_exact, parse_decimal
+from .golden.families import UNITS, distance
+from .numbers import loads_exact, parse_decimal
 
 
 class ConformError(Exception):
@@ -141,9 +141,7 @@ def judge(family: str, cases: list[dict], output_text: str) -> dict:
                     problems.append((field, f"not a number: {got!r}"))
                     continue
                 e = parse_decimal(expected)
-                err = abs(g - e)
-                if units[field] == "angle":
-                    err = min(err % 360, 360 - err % 360)
+                err = distance(units[field], g, e)
                 tol = parse_decimal(case["tolerance"][field]["abs"])
                 stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
                                                  "worst_ulps": Fraction(0), "worst_case": None})
@@ -197,6 +195,3 @@ def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path
         raise EOError("usage", "give exactly one of --cmd and --outputs")
     text = run_candidate(cmd, cases, timeout, cwd) if cmd else Path(outputs).read_text(encoding="utf-8")
     return judge(family, cases, text)
-
-
-__all__ = ["conform", "judge", "load_cases", "summary_text", "ConformError", "JsonNumber"]

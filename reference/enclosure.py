@@ -17,7 +17,7 @@ from mpmath import iv
 
 from ._generated import collinearity_iv, rotation_iv, telescope_iv
 from .angles import ExactAngle
-from .numbers import parse_decimal
+from .numbers import last_place, parse_decimal
 from .rotation import convention
 
 
@@ -58,8 +58,7 @@ def endpoints(interval) -> tuple[Fraction, Fraction]:
 def contains(interval, published: str) -> bool:
     """Published decimal text within one unit of its last place of the interval."""
     value = parse_decimal(published)
-    t = published.lstrip("-")
-    unit = Fraction(1, 10 ** len(t.split(".")[1])) if "." in t else Fraction(1)
+    unit = last_place(published)
     lo, hi = endpoints(interval)
     return lo - unit <= value <= hi + unit
 

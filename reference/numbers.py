@@ -35,6 +35,12 @@ def _reject_constant(name: str) -> Any:
     raise EOError("bad-case", f"{name} is not a number")
 
 
+def last_place(text: str) -> Fraction:
+    """The unit of the last written place of decimal text: ``"1.250"`` → 1/1000."""
+    t = text.strip().lstrip("+-").split("e")[0].split("E")[0].replace(",", ".")
+    return Fraction(1, 10 ** len(t.split(".")[1])) if "." in t else Fraction(1)
+
+
 def parse_decimal(text: Any, field: str = "value") -> Fraction:
     """Exact value of decimal text; ``number-syntax`` naming ``field`` if it is not one.
 

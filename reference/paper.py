@@ -30,7 +30,7 @@ from . import tacheometer
 from ._generated.telescope import camera_offset
 from .angles import ExactAngle, angle_value, direction_from_increments, format_dms, normalise, parse_dms
 from .numbers import parse_decimal
-from .precision import DEFAULT_DIGITS, Certified, certify, decimal_text, fraction_of, to_mpf
+from .precision import DEFAULT_DIGITS, Certified, certify, decimal_text, fraction_of, fraction_text, to_mpf
 
 # --- the seed's figures, as printed -------------------------------------------------------
 TABLE_1 = (
@@ -302,16 +302,16 @@ def figures(exact: dict, replay: dict) -> list[dict]:
         f"{_ang_text(rp['rhumb'], 3)} ({rp['quarter']})", f"{_ang_text(ex['rhumb'], 6)} ({ex['quarter']})",
         _same_angle(T7["rhumb"], _ang_text(rp["rhumb"], 3)) and rp["quarter"] == T7["quarter"],
         f"(4) from the printed increments; the exact rhumb differs by "
-        f"{float_free(replay_rhumb_s - exact_rhumb_s)}\" because Table 4 rounds N to 1e-5 m "
+        f"{seconds_text(replay_rhumb_s - exact_rhumb_s)}\" because Table 4 rounds N to 1e-5 m "
         "(1e-5 m across 5 m of ΔX moves the rhumb by about 0.4\")")
     add("paper Table 7 γ_Y", "direction angle of the Y axis", T7["gamma_Y"], _ang_text(rp["gamma_Y"], 3),
         _ang_text(ex["gamma_Y"], 6), _same_angle(T7["gamma_Y"], _ang_text(rp["gamma_Y"], 3)),
         "180° + the printed rhumb (III quarter)")
     rep_yv = _ang_text(rp["gamma_YV"], 3)
-    slip = _seconds(_printed_angle_cert(T7["gamma_YV"])) - _seconds(rp["gamma_YV"]["deg"])
+    slip = parse_dms(T7["gamma_YV"]) * 3600 - _seconds(rp["gamma_YV"]["deg"])
     add("paper Table 7 γ_(Y−V)", "horizontal angle from Y to the line of sight", _show(T7["gamma_YV"]),
         rep_yv, _ang_text(ex["gamma_YV"], 6), _same_angle(T7["gamma_YV"], rep_yv),
-        f"(5) γ_357 − γ_Y from the printed figures; the printed value is {float_free(slip)}\" larger, far beyond the "
+        f"(5) γ_357 − γ_Y from the printed figures; the printed value is {seconds_text(slip)}\" larger, far beyond the "
         "±0.0005\" rounding of the printed γ_Y: an arithmetic slip in the paper")
     rep_a = _ang_text(rp["alpha"], 2)
     add("paper Table 7 α", "direction angle of the optical axis", _show(T7["alpha"]),
@@ -331,18 +331,6 @@ def figures(exact: dict, replay: dict) -> list[dict]:
     return rows
 
 
-def _printed_angle_cert(text: str) -> Certified:
-    """A printed DMS figure as an exact value in degrees (for differences in seconds)."""
-    return _fraction_cert(parse_dms(text))
-
-
-def _fraction_cert(value: Fraction) -> Certified:
-    """An exact rational as a Certified value (80 digits; used only for exact formatting)."""
-    with mp.workdps(80):
-        v = to_mpf(value)
-    return Certified(str(value), 0, 0, v, mpmath.mpf(0))
-
-
-def float_free(seconds: Fraction) -> str:
+def seconds_text(seconds: Fraction) -> str:
     """Seconds of arc to three decimals, exact rounding, signed."""
-    return decimal_text(_fraction_cert(seconds).value, -3)
+    return fraction_text(seconds, -3)

@@ -92,7 +92,11 @@ def decimal_text(x: mpmath.mpf, q: int) -> str:
     >>> decimal_text(mpmath.mpf(2) ** -3, -2)   # 0.125 -> half-even
     '0.12'
     """
-    value = fraction_of(x)
+    return fraction_text(fraction_of(x), q)
+
+
+def fraction_text(value: Fraction, q: int) -> str:
+    """An exact rational rounded half-even to a multiple of ``10**q``, as decimal text."""
     scaled = value * Fraction(10) ** (-q)
     n = _round_half_even(abs(scaled.numerator), scaled.denominator)
     return _place_point(-n if scaled < 0 else n, q)

@@ -8,11 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import __version__, paper, plane
-from .output import brief, render, short_dms
-from pathlib import Path
-
 from mpmath import mp
+
+from . import __version__, examples, paper, plane
+from .output import brief, render, short_dms
 
 from .angles import parse_dms
 from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
@@ -176,17 +175,15 @@ def audit_section() -> str:
 
 
 def resection_section(digits: int) -> str:
-    import json
 
     from . import casefile
     from .resection import resect_certified
 
-    path = Path(__file__).resolve().parents[1] / "examples" / "resection-aerial.json"
-    case = casefile.resection_case(json.loads(path.read_text(encoding="utf-8")))
+    data = examples.aerial_case()
+    case = casefile.resection_case(data)
     gn = resect_certified(case, "gauss-newton", digits)
     sep = resect_certified(case, "separate", digits)
-    three = casefile.resection_case({**json.loads(path.read_text(encoding="utf-8")),
-                                     "points": json.loads(path.read_text(encoding="utf-8"))["points"][:3]})
+    three = casefile.resection_case({**data, "points": data["points"][:3]})
     amb = resect_certified(three, "gauss-newton", 40)
     rows = [[f"{k}_S (m)", brief(gn["position"][k], 16), brief(sep["position"][k], 16)] for k in "XYZ"]
     rows += [[k, short_dms(gn["angles"][k]["deg"], 7), short_dms(sep["angles"][k]["deg"], 7)] for k in gn["angles"]]
@@ -200,8 +197,10 @@ def resection_section(digits: int) -> str:
         "orthogonal best fit (9.3), angles by the derived formulas). No initial guess is needed: the start is "
         "Grunert's P3P (quartic derived by resultant) on the best-spread triples.",
         "",
-        f"The example `examples/resection-aerial.json` (six points, image coordinates rounded to 12 significant digits, "
-        f"generated from X_S = 1000, Y_S = 2000, Z_S = 1500 m, α = 2°, ω = −1.5°, κ = 100°):",
+        f"The example `examples/resection-aerial.json` ({len(examples.POINTS)} points, image coordinates rounded to "
+        f"{examples.IMAGE_DIGITS} significant digits, made by reference/examples.py from "
+        + ", ".join(f"{k}_S = {v}" for k, v in zip("XYZ", examples.CENTRE)) + " m, "
+        + ", ".join(f"{n} = {degrees_text(a)}°" for n, a in zip(("α", "ω", "κ"), examples.ANGLES_DEG)) + "):",
         "",
         _table(["unknown", "Gauss–Newton", "separate (Q9)"], rows),
         "",
@@ -216,6 +215,13 @@ def resection_section(digits: int) -> str:
         "the solver then warns `ill-conditioned` with the condition number and publishes only the certified digits.",
         "",
     ])
+
+
+def degrees_text(a) -> str:
+    """An exact rational number of degrees as short decimal text (2, −1.5, 100)."""
+    from .precision import fraction_text
+    text = fraction_text(a, -6)
+    return text.rstrip("0").rstrip(".").replace("-", "−")
 
 
 def golden_section() -> str:

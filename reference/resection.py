@@ -473,7 +473,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     warning names the condition number and the fewest digits published.
     """
     from .output import render
-    from .precision import MIN_CERTIFIED_DIGITS, Certified, certify
+    from .precision import MIN_CERTIFIED_DIGITS, certify
 
     result = certify(lambda: solve(case, method), digits, minimum=1)
     fewest = _fewest_digits(result)

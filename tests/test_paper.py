@@ -45,7 +45,9 @@ def test_printed_figure_verdict(result, ref):
 def test_gamma_YV_slip_is_nine_thousandths_of_a_second(result):
     """Pins the finding: the printed 07.961" is 0.009" more than γ_357 − γ_Y of the printed figures."""
     row = next(r for r in result["printed"] if r["ref"] == "paper Table 7 γ_(Y−V)")
-    assert row["replayed"] == "342°20'07.952\""
+    # γ_357 − γ_Y of the printed figures, in exact seconds of arc, by hand: 868844.7 − 932436.748 + 1296000
+    by_hand = Fraction("868844.7") - Fraction("932436.748") + 360 * 3600
+    assert parse_dms(row["replayed"]) * 3600 == by_hand
     assert (parse_dms(row["printed"]) - parse_dms(row["replayed"])) * 3600 == Fraction(9, 1000)
 
 

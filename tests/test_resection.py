@@ -197,9 +197,6 @@ def test_interior_orientation_is_recovered_with_nine_unknowns():
         for i, P in enumerate(pts):
             x, y = image_of(name, S, rad, f, P, mpmath.mpf("0.015"), mpmath.mpf("-0.021"))
             cps.append(resection.ControlPoint(str(i), (fraction_of(x), fraction_of(y)), tuple(Fraction(v) for v in P)))
-        case = resection.ResectionCase(name, Fraction("153"), Fraction(0), Fraction(0), cps,
-                                       initial_position=(Fraction(90), Fraction(210), Fraction(1480)),
-                                       initial_angles=None, interior=False)
         case = resection.ResectionCase(name, Fraction("153"), Fraction(0), Fraction(0), cps, interior=True)
         out = resection.solve(case)
         assert _agree(out["interior"]["f"], f, 30) and abs(out["interior"]["x0"] - mpmath.mpf("0.015")) < mpmath.mpf(10) ** -30
@@ -213,6 +210,11 @@ def _write(tmp_path, data):
 
 def _base():
     return json.loads((ROOT / "examples/resection-aerial.json").read_text(encoding="utf-8"))
+
+
+def test_example_file_is_what_reference_examples_makes():
+    from reference import examples
+    assert _base() == examples.aerial_case()
 
 
 def test_error_codes(tmp_path):

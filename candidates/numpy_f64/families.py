@@ -157,7 +157,6 @@ def _angle_deg(text, unit):
 
 def tacheometer(inp):
     unit = inp.get("angle_unit", "dms")
-    ids = [p["id"] for p in inp["control_points"]]
     P = np.array([[_f(v) for v in p["xyz"]] for p in inp["control_points"]])
     gamma = np.radians(_angle_deg(inp["horizontal_angle"], unit))
     theta = _angle_deg(inp["zenith_distance"], unit)
@@ -182,7 +181,6 @@ def tacheometer(inp):
     cal = inp["calibration"]
     alpha = (gYV + _angle_deg(cal["d_alpha"], unit)) % 360.0
     nu_deg = np.degrees(nu)
-    del ids
     return {"X_S": S[0], "Y_S": S[1], "Z_S": S[2], "X_N": N[0], "Y_N": N[1], "Z_N": N[2], "distance": l,
             "rhumb": r, "gamma_Y": gY, "gamma_YV": gYV, "alpha": alpha, "nu": nu_deg,
             "omega": nu_deg - _angle_deg(cal["d_omega"], unit), "kappa": _angle_deg(cal["d_kappa"], unit),

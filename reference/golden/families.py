@@ -13,6 +13,7 @@ Conventions
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Callable
 
 import mpmath
@@ -169,3 +170,12 @@ def compute(family: str, inputs: dict) -> dict:
 
 def unit(family: str, field: str) -> str:
     return UNITS[family][field]
+
+
+def distance(unit_name: str, a: Fraction, b: Fraction) -> Fraction:
+    """|a − b| in the field's unit; for ``angle`` fields the distance on the circle (mod 360°)."""
+    d = abs(a - b)
+    if unit_name == "angle":
+        d %= 360
+        d = min(d, 360 - d)
+    return d

@@ -40,10 +40,10 @@ import mpmath
 from .. import __version__
 from ..errors import EOError
 from ..numbers import parse_decimal
-from ..precision import Certified, certify, decimal_text, fraction_of, working_precision
+from ..precision import Certified, certify, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64
-from .families import FAMILIES, UNITS, compute
+from .families import FAMILIES, UNITS, compute, distance
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
 COUNTS = {
@@ -117,11 +117,6 @@ def _scales(inputs: dict) -> dict[str, Fraction]:
             "mixed": Fraction(0)}
 
 
-def _circular(a: Fraction, b: Fraction) -> Fraction:
-    d = (a - b) % 360
-    return min(d, 360 - d)
-
-
 def _round_up(q: Fraction) -> str:
     """A positive rational rounded up to 3 significant digits, as decimal text ``NNNeK``."""
     if q <= 0:
@@ -163,8 +158,7 @@ def build(task: tuple) -> dict:
             for k in numeric:
                 if k in moved and isinstance(moved[k], mpmath.mpf):
                     a, b = fraction_of(moved[k]), fraction_of(numeric[k].value)
-                    d = _circular(a, b) if units[k] == "angle" else abs(a - b)
-                    sens[k] = max(sens[k], d)
+                    sens[k] = max(sens[k], distance(units[k], a, b))
         line["expected"] = {k: (v.text if isinstance(v, Certified) else v) for k, v in expected.items()}
         line["expected_binary64"] = {k: binary64.hex_of(binary64.nearest(parse_decimal(v.text))) for k, v in numeric.items()}
         line["expected_error"] = None

@@ -21,10 +21,10 @@ from pathlib import Path
 import jsonschema
 
 from ..errors import EOError
-from ..numbers import parse_decimal
+from ..numbers import last_place, parse_decimal
 from ..precision import fraction_of, working_precision
-from . import TIERS, case_id, golden_dir, in_tier
-from .families import UNITS, compute
+from . import case_id, golden_dir, in_tier
+from .families import UNITS, compute, distance
 from .schema import line_schema
 
 VERIFY_DIGITS = 60
@@ -35,11 +35,6 @@ RESOLUTION = Fraction(1, 10**52)
 
 class VerifyError(Exception):
     pass
-
-
-def _last_place(text: str) -> Fraction:
-    t = text.lstrip("-")
-    return Fraction(1, 10 ** len(t.split(".")[1])) if "." in t else Fraction(1)
 
 
 def _recompute(family: str, case: dict) -> dict:
@@ -75,15 +70,13 @@ def check_case(item: tuple[str, dict]) -> str | None:
             continue
         value = fraction_of(got[field])
         published = parse_decimal(text)
-        diff = abs(value - published)
-        if units[field] == "angle":
-            diff = min(diff % 360, 360 - diff % 360)
-        allowance = max(_last_place(text), RESOLUTION * (1 + abs(published)))
+        diff = distance(units[field], value, published)
+        allowance = max(last_place(text), RESOLUTION * (1 + abs(published)))
         if diff > allowance:
             return (f"{case['id']}: {field} = {text} differs from the recomputed value by more than one unit of its "
                     "last place")
         digits = case["certified_digits"][field]
-        if digits < 30 and _last_place(text) > Fraction(1, 10**30):
+        if digits < 30 and last_place(text) > Fraction(1, 10**30):
             return f"{case['id']}: {field} keeps only {digits} certified digits"
     return None
 
@@ -142,6 +135,3 @@ def _bar(iterable, total, family, progress):
         return iterable
     from tqdm import tqdm
     return tqdm(iterable, total=total, desc=f"verify {family}", unit="case", leave=False)
-
-
-__all__ = ["verify", "VerifyError", "TIERS"]
