@@ -56,8 +56,8 @@ def synthetic_resection(n: int):
     import mpmath
     from mpmath import mp
 
-    from reference import examples, resection
-    from reference.precision import fraction_of, working_precision
+    from eo_reference import examples, resection
+    from eo_reference.precision import fraction_of, working_precision
 
     pts = []
     with working_precision(60):
@@ -72,8 +72,8 @@ def synthetic_resection(n: int):
 
 
 def measure(repeat: int) -> dict:
-    from reference import paper, resection
-    from reference.precision import certify, working_precision
+    from eo_reference import paper, resection
+    from eo_reference.precision import certify, working_precision
 
     out = {"machine": machine(), "repeat": repeat, "ms": {}}
     ms = out["ms"]
@@ -94,8 +94,8 @@ def golden_timings(full: bool) -> dict:
     """Seconds to generate and to verify each tier (2 worker processes), and the runner's overhead."""
     import tempfile
 
-    from reference import conform
-    from reference.golden import generate, golden_dir, verify
+    from eo_reference import conform
+    from eo_reference.golden import generate, golden_dir, verify
 
     out = {}
     tiers = ("smoke", "ci", "full") if full else ("smoke", "ci")
@@ -112,7 +112,7 @@ def golden_timings(full: bool) -> dict:
     total_cases, seconds = 0, 0.0
     for family in ("rotation", "direction", "dms", "nadir", "collinearity"):
         cases = conform.load_cases(family, "full")
-        answers = conform.run_candidate(f"{sys.executable} -m candidates.numpy_f64", cases, 600, HERE.parent)
+        answers = conform.run_candidate(f"{sys.executable} -m eo_reference.candidates.numpy_f64", cases, 600, HERE.parent)
         t = time.perf_counter()
         conform.judge(family, conform.load_cases(family, "full"), answers)
         seconds += time.perf_counter() - t
@@ -128,7 +128,7 @@ def throughput() -> dict:
     out = {}
     rng = np.random.default_rng(1)
     angles = rng.uniform(-np.pi, np.pi, size=(1_000_000, 3))
-    from candidates._generated import rotation as ROT
+    from eo_reference.candidates._generated import rotation as ROT
     t = time.perf_counter()
     M = np.array(ROT.matrix_rzyx(angles[:, 0], angles[:, 1], angles[:, 2]))
     ours = time.perf_counter() - t
@@ -144,9 +144,9 @@ def throughput() -> dict:
     except ImportError:
         out["scipy"] = "not installed"
     # resection: numpy_f64 Gauss–Newton with P3P start against OpenCV solvePnP, on the golden cases
-    from candidates.numpy_f64.families import resection
-    from candidates.peers import opencv_pnp
-    from reference.golden import cases
+    from eo_reference.candidates.numpy_f64.families import resection
+    from eo_reference.candidates.peers import opencv_pnp
+    from eo_reference.golden import cases
     items = [c["inputs"] for c in cases("resection", "full") if c["expected_error"] is None]
     reps = (10_000 + len(items) - 1) // len(items)
     work = (items * reps)[:10_000]

@@ -14,19 +14,19 @@ import sys
 import time
 from pathlib import Path
 
-from reference import conform
-from reference.golden.families import UNITS
+from eo_reference import conform
+from eo_reference.golden.families import UNITS
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 PY = sys.executable
 
 CANDIDATES = [
-    ("numpy_f64", f"{PY} -m candidates.numpy_f64", list(UNITS), None),
-    ("scipy Rotation", f"{PY} -m candidates.peers.scipy_rotation", ["rotation"], "scipy"),
-    ("transforms3d", f"{PY} -m candidates.peers.transforms3d_rotation", ["rotation"], "transforms3d"),
-    ("OpenCV solvePnP (iterative)", f"{PY} -m candidates.peers.opencv_pnp iterative", ["resection"], "cv2"),
-    ("OpenCV solvePnP (SQPnP)", f"{PY} -m candidates.peers.opencv_pnp sqpnp", ["resection"], "cv2"),
+    ("numpy_f64", f"{PY} -m eo_reference.candidates.numpy_f64", list(UNITS), None),
+    ("scipy Rotation", f"{PY} -m eo_reference.candidates.peers.scipy_rotation", ["rotation"], "scipy"),
+    ("transforms3d", f"{PY} -m eo_reference.candidates.peers.transforms3d_rotation", ["rotation"], "transforms3d"),
+    ("OpenCV solvePnP (iterative)", f"{PY} -m eo_reference.candidates.peers.opencv_pnp iterative", ["resection"], "cv2"),
+    ("OpenCV solvePnP (SQPnP)", f"{PY} -m eo_reference.candidates.peers.opencv_pnp sqpnp", ["resection"], "cv2"),
 ]
 
 

@@ -1,4 +1,10 @@
-"""``python -m derivations [--root DIR]``: regenerate every generated file under DIR (default: the repo).
+"""``python -m derivations [--check | --update] [--root DIR]``: the generated code, from nothing.
+
+``--update`` (the default) rewrites every generated folder under DIR (default: the checkout
+this file is in, or the current directory); ``--check`` writes nothing and prints a unified
+diff of every stale, missing or extra file, exiting 1 when there is one.  The derivations
+read only SymPy and the leaf modules eo_reference.printed / numbers / angles, so they run with
+``reference/_generated/`` deleted.
 
 Each derivation module offers ``all_facts()`` (claims proved symbolically, checked before
 anything is written), ``functions(backend)`` (function sources for the mpmath and numpy
@@ -9,7 +15,10 @@ backends), ``markdown()`` (the formulas in readable form) and optionally ``data(
 from __future__ import annotations
 
 import argparse
+import difflib
+import functools
 import pprint
+import sys
 from pathlib import Path
 
 from . import audit, collinearity, conventions, resection, small_angle, telescope
@@ -47,8 +56,9 @@ def _data_source(module) -> str:
     return "\n\n" + "\n\n".join(f"{k} = {pprint.pformat(v, width=110, sort_dicts=False)}\n" for k, v in module.data().items())
 
 
+@functools.cache
 def generated_files() -> dict[str, dict[str, str]]:
-    """folder (relative to the repository root) -> {file name -> text}."""
+    """folder (relative to the repository root) -> {file name -> text}; derived once per process."""
     ref: dict[str, str] = {"__init__.py": '"""Code written by derivations/; never edited by hand."""\n'}
     cand: dict[str, str] = {"__init__.py": '"""numpy twin of reference/_generated, written by derivations/."""\n'}
     out: dict[str, str] = {}
@@ -67,12 +77,52 @@ def generated_files() -> dict[str, dict[str, str]]:
     return {"reference/_generated": ref, "candidates/_generated": cand, "derivations/out": out}
 
 
+def _listing(folder: Path) -> dict[str, str]:
+    if not folder.is_dir():
+        return {}
+    return {str(p.relative_to(folder)): p.read_text(encoding="utf-8") for p in sorted(folder.rglob("*"))
+            if p.is_file() and "__pycache__" not in p.parts}
+
+
+def stale(root: Path, derived: dict[str, dict[str, str]] | None = None) -> list[str]:
+    """Unified diffs (checked-in → derived) of every generated file under ``root`` that differs.
+
+    ``derived`` defaults to :func:`generated_files` (the derivation, run now)."""
+    diffs = []
+    for folder, files in (derived or generated_files()).items():
+        have = _listing(root / folder)
+        for rel in sorted(set(files) | set(have)):
+            old, new = have.get(rel), files.get(rel)
+            if old != new:
+                diffs.append("".join(difflib.unified_diff(
+                    (old or "").splitlines(keepends=True), (new or "").splitlines(keepends=True),
+                    fromfile=f"a/{folder}/{rel}" if old is not None else "/dev/null",
+                    tofile=f"b/{folder}/{rel}" if new is not None else "/dev/null")))
+    return diffs
+
+
+def _default_root() -> Path:
+    here = Path(__file__).resolve().parent.parent
+    return here if (here / "derivations").is_dir() and (here / "reference").is_dir() else Path.cwd()
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m derivations", description=__doc__)
-    parser.add_argument("--root", type=Path, default=Path(__file__).resolve().parent.parent)
+    parser = argparse.ArgumentParser(prog="python -m derivations", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--check", action="store_true", help="print a unified diff of stale files; exit 1 if any")
+    mode.add_argument("--update", action="store_true", help="rewrite the generated folders (the default)")
+    parser.add_argument("--root", type=Path, default=None, help="the checkout (default: this one)")
     args = parser.parse_args(argv)
+    root = args.root or _default_root()
+    if args.check:
+        diffs = stale(root)
+        sys.stdout.write("".join(diffs))
+        if diffs:
+            print(f"{len(diffs)} generated file(s) stale; run `python -m derivations --update`", file=sys.stderr)
+        return 1 if diffs else 0
     for folder, files in generated_files().items():
-        write_folder(files, args.root / folder)
+        write_folder(files, root / folder)
     return 0
 
 

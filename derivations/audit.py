@@ -384,7 +384,7 @@ def _dms_text(degrees: sp.Rational, places: int) -> str:
     """Exact DMS text of a rational angle, with the seed's primes."""
     from fractions import Fraction
 
-    from reference.angles import format_dms
+    from eo_reference.angles import format_dms
     return format_dms(Fraction(int(degrees.p), int(degrees.q)), places).replace("'", "′").replace('"', "″")
 
 

@@ -7,6 +7,7 @@ and the freshness test can diff whole folders.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -74,7 +75,10 @@ def write_folder(files: dict[str, str], folder: Path) -> None:
     for rel, text in sorted(files.items()):
         path = folder / rel
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text, encoding="utf-8")
+        if not path.is_file() or path.read_text(encoding="utf-8") != text:
+            tmp = path.with_name(path.name + ".tmp")
+            tmp.write_text(text, encoding="utf-8")
+            os.replace(tmp, path)   # atomic: a reader sees the old file or the new, never half
     for path in sorted(folder.rglob("*")):
         if path.is_file() and str(path.relative_to(folder)) not in files and "__pycache__" not in path.parts:
             path.unlink()

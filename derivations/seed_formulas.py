@@ -119,25 +119,25 @@ PAPER_7 = Mz - theta
 PAPER_8 = nu - d_omega
 
 
-# The paper's printed figures are transcribed once, in reference/paper.py (the seed's text, decimal
+# The paper's printed figures are transcribed once, in reference/printed.py (the seed's text, decimal
 # commas and all); they are read here as exact rationals rather than typed a second time.
 def _q(fraction) -> sp.Rational:
     return sp.Rational(fraction.numerator, fraction.denominator)
 
 
 def _printed_number(text: str) -> sp.Rational:
-    from reference.numbers import parse_decimal
+    from eo_reference.numbers import parse_decimal
     return _q(parse_decimal(text))
 
 
 def _printed_dms(text: str) -> sp.Rational:
-    from reference.angles import parse_dms
+    from eo_reference.angles import parse_dms
     return _q(parse_dms(text))
 
 
 def _paper():
-    from reference import paper
-    return paper
+    from eo_reference import printed   # a leaf module: readable before reference/_generated exists
+    return printed
 
 
 TABLE_1 = tuple(tuple(_printed_number(c) for c in xyz) for _, xyz in _paper().TABLE_1)

@@ -1,7 +1,7 @@
 """eo-reference: the verified numeric reference for the exterior orientation of single images.
 
 The oracle: pure functions over mpmath numbers, no binary floats on the path from decimal
-input text to certified decimal output text (see DESIGN.md and reference.precision).
+input text to certified decimal output text (see DESIGN.md and eo_reference.precision).
 """
 
 __version__ = "0.1.0"

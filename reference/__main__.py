@@ -1,4 +1,4 @@
-"""``python -m reference`` is the ``eo-reference`` command."""
+"""``python -m eo_reference`` is the ``eo-reference`` command."""
 
 from .cli import main
 

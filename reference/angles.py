@@ -171,7 +171,7 @@ def normalise(rad: mpmath.mpf) -> mpmath.mpf:
 class AngleValue(dict):
     """An angle result: ``{"rad": mpf, "deg": mpf}``, both computed at the working precision.
 
-    The dict form lets :func:`reference.precision.certify` certify each representation.
+    The dict form lets :func:`eo_reference.precision.certify` certify each representation.
     """
 
 

@@ -1,15 +1,19 @@
 """The ``eo-reference`` command line (DESIGN.md "Command line").
 
-Every subcommand accepts ``--json`` (machine output, every number a decimal string) and
-``--digits N`` (working precision in significant decimal digits; results are certified by a
-second run at 2N).  A refusal prints ``error: <code>: <message>`` on stderr — or
-``{"error": {"code", "message"}}`` on stdout with ``--json`` — and exits with status 2.
+Every subcommand accepts ``--json`` (machine output, every number a decimal string); those
+that compute accept ``--digits N`` (significant decimal digits sought; certified by a second
+run at higher precision), and no command accepts an option it does not use.  A refusal prints
+``error: <code>: <message>`` on stderr — or ``{"error": {"code", "message"}}`` on stdout with
+``--json`` — and exits with status 2; a defect of eo-reference itself is ``internal``, status 3
+(``EO_DEBUG=1`` adds its traceback on stderr).  A closed output pipe (``| head``) ends quietly.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import traceback
 from pathlib import Path
 from typing import Sequence
 
@@ -26,10 +30,12 @@ class _Parser(argparse.ArgumentParser):
         raise EOError("usage", message)
 
 
-def _common(p: argparse.ArgumentParser) -> None:
+def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
+    """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
-    p.add_argument("--digits", type=int, default=DEFAULT_DIGITS,
-                   help=f"working precision, significant decimal digits (default {DEFAULT_DIGITS}); certified at twice this")
+    if digits:
+        p.add_argument("--digits", type=int, default=DEFAULT_DIGITS,
+                       help=f"significant decimal digits sought (default {DEFAULT_DIGITS}); certified by a second, higher precision")
 
 
 _SEP = "\x1f"
@@ -72,11 +78,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="the whole chain for your own case")
     p.add_argument("kind", choices=["tacheometer"])
-    p.add_argument("--input", required=True, type=Path, help="case file (DESIGN.md format)")
+    p.add_argument("--input", required=True, type=Path, help="case file (format: DESIGN.md, Case files)")
     _common(p)
 
     p = sub.add_parser("resect", help="single-image space resection (lecture Q7–Q9)")
-    p.add_argument("--input", required=True, type=Path, help="resection case file (DESIGN.md format)")
+    p.add_argument("--input", required=True, type=Path, help="resection case file (format: DESIGN.md, Case files)")
     p.add_argument("--method", choices=["gauss-newton", "separate"], default="gauss-newton")
     _common(p)
 
@@ -95,7 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
 
     p = sub.add_parser("audit", help="every formula printed in the seeds, held against the derivation")
-    _common(p)
+    _common(p, digits=False)
 
     p = sub.add_parser("golden", help="write or re-check the golden files")
     p.add_argument("action", choices=["generate", "verify"])
@@ -105,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="worker processes")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
     p.add_argument("--no-progress", action="store_true")
-    _common(p)
+    _common(p, digits=False)
 
     p = sub.add_parser("conform", help="judge an implementation against the golden data")
     p.add_argument("--family", required=True)
@@ -116,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=float, default=600, help="seconds for the whole candidate run")
     p.add_argument("--report", type=Path, help="also write the summary as JSON here")
     p.add_argument("--dir", type=Path, default=None, help="golden folder")
-    _common(p)
+    _common(p, digits=False)
 
     p = sub.add_parser("report", help="rewrite REPORT.md from live computation")
     p.add_argument("--output", type=Path, default=Path("REPORT.md"))
@@ -212,7 +218,9 @@ def _resection_text(d: dict) -> str:
     sigma0 = _brief(d["sigma0"]) if d["sigma0"] is not None else "undefined (no redundancy)"
     lines.append(f"sigma0 = {sigma0} (redundancy {d['redundancy']}); scaled condition number {_brief(d['condition_number'])}")
     if d.get("std"):
-        lines.append("std: " + ", ".join(f"{k} {_brief(v, 3)}" for k, v in d["std"].items()))
+        lines.append("std: " + ", ".join(
+            f"{k} {_brief(v['value'], 3)} {v['unit']}" + (f" ({_brief(v['arcsec'], 3)}″)" if "arcsec" in v else "")
+            for k, v in d["std"].items()))
     lines.append("residuals (vx, vy): " + "; ".join(f"{k}: {_brief(v['vx'], 3)}, {_brief(v['vy'], 3)}" for k, v in d["residuals"].items()))
     if d.get("difference_from_gauss_newton"):
         g = d["difference_from_gauss_newton"]
@@ -268,6 +276,8 @@ def _conventions(args) -> tuple[object, str]:
     from . import rotation
 
     if args.action == "list":
+        if "--digits" in sys.argv[1:] or args.input is not None:
+            raise EOError("usage", "conventions list takes no --digits or --input (they belong to identify)")
         data = [{"name": n, **{k: v for k, v in c.items() if k not in ("extraction", "matrix_function")}}
                 for n, c in rotation.REGISTRY.items()]
         text = "\n".join(f"{d['name']:22s} {', '.join(d['angles']):20s} {d['maps']:16s} {d['description']}" for d in data)
@@ -327,8 +337,10 @@ def _golden(args) -> tuple[object, str]:
     except verify.VerifyError as exc:
         raise EOError("golden-altered", str(exc)) from None
     total = sum(counts.values())
-    return {"verified": counts, "cases": str(total)}, "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + \
-        f"\n{total} cases verified"
+    notes = verify.toolchain_differences(args.dir)
+    text = "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + f"\n{total} cases verified"
+    text += "".join(f"\nnote: {n} (values re-verify; regenerated bytes may differ)" for n in notes)
+    return {"verified": counts, "cases": str(total), "toolchain_differences": notes}, text
 
 
 class _Exit(Exception):
@@ -348,7 +360,8 @@ def _conform(args) -> tuple[object, str]:
     else:
         text = conform.summary_text(summary)
     if args.report:
-        args.report.write_text(dumps(summary) + "\n", encoding="utf-8")
+        from .output import write_atomic
+        write_atomic(args.report, dumps(summary) + "\n", inputs=[args.outputs])
     status = 0 if summary["failed"] == 0 and summary["cases"] > 0 else 1
     raise _Exit(status, summary, text)
 
@@ -361,14 +374,35 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
     try:
+        return _run(argv, want_json)
+    except BrokenPipeError:   # the reader went away (`| head`): end quietly, as Unix tools do
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except OSError:
+            pass
+        return 141
+
+
+def _run(argv: list[str], want_json: bool) -> int:
+    try:
         args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
-        print(dumps(done.data) if args.json else done.text)
+        _emit(dumps(done.data) if args.json else done.text)
         return done.status
     except EOError as exc:
         return _refuse(exc.code, exc.message, want_json, 2)
+    except BrokenPipeError:
+        raise
     except Exception as exc:  # a bug, not bad input: still one line, and a distinct status
-        return _refuse("internal", f"{type(exc).__name__}: {exc} (please report this case)", want_json, 3)
-    print(dumps(data) if args.json else text)
+        if os.environ.get("EO_DEBUG") == "1":
+            traceback.print_exc()
+        return _refuse("internal", f"{type(exc).__name__}: {exc} (please report this case; EO_DEBUG=1 shows where)",
+                       want_json, 3)
+    _emit(dumps(data) if args.json else text)
     return 0
+
+
+def _emit(text: str) -> None:
+    sys.stdout.write(text + "\n")
+    sys.stdout.flush()   # a closed pipe shows here, inside main's BrokenPipeError handler

@@ -37,6 +37,8 @@ def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]
     folder = folder or golden_dir()
     if family not in UNITS:
         raise EOError("usage", f"unknown family {family!r}; families: {', '.join(UNITS)}")
+    if not (folder / "MANIFEST.json").is_file():
+        raise EOError("golden-missing", f"{folder / 'MANIFEST.json'} does not exist: no golden data there")
     try:
         manifest = json.loads((folder / "MANIFEST.json").read_text(encoding="utf-8"))
         info = manifest["files"][family]
@@ -110,48 +112,11 @@ def judge(family: str, cases: list[dict], output_text: str) -> dict:
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
         raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
-    units = UNITS[family]
     fields: dict[str, dict] = {}
     failures = []
     passed = 0
     for cid, case in by_id.items():
-        ans = answers[cid]
-        problems = []
-        if case["expected_error"] is not None:
-            if "error" not in ans:
-                problems.append(("(error)", f"expected error {case['expected_error']}, got a value"))
-            elif ans["error"] != case["expected_error"]:
-                problems.append(("(error)", f"expected error {case['expected_error']}, got {ans['error']}"))
-        elif "error" in ans:
-            problems.append(("(error)", f"expected a value, got error {ans['error']}"))
-        else:
-            outputs = ans["outputs"]
-            for field, expected in case["expected"].items():
-                if field not in outputs:
-                    problems.append((field, "missing"))
-                    continue
-                got = outputs[field]
-                if units[field] == "text":
-                    if got != expected:
-                        problems.append((field, f"{got!r} ≠ {expected!r}"))
-                    continue
-                try:
-                    g = _value(got)
-                except (ValueError, EOError, ZeroDivisionError):
-                    problems.append((field, f"not a number: {got!r}"))
-                    continue
-                e = parse_decimal(expected)
-                err = distance(units[field], g, e)
-                tol = parse_decimal(case["tolerance"][field]["abs"])
-                stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
-                                                 "worst_ulps": Fraction(0), "worst_case": None})
-                stat["cases"] += 1
-                if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
-                    stat["worst_error"], stat["worst_case"] = err, cid
-                    stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
-                if err > tol:
-                    stat["failed"] += 1
-                    problems.append((field, f"error {_sci(err)} {units[field]} > tolerance {_sci(tol)}"))
+        problems = case_problems(case, answers[cid], fields)
         if problems:
             failures.append({"id": cid, "problems": [{"field": f, "message": m} for f, m in problems]})
         else:
@@ -162,6 +127,55 @@ def judge(family: str, cases: list[dict], output_text: str) -> dict:
                    for k, v in fields.items()},
         "failures": failures,
     }
+
+
+def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tuple[str, str]]:
+    """What is wrong with one answer (``{"outputs": …}`` or ``{"error": …}``) to one golden case.
+
+    Each problem is (field, message); a numeric message names the expected value, the value
+    got, the error in the field's unit and the tolerance.  ``fields``, when given, collects the
+    per-field statistics of :func:`judge` (cases, failures, the worst error and its case).
+    """
+    units = UNITS[case["family"]]
+    problems = []
+    if case["expected_error"] is not None:
+        if "error" not in ans:
+            problems.append(("(error)", f"expected error {case['expected_error']}, got a value"))
+        elif ans["error"] != case["expected_error"]:
+            problems.append(("(error)", f"expected error {case['expected_error']}, got {ans['error']}"))
+        return problems
+    if "error" in ans:
+        return [("(error)", f"expected a value, got error {ans['error']}")]
+    outputs = ans["outputs"]
+    for field, expected in case["expected"].items():
+        if field not in outputs:
+            problems.append((field, "missing"))
+            continue
+        got = outputs[field]
+        if units[field] == "text":
+            if got != expected:
+                problems.append((field, f"got {got!r}, expected {expected!r}"))
+            continue
+        try:
+            g = _value(got)
+        except (ValueError, EOError, ZeroDivisionError):
+            problems.append((field, f"not a number: {got!r}"))
+            continue
+        e = parse_decimal(expected)
+        err = distance(units[field], g, e)
+        tol = parse_decimal(case["tolerance"][field]["abs"])
+        if fields is not None:
+            stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
+                                             "worst_ulps": Fraction(0), "worst_case": None})
+            stat["cases"] += 1
+            if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
+                stat["worst_error"], stat["worst_case"] = err, case["id"]
+                stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
+            stat["failed"] += err > tol
+        if err > tol:
+            problems.append((field, f"got {got}, expected {expected}: error {_sci(err)} {units[field]} "
+                                    f"> tolerance {case['tolerance'][field]['abs']}"))
+    return problems
 
 
 def _sci(q: Fraction) -> str:

@@ -23,8 +23,12 @@ CODES = {
     "degenerate-geometry": "control points that determine no pose: coincident, collinear, or behind the camera",
     "not-converged": "an iteration did not converge within its cap",
     "golden-altered": "a golden file, case or digit differs from its manifest, schema or the oracle",
+    "golden-missing": "a golden file or the manifest is not where it should be (not installed, deleted, moved)",
+    "example-missing": "a shipped worked example is not installed",
+    "report-needs-checkout": "REPORT.md is rewritten only in a source checkout, from its benchmark results",
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
+    "output-path": "an output path cannot be written: missing folder, a folder, or one of the command's inputs",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",
 }
 

@@ -1,6 +1,6 @@
 """Machine output: certified results as JSON-ready data (every number a decimal string).
 
-Conventions: a :class:`~reference.precision.Certified` becomes its certified decimal text;
+Conventions: a :class:`~eo_reference.precision.Certified` becomes its certified decimal text;
 an angle becomes ``{"deg", "rad", "dms"}``; lengths stay in the input's unit.
 """
 
@@ -48,3 +48,35 @@ def short_dms(deg_text: str, places: int = 4) -> str:
     from .numbers import parse_decimal
 
     return format_dms(parse_decimal(deg_text), places)
+
+
+def write_atomic(path, text: str, inputs=()) -> None:
+    """Write ``text`` to ``path`` atomically (a temporary file beside it, then a rename).
+
+    Refused with ``output-path`` when the folder is missing, the path is a folder, or the path is
+    one of ``inputs`` (a command never writes over what it reads).
+    """
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from .errors import EOError
+
+    path = Path(path)
+    if path.is_dir():
+        raise EOError("output-path", f"{path} is a folder")
+    if not path.parent.resolve().is_dir():
+        raise EOError("output-path", f"the folder of {path} does not exist")
+    target = path.resolve()
+    for other in inputs:
+        if other is not None and Path(other).resolve() == target:
+            raise EOError("output-path", f"{path} is also an input of this command: it is not overwritten")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

@@ -32,34 +32,11 @@ from .angles import ExactAngle, angle_value, direction_from_increments, format_d
 from .numbers import parse_decimal
 from .precision import DEFAULT_DIGITS, Certified, certify, decimal_text, fraction_of, fraction_text, to_mpf
 
-# --- the seed's figures, as printed -------------------------------------------------------
-TABLE_1 = (
-    ("100", ("-19,550", "-23,724", "5,862")),
-    ("104", ("-13,637", "-24,870", "4,369")),
-    ("105", ("-10,701", "-25,447", "4,347")),
-    ("201", ("-4,827", "-26,576", "7,349")),
-    ("205", ("-20,200", "-23,587", "2,257")),
+# --- the seed's figures, as printed: eo_reference.printed -------------------------------------
+from .printed import (  # noqa: E402  (re-exported: paper.TABLE_1 … paper.T7)
+    T2, T5, T6, T7, TABLE_1, TABLE_1_S, TABLE_2, TABLE_3, TABLE_4, TABLE_4_CHECK, TABLE_5, TABLE_6, TABLE_7,
+    ROUGHNESS_CLAIM, ZENITH_PLACE,
 )
-TABLE_1_S = ("-0,0027", "-0,0381", "0,0739")
-TABLE_2 = (("A", "0,1906342"), ("B", "0,9816610"), ("C", "0,0005888"), ("D", "27,00991"))
-ROUGHNESS_CLAIM = "0,005"  # "discrepancies not exceeding 5 mm", metres
-TABLE_3 = ("0,060772", "0,015872", "0,054600")
-TABLE_4 = ("-5,14452", "-26,51549", "0,05806")
-TABLE_4_CHECK = "3,02254e-7"  # printed 3,02254·10⁻⁷
-TABLE_5 = (("d_alpha", "0°21'38\",2"), ("d_omega", "0°07'38\",6"), ("d_kappa", "0°13'59\",7"))
-TABLE_6 = (("gamma", "241°20'44\",7"), ("theta", "73°13'49\",6"))
-TABLE_7 = (
-    ("dY", "-26,47739"), ("dX", "-5,141788"), ("rhumb", "79°00'36.748\""), ("quarter", "III"),
-    ("gamma_Y", "259°00'36.748\""), ("X_S", "-0,002732"), ("Y_S", "-0,038100"), ("Z_S", "0,073941"),
-    ("gamma_YV", "342°20'07,961\""), ("alpha", "342°41'46\",16"), ("nu", "16°46'10\",4"),
-    ("omega", "16°38'31\",8"), ("kappa", "0°13'59\",7"),
-)
-ZENITH_PLACE = "90°"  # not printed; see the module docstring
-
-T2 = dict(TABLE_2)
-T5 = dict(TABLE_5)
-T6 = dict(TABLE_6)
-T7 = dict(TABLE_7)
 
 
 def _deg(text: str) -> ExactAngle:

@@ -16,7 +16,7 @@ Conventions
   tenth of the last published unit, and never to more than ``p`` significant digits.
   A value must keep at least :data:`MIN_CERTIFIED_DIGITS` significant digits, or, when it is
   near zero, its last place must be at most :data:`ABSOLUTE_FLOOR` in the field's own unit
-  (metres, radians or degrees); otherwise :class:`~reference.errors.EOError`
+  (metres, radians or degrees); otherwise :class:`~eo_reference.errors.EOError`
   ``uncertified`` is raised naming the field.
 """
 

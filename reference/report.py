@@ -11,9 +11,11 @@ from pathlib import Path
 from mpmath import mp
 
 from . import __version__, examples, paper, plane
-from .output import brief, render, short_dms
+from .output import brief, render, short_dms, write_atomic
 
 from .angles import parse_dms
+from .errors import EOError
+from .resources import checkout_root
 from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
 
 
@@ -275,14 +277,22 @@ def golden_section() -> str:
     ])
 
 
+def _checkout() -> Path:
+    """REPORT.md is a maintainer's file: it is written in the checkout, from its benchmark results."""
+    root = checkout_root()
+    if root is None:
+        raise EOError("report-needs-checkout", "`eo-reference report` rewrites REPORT.md of a source checkout; "
+                      "this eo_reference is installed without one")
+    return root
+
+
 def conformance_section() -> str:
     import json
 
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "conformance.json"
-    try:
-        results = json.loads(path.read_text(encoding="utf-8"))
-    except OSError:
-        return "## 6. Conformance of candidates\n\nNot run yet (`make conformance`).\n"
+    path = _checkout() / "benchmarks" / "conformance.json"
+    if not path.is_file():
+        raise EOError("report-needs-checkout", f"{path} is missing; run `make conformance` first")
+    results = json.loads(path.read_text(encoding="utf-8"))
     rows = []
     for r in results:
         if "skipped" in r:
@@ -378,5 +388,5 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
 
 def write_report(path: Path, digits: int = DEFAULT_DIGITS) -> str:
     text = build_report(digits)
-    Path(path).write_text(text, encoding="utf-8")
+    write_atomic(path, text)
     return text

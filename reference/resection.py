@@ -6,7 +6,7 @@ Conventions
   convention in radians, and optionally f, x0, y0 (image units).  Observations: image
   coordinates (x, y) of control points with known object coordinates, each with a weight
   (default 1; the same weight for x and y).  Collinearity, its Jacobian and the P3P quartic
-  come from reference._generated (SymPy); the rotation of a pose is R = object ← camera.
+  come from eo_reference._generated (SymPy); the rotation of a pose is R = object ← camera.
 * Gauss–Newton: each step solves the weighted normal equations N·δ = Jᵀ·P·v (v = observed −
   computed); iteration stops when max|δ| ≤ 10^(8 − digits)·(1 + max|p|), the threshold set by
   the working precision, or after :data:`MAX_ITERATIONS` (``not-converged``).  At the end:
@@ -340,6 +340,7 @@ def _statistics(prob: _Problem, p) -> dict:
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
     std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
+    std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
     corr = {a: {b: Q[i, j] / mpmath.sqrt(Q[i, i] * Q[j, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
     d = [1 / mpmath.sqrt(N[i, i]) for i in range(prob.u)]
     scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
@@ -347,7 +348,7 @@ def _statistics(prob: _Problem, p) -> dict:
     cond = max(ev) / min(ev)
     res = prob.residuals(p)
     return {
-        "sigma0": sigma0, "redundancy": str(r), "std": std, "correlations": corr, "condition_number": cond,
+        "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
     }
 
@@ -484,11 +485,20 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
                          f"scaled condition number {mpmath.nstr(cond.value, 3)}; the fewest certified significant digits "
                          f"of a published value: {fewest} (points near the critical cylinder, or too little spread)"})
     out = render(result)
+    arcsec = out.pop("std_arcsec", None) or {}
+    if out.get("std"):
+        out["std"] = {k: {"value": v, "unit": STD_UNITS.get(k, "rad"), **({"arcsec": arcsec[k]} if k in arcsec else {})}
+                      for k, v in out["std"].items()}
     out["warnings"] = warnings
     return out
 
 
-def _fewest_digits(obj, skip=("residuals", "sigma0", "std", "difference_from_gauss_newton", "correlations")) -> int:
+#: the unit of each unknown's standard deviation (angles are solved in radians)
+STD_UNITS = {"X_S": "object length unit", "Y_S": "object length unit", "Z_S": "object length unit",
+             "f": "image length unit", "x0": "image length unit", "y0": "image length unit"}
+
+
+def _fewest_digits(obj, skip=("residuals", "sigma0", "std", "std_arcsec", "difference_from_gauss_newton", "correlations")) -> int:
     from .precision import ABSOLUTE_FLOOR_EXPONENT, Certified
 
     if isinstance(obj, Certified):

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, strategies as st
 from mpmath import mp
 
-from reference.angles import direction_from_increments, format_dms, normalise, parse_angle, parse_dms
-from reference.errors import EOError
-from reference.precision import working_precision
+from eo_reference.angles import direction_from_increments, format_dms, normalise, parse_angle, parse_dms
+from eo_reference.errors import EOError
+from eo_reference.precision import working_precision
 
 F = Fraction
 
@@ -125,7 +125,7 @@ def test_direction_is_equivariant_under_rotation_of_the_frame(x, y, milli_deg):
 
 def test_floor_log10_is_exact_next_to_a_power_of_ten():
     """Regression: abs() in mpmath rounds to the working precision, which once made 1 − 5e-23 count as 1."""
-    from reference.precision import _floor_log10
+    from eo_reference.precision import _floor_log10
     with working_precision(80):
         x = 1 - mpmath.mpf("5.3e-23")
         y = mpmath.mpf(10) ** 5

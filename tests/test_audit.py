@@ -8,10 +8,10 @@ import mpmath
 import pytest
 from mpmath import mp
 
-from reference import rotation
-from reference.audit import AUDIT, VERDICTS
-from reference._generated import collinearity as C
-from reference.precision import working_precision
+from eo_reference import rotation
+from eo_reference.audit import AUDIT, VERDICTS
+from eo_reference._generated import collinearity as C
+from eo_reference.precision import working_precision
 
 from .conftest import run_cli
 

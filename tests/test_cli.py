@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from reference import paper
-from reference.errors import CODES
+from eo_reference import paper
+from eo_reference.errors import CODES
 
 from .conftest import ROOT, run_cli
 

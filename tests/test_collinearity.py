@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, strategies as st
 from mpmath import mp
 
-from reference._generated import collinearity as C
-from reference import rotation
-from reference.precision import working_precision
+from eo_reference._generated import collinearity as C
+from eo_reference import rotation
+from eo_reference.precision import working_precision
 
 CAMERAS = C.CAMERA_CONVENTIONS
 

@@ -7,10 +7,10 @@ from fractions import Fraction
 import pytest
 from hypothesis import given, strategies as st
 
-from reference import enclosure, paper, rotation, tacheometer
-from reference.angles import ExactAngle
-from reference.output import render
-from reference.precision import certify, to_mpf
+from eo_reference import enclosure, paper, rotation, tacheometer
+from eo_reference.angles import ExactAngle
+from eo_reference.output import render
+from eo_reference.precision import certify, to_mpf
 
 angles = st.lists(st.integers(-180_000_000, 180_000_000), min_size=3, max_size=3)
 
@@ -39,7 +39,7 @@ def test_camera_centre_of_image_357_lies_in_its_enclosure():
 @given(st.integers(-5000, 5000), st.integers(-5000, 5000), st.integers(-180000, 180000),
        st.integers(-600, 600), st.integers(-600, 600))
 def test_published_image_coordinates_lie_in_their_enclosure(a, b, k, dx, dy):
-    from reference._generated import collinearity as C
+    from eo_reference._generated import collinearity as C
     ang = [ExactAngle(Fraction(v, 1000)) for v in (a, b, k)]
     pos, f, x0, y0 = [Fraction(10), Fraction(-20), Fraction(1500)], Fraction("153.24"), Fraction(1, 100), Fraction(-2, 100)
     P = [Fraction(10 + dx), Fraction(-20 + dy), Fraction(35)]

@@ -8,8 +8,8 @@ from fractions import Fraction
 
 import pytest
 
-from reference import paper, tacheometer
-from reference.precision import certify, to_mpf, working_precision
+from eo_reference import paper, tacheometer
+from eo_reference.precision import certify, to_mpf, working_precision
 
 from .conftest import ROOT
 

@@ -8,10 +8,10 @@ import mpmath
 import pytest
 from mpmath import mp
 
-from reference import paper, tacheometer
-from reference.angles import normalise, parse_dms
-from reference.numbers import parse_decimal
-from reference.precision import certify, fraction_of, to_mpf, working_precision
+from eo_reference import paper, tacheometer
+from eo_reference.angles import normalise, parse_dms
+from eo_reference.numbers import parse_decimal
+from eo_reference.precision import certify, fraction_of, to_mpf, working_precision
 
 #: The two printed statements the paper's own figures do not support (see REPORT.md).
 DIFFERS = {"paper text after Table 2", "paper Table 7 γ_(Y−V)"}
@@ -60,7 +60,7 @@ def test_roughness_claim_fails_at_point_105(result):
 def test_only_orthogonal_fit_reproduces_table_2(result):
     fits = result["replay"]["fits"]
     printed = {k: parse_decimal(v) for k, v in paper.TABLE_2}
-    from reference.precision import decimal_text
+    from eo_reference.precision import decimal_text
     reproducing = [m for m, f in fits.items()
                    if all(parse_decimal(decimal_text(f[k].value, -7 if k != "D" else -5)) == printed[k] for k in "ABCD")]
     assert reproducing == ["orthogonal"]
@@ -164,7 +164,7 @@ def test_results_agree_across_precisions_30_50_100():
 def test_rigid_model_equals_additive_for_a_horizontal_sight():
     """At ν = 0 the rigid camera's yaw-pitch-roll read-off is exactly Δα, −Δω, Δκ added to the readings."""
     import dataclasses
-    from reference.angles import ExactAngle
+    from eo_reference.angles import ExactAngle
     case = dataclasses.replace(paper.case_357(), zenith_distance=ExactAngle(Fraction(90)))
     a = certify(lambda: tacheometer.solve(case), 40)
     r = certify(lambda: tacheometer.solve(dataclasses.replace(case, model="rigid")), 40)

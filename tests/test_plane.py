@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, strategies as st
 from mpmath import mp
 
-from reference import plane
-from reference.errors import EOError
-from reference.precision import working_precision
+from eo_reference import plane
+from eo_reference.errors import EOError
+from eo_reference.precision import working_precision
 
 coord = st.integers(-50_000, 50_000).map(lambda k: mpmath.mpf(k) / 1000)
 

@@ -1,6 +1,6 @@
 """REPORT.md is generated: the checked-in file must equal what `eo-reference report` writes now."""
 
-from reference.report import build_report
+from eo_reference.report import build_report
 
 from .conftest import ROOT
 

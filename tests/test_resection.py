@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from mpmath import mp
 
-from reference import resection, rotation
-from reference._generated import collinearity as C
-from reference.errors import EOError
-from reference.precision import fraction_of, working_precision
+from eo_reference import resection, rotation
+from eo_reference._generated import collinearity as C
+from eo_reference.errors import EOError
+from eo_reference.precision import fraction_of, working_precision
 
 from .conftest import ROOT, run_cli
 
@@ -118,7 +118,7 @@ def test_sigma0_is_consistent_with_the_noise_drawn(scene, seed):
 def test_sigma0_uses_the_redundancy_2n_minus_u():
     """σ0² · (2n − u) equals the weighted sum of squared residuals (not divided by 2n, nor by n − u)."""
     data = json.loads((ROOT / "examples/resection-aerial.json").read_text(encoding="utf-8"))
-    from reference import casefile
+    from eo_reference import casefile
     case = casefile.resection_case(data)
     with working_precision(50):
         out = resection.solve(case)
@@ -179,7 +179,7 @@ def test_separate_determination_agrees_with_gauss_newton_on_error_free_data(scen
 def test_three_points_give_every_solution_flagged_ambiguous():
     data = json.loads((ROOT / "examples/resection-aerial.json").read_text(encoding="utf-8"))
     data["points"] = data["points"][:3]
-    from reference import casefile
+    from eo_reference import casefile
     out = resection.resect_certified(casefile.resection_case(data), digits=40)
     assert out["ambiguous"] is True and len(out["solutions"]) >= 2
     xs = [Fraction(s["position"]["X"]) for s in out["solutions"]]
@@ -213,7 +213,7 @@ def _base():
 
 
 def test_example_file_is_what_reference_examples_makes():
-    from reference import examples
+    from eo_reference import examples
     assert _base() == examples.aerial_case()
 
 
@@ -248,7 +248,7 @@ def test_error_codes(tmp_path):
 
 def test_not_converged_reports_the_history(monkeypatch):
     monkeypatch.setattr(resection, "MAX_ITERATIONS", 1)
-    from reference import casefile
+    from eo_reference import casefile
     case = casefile.resection_case(_base())
     case = resection.ResectionCase(case.convention, case.f, case.x0, case.y0, case.points,
                                    initial_position=(Fraction(900), Fraction(2100), Fraction(1300)),

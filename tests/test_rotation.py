@@ -9,9 +9,9 @@ import pytest
 from hypothesis import assume, given, strategies as st
 from mpmath import mp
 
-from reference import rotation
-from reference.errors import EOError
-from reference.precision import working_precision
+from eo_reference import rotation
+from eo_reference.errors import EOError
+from eo_reference.precision import working_precision
 
 from .conftest import run_cli
 
@@ -116,8 +116,8 @@ def test_gimbal_lock_is_reported_with_the_determined_combination(name, pole):
         assert _wrap_diff(sol.solutions[0][0], a + sign * c) < mpmath.mpf(10) ** -40
 
 
-def test_transforms3d_agrees_where_installed():
-    t3d = pytest.importorskip("transforms3d.euler")
+def test_transforms3d_agrees_on_every_euler_sequence():
+    import transforms3d.euler as t3d   # a test dependency (the test extra): this cross-check never skips
     import numpy as np
     with working_precision(30):
         for name in rotation.REGISTRY:

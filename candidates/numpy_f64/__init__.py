@@ -1,1 +1,1 @@
-"""numpy float64 candidate for every golden family (``python -m candidates.numpy_f64``)."""
+"""numpy float64 candidate for every golden family (``python -m eo_reference.candidates.numpy_f64``)."""

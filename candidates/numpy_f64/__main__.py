@@ -1,6 +1,6 @@
-"""``python -m candidates.numpy_f64``: the numpy float64 candidate speaking the conformance protocol."""
+"""``python -m eo_reference.candidates.numpy_f64``: the numpy float64 candidate speaking the conformance protocol."""
 
-from candidates.protocol import serve
+from ..protocol import serve
 
 from .families import FAMILIES
 

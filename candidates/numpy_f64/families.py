@@ -14,11 +14,11 @@ from itertools import combinations
 
 import numpy as np
 
-from candidates._generated import collinearity as COL
-from candidates._generated import resection as RES
-from candidates._generated import rotation as ROT
-from candidates._generated import telescope as TEL
-from candidates.protocol import Refusal
+from .._generated import collinearity as COL
+from .._generated import resection as RES
+from .._generated import rotation as ROT
+from .._generated import telescope as TEL
+from ..protocol import Refusal
 
 REG = ROT.REGISTRY
 

@@ -1,4 +1,4 @@
-"""``python -m candidates.peers.opencv_pnp [iterative|sqpnp]``: OpenCV solvePnP on the resection family.
+"""``python -m eo_reference.candidates.peers.opencv_pnp [iterative|sqpnp]``: OpenCV solvePnP on the resection family.
 
 Frame conversion, spelled out.  OpenCV's camera has x right, y down, z along the optical axis
 (points in front have z > 0) and projects u = f·X_c/Z_c, v = f·Y_c/Z_c; its pose maps object to
@@ -15,9 +15,9 @@ import sys
 
 import numpy as np
 
-from candidates._generated import collinearity as COL
-from candidates.numpy_f64.families import REG, angles_of
-from candidates.protocol import Refusal, serve
+from .._generated import collinearity as COL
+from ..numpy_f64.families import REG, angles_of
+from ..protocol import Refusal, serve
 
 F = {"lecture-first-system": np.diag([1.0, -1.0, -1.0]), "wolf-opk": np.diag([1.0, -1.0, -1.0]),
      "photo-theodolite": np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])}

@@ -6,8 +6,8 @@ import warnings
 
 import numpy as np
 
-from candidates._generated.rotation import REGISTRY
-from candidates.protocol import Refusal
+from .._generated.rotation import REGISTRY
+from ..protocol import Refusal
 
 from .rotation_map import as_euler, scipy_seq
 

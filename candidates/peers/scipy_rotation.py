@@ -1,6 +1,6 @@
-"""``python -m candidates.peers.scipy_rotation``: scipy.spatial.transform.Rotation on the rotation family."""
+"""``python -m eo_reference.candidates.peers.scipy_rotation``: scipy.spatial.transform.Rotation on the rotation family."""
 
-from candidates.protocol import serve
+from ..protocol import serve
 
 from .rotation_adapters import SCIPY
 

@@ -1,6 +1,6 @@
-"""``python -m candidates.peers.transforms3d_rotation``: transforms3d.euler on the rotation family."""
+"""``python -m eo_reference.candidates.peers.transforms3d_rotation``: transforms3d.euler on the rotation family."""
 
-from candidates.protocol import serve
+from ..protocol import serve
 
 from .rotation_adapters import TRANSFORMS3D
 

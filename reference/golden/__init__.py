@@ -11,7 +11,7 @@ Conventions
 
 For Python implementers::
 
-    from reference.golden import parametrize
+    from eo_reference.golden import parametrize   # or the pytest plugin: @pytest.mark.eo_golden(family)
 
     @parametrize("rotation", tier="ci")
     def test_my_rotation(case):
@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from pathlib import Path
 from typing import Iterator
 
@@ -31,10 +30,7 @@ SCHEMA_VERSION = "1.0.0"
 DATA_VERSION = "1.0.0"
 
 
-def golden_dir() -> Path:
-    """The golden folder: $EO_GOLDEN_DIR, else ``golden/`` of the source tree."""
-    env = os.environ.get("EO_GOLDEN_DIR")
-    return Path(env) if env else Path(__file__).resolve().parents[2] / "golden"
+from ..resources import golden_dir  # noqa: E402,F401  (re-exported: eo_reference.golden.golden_dir)
 
 
 def canonical(obj) -> str:
@@ -52,6 +48,9 @@ def in_tier(case_tier: str, tier: str) -> bool:
 def cases(family: str, tier: str = "ci", folder: Path | None = None) -> Iterator[dict]:
     """The golden cases of ``family`` up to ``tier`` (read exactly: numbers stay decimal strings)."""
     path = (folder or golden_dir()) / f"{family}.jsonl"
+    if not path.is_file():
+        from ..errors import EOError
+        raise EOError("golden-missing", f"{path} does not exist: no golden cases of {family!r} there")
     with path.open(encoding="utf-8") as fh:
         for line in fh:
             case = json.loads(line)

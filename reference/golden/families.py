@@ -8,7 +8,7 @@ Conventions
 * Units (:data:`UNITS`): ``deg`` degrees; ``angle`` degrees compared on the circle (mod 360);
   ``m`` object length unit (metres for the paper); ``image`` image length unit (mm); ``1``
   dimensionless; ``mixed`` a Jacobian entry (image unit per unit of the parameter); ``text``.
-* A refusal of the oracle (an :class:`~reference.errors.EOError`) is the case's expected error.
+* A refusal of the oracle (an :class:`~eo_reference.errors.EOError`) is the case's expected error.
 """
 
 from __future__ import annotations

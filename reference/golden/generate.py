@@ -2,7 +2,7 @@
 
 Conventions
 -----------
-* Cases are drawn by the Hypothesis strategies of reference.golden.strategies, derandomised
+* Cases are drawn by the Hypothesis strategies of eo_reference.golden.strategies, derandomised
   (the same cases for the same Hypothesis, Python and strategy code; the versions are recorded
   in the manifest), plus the named categories; duplicates (same id) are dropped.
 * Expected values are certified (reference.precision.certify at 50 digits: computed at 60 and

@@ -348,17 +348,13 @@ def _resection_inputs(name, pos, ang, cam, pts):
 
 
 def named_resection():
-    import json
-    from pathlib import Path
-    example = json.loads((Path(__file__).resolve().parents[2] / "examples" / "resection-aerial.json").read_text(encoding="utf-8")) \
-        if (Path(__file__).resolve().parents[2] / "examples" / "resection-aerial.json").exists() else None
-    out = []
-    if example:
-        out.append((example, ["seed-example", "lecture"]))
-        out.append((dict(example, points=example["points"][:2]), ["expected-error"]))
-        coll = dict(example, points=[dict(p, object=[str(100 * i), str(100 * i), "0"]) for i, p in enumerate(example["points"])])
-        out.append((coll, ["expected-error"]))
-    return out
+    from ..resources import read_example
+
+    example = read_example("resection-aerial.json")   # a missing example is an error, not 0 cases
+    coll = dict(example, points=[dict(p, object=[str(100 * i), str(100 * i), "0"]) for i, p in enumerate(example["points"])])
+    return [(example, ["seed-example", "lecture"]),
+            (dict(example, points=example["points"][:2]), ["expected-error"]),
+            (coll, ["expected-error"])]
 
 
 STRATEGIES = {
