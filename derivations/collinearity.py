@@ -19,6 +19,8 @@ Conventions
 
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from .conventions import REGISTRY, object_from_camera, py_name, t1, t2, t3
@@ -31,6 +33,7 @@ PARAM_NAMES = ("X_S", "Y_S", "Z_S", "angle1", "angle2", "angle3", "f", "x0", "y0
 CAMERA_CONVENTIONS = tuple(n for n, conv in REGISTRY.items() if conv.image is not None)
 
 
+@functools.cache   # derived once per process (functions, markdown and the audit reuse it)
 def camera_vector(name: str, xi: sp.Expr, eta: sp.Expr) -> sp.Matrix:
     L = REGISTRY[name].image
     comp = [sp.Integer(0)] * 3
@@ -38,6 +41,7 @@ def camera_vector(name: str, xi: sp.Expr, eta: sp.Expr) -> sp.Matrix:
     return sp.Matrix(comp)
 
 
+@functools.cache
 def image_from_object(name: str) -> sp.Matrix:
     L = REGISTRY[name].image
     R = object_from_camera(REGISTRY[name])
@@ -46,6 +50,7 @@ def image_from_object(name: str) -> sp.Matrix:
                       y0 + L.depth_sign * f * v[L.eta] / v[L.depth]])
 
 
+@functools.cache
 def object_from_image(name: str) -> sp.Matrix:
     L = REGISTRY[name].image
     R = object_from_camera(REGISTRY[name])
@@ -58,12 +63,14 @@ def object_from_image(name: str) -> sp.Matrix:
     return P
 
 
+@functools.cache
 def horizontal_from_tilted(name: str) -> sp.Matrix:
     L = REGISTRY[name].image
     d = object_from_camera(REGISTRY[name]) * camera_vector(name, x, y)
     return sp.Matrix([L.depth_sign * f * d[L.xi] / d[L.depth], L.depth_sign * f * d[L.eta] / d[L.depth]])
 
 
+@functools.cache
 def jacobian(name: str) -> sp.Matrix:
     return image_from_object(name).jacobian(sp.Matrix(PARAMS))
 
@@ -79,6 +86,7 @@ _TERRESTRIAL = {**_POINT, ZS: sp.Integer(2), Y: sp.Integer(40), Z: sp.Integer(3)
                 t2: sp.Rational(1, 4), t3: sp.Rational(1, 50), f: sp.Integer(21)}
 
 
+@functools.cache
 def all_facts() -> dict[str, bool]:
     """Round trips checked at 60 digits at a sample pose (aerial / terrestrial)."""
     out = {}

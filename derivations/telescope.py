@@ -18,6 +18,8 @@ Conventions
 
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from .rotations import elementary, is_rotation
@@ -30,16 +32,19 @@ dX, dY, dZ = sp.symbols("dX dY dZ", real=True)
 OFFSET_PERMUTATION = sp.Matrix([[0, 0, 1], [0, 1, 0], [1, 0, 0]])
 
 
+@functools.cache   # derived once per process: functions() and markdown() reuse it
 def telescope_frame() -> sp.Matrix:
     """T(γ, ν) = R_Z(γ)·R_Y(−ν): instrument ← telescope; columns t1 (sight), t2, t3."""
     return sp.simplify(elementary(2, gamma) * elementary(1, -nu))
 
 
+@functools.cache
 def camera_offset() -> sp.Matrix:
     """S − I in the instrument system from Table 3's increments — paper Table 3, Table 7."""
     return sp.simplify(telescope_frame() * OFFSET_PERMUTATION * sp.Matrix([dX, dY, dZ]))
 
 
+@functools.cache
 def rigid_camera() -> sp.Matrix:
     """Model ``rigid``: camera axes (columns: optical axis, left, up) = T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ).
 
@@ -50,6 +55,7 @@ def rigid_camera() -> sp.Matrix:
     return sp.simplify(telescope_frame() * elementary(2, d_alpha) * elementary(1, d_omega) * elementary(0, d_kappa))
 
 
+@functools.cache
 def all_facts() -> dict[str, bool]:
     """What the derivation proves symbolically (asserted before any file is written)."""
     T = telescope_frame()

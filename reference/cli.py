@@ -370,6 +370,11 @@ COMMANDS = {"golden": _golden, "conform": _conform, "example": _example, "solve"
             "conventions": _conventions, "audit": _audit}
 
 
+#: optional dependencies -> the pip extra that brings them (pyproject.toml)
+OPTIONAL = {"hypothesis": "golden", "sympy": "derive", "numpy": "candidate", "matplotlib": "figures",
+            "flint": "arb", "scipy": "peers", "cv2": "peers", "transforms3d": "peers"}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
@@ -394,6 +399,11 @@ def _run(argv: list[str], want_json: bool) -> int:
         return _refuse(exc.code, exc.message, want_json, 2)
     except BrokenPipeError:
         raise
+    except ModuleNotFoundError as exc:
+        extra = OPTIONAL.get((exc.name or "").split(".")[0])
+        if extra is None:
+            raise
+        return _refuse("missing-extra", f"this command needs {exc.name}: pip install 'eo-reference[{extra}]'", want_json, 2)
     except Exception as exc:  # a bug, not bad input: still one line, and a distinct status
         if os.environ.get("EO_DEBUG") == "1":
             traceback.print_exc()

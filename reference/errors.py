@@ -28,6 +28,7 @@ CODES = {
     "report-needs-checkout": "REPORT.md is rewritten only in a source checkout, from its benchmark results",
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
+    "missing-extra": "the command needs an optional dependency that is not installed (the message names the pip extra)",
     "output-path": "an output path cannot be written: missing folder, a folder, or one of the command's inputs",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",
 }

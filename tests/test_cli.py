@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -144,3 +146,28 @@ def test_unreadable_file_is_bad_case(tmp_path):
 def test_error_codes_are_documented():
     for code in BAD:
         assert code in CODES
+
+
+def test_a_missing_optional_dependency_names_its_extra():
+    """`golden generate` needs Hypothesis (the golden extra); without it: missing-extra, exit 2."""
+    code = ("import sys; sys.modules['hypothesis'] = None; from eo_reference.cli import main; "
+            "sys.exit(main(['golden', 'generate', '--family', 'dms', '--tier', 'smoke', '--dir', sys.argv[1], '--no-progress']))")
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        r = subprocess.run([sys.executable, "-c", code, d], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("error: missing-extra:") and "eo-reference[golden]" in r.stderr
+
+
+def test_a_closed_pipe_ends_quietly():
+    """`eo-reference conventions | head -1`: the reader has gone; no traceback, status 141 as for SIGPIPE."""
+    code = ("import os, sys; r, w = os.pipe(); os.close(r); os.dup2(w, 1); "
+            "from eo_reference.cli import main; sys.exit(main(['conventions']))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 141 and r.stderr == "", r.stderr
+
+
+def test_options_a_command_does_not_use_are_refused():
+    for args in (["audit", "--digits", "40"], ["golden", "verify", "--digits", "40"], ["conventions", "--digits", "40"]):
+        r = run_cli(*args)
+        assert r.returncode == 2 and r.stderr.startswith("error: usage:"), args
