@@ -1,5 +1,8 @@
 """Angles: degrees-minutes-seconds text, normalisation, rhumb and quarter.
 
+Source: [P] (4), the rhumb and its quarter, and the paper's DMS style (SOURCES.md); described in
+DESIGN.md, "Angles".
+
 Conventions
 -----------
 * Internally angles are radians (mpf at the working precision).  Degrees, DMS and gon are

@@ -1,4 +1,6 @@
-"""The conformance runner: judge an implementation against the golden data (DESIGN.md protocol).
+"""The conformance runner: judge an implementation against the golden data.
+
+The protocol is described in DESIGN.md, "Conformance protocol".
 
 The runner writes ``{"id", "family", "inputs"}`` lines to the candidate's stdin and reads
 ``{"id", "outputs": {…}}`` or ``{"id", "error": "<code>"}`` lines from its stdout (or from a

@@ -1,9 +1,14 @@
 """The paper's image No. 357: its printed tables, the exact chain, and the replay.
 
+Source: [P], the paper (SOURCES.md): formulas (1)–(8) and Tables 1–7, cited as ``paper (n)``
+and ``paper Table n``; the two modes are described in DESIGN.md, "The tacheometer chain and its
+two models".
+
 Conventions
 -----------
-* ``TABLE_*`` hold the figures exactly as the seed prints them (decimal commas, the seed's
-  DMS style), and nothing else; they are read through reference.numbers / reference.angles.
+* ``TABLE_*`` (from the leaf module eo_reference.printed, re-exported here) hold the figures
+  exactly as the seed prints them (decimal commas, the seed's DMS style), and nothing else;
+  they are read through eo_reference.numbers / eo_reference.angles.
 * *Exact mode* runs reference.tacheometer on Tables 1 (control points), 3 (offsets),
   5 (calibration) and 6 (readings), with the camera centre derived from the offsets and the
   zenith place Mz = 90° (the paper prints no Mz; ν^357 of Table 7 follows from θ_357 with it).

@@ -1,5 +1,7 @@
 """The façade plane: fits, signed distance (paper (2)) and foot of the perpendicular (paper (3)).
 
+Source: [P] (1)–(3) and Table 2, the paper (SOURCES.md).
+
 Conventions
 -----------
 * A plane is ``A·X + B·Y + C·Z + D = 0`` (paper (1)) in the coordinates of the points

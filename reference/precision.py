@@ -9,8 +9,8 @@ Conventions
 * Inputs are exact: ``int`` or :class:`fractions.Fraction` (decimal text is read into a
   Fraction by :mod:`reference.numbers`).  :func:`to_mpf` rounds an exact input once, correctly,
   to the working precision.  ``float`` is refused.
-* A published value is *certified* (DESIGN.md): the whole computation, from the exact inputs,
-  runs at ``p + GUARD_DIGITS`` digits and again at twice that (so at >= p and >= 2p).  With ``err = |v_p - v_2p|`` the value
+* A published value is *certified* (DESIGN.md, "Precision policy"): the whole computation,
+  from the exact inputs, runs at ``p + GUARD_DIGITS`` digits and again at twice that (so at >= p and >= 2p).  With ``err = |v_p - v_2p|`` the value
   ``v_2p`` is published rounded (half-even, exactly, by integer arithmetic) to the decimal
   place ``10**q`` with ``10**(q-1) >= err``, i.e. the discarded disagreement is at most a
   tenth of the last published unit, and never to more than ``p`` significant digits.
@@ -37,7 +37,7 @@ DEFAULT_DIGITS = 50
 #: Extra digits carried beyond those to be published, so that ordinary cancellation still
 #: leaves the requested digits certified.
 GUARD_DIGITS = 10
-#: Fewest significant digits a published value may keep (DESIGN.md).
+#: Fewest significant digits a published value may keep (DESIGN.md, "Precision policy").
 MIN_CERTIFIED_DIGITS = 30
 #: Absolute floor for values near zero, in the field's unit: last place at most 1e-30.
 ABSOLUTE_FLOOR_EXPONENT = -30

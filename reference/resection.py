@@ -1,5 +1,8 @@
 """Single-image space resection: Gauss–Newton (lecture Q7–Q8) and separate determination (Q9).
 
+Source: [L] Q7–Q8 (collinearity (1), linearisation (2), least squares) and Q9 (9.1)–(9.3), the
+lecture (SOURCES.md); described in DESIGN.md, "Space resection".
+
 Conventions
 -----------
 * Unknowns: the centre (X_S, Y_S, Z_S) in object units, the three angles of the case's

@@ -1,5 +1,9 @@
 """Rotation matrices from angles and angles from matrices, for every registry convention.
 
+Source: [L] Q2 (A = A_α·A_ω·A_κ and its direction cosines, the ``lecture-first-system``
+convention) and Q9 (the angles from a1 … c3), the lecture (SOURCES.md); the registry is
+described in DESIGN.md, "Conventions".
+
 Conventions
 -----------
 * The registry (names, axes, frames, the direction each matrix maps, positive senses) and the

@@ -1,5 +1,8 @@
 """Exterior orientation of a total station's overview-camera image: the paper's chain.
 
+Source: [P] (1)–(8), Tables 3 and 5–7, the paper (SOURCES.md); the two models are described in
+DESIGN.md, "The tacheometer chain and its two models".
+
 Conventions
 -----------
 * Instrument (conditional) system X_Y, Y_Y, Z_Y of the paper, metres, Z_Y up, origin wherever
