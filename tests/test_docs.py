@@ -26,13 +26,17 @@ REFERENCE = re.compile(r"(?<![\w$}.\-/])((?:\.{1,2}/|/)?(?:[\w.\-]+/)*[\w\-]+(?:
 URL = re.compile(r"[a-z][a-z0-9+.\-]*://\S+")
 
 
+#: this file: its strings are the patterns' own examples, not references
+SELF = Path(__file__).resolve()
+
+
 def tracked_text_files() -> list[Path]:
-    """The tracked files the rule covers: Markdown, Python, TOML, the Makefile and .ci/."""
+    """The tracked files the rule covers: Markdown, Python, TOML, the Makefile and .ci/ (not this file)."""
     out = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     names = [n for n in out.split("\0") if n]
     keep = [n for n in names if n.endswith((".md", ".py", ".toml")) or n == "Makefile" or n.startswith(".ci/")]
     assert len(keep) > 20, f"git ls-files found only {keep}"
-    return [ROOT / n for n in keep if (ROOT / n).is_file()]
+    return [ROOT / n for n in keep if (ROOT / n).is_file() and (ROOT / n).resolve() != SELF]
 
 
 def references(text: str) -> list[str]:
@@ -52,15 +56,17 @@ def resolves(ref: str, source: Path) -> bool:
 
 
 def test_the_reference_pattern_finds_what_it_should():
-    text = ('see DESIGN.md and [x](golden/README.md#a-line), `../shared/SOURCES.md`, /work/shared/DESIGN.md; '
+    text = ('see DESIGN.md and [x](golden/README.md#a-line), `../outside/NOTES.md`, /elsewhere/NOTES.md; '
             '"$work/example.txt", https://example.org/README.md, constraints.txt.')
-    assert references(text) == ["DESIGN.md", "golden/README.md", "../shared/SOURCES.md", "/work/shared/DESIGN.md",
+    assert references(text) == ["DESIGN.md", "golden/README.md", "../outside/NOTES.md", "/elsewhere/NOTES.md",
                                 "constraints.txt"]
-    assert not resolves("../shared/SOURCES.md", ROOT / "README.md")
-    assert not resolves("/work/shared/DESIGN.md", ROOT / "README.md")
+    assert not resolves("../outside/NOTES.md", ROOT / "README.md")
+    assert not resolves("../README.md", ROOT / "README.md")   # a file above the repository does not count
+    assert not resolves("/elsewhere/NOTES.md", ROOT / "README.md")
     assert not resolves("MISSING.md", ROOT / "README.md")
     assert resolves("golden/README.md", ROOT / "reference" / "golden" / "__init__.py")
     assert resolves("RESULTS.md", ROOT / "benchmarks" / "__main__.py")
+    assert escapes("../outside/NOTES.md", ROOT / "README.md") and not escapes("../README.md", ROOT / "tests" / "x.py")
 
 
 def test_no_file_refers_to_a_document_that_is_not_in_the_repository():
@@ -73,9 +79,19 @@ def test_no_file_refers_to_a_document_that_is_not_in_the_repository():
     assert not missing, "references to documents that are not in the repository:\n" + "\n".join(missing)
 
 
+#: a relative path climbing out of its folder: ``../x``, ``../../x/y``
+CLIMB = re.compile(r"(?<![\w$}.\-/])((?:\.\./)+[\w.\-]+(?:/[\w.\-]+)*)")
+
+
+def escapes(ref: str, source: Path) -> bool:
+    """A ``../`` path that leaves the repository from the folder of the file that names it."""
+    return not (source.parent / ref).resolve().is_relative_to(ROOT.resolve())
+
+
 def test_nothing_points_outside_the_repository():
-    offenders = [str(p.relative_to(ROOT)) for p in tracked_text_files()
-                 if re.search(r"\.\./shared|/work/shared", p.read_text(encoding="utf-8"))]
+    """No ``../…`` path (of any kind of file) leads out of the repository."""
+    offenders = [f"{p.relative_to(ROOT)}: {ref}" for p in tracked_text_files()
+                 for ref in CLIMB.findall(URL.sub(" ", p.read_text(encoding="utf-8"))) if escapes(ref, p)]
     assert not offenders, offenders
 
 
