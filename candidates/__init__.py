@@ -1,1 +1,1 @@
-"""Implementations under test that speak the conformance protocol; judged by reference.conform."""
+"""Implementations under test that speak the conformance protocol; judged by eo_reference.conform."""

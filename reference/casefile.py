@@ -3,7 +3,7 @@
 Conventions
 -----------
 * Every number is a JSON string holding a decimal; a bare JSON number is accepted and read
-  through its own text (reference.numbers.loads_exact), never through ``float``.
+  through its own text (eo_reference.numbers.loads_exact), never through ``float``.
 * Structure is checked with JSON Schema (``jsonschema``); a violation is ``bad-case`` naming
   the field by its path (``control_points[2].xyz``).  Numbers and angles that do not parse are
   ``number-syntax`` and ``dms-syntax``, also naming the field.

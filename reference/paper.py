@@ -9,14 +9,14 @@ Conventions
 * ``TABLE_*`` (from the leaf module eo_reference.printed, re-exported here) hold the figures
   exactly as the seed prints them (decimal commas, the seed's DMS style), and nothing else;
   they are read through eo_reference.numbers / eo_reference.angles.
-* *Exact mode* runs reference.tacheometer on Tables 1 (control points), 3 (offsets),
+* *Exact mode* runs eo_reference.tacheometer on Tables 1 (control points), 3 (offsets),
   5 (calibration) and 6 (readings), with the camera centre derived from the offsets and the
   zenith place Mz = 90° (the paper prints no Mz; ν^357 of Table 7 follows from θ_357 with it).
 * *Paper mode* (the replay) recomputes every printed figure the way the paper evidently did:
   each step from the *printed* (rounded) figures of the earlier steps and the paper's own
   formulas, literally (paper (3) with the unnormalised printed A, B, C).  Nothing is tuned
   to hit a number: the only choices are which printed figure feeds which formula, and the
-  plane-fit method, which is established by trying every method of reference.plane.
+  plane-fit method, which is established by trying every method of eo_reference.plane.
 * A printed figure is ``reproduced`` when the replayed value, rounded to the digits the paper
   printed, equals the printed figure exactly; otherwise ``differs``.
 """

@@ -7,7 +7,7 @@ Conventions
   inside :func:`working_precision`, which sets the precision for the block and restores the
   previous one on exit, also on error.
 * Inputs are exact: ``int`` or :class:`fractions.Fraction` (decimal text is read into a
-  Fraction by :mod:`reference.numbers`).  :func:`to_mpf` rounds an exact input once, correctly,
+  Fraction by :mod:`eo_reference.numbers`).  :func:`to_mpf` rounds an exact input once, correctly,
   to the working precision.  ``float`` is refused.
 * A published value is *certified* (DESIGN.md, "Precision policy"): the whole computation,
   from the exact inputs, runs at ``p + GUARD_DIGITS`` digits and again at twice that (so at >= p and >= 2p).  With ``err = |v_p - v_2p|`` the value

@@ -7,7 +7,7 @@ described in DESIGN.md, "Conventions".
 Conventions
 -----------
 * The registry (names, axes, frames, the direction each matrix maps, positive senses) and the
-  matrices themselves come from ``reference._generated.rotation`` (written by
+  matrices themselves come from ``eo_reference._generated.rotation`` (written by
   derivations/conventions.py); this module types no matrix.  Matrices are tuples of rows and act
   on column vectors.
 * Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π]; the

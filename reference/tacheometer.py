@@ -15,7 +15,7 @@ Conventions
   the telescope and turn with it (see derivations/telescope.py for the frame, which is the
   one that reproduces paper Table 7's X_S, Y_S, Z_S).  A case may instead give S directly.
 * The façade plane is the orthogonal least-squares plane of the control points with its
-  unit normal pointing towards S (reference.plane); N is the foot of the perpendicular
+  unit normal pointing towards S (eo_reference.plane); N is the foot of the perpendicular
   from S; the photogrammetric Y axis is the horizontal direction S → N.
 * Model ``additive`` (the paper's procedure): α = γ_{Y−V} + Δα (6), ω = ν − Δω (8), κ = Δκ.
   Model ``rigid``: the camera is a rigid body on the telescope, its axes

@@ -5,7 +5,7 @@ Conventions
 * Cases are drawn by the Hypothesis strategies of eo_reference.golden.strategies, derandomised
   (the same cases for the same Hypothesis, Python and strategy code; the versions are recorded
   in the manifest), plus the named categories; duplicates (same id) are dropped.
-* Expected values are certified (reference.precision.certify at 50 digits: computed at 60 and
+* Expected values are certified (eo_reference.precision.certify at 50 digits: computed at 60 and
   120) and published with every certified digit, with the correctly rounded binary64 value in
   hex beside each.  Inputs are echoed as binary64 hex too (``inputs_binary64``).
 * Tolerance for float64 candidates, per numeric field, from the case's own conditioning:
