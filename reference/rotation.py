@@ -1,9 +1,13 @@
 """Rotation matrices from angles and angles from matrices, for every registry convention.
 
+Source: [L] Q2 (A = A_α·A_ω·A_κ and its direction cosines, the ``lecture-first-system``
+convention) and Q9 (the angles from a1 … c3), the lecture (SOURCES.md); the registry is
+described in DESIGN.md, "Conventions".
+
 Conventions
 -----------
 * The registry (names, axes, frames, the direction each matrix maps, positive senses) and the
-  matrices themselves come from ``reference._generated.rotation`` (written by
+  matrices themselves come from ``eo_reference._generated.rotation`` (written by
   derivations/conventions.py); this module types no matrix.  Matrices are tuples of rows and act
   on column vectors.
 * Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π]; the
