@@ -109,7 +109,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes")
-    p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
+    p.add_argument("--dir", type=Path, default=None, help="golden folder (default: $EO_GOLDEN_DIR, else the installed golden data)")
     p.add_argument("--no-progress", action="store_true")
     _common(p, digits=False)
 
