@@ -30,6 +30,12 @@ class _Parser(argparse.ArgumentParser):
         raise EOError("usage", message)
 
 
+def _coursework(p: argparse.ArgumentParser, **kw) -> None:
+    from .steps import add_options
+
+    add_options(p, **kw)
+
+
 def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
@@ -79,11 +85,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("solve", help="the whole chain for your own case")
     p.add_argument("kind", choices=["tacheometer"])
     p.add_argument("--input", required=True, type=Path, help="case file (format: DESIGN.md, Case files)")
+    _coursework(p)
     _common(p)
 
     p = sub.add_parser("resect", help="single-image space resection (lecture Q7–Q9)")
     p.add_argument("--input", required=True, type=Path, help="resection case file (format: DESIGN.md, Case files)")
     p.add_argument("--method", choices=["gauss-newton", "separate"], default="gauss-newton")
+    _coursework(p, paper_rounding=False)
     _common(p)
 
     p = sub.add_parser("rotation", help="the matrix for angles, or every angle solution for a matrix")
@@ -93,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     what.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="nine entries, by rows")
     p.add_argument("--unit", choices=["dms", "deg", "rad", "gon"], default="deg", help="unit of --angles (default deg)")
     p.add_argument("--tolerance", default="1e-9", help="largest |MᵀM − I| accepted for --matrix (default 1e-9)")
+    _coursework(p, figure=False, paper_rounding=False)
     _common(p)
 
     p = sub.add_parser("conventions", help="list the registry, or identify the convention behind angle→matrix pairs")
@@ -163,9 +172,11 @@ def _solve(args) -> tuple[object, str]:
     from . import casefile, tacheometer
     from .precision import certify
 
+    from .coursework import solve_extras
+
     case = casefile.tacheometer_case(casefile.read_json(args.input))
     exact = render(certify(lambda: tacheometer.solve(case), args.digits))
-    return {"exact": exact, "digits": str(args.digits)}, _chain_text(exact)
+    return solve_extras(args, case, {"exact": exact, "digits": str(args.digits)}, _chain_text(exact))
 
 
 def _chain_text(chain: dict) -> str:
@@ -204,9 +215,11 @@ def _resect(args) -> tuple[object, str]:
     from . import casefile
     from .resection import resect_certified
 
+    from .coursework import resect_extras
+
     case = casefile.resection_case(casefile.read_json(args.input))
     data = resect_certified(case, args.method, args.digits)
-    return data, _resection_text(data)
+    return resect_extras(args, case, data, _resection_text(data))
 
 
 def _resection_text(d: dict) -> str:

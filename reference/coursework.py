@@ -1,0 +1,47 @@
+"""Coursework glue of the command line: ``--steps`` and ``--figure`` for solve, resect, rotation, project.
+
+cli.py keeps only its parser lines and one call per command; what the options do lives here.
+"""
+
+from __future__ import annotations
+
+from . import steps
+
+
+def _figure(args, draw, *parts) -> dict:
+    if getattr(args, "figure", None) is None:
+        return {}
+    from . import figures
+
+    written = draw(args.figure, *parts, lang=args.lang)
+    return {"figure": {"path": str(args.figure), "elements": written}}
+
+
+def solve_extras(args, case, data: dict, text: str):
+    data, text = steps.attach(args, data, text, lambda r: steps.tacheometer_steps(case, args.lang, r))
+    extra = _figure(args, _draw_tacheometer, case)
+    if extra:
+        text += f"\nfigure: {args.figure}"
+    return {**data, **extra}, text
+
+
+def _draw_tacheometer(path, case, lang):
+    from . import figures
+
+    return figures.tacheometer_figure(case, path, lang)
+
+
+def resect_extras(args, case, data: dict, text: str):
+    from . import resection_steps
+
+    data, text = steps.attach(args, data, text, lambda r: resection_steps.resection_steps(case, args.method, args.lang, r))
+    extra = _figure(args, _draw_resection, case, data)
+    if extra:
+        text += f"\nfigure: {args.figure}"
+    return {**data, **extra}, text
+
+
+def _draw_resection(path, case, data, lang):
+    from . import figures
+
+    return figures.resection_figure(case, data, path, lang)
