@@ -251,8 +251,8 @@ def format_field(cat: Catalogue, rounding: Rounding, name: str, value, kind: str
         return cat.dms(_deg(value), places)
     if kind == "mm":
         return cat.num(value * 1000, places)
-    if kind == "sig":
-        return cat.sig(value, places)
+    if kind == "sig":   # a value at the rounding level of the working precision is zero
+        return "0" if abs(value) < mpmath.mpf(10) ** (-(mp.dps // 2)) else cat.sig(value, places)
     return cat.num(value, places)
 
 
