@@ -104,6 +104,28 @@ def build_parser() -> argparse.ArgumentParser:
     _coursework(p, figure=False, paper_rounding=False)
     _common(p)
 
+    p = sub.add_parser("project", help="collinearity: object → image and image → object on a plane (lecture Q5–Q6)")
+    p.add_argument("--input", required=True, type=Path, help="projection case file (docs/coursework.md)")
+    _coursework(p, figure=False, paper_rounding=False)
+    _common(p)
+
+    p = sub.add_parser("exercise", help="problem sheets with answer keys (docs/coursework.md)")
+    p.add_argument("--topic", required=True, help="dms, plane, tacheometer, rotation, collinearity, resection or all")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--variants", type=int, default=1)
+    p.add_argument("--lang", choices=["ru", "en"], default="en")
+    p.add_argument("--format", choices=["md", "json"], default="md")
+    p.add_argument("--out", type=Path, required=True, help="folder for the sheets and keys")
+    _common(p, digits=False)
+
+    p = sub.add_parser("check", help="check a student's answers step by step against a key")
+    p.add_argument("--key", required=True, type=Path)
+    p.add_argument("--answers", required=True, type=Path)
+    p.add_argument("--tolerance", action="append", default=[], metavar="KIND=VALUE",
+                   help="length=0.0005 (m), angle=0.1 (arc seconds), image=0.001, coef=1e-6 (repeatable)")
+    p.add_argument("--lang", choices=["ru", "en"], default="en")
+    _common(p, digits=False)
+
     p = sub.add_parser("conventions", help="list the registry, or identify the convention behind angle→matrix pairs")
     p.add_argument("action", nargs="?", choices=["list", "identify"], default="list")
     p.add_argument("--input", type=Path, help="for identify: {\"unit\", \"tolerance\", \"pairs\": [{\"angles\", \"matrix\"}]}")
@@ -379,7 +401,25 @@ def _conform(args) -> tuple[object, str]:
     raise _Exit(status, summary, text)
 
 
-COMMANDS = {"golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
+def _project(args):
+    from .project import command
+
+    return command(args)
+
+
+def _exercise(args):
+    from .exercise import command
+
+    return command(args)
+
+
+def _check(args):
+    from .check import command
+
+    return command(args)
+
+
+COMMANDS = {"project": _project, "exercise": _exercise, "check": _check, "golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
             "conventions": _conventions, "audit": _audit}
 
 
