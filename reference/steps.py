@@ -408,8 +408,10 @@ def rounding_of(args) -> Rounding:
 def attach(args, data: dict, text: str, build_steps: Callable[[Rounding], dict]) -> tuple[dict, str]:
     """Add the steps (text and JSON) when ``--steps`` is given; refuse rounding options without it."""
     if not args.steps:
-        if args.round is not None or args.places is not None or args.arc_places is not None or args.lang != "en":
-            raise EOError("usage", "--lang, --round, --places and --arc-places shape --steps; give --steps too")
+        if args.round is not None or args.places is not None or args.arc_places is not None or (
+                args.lang != "en" and getattr(args, "figure", None) is None):
+            raise EOError("usage", "--lang, --round, --places and --arc-places shape --steps (--lang also --figure); "
+                          "give --steps too")
         return data, text
     result = build_steps(rounding_of(args))
     data = {**data, "steps": result["steps"], "lang": result["lang"], "round": result["round"]}
