@@ -244,3 +244,21 @@ def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
     _save(fig, path)
     plt.close(fig)
     return gids + ["principal-point"]
+
+
+def report_section() -> str:
+    """The REPORT.md section on the figures of image 357 (docs/figures/, drawn by ``--figure``)."""
+    return "\n".join([
+        "## Figures of image No. 357",
+        "",
+        "Drawn by `eo-reference solve tacheometer --input examples/tacheometer-357.json --figure docs/figures/image-357.svg`"
+        " (add `--lang ru` for the Russian labels): the plan in the conditional system (station I, the façade plane's"
+        " trace, the control points with their discrepancies from the plane magnified, S, N, the Y axis, the line of sight"
+        " and the optical axis, the angles γ, γ_Y, γ_(Y−V), α), the vertical plane of the line of sight (ν, ω) and the"
+        " image frame (the roll κ, magnified).",
+        "",
+        "![Image 357: plan, elevation and image frame](docs/figures/image-357.svg)",
+        "",
+        "Russian labels: [docs/figures/image-357-ru.svg](docs/figures/image-357-ru.svg); resection residuals of the"
+        " worked aerial example: [docs/figures/resection-aerial.svg](docs/figures/resection-aerial.svg).",
+    ])
