@@ -295,6 +295,8 @@ def _rotation(args) -> tuple[object, str]:
             solutions = [{n: angle_value(a) for n, a in zip(names, s)} for s in sol.solutions]
             return {"angles": solutions[0], "solutions": solutions, "gimbal_lock": sol.gimbal_lock,
                     "matrix": [list(row) for row in R], "orthogonality_defect": defect}
+    from .coursework import rotation_extras
+
     result = render(certify(compute, args.digits))
     data = {"convention": args.convention, "maps": conv["maps"], **result}
     lines = [f"{args.convention} ({conv['maps']}; {conv['description']})", ""]
@@ -304,7 +306,7 @@ def _rotation(args) -> tuple[object, str]:
         lines.append(f"{label}: " + ", ".join(f"{n} = {_short_dms(sol[n]['deg'])}" for n in names))
     if result.get("gimbal_lock"):
         lines.append(f"gimbal lock: only {result['gimbal_lock']} is determined (reported with {names[2]} = 0)")
-    return data, "\n".join(lines)
+    return rotation_extras(args, data, "\n".join(lines))
 
 
 def _conventions(args) -> tuple[object, str]:

@@ -45,3 +45,20 @@ def _draw_resection(path, case, data, lang):
     from . import figures
 
     return figures.resection_figure(case, data, path, lang)
+
+
+
+def rotation_extras(args, data: dict, text: str):
+    from . import rotation_steps
+    from .angles import parse_angle
+    from .numbers import parse_decimal
+
+    def build(rounding):
+        if args.angles is not None:
+            angles = [parse_angle(t, args.unit, f"--angles[{i}]") for i, t in enumerate(args.angles)]
+            return rotation_steps.rotation_steps(args.convention, angles=angles, lang=args.lang, rounding=rounding)
+        entries = [parse_decimal(t, f"--matrix[{i}]") for i, t in enumerate(args.matrix)]
+        return rotation_steps.rotation_steps(args.convention, matrix=entries, tolerance=parse_decimal(args.tolerance, "--tolerance"),
+                                             lang=args.lang, rounding=rounding)
+
+    return steps.attach(args, data, text, build)

@@ -189,9 +189,10 @@ def tacheometer_chain(case: tacheometer.TacheometerCase, chain: Chain) -> dict:
         raise EOError("camera-on-plane", "the camera centre lies on (or behind) the façade plane")
 
     # (3) the foot N
+    # (3) with the unit normal (A, B, C)·λ: the paper's X_N = X_S − A·l when the plane is normalised (λ = 1)
     N = chain.step("N", "p3", {**{k: (co[k], "coef") for k in "ABC"}, "X_S": (S[0], "len"), "Y_S": (S[1], "len"),
-                               "Z_S": (S[2], "len"), "l": (l, "len")},
-                   {f"{a}_N": (S[i] - coeffs[i] * l, "len") for i, a in enumerate("XYZ")})
+                               "Z_S": (S[2], "len"), "l": (l, "len"), "lambda": (got["lambda"], "coef")},
+                   {f"{a}_N": (S[i] - coeffs[i] * lam * l, "len") for i, a in enumerate("XYZ")})
     N = [N["X_N"], N["Y_N"], N["Z_N"]]
     chain.step("check", "p1_check", {**{k: (co[k], "coef") for k in "ABCD"}, "X_N": (N[0], "len"), "Y_N": (N[1], "len"),
                                      "Z_N": (N[2], "len")}, {"check": (planes.plane_value(coeffs, N), "sig")})
