@@ -116,10 +116,16 @@ class Step:
 class Chain:
     """Builds steps and carries values through ``take``."""
 
-    def __init__(self, rounding: Rounding, take: Take | None = None):
+    def __init__(self, rounding: Rounding, take: Take | None = None, note: Callable[[str, str], None] | None = None):
         self.rounding = rounding
         self.steps: list[Step] = []
         self._take = take
+        self._note = note
+
+    def note(self, name: str, value: str) -> None:
+        """A discrete result (the quarter) that a checker may judge; nothing is carried."""
+        if self._note is not None:
+            self._note(name, value)
 
     def carry(self, name: str, value, kind: str):
         places = self.rounding.decimals(name, kind)
@@ -170,7 +176,7 @@ def tacheometer_chain(case: tacheometer.TacheometerCase, chain: Chain) -> dict:
     centroid = [mpmath.fsum(p[i] for p in pts) / n for i in range(3)]
     fitted = planes.fit_plane(pts, "orthogonal", towards=S)
     given = {"n": (mpmath.mpf(n), "int"), "Xc": (centroid[0], "len"), "Yc": (centroid[1], "len"), "Zc": (centroid[2], "len")}
-    co = chain.step("plane", "p1", given, {k: (v, "coef") for k, v in zip("ABCD", fitted.coefficients)})
+    co = chain.step("plane", "p1", given, {k: (v, "len" if k == "D" else "coef") for k, v in zip("ABCD", fitted.coefficients)})
     coeffs = [co[k] for k in "ABCD"]
     for (pid, xyz), p in zip(case.control_points, pts):
         r = planes.signed_distance(coeffs, p)
@@ -210,6 +216,7 @@ def tacheometer_chain(case: tacheometer.TacheometerCase, chain: Chain) -> dict:
                                    "ratio": (ratio if ratio is not None else mpmath.mpf(0), "coef")},
                    {"rhumb": (direction.rhumb, "ang")})["rhumb"]
     q = direction.quarter
+    chain.note("quarter", q)
     gamma_Y_value = {"I": r, "II": mp.pi - r, "III": mp.pi + r, "IV": 2 * mp.pi - r}[q] if direction.axis is None else direction.direction
     gY = chain.step("gamma_Y", f"p4_quarter_{q}", {"rhumb": (r, "ang"), "dX": (dX, "len"), "dY": (dY, "len")},
                     {"gamma_Y": (normalise(gamma_Y_value), "ang")}, quarter=q)["gamma_Y"]

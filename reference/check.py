@@ -1,0 +1,389 @@
+"""``eo-reference check``: a student's answers, step by step, against an exercise key.
+
+Conventions
+-----------
+* The key is an ``exercise`` key (JSON: problems with their ``case``, ``key`` and oracle ``exact``).
+  The answers file: ``{"problems": {"<id>": {"<name>": "<value>", …}}}`` — names as on the sheet
+  (``A``, ``X_N``, ``rhumb``, ``quarter``, ``gamma_Y``, ``alpha``, ``a1``, ``x_1``, …).  Values are
+  decimal text (a decimal comma is accepted) or, for angles, DMS text (``342°41'46",2``,
+  ``342 41 46.2``) or decimal degrees.
+* Tolerances (``--tolerance kind=value``, repeatable): ``length`` in metres (default 0.0005),
+  ``angle`` in seconds of arc (0.1), ``coef`` (5e-7), ``image`` in image units (0.0005), ``matrix`` (5e-7).
+* The tacheometer chain is *replayed from the student's own figures* (reference.steps.Chain with
+  a ``take`` that carries each given answer forward): every step is judged against what its
+  formula gives from the student's previous figures, so one early slip does not mark every later
+  step wrong.  Other problems are judged against the oracle's key.
+* For the first wrong step a likely cause is named where one fits: the quarter rule of (4)
+  (another quarter's formula, or 180° off), radians written as degrees (or degrees taken for
+  radians inside a sine), the sign of f in the collinearity equations, a transposed matrix, an
+  unnormalised normal in (2)–(3), a sign slip, a missing reduction to 0…360°.
+* Exit status 0 when every given answer passes, 1 when a step is wrong, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import mpmath
+from mpmath import mp
+
+from .angles import parse_dms
+from .catalogue import Catalogue
+from .errors import EOError
+from .numbers import parse_decimal
+from .precision import to_mpf, working_precision
+
+DEFAULT_TOLERANCES = {"length": "0.0005", "angle": "0.1", "coef": "5e-7", "image": "0.0005", "matrix": "5e-7"}
+KIND_OF = {"len": "length", "mm": "length", "coef": "coef", "ang": "angle"}
+
+
+def parse_tolerances(items) -> dict:
+    tol = {k: parse_decimal(v) for k, v in DEFAULT_TOLERANCES.items()}
+    for item in items:
+        if "=" not in item:
+            raise EOError("usage", f"--tolerance {item!r}: write kind=value, e.g. angle=0.1")
+        k, v = item.split("=", 1)
+        if k not in tol:
+            raise EOError("usage", f"--tolerance {k!r}: kinds are {', '.join(tol)}")
+        tol[k] = parse_decimal(v, f"--tolerance {k}")
+        if tol[k] < 0:
+            raise EOError("out-of-range", f"--tolerance {k}: must not be negative")
+    return tol
+
+
+def angle_radians(text, field: str) -> mpmath.mpf:
+    """A student's angle: DMS text or decimal degrees (decimal comma accepted), in radians."""
+    if not isinstance(text, str):
+        raise EOError("bad-case", f"{field}: expected text, got {type(text).__name__}")
+    t = text.strip()
+    if any(ch in t for ch in "°'\"′″ ") or "d" in t:
+        return to_mpf(parse_dms(t, field)) * mp.pi / 180
+    return to_mpf(parse_decimal(t, field)) * mp.pi / 180
+
+
+def number(text, field: str) -> mpmath.mpf:
+    return to_mpf(parse_decimal(text, field))
+
+
+def quarter_of(text, field: str) -> str:
+    t = str(text).strip().upper().split()[0] if str(text).strip() else ""
+    t = {"1": "I", "2": "II", "3": "III", "4": "IV"}.get(t, t)
+    if t not in ("I", "II", "III", "IV"):
+        raise EOError("bad-case", f"{field}: {text!r} is not a quarter (I–IV)")
+    return t
+
+
+def _arcsec(rad):
+    return rad * 648000 / mp.pi
+
+
+def _close_angle(a, b, tol_arcsec) -> bool:
+    d = (a - b) % (2 * mp.pi)
+    d = min(d, 2 * mp.pi - d)
+    return _arcsec(d) <= tol_arcsec
+
+
+# --- the tacheometer chain, replayed ---------------------------------------------------------
+
+def _chain_causes(name, student, expected, kind, carried, tol) -> str | None:
+    """The likely cause of a wrong chain value (a message key), or None."""
+    t_ang = to_mpf(tol["angle"])
+    if kind == "ang":
+        # radians written as degrees
+        if abs(student * 180 / mp.pi - expected) <= mpmath.mpf(10) ** -4 * (1 + abs(expected)):
+            return "cause.rad_as_deg"
+        if name in ("gamma_Y", "direction") and "rhumb" in carried:
+            r = carried["rhumb"]
+            for formula, value in (("r", r), ("180° − r", mp.pi - r), ("180° + r", mp.pi + r), ("360° − r", 2 * mp.pi - r)):
+                if _close_angle(student, value, t_ang):
+                    return "cause.quarter"
+            if _close_angle(student, expected + mp.pi, t_ang):
+                return "cause.quarter"
+        if name == "gamma_YV" and _close_angle(student + 2 * mp.pi, expected, t_ang) and student < 0:
+            return "cause.reduce"
+        if name == "omega" and "nu" in carried and _close_angle(student, 2 * carried["nu"] - expected, t_ang):
+            return "cause.sign_correction"
+        if _close_angle(student, -expected, t_ang):
+            return "cause.sign"
+        return None
+    t_len = to_mpf(tol["length"])
+    if name == "l" and "lambda" in carried and abs(carried["lambda"] - 1) > mpmath.mpf(10) ** -9:
+        if abs(student - expected / carried["lambda"]) <= t_len:
+            return "cause.unnormalised"
+    if name in ("X_N", "Y_N", "Z_N") and "lambda" in carried and abs(carried["lambda"] - 1) > mpmath.mpf(10) ** -9:
+        i = "XYZ".index(name[0])
+        S, coef, l = carried[f"{name[0]}_S"], carried["ABC"[i]], carried["l"]
+        if abs(student - (S - coef * l)) <= t_len:
+            return "cause.unnormalised"
+    if name in ("X_N", "Y_N", "Z_N"):
+        i = "XYZ".index(name[0])
+        S, coef, l, lam = carried[f"{name[0]}_S"], carried["ABC"[i]], carried["l"], carried.get("lambda", 1)
+        if abs(student - (S + coef * lam * l)) <= t_len:
+            return "cause.sign"
+    if abs(student + expected) <= t_len and abs(expected) > t_len:
+        return "cause.sign"
+    return None
+
+
+def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
+    from . import casefile
+    from .steps import Chain, Rounding, tacheometer_chain
+
+    case = casefile.tacheometer_case(problem["case"])
+    rows, carried, exact = [], {}, {}
+
+    def record(name, value, kind, places):
+        exact.setdefault(name, value)
+        return value
+
+    with working_precision(50):
+        tacheometer_chain(case, Chain(Rounding("none"), record))
+
+    def take(name, value, kind, places):
+        given = answers.get(name)
+        if given is None or kind not in KIND_OF:
+            carried[name] = value
+            return value
+        field = f"answers.{name}"
+        student = angle_radians(given, field) if kind == "ang" else number(given, field)
+        limit = to_mpf(tol[KIND_OF[kind]])
+        # right when it follows from the student's own previous figures, or when it is the exact value
+        # (a correctly rounded answer whose inputs were rounded too)
+        if kind == "ang":
+            ok = _close_angle(student, value, limit) or _close_angle(student, exact[name], limit)
+        else:
+            ok = abs(student - value) <= limit or abs(student - exact[name]) <= limit
+        rows.append({"name": name, "given": given, "expected": _show(value, kind), "ok": bool(ok),
+                     "cause": None if ok else _chain_causes(name, student, value, kind, carried, tol)})
+        carried[name] = student
+        return student
+
+    def note(name, value):
+        if name in answers:
+            ok = quarter_of(answers[name], f"answers.{name}") == value
+            rows.append({"name": name, "given": answers[name], "expected": value, "ok": ok,
+                         "cause": None if ok else "cause.quarter"})
+
+    with working_precision(50):
+        tacheometer_chain(case, Chain(Rounding("none"), take, note))
+    return rows
+
+
+def _show(value, kind) -> str:
+    from .angles import format_dms
+    from .precision import fraction_of, fraction_text
+
+    if kind == "ang":
+        return format_dms(fraction_of(value * 180 / mp.pi), 2, normalise=True)
+    return fraction_text(fraction_of(value), -7)
+
+
+# --- problems judged against the key ----------------------------------------------------------
+
+def check_against_key(problem: dict, answers: dict, tol: dict) -> list[dict]:
+    kind = problem["kind"]
+    rows = []
+    for name in problem["ask"]:
+        if name not in answers:
+            continue
+        given = answers[name]
+        exact = problem["exact"][name]
+        field = f"answers.{name}"
+        with working_precision(50):
+            if name == "quarter":
+                ok = quarter_of(given, field) == exact
+                cause = None if ok else "cause.quarter"
+            elif _is_angle(kind, name):
+                student = angle_radians(given, field)
+                expected = to_mpf(parse_decimal(exact)) * mp.pi / 180
+                if name == "rad":
+                    student, expected = number(given, field), to_mpf(parse_decimal(exact))
+                    ok = abs(student - expected) <= mpmath.mpf(10) ** -7
+                else:
+                    ok = _close_angle(student, expected, to_mpf(tol["angle"]))
+                cause = None if ok else _key_cause(problem, name, given, tol)
+            else:
+                student = number(given, field)
+                expected = to_mpf(parse_decimal(exact))
+                limit = to_mpf(tol[_kind_tol(kind, name)])
+                ok = abs(student - expected) <= limit
+                cause = None if ok else _key_cause(problem, name, given, tol)
+        rows.append({"name": name, "given": given, "expected": problem["key"][name], "ok": bool(ok), "cause": cause})
+    return rows
+
+
+def _is_angle(kind, name) -> bool:
+    return kind in ("rotation-matrix", "direction") and name != "quarter" or \
+        (kind == "resection" and not name.endswith("_S") and name != "sigma0") or (kind == "dms" and name == "deg")
+
+
+def _kind_tol(kind, name) -> str:
+    if kind == "rotation-angles":
+        return "matrix"
+    if kind == "projection":
+        return "image" if name[0] in "xy" else "length"
+    if kind == "resection" and name == "sigma0":
+        return "image"
+    return "length"
+
+
+def _key_cause(problem: dict, name: str, given: str, tol: dict) -> str | None:
+    kind = problem["kind"]
+    if kind == "direction" and name == "direction":
+        r = to_mpf(parse_decimal(problem["exact"]["rhumb"])) * mp.pi / 180
+        student = angle_radians(given, name)
+        for value in (r, mp.pi - r, mp.pi + r, 2 * mp.pi - r):
+            if _close_angle(student, value, to_mpf(tol["angle"])):
+                return "cause.quarter"
+    if kind in ("direction", "rotation-matrix", "resection") or (kind == "dms" and name == "deg"):
+        student = angle_radians(given, name)
+        expected_rad = to_mpf(parse_decimal(problem["exact"][name])) * mp.pi / 180
+        if abs(student * 180 / mp.pi - expected_rad) <= mpmath.mpf(10) ** -4 * (1 + abs(expected_rad)):
+            return "cause.rad_as_deg"
+    if kind == "dms" and name == "rad":
+        if abs(number(given, name) - to_mpf(parse_decimal(problem["exact"]["deg"]))) <= mpmath.mpf(10) ** -6:
+            return "cause.deg_as_rad"
+    if kind == "rotation-angles":
+        return _matrix_cause(problem, name, number(given, name), tol)
+    if kind == "rotation-matrix":
+        return _angles_transposed(problem, name, angle_radians(given, name), tol)
+    if kind == "projection":
+        return _projection_cause(problem, name, number(given, name), tol)
+    return None
+
+
+def _matrix_cause(problem, name, student, tol):
+    from . import rotation
+    from .angles import parse_angle
+
+    i, j = "abc".index(name[0]), int(name[1]) - 1
+    angles = [parse_angle(a, "dms") for a in problem["case"]["angles"]]
+    M = rotation.matrix_from_angles("lecture-first-system", [a.radians() for a in angles])
+    limit = to_mpf(tol["matrix"])
+    if abs(student - M[j][i]) <= limit and abs(M[i][j] - M[j][i]) > limit:
+        return "cause.transposed"
+    as_rad = rotation.matrix_from_angles("lecture-first-system", [to_mpf(a.degrees()) for a in angles])
+    if abs(student - as_rad[i][j]) <= limit:
+        return "cause.deg_as_rad"
+    return None
+
+
+def _angles_transposed(problem, name, student, tol):
+    from . import rotation
+
+    entries = [to_mpf(parse_decimal(v)) for v in problem["case"]["matrix"]]
+    Mt = [[entries[3 * j + i] for j in range(3)] for i in range(3)]
+    R, _ = rotation.nearest_rotation(Mt, mpmath.mpf(10) ** -6)
+    s = rotation.angles_from_matrix("lecture-first-system", R).solutions[0]
+    k = ("alpha", "omega", "kappa").index(name)
+    return "cause.transposed" if _close_angle(student, s[k], to_mpf(tol["angle"])) else None
+
+
+def _projection_cause(problem, name, student, tol):
+    from . import project
+
+    base, pid = name.split("_", 1)
+    case = project.read_case(problem["case"])
+    limit = to_mpf(tol["image"] if base in "xy" else tol["length"])
+    R = project.object_rotation(case)
+    variants = {"cause.transposed": [[R[j][i] for j in range(3)] for i in range(3)]}
+    import dataclasses  # noqa: F401
+    from . import rotation
+
+    variants["cause.deg_as_rad"] = project.object_rotation({**case, "angles": [_AsRadians(a) for a in case["angles"]]})
+    if base in "xy":
+        P = dict(case["objects"])[pid]
+        x, y, _, _ = project.forward_one(case, R, P)
+        value = x if base == "x" else y
+        origin = to_mpf(case["x0"] if base == "x" else case["y0"])
+        if abs((student - origin) + (value - origin)) <= limit and abs(value - origin) > limit:
+            return "cause.sign_f"
+        for cause, RR in variants.items():
+            xv, yv, _, _ = project.forward_one(case, RR, P)
+            if abs(student - (xv if base == "x" else yv)) <= limit:
+                return cause
+        return None
+    xy, plane = next((xy, pl) for i, xy, pl in case["images"] if i == pid)
+    k = "XYZ".index(base)
+    flipped = {**case, "f": -case["f"]}
+    try:
+        P, _, _, _ = project.inverse_one(flipped, R, xy, plane)
+        if abs(student - P[k]) <= limit:
+            return "cause.sign_f"
+    except EOError:
+        pass
+    for cause, RR in variants.items():
+        try:
+            P, _, _, _ = project.inverse_one(case, RR, xy, plane)
+        except EOError:
+            continue
+        if abs(student - P[k]) <= limit:
+            return cause
+    del rotation
+    return None
+
+
+class _AsRadians:
+    """An angle whose degree number is taken for radians (the classic calculator slip)."""
+
+    def __init__(self, angle):
+        self.angle = angle
+
+    def radians(self):
+        return to_mpf(self.angle.degrees())
+
+
+# --- the command -----------------------------------------------------------------------------
+
+def check(key: dict, answers: dict, tol: dict) -> list[dict]:
+    if not isinstance(key, dict) or "problems" not in key:
+        raise EOError("bad-case", "--key: not an exercise key (no problems)")
+    given = answers.get("problems") if isinstance(answers, dict) else None
+    if not isinstance(given, dict):
+        raise EOError("bad-case", "--answers: expected {\"problems\": {\"<id>\": {\"<name>\": \"<value>\"}}}")
+    out = []
+    by_id = {p["id"]: p for p in key["problems"]}
+    for pid, ans in given.items():
+        if pid not in by_id:
+            raise EOError("bad-case", f"--answers: problem {pid!r} is not in the key")
+        if not isinstance(ans, dict):
+            raise EOError("bad-case", f"--answers: problem {pid!r}: expected an object of answers")
+        p = by_id[pid]
+        unknown = [n for n in ans if n not in p["ask"]]
+        if unknown:
+            raise EOError("bad-case", f"--answers: problem {pid!r}: {', '.join(unknown)} not asked")
+        rows = check_chain(p, ans, tol) if p["kind"] == "tacheometer" else check_against_key(p, ans, tol)
+        first = next((r for r in rows if not r["ok"]), None)
+        out.append({"problem": pid, "steps": rows, "first_wrong": first["name"] if first else None,
+                    "cause": first["cause"] if first else None, "passed": first is None})
+    return out
+
+
+def command(args):
+    from . import casefile
+    from .cli import _Exit
+
+    key = casefile.read_json(args.key)
+    answers = casefile.read_json(args.answers)
+    tol = parse_tolerances(args.tolerance)
+    cat = Catalogue(args.lang)
+    results = check(key, answers, tol)
+    lines = []
+    for res in results:
+        lines.append(cat.t("check.problem", id=res["problem"]))
+        for r in res["steps"]:
+            sym = cat.t("sym." + r["name"]) if "sym." + r["name"] in cat.messages else r["name"]
+            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=sym, given=r["given"],
+                                      expected=cat.point(r["expected"]) if cat.lang == "ru" else r["expected"]))
+        if res["first_wrong"]:
+            sym = cat.t("sym." + res["first_wrong"]) if "sym." + res["first_wrong"] in cat.messages else res["first_wrong"]
+            lines.append("  " + cat.t("check.first", name=sym))
+            if res["cause"]:
+                lines.append("  " + cat.t("check.cause", cause=cat.t(res["cause"])))
+        else:
+            lines.append("  " + cat.t("check.passed"))
+    for res in results:
+        if res["cause"]:
+            res["cause_text"] = cat.t(res["cause"])
+    status = 0 if all(r["passed"] for r in results) else 1
+    raise _Exit(status, {"results": results, "tolerances": {k: str(v) for k, v in tol.items()}}, "\n".join(lines))
