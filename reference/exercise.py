@@ -207,7 +207,7 @@ def _problems(topic: str, r: random.Random) -> list[dict]:
         exact = render(certify(lambda: {"deg": to_mpf(a), "rad": to_mpf(a) * mp.pi / 180}))
         out.append({"id": "5", "kind": "dms", "case": {"angle": format_dms(a, 1)}, "ask": ["deg", "rad"],
                     "key": {"deg": _dec(a, 7), "rad": _dec(Fraction(exact["rad"]), 8)}, "exact": exact,
-                    "solve": "eo-reference rotation --convention sxyz --angles {angle} 0 0 --unit dms --json (angles.ai)"})
+                    "solve": "eo-reference rotation --convention sxyz --angles {angle} 0° 0° --unit dms --json (angles.ai)"})
         return out
     if topic == "rotation":
         angles = [_angle_text(_rand_angle(r, -5, 5)), _angle_text(_rand_angle(r, -5, 5)), _angle_text(_rand_angle(r, 0, 359))]

@@ -79,8 +79,8 @@ def _dir(theta, r=1):
 
 def _arrow(ax, tail, head, label, colour, gid):
     """An arrow tail → head (plot numbers) with its label at the head; the group carries ``gid``."""
-    a = ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": "->", "color": colour})
-    a.set_gid(gid)
+    a = ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": "->", "color": colour}, annotation_clip=False)
+    a.arrow_patch.set_gid(gid)      # an empty annotation draws only its arrow
     ax.text(head[0], head[1], " " + label, color=colour, fontsize=9)
     return a
 
@@ -131,8 +131,8 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
             ax.annotate(pid, (_n(p[1]), _n(p[0])), fontsize=8, xytext=(3, 3), textcoords="offset points")
             r = res["plane"]["residuals"][pid] * scale
             arrow = ax.annotate("", xy=(_n(p[1] - B * r), _n(p[0] - A * r)), xytext=(_n(p[1]), _n(p[0])),
-                                arrowprops={"arrowstyle": "->", "color": "tab:red"})
-            arrow.set_gid(f"residual-{pid}")
+                                arrowprops={"arrowstyle": "->", "color": "tab:red"}, annotation_clip=False)
+            arrow.arrow_patch.set_gid(f"residual-{pid}")
         ax.annotate(cat.t("fig.residual_scale", k=cat.num(scale, 0)), (0.02, 0.02), xycoords="axes fraction", fontsize=8,
                     color="tab:red")
         for gid, P, label, colour in (("station", I, cat.t("fig.station"), "k"), ("S", S, "S", "tab:green"),
@@ -231,9 +231,13 @@ def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
             ax.annotate(pid, (_n(x), _n(y)), xytext=(3, 3), textcoords="offset points", fontsize=8)
             vx, vy = res[pid]
             a = ax.annotate("", xy=(_n(x + vx * scale), _n(y + vy * scale)), xytext=(_n(x), _n(y)),
-                            arrowprops={"arrowstyle": "->", "color": "tab:red"})
-            a.set_gid(f"image-residual-{pid}")
+                            arrowprops={"arrowstyle": "->", "color": "tab:red"}, annotation_clip=False)
+            a.arrow_patch.set_gid(f"image-residual-{pid}")
             gids.append(f"image-residual-{pid}")
+        heads = [(x + res[pid][0] * scale, y + res[pid][1] * scale) for pid, (x, y) in obs.items()]
+        xs = [_n(v) for pid, (x, y) in obs.items() for v in (x,)] + [_n(h[0]) for h in heads]
+        ys = [_n(v) for pid, (x, y) in obs.items() for v in (y,)] + [_n(h[1]) for h in heads]
+        ax.scatter(xs, ys, s=0)          # invisible: the limits take in every arrow head
         pp = ax.scatter([0], [0], marker="+", color="k", s=60)
         pp.set_gid("principal-point")
         ax.set_title(cat.t("fig.resection", k=cat.sig(scale, 3)), fontsize=10)
