@@ -29,7 +29,7 @@ GIDS_TACHEOMETER = ("station", "S", "N", "facade", "X_Y-axis", "Y-axis", "line-o
 
 
 def _n(x) -> object:
-    """A plotting number: x rounded to 1e-6 through an integer (drawing only)."""
+    """A plotting number: x (mpf, or decimal text) rounded to 1e-6 through an integer (drawing only)."""
     return int(mpmath.nint(mpmath.mpf(x) * 10**6)) / 10**6
 
 
@@ -92,7 +92,7 @@ def _arc(ax, centre, t1, t2, r, gid, label, color):
     line, = ax.plot([_n(p[0]) for p in pts], [_n(p[1]) for p in pts], color=color, lw=1)
     line.set_gid(gid)
     mid = t1 + (t2 - t1) / 2
-    ax.annotate(label, (_n(centre[0] + 1.12 * r * mpmath.sin(mid)), _n(centre[1] + 1.12 * r * mpmath.cos(mid))),
+    ax.annotate(label, (_n(centre[0] + mpmath.mpf("1.12") * r * mpmath.sin(mid)), _n(centre[1] + mpmath.mpf("1.12") * r * mpmath.cos(mid))),
                 color=color, fontsize=8, ha="center", va="center")
 
 
@@ -115,7 +115,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         A, B = res["plane"]["A"], res["plane"]["B"]
         pts = [(pid, [mpmath.mpf(c.numerator) / c.denominator for c in xyz]) for pid, xyz in case.control_points]
         l = res["distance"]
-        fig, axes = plt.subplots(1, 3, figsize=(15, 5.6), gridspec_kw={"width_ratios": [1.6, 1, 1]})
+        fig, axes = plt.subplots(1, 3, figsize=(15, _n("5.6")), gridspec_kw={"width_ratios": [_n("1.6"), 1, 1]})
         ax = axes[0]
         ax.set_title(cat.t("fig.plan"), fontsize=10)
         # façade trace: the plane's horizontal direction through N
@@ -133,7 +133,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
             arrow = ax.annotate("", xy=(_n(p[1] - B * r), _n(p[0] - A * r)), xytext=(_n(p[1]), _n(p[0])),
                                 arrowprops={"arrowstyle": "->", "color": "tab:red"}, annotation_clip=False)
             arrow.arrow_patch.set_gid(f"residual-{pid}")
-        ax.annotate(cat.t("fig.residual_scale", k=cat.num(scale, 0)), (0.02, 0.02), xycoords="axes fraction", fontsize=8,
+        ax.annotate(cat.t("fig.residual_scale", k=cat.num(scale, 0)), (_n("0.02"), _n("0.02")), xycoords="axes fraction", fontsize=8,
                     color="tab:red")
         for gid, P, label, colour in (("station", I, cat.t("fig.station"), "k"), ("S", S, "S", "tab:green"),
                                       ("N", N, "N", "tab:purple")):
@@ -141,7 +141,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
             m.set_gid(gid)
             ax.annotate(label, (_n(P[1]), _n(P[0])), fontsize=9, xytext=(4, -10), textcoords="offset points", color=colour)
         R = l * mpmath.mpf("0.35")
-        for gid, theta, length, label, colour in (("X_Y-axis", mpmath.mpf(0), R * 1.3, "X_Y", "k"),
+        for gid, theta, length, label, colour in (("X_Y-axis", mpmath.mpf(0), R * mpmath.mpf("1.3"), "X_Y", "k"),
                                                   ("Y-axis", gY, l, "Y", "tab:purple"),
                                                   ("line-of-sight", gamma, l * mpmath.mpf("0.9"), "V′", "tab:orange"),
                                                   ("optical-axis", gY + alpha, l * mpmath.mpf("0.9"), cat.t("fig.optical"), "tab:green")):
@@ -171,7 +171,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
             ts = [t1 + (t2 - t1) * k / 30 for k in range(31)]
             line, = ax.plot([_n(r * mpmath.cos(t)) for t in ts], [_n(r * mpmath.sin(t)) for t in ts], color=colour, lw=1)
             line.set_gid(gid)
-            ax.annotate(label, (_n(r * 1.08 * mpmath.cos(t2 / 2)), _n(r * 1.08 * mpmath.sin(t2 / 2))), color=colour, fontsize=9)
+            ax.annotate(label, (_n(r * mpmath.mpf("1.08") * mpmath.cos(t2 / 2)), _n(r * mpmath.mpf("1.08") * mpmath.sin(t2 / 2))), color=colour, fontsize=9)
         s = ax.scatter([0], [0], color="tab:green", s=30)
         s.set_gid("S-elevation")
         top = L * max(mpmath.sin(nu), mpmath.sin(omega), mpmath.mpf(0)) * mpmath.mpf("1.2")
@@ -194,12 +194,12 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         line, = ax.plot([_n(mpmath.mpf("0.6") * mpmath.cos(t)) for t in ts], [_n(mpmath.mpf("0.6") * mpmath.sin(t)) for t in ts],
                         color="tab:red", lw=1)
         line.set_gid("angle-kappa")
-        ax.annotate(cat.t("fig.kappa", k=cat.dms(kappa * 180 / mp.pi, 1), x=exag), (0.02, 0.02), xycoords="axes fraction",
+        ax.annotate(cat.t("fig.kappa", k=cat.dms(kappa * 180 / mp.pi, 1), x=exag), (_n("0.02"), _n("0.02")), xycoords="axes fraction",
                     fontsize=8)
         ax.annotate(cat.t("fig.angles", a=cat.dms(alpha * 180 / mp.pi, 2), w=cat.dms(omega * 180 / mp.pi, 1)),
-                    (0.02, 0.92), xycoords="axes fraction", fontsize=8)
-        ax.set_xlim(-1.2, 1.2)
-        ax.set_ylim(-1.2, 1.2)
+                    (_n("0.02"), _n("0.92")), xycoords="axes fraction", fontsize=8)
+        ax.set_xlim(-_n("1.2"), _n("1.2"))
+        ax.set_ylim(-_n("1.2"), _n("1.2"))
         ax.set_aspect("equal")
         ax.legend(loc="lower right", fontsize=8)
         fig.tight_layout()
@@ -214,7 +214,7 @@ def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
 
     plt = _pyplot()
     cat = Catalogue(lang)
-    fig, ax = plt.subplots(figsize=(6.4, 6))
+    fig, ax = plt.subplots(figsize=(_n("6.4"), 6))
     gids = []
     with working_precision(30):
         obs = {p.id: [mpmath.mpf(v.numerator) / v.denominator for v in p.image] for p in case.points}

@@ -14,6 +14,7 @@ from . import __version__, examples, paper, plane
 from .output import brief, render, short_dms, write_atomic
 
 from .angles import parse_dms
+from .figures import report_section as figures_report_section
 from .errors import EOError
 from .resources import checkout_root
 from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
@@ -377,6 +378,7 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
         f"{digits} working digits; a test fails when this file is stale. Do not edit by hand.",
         "",
         paper_section(digits),
+        figures_report_section(),
         audit_section(),
         certification_section(digits),
         resection_section(digits),
