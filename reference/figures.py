@@ -143,8 +143,8 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         R = l * mpmath.mpf("0.35")
         for gid, theta, length, label, colour in (("X_Y-axis", mpmath.mpf(0), R * mpmath.mpf("1.3"), "X_Y", "k"),
                                                   ("Y-axis", gY, l, "Y", "tab:purple"),
-                                                  ("line-of-sight", gamma, l * mpmath.mpf("0.9"), "V′", "tab:orange"),
-                                                  ("optical-axis", gY + alpha, l * mpmath.mpf("0.9"), cat.t("fig.optical"), "tab:green")):
+                                                  ("line-of-sight", gamma, l * mpmath.mpf("1.05"), "V′", "tab:orange"),
+                                                  ("optical-axis", gY + alpha, l * mpmath.mpf("0.75"), cat.t("fig.optical"), "tab:green")):
             du, dv = _dir(theta, length)
             _arrow(ax, (_n(S[1]), _n(S[0])), (_n(S[1] + du), _n(S[0] + dv)), label, colour, gid)
         centre = (S[1], S[0])
@@ -156,16 +156,17 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         ax.set_aspect("equal")
         ax.set_xlabel("Y_Y, " + cat.t("unit.m"))
         ax.set_ylabel("X_Y, " + cat.t("unit.m"))
-        ax.legend(loc="upper right", fontsize=8)
+        ax.legend(loc="lower right", fontsize=8)
 
         ax = axes[1]
         ax.set_title(cat.t("fig.elevation"), fontsize=10)
         L = l
         h, = ax.plot([0, _n(L)], [0, 0], color="0.5", lw=1)
         h.set_gid("horizontal")
-        for gid, ang, label, colour in (("line-of-sight-elevation", nu, "V", "tab:orange"),
-                                        ("optical-axis-elevation", omega, cat.t("fig.optical"), "tab:green")):
-            _arrow(ax, (0, 0), (_n(L * mpmath.cos(ang)), _n(L * mpmath.sin(ang))), label, colour, gid)
+        for gid, ang, length, label, colour in (("line-of-sight-elevation", nu, L, "V", "tab:orange"),
+                                                ("optical-axis-elevation", omega, L * mpmath.mpf("0.7"), cat.t("fig.optical"),
+                                                 "tab:green")):
+            _arrow(ax, (0, 0), (_n(length * mpmath.cos(ang)), _n(length * mpmath.sin(ang))), label, colour, gid)
         for gid, t1, t2, r, label, colour in (("angle-nu", 0, nu, L * mpmath.mpf("0.6"), "ν", "tab:orange"),
                                               ("angle-omega", 0, omega, L * mpmath.mpf("0.4"), "ω", "tab:green")):
             ts = [t1 + (t2 - t1) * k / 30 for k in range(31)]
@@ -197,7 +198,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         ax.annotate(cat.t("fig.kappa", k=cat.dms(kappa * 180 / mp.pi, 1), x=exag), (_n("0.02"), _n("0.02")), xycoords="axes fraction",
                     fontsize=8)
         ax.annotate(cat.t("fig.angles", a=cat.dms(alpha * 180 / mp.pi, 2), w=cat.dms(omega * 180 / mp.pi, 1)),
-                    (_n("0.02"), _n("0.92")), xycoords="axes fraction", fontsize=8)
+                    (_n("0.02"), _n("0.1")), xycoords="axes fraction", fontsize=8)
         ax.set_xlim(-_n("1.2"), _n("1.2"))
         ax.set_ylim(-_n("1.2"), _n("1.2"))
         ax.set_aspect("equal")
