@@ -72,6 +72,8 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
                 p[6:9] = [prob.f, prob.x0, prob.y0]
             source = "start.closed"
         records.append(_rec(cat, source, values=_pose_text(cat, shown, p, angle_idx, rounding)))
+        if method == "separate":
+            return records
         it = 0
         while True:
             it += 1
@@ -97,6 +99,11 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
 
     records = certified_render(build, digits=40)
     data = certified if certified is not None else resection.resect_certified(case, method, 50)
+    if method == "separate":
+        n = len(case.points)
+        records.append(_rec(cat, "q9", pairs=n * (n - 1) // 2, history=", ".join(cat.point(h) for h in data["history"]),
+                            iterations=data["iterations"]))
+        records.append(_rec(cat, "q9_angles"))
     records.append(_final(cat, data))
     heading = cat.t("res.heading", conv=case.convention, method=cat.t("method." + method))
     text = [heading, ""]
