@@ -336,3 +336,38 @@ def test_check_refuses_bad_answers_files(sheets, capsys, tmp_path):
     status, _, err = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"),
                          "--answers", _answers(tmp_path, "y.json", {"9": {}}))
     assert status == 2 and "bad-case" in err
+
+
+@pytest.mark.parametrize("variant, quarter", [(1, "IV"), (2, "I"), (3, "II"), (8, "III")])
+def test_rounded_keys_pass_and_a_wrong_quarter_is_caught_in_every_quarter(tmp_path, capsys, variant, quarter):
+    from eo_reference.angles import format_dms, parse_dms
+
+    sheet = exercise.generate("tacheometer", 5, variant)
+    key = tmp_path / "key.json"
+    key.write_text(json.dumps(sheet, ensure_ascii=False))
+    p = sheet["problems"][0]
+    assert p["key"]["quarter"] == quarter
+    status, res = _check(capsys, key, _answers(tmp_path, "ok.json", {"1": dict(p["key"])}))
+    assert status == 0, res
+    bad = {n: p["key"][n] for n in ("dX", "dY", "rhumb")}
+    bad["gamma_Y"] = format_dms((parse_dms(p["key"]["gamma_Y"]) + 180) % 360, 1)   # 180° off
+    status, res = _check(capsys, key, _answers(tmp_path, "bad.json", {"1": bad}))
+    assert status == 1 and res[0]["first_wrong"] == "gamma_Y" and res[0]["cause"] == "cause.quarter"
+
+
+def test_exercise_refuses_bad_requests(capsys, tmp_path):
+    status, _, err = cli(capsys, "exercise", "--topic", "optics", "--seed", "1", "--out", str(tmp_path))
+    assert status == 2 and "usage" in err
+    status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--out", str(tmp_path / "missing"))
+    assert status == 2 and "output-path" in err
+    status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--variants", "0", "--out", str(tmp_path))
+    assert status == 2 and "out-of-range" in err
+
+
+def test_exercise_json_format_and_english(capsys, tmp_path):
+    status, out, err = cli(capsys, "exercise", "--topic", "rotation", "--seed", "2", "--format", "json", "--out", str(tmp_path))
+    assert status == 0, err
+    sheet = json.loads((tmp_path / "rotation-v1-sheet.json").read_text())
+    key = json.loads((tmp_path / "rotation-v1-key.json").read_text())
+    assert all("key" not in p and "exact" not in p for p in sheet["problems"])
+    assert all(p["key"] and p["exact"] for p in key["problems"])
