@@ -167,14 +167,18 @@ def test_figure_of_image_357_draws_the_named_elements(capsys, tmp_path):
 
 def test_resection_figure_draws_residual_vectors(capsys, tmp_path):
     pytest.importorskip("matplotlib")
-    png = tmp_path / "r.png"
-    status, _, err = cli(capsys, "resect", "--input", AERIAL, "--figure", str(png))
-    assert status == 0, err
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    from eo_reference import casefile, figures
+
     svg = tmp_path / "r.svg"
-    cli(capsys, "resect", "--input", AERIAL, "--figure", str(svg))
+    status, out, err = cli(capsys, "resect", "--input", AERIAL, "--figure", str(svg), "--json")
+    assert status == 0, err
+    data = json.loads(out)
+    assert data["figure"]["path"] == str(svg)
     ids = set(re.findall(r'<g id="([^"]+)"', svg.read_text()))
     assert {f"image-residual-{i}" for i in "123456"} <= ids
+    png = tmp_path / "r.png"
+    figures.resection_figure(casefile.resection_case(casefile.read_json(AERIAL)), data, png)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_figure_needs_a_known_suffix(capsys, tmp_path):
