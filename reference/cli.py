@@ -122,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--key", required=True, type=Path)
     p.add_argument("--answers", required=True, type=Path)
     p.add_argument("--tolerance", action="append", default=[], metavar="KIND=VALUE",
-                   help="length=0.0005 (m), angle=0.1 (arc seconds), image=0.001, coef=1e-6 (repeatable)")
+                   help="length=0.0005 (m), angle=0.1 (arc seconds), coef=5e-7, image=0.0005, matrix=5e-7 (the defaults; repeatable)")
     p.add_argument("--lang", choices=["ru", "en"], default="en")
     _common(p, digits=False)
 

@@ -120,10 +120,10 @@ def _ground_points(r: random.Random, pose: dict, count: int, grid: bool) -> list
         R = project.object_rotation(case)
         for k in range(count):
             if grid:
-                x = Fraction((k % 3 - 1) * 70 + r.randint(-15, 15))
-                y = Fraction((k // 3 * 2 - 1) * 60 + r.randint(-15, 15))
+                x = (k % 3 - 1) * 70 + _mm(r, -15000, 15000)
+                y = (k // 3 * 2 - 1) * 60 + _mm(r, -15000, 15000)
             else:
-                x, y = Fraction(r.randint(-90, 90)), Fraction(r.randint(-90, 90))
+                x, y = _mm(r, -90000, 90000), _mm(r, -90000, 90000)
             P, _, _, _ = project.inverse_one(case, R, (x, y), Fraction(r.randint(0, 200)))
             out.append((str(k + 1), [_dec(fraction_of(v), 2) for v in P]))
     return out
