@@ -12,6 +12,8 @@ Conventions
 
   ``plane`` is the object coordinate along the convention's plane axis (Z for the aerial
   conventions, Y — the façade — for photo-theodolite).
+* Lecture Q6: each image point also gets (x⁰, y⁰), its place on the untilted (horizontal) image
+  of the same bundle, x⁰ = −f·X′/Z′, y⁰ = −f·Y′/Z′ (X = H·x⁰/f over flat ground).
 * The rotation R (object ← camera) is the registry's matrix (transposed when the convention
   publishes image ← object).  Forward: the camera vector r = Rᵀ·(P − S), x − x0 = depth_sign·f·r_ξ/r_depth
   (lecture Q5 inverse formulas, x − x0 = −f·X*/Z* for the aerial system).  Inverse: the ray
@@ -109,16 +111,26 @@ def inverse_one(case, R, xy, plane):
     return [S[i] + t * ray[i] for i in range(3)], c, ray, t
 
 
+def horizontal_one(case, ray):
+    """Lecture Q6: (x⁰, y⁰) on the untilted image of the same bundle — x⁰ = −f·X′/Z′, y⁰ = −f·Y′/Z′
+    for the aerial system (generally depth_sign·f·ray_ξ/ray_depth)."""
+    cam = case["conv"]["camera"]
+    k = cam["depth_sign"] * to_mpf(case["f"]) / ray[cam["depth"]]
+    return k * ray[cam["xi"]], k * ray[cam["eta"]]
+
+
 def compute(case) -> dict:
     R = object_rotation(case)
-    out = {"rotation_object_from_camera": [list(r) for r in R], "image": {}, "object": {}}
+    out = {"rotation_object_from_camera": [list(r) for r in R], "image": {}, "object": {}, "horizontal": {}}
     names = case["conv"]["camera"]["image_names"]
     for pid, P in case["objects"]:
         x, y, _, _ = forward_one(case, R, P)
         out["image"][pid] = {names[0]: x, names[1]: y}
     for pid, xy, plane in case["images"]:
-        P, _, _, _ = inverse_one(case, R, xy, plane)
+        P, _, ray, _ = inverse_one(case, R, xy, plane)
         out["object"][pid] = dict(zip("XYZ", P))
+        h = horizontal_one(case, ray)
+        out["horizontal"][pid] = {f"{names[0]}0": h[0], f"{names[1]}0": h[1]}
     return out
 
 
@@ -148,6 +160,8 @@ def project_steps(case, lang: str, rounding: Rounding) -> dict:
                              ray=", ".join(f"{a}′ = {cat.num(v, places)}" for a, v in zip("XYZ", ray)),
                              t=cat.num(t, places + 3),
                              P=", ".join(f"{a} = {cat.num(v, places)}" for a, v in zip("XYZ", P))))
+            h = horizontal_one(case, ray)
+            recs.append(_rec(cat, "horizontal", id=pid, x=cat.num(h[0], places), y=cat.num(h[1], places)))
         return recs
 
     recs = certified_render(build)
@@ -174,4 +188,6 @@ def command(args) -> tuple[dict, str]:
     data = {"convention": case["convention"], **result}
     lines = [f"{pid}: " + ", ".join(f"{k} = {v}" for k, v in xy.items()) for pid, xy in result["image"].items()]
     lines += [f"{pid}: " + ", ".join(f"{k} = {v}" for k, v in P.items()) for pid, P in result["object"].items()]
+    lines += [f"{pid} (horizontal image, lecture Q6): " + ", ".join(f"{k} = {v}" for k, v in h.items())
+              for pid, h in result["horizontal"].items()]
     return steps.attach(args, data, "\n".join(lines), lambda r: project_steps(case, args.lang, r))

@@ -128,6 +128,10 @@ def test_project_agrees_with_the_generated_collinearity(capsys, tmp_path):
         assert abs(mpmath.mpf(d["image"]["1"]["y"]) - y) < mpmath.mpf(10) ** -30
         assert abs(mpmath.mpf(d["object"]["a"]["X"]) - X) < mpmath.mpf(10) ** -30
         assert abs(mpmath.mpf(d["object"]["a"]["Y"]) - Y) < mpmath.mpf(10) ** -30
+        h = gen.horizontal_from_tilted_lecture_first_system(*ang, mpmath.mpf("153.24"), mpmath.mpf("26.3") - mpmath.mpf("0.01"),
+                                                            mpmath.mpf("-66.8") + mpmath.mpf("0.02"))
+        assert abs(mpmath.mpf(d["horizontal"]["a"]["x0"]) - h[0]) < mpmath.mpf(10) ** -30
+        assert abs(mpmath.mpf(d["horizontal"]["a"]["y0"]) - h[1]) < mpmath.mpf(10) ** -30
     status, out, _ = cli(capsys, "project", "--input", str(f), "--steps", "--lang", "ru")
     assert status == 0 and "x − x0 = −f·X*/Z*" in out and "a3 = 0,0348" in out
 
