@@ -138,6 +138,9 @@ def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
 
     with working_precision(50):
         tacheometer_chain(case, Chain(Rounding("none"), record))
+        # a plane written with other than unit-normal coefficients (e.g. D = 1) is the same plane:
+        # the coefficients are judged up to their common factor, and (2)–(3) must then divide by |n|
+        scale = _plane_scale(answers, exact, tol)
 
     def take(name, value, kind, places):
         given = answers.get(name)
@@ -147,6 +150,10 @@ def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
         field = f"answers.{name}"
         student = angle_radians(given, field) if kind == "ang" else number(given, field)
         limit = to_mpf(tol[KIND_OF[kind]])
+        if name in "ABCD" and scale is not None:
+            value = value * scale
+            exact[name] = value
+            limit = limit * abs(scale)
         # right when it follows from the student's own previous figures, or when it is the exact value
         # (a correctly rounded answer whose inputs were rounded too)
         if kind == "ang":
@@ -167,6 +174,19 @@ def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
     with working_precision(50):
         tacheometer_chain(case, Chain(Rounding("none"), take, note))
     return rows
+
+
+def _plane_scale(answers: dict, exact: dict, tol: dict):
+    """The common factor k of the student's A, B, C, D and the unit-normal plane, when all four are given
+    and proportional within the tolerances (None otherwise)."""
+    if not all(k in answers for k in "ABCD") or exact["D"] == 0:
+        return None
+    given = {k: number(answers[k], f"answers.{k}") for k in "ABCD"}
+    k = given["D"] / exact["D"]
+    if k == 0:
+        return None
+    ok = all(abs(given[c] - k * exact[c]) <= to_mpf(tol["coef"]) * abs(k) for c in "ABC")
+    return k if ok else None
 
 
 def _show(value, kind) -> str:
@@ -204,6 +224,8 @@ def check_against_key(problem: dict, answers: dict, tol: dict) -> list[dict]:
                 cause = None if ok else _key_cause(problem, name, given, tol)
             else:
                 student = number(given, field)
+                if kind == "resection" and name == "sigma0":   # the sheet asks σ0 in µm, the oracle gives mm
+                    student = student / 1000
                 expected = to_mpf(parse_decimal(exact))
                 limit = to_mpf(tol[_kind_tol(kind, name)])
                 ok = abs(student - expected) <= limit

@@ -379,3 +379,32 @@ def test_exercise_json_format_and_english(capsys, tmp_path):
     key = json.loads((tmp_path / "rotation-v1-key.json").read_text())
     assert all("key" not in p and "exact" not in p for p in sheet["problems"])
     assert all(p["key"] and p["exact"] for p in key["problems"])
+
+
+def test_an_unnormalised_normal_in_3_is_found_at_the_nadir(sheets, capsys, tmp_path):
+    """The plane written with D = 1 is accepted as the same plane; (3) applied literally to it is not."""
+    key = json.loads((sheets / "plane-v1-key.json").read_text())
+    p = key["problems"][0]
+    ex = {k: Fraction(p["exact"][k]) for k in p["exact"]}
+    k = 1 / ex["D"]
+    ans = {c: _dec(ex[c] * k, 10) for c in "ABCD"}
+    ans.update({c: p["key"][c] for c in ("X_S", "Y_S", "Z_S", "l")})
+    S = [ex["X_S"], ex["Y_S"], ex["Z_S"]]
+    for i, c in enumerate("XYZ"):
+        ans[f"{c}_N"] = _dec(S[i] - ex["ABC"[i]] * k * ex["l"], 4)        # X_N = X_S − A·l with A not a unit normal
+    status, res = _check(capsys, sheets / "plane-v1-key.json", _answers(tmp_path, "n.json", {"1": ans}))
+    assert status == 1 and res[0]["first_wrong"] == "X_N" and res[0]["cause"] == "cause.unnormalised"
+    assert [r["ok"] for r in res[0]["steps"] if r["name"] in "ABCD"] == [True] * 4
+
+
+def test_resection_answers_pass_against_the_key(sheets, capsys, tmp_path):
+    key = json.loads((sheets / "resection-v1-key.json").read_text())
+    answers = {p["id"]: {n: p["key"][n].replace(".", ",") for n in p["ask"]} for p in key["problems"]}
+    status, res = _check(capsys, sheets / "resection-v1-key.json", _answers(tmp_path, "res.json", answers))
+    assert status == 0 and all(r["passed"] for r in res)
+
+
+def _dec(q, places):
+    from eo_reference.precision import fraction_text
+
+    return fraction_text(q, -places)
