@@ -34,7 +34,12 @@ def _draw_tacheometer(path, case, lang):
 def resect_extras(args, case, data: dict, text: str):
     from . import resection_steps
 
-    data, text = steps.attach(args, data, text, lambda r: resection_steps.resection_steps(case, args.method, args.lang, r))
+    from . import casefile
+
+    raw = casefile.read_json(args.input)
+    units = (raw.get("image_unit"), raw.get("object_unit"))
+    data, text = steps.attach(args, data, text,
+                              lambda r: resection_steps.resection_steps(case, args.method, args.lang, r, data, units))
     extra = _figure(args, _draw_resection, case, data)
     if extra:
         text += f"\nfigure: {args.figure}"

@@ -48,7 +48,10 @@ def _angle_names(cat, names):
     return [cat.t("sym." + n) if ("sym." + n) in cat.messages else n for n in names]
 
 
-def resection_steps(case: resection.ResectionCase, method: str, lang: str, rounding: Rounding, certified: dict | None = None) -> dict:
+def resection_steps(case: resection.ResectionCase, method: str, lang: str, rounding: Rounding, certified: dict | None = None,
+                    units: tuple = (None, None)) -> dict:
+    """The rendered steps; ``certified`` is the command's certified result (computed when not given),
+    ``units`` the case's (image_unit, object_unit) when it names them."""
     cat = Catalogue(lang)
 
     def build():
@@ -104,7 +107,7 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
         records.append(_rec(cat, "q9", pairs=n * (n - 1) // 2, history=", ".join(cat.point(h) for h in data["history"]),
                             iterations=data["iterations"]))
         records.append(_rec(cat, "q9_angles"))
-    records.append(_final(cat, data))
+    records.append(_final(cat, data, units))
     heading = cat.t("res.heading", conv=case.convention, method=cat.t("method." + method))
     text = [heading, ""]
     for i, r in enumerate(records, 1):
@@ -172,22 +175,23 @@ def _design(cat, prob, p, shown) -> dict:
     return _rec(cat, "design", rows=header + "\n" + "\n".join(lines))
 
 
-def _final(cat, d: dict) -> dict:
+def _final(cat, d: dict, units: tuple = (None, None)) -> dict:
+    units = tuple(cat.t(f"unit.{u}") if u and f"unit.{u}" in cat.messages else u for u in units)
     pos = ", ".join(f"{k}_S = {cat.point(_short(v, 4))}" for k, v in d["position"].items())
     ang = ", ".join(f"{cat.t('sym.' + k) if 'sym.' + k in cat.messages else k} = "
                     f"{cat.dms(Fraction(parse_decimal(a['deg'])), 2)}" for k, a in d["angles"].items())
-    sigma0 = cat.point(_sig_text(d["sigma0"])) if d["sigma0"] is not None else cat.t("res.no_redundancy")
+    sigma0 = _sig_text(cat, (d["sigma0"])) if d["sigma0"] is not None else cat.t("res.no_redundancy")
     std = []
     for k, v in (d.get("std") or {}).items():
         name = cat.t("sym." + k) if "sym." + k in cat.messages else k
         if "arcsec" in v:
-            std.append(f"m_{name} = {cat.point(_sig_text(v['arcsec']))}″")
+            std.append(f"m_{name} = {_sig_text(cat, (v['arcsec']))}″")
         else:
-            unit = cat.t("unit.object") if v["unit"].startswith("object") else cat.t("unit.image")
-            std.append(f"m_{name} = {cat.point(_sig_text(v['value']))} {unit}")
-    res = "; ".join(f"{k}: {cat.point(_sig_text(v['vx']))}, {cat.point(_sig_text(v['vy']))}" for k, v in d["residuals"].items())
+            unit = (units[1] or cat.t("unit.object")) if v["unit"].startswith("object") else (units[0] or cat.t("unit.image"))
+            std.append(f"m_{name} = {_sig_text(cat, (v['value']))} {unit}")
+    res = "; ".join(f"{k}: {_sig_text(cat, (v['vx']))}, {_sig_text(cat, (v['vy']))}" for k, v in d["residuals"].items())
     return _rec(cat, "final", pos=pos, ang=ang, sigma0=sigma0, std=", ".join(std) or "—", res=res,
-                iterations=d["iterations"])
+                iterations=d["iterations"], image_unit=units[0] or cat.t("unit.image"))
 
 
 def _short(text: str, places: int) -> str:
@@ -196,7 +200,6 @@ def _short(text: str, places: int) -> str:
     return fraction_text(parse_decimal(text), -places)
 
 
-def _sig_text(text: str) -> str:
-    from .output import brief
-
-    return brief(text, 3)
+def _sig_text(cat, text: str) -> str:
+    """A certified decimal to 3 significant digits, in the catalogue's notation (·10⁻⁵ in Russian)."""
+    return cat.sig(parse_decimal(text), 3)
