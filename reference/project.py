@@ -32,7 +32,7 @@ from .catalogue import Catalogue
 from .errors import EOError
 from .numbers import parse_decimal
 from .precision import certify, to_mpf
-from .steps import Rounding, certified_render, exact_decimal
+from .steps import Rounding, certified_render, exact_decimal, steps_text
 
 _N = {"type": "string"}
 _T = {"type": "array", "items": _N, "minItems": 3, "maxItems": 3}
@@ -165,11 +165,7 @@ def project_steps(case, lang: str, rounding: Rounding) -> dict:
         return recs
 
     recs = certified_render(build)
-    text = [cat.t("proj.heading", conv=case["convention"]), ""]
-    for i, r in enumerate(recs, 1):
-        text.append(f"{i}. {r['title']} — {r['ref']}")
-        text += ["   " + line for line in (r["formula"] + "\n" + r["substitution"]).split("\n") if line]
-    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": "\n".join(text)}
+    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": steps_text(recs, cat, cat.t("proj.heading", conv=case["convention"]))}
 
 
 def _rec(cat, key, **fields):

@@ -28,7 +28,7 @@ from .catalogue import Catalogue
 from .errors import EOError
 from .numbers import parse_decimal
 from .precision import to_mpf
-from .steps import Rounding, certified_render
+from .steps import Rounding, certified_render, steps_text
 
 SHOW_BELOW = mpmath.mpf(10) ** -15
 
@@ -109,11 +109,7 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
         records.append(_rec(cat, "q9_angles"))
     records.append(_final(cat, data, units))
     heading = cat.t("res.heading", conv=case.convention, method=cat.t("method." + method))
-    text = [heading, ""]
-    for i, r in enumerate(records, 1):
-        text.append(f"{i}. {r['title']} — {r['ref']}")
-        text += ["   " + line for line in r["substitution"].split("\n") if line]
-    return {"lang": lang, "round": rounding.mode, "steps": records, "text": "\n".join(text)}
+    return {"lang": lang, "round": rounding.mode, "steps": records, "text": steps_text(records, cat, heading)}
 
 
 def _dec(q: Fraction) -> str:

@@ -21,7 +21,7 @@ from . import rotation
 from .catalogue import Catalogue
 from .errors import EOError
 from .precision import to_mpf
-from .steps import Rounding, certified_render
+from .steps import Rounding, certified_render, steps_text
 
 
 def _label(name: str, i: int, j: int) -> str:
@@ -106,8 +106,4 @@ def rotation_steps(name: str, angles=None, matrix=None, tolerance=None, lang: st
         return out
 
     recs = certified_render(build)
-    text = [cat.t("rot.heading", conv=name, maps=conv["maps"]), ""]
-    for i, r in enumerate(recs, 1):
-        text.append(f"{i}. {r['title']} — {r['ref']}")
-        text += ["   " + line for line in (r["formula"] + "\n" + r["substitution"]).split("\n") if line]
-    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": "\n".join(text)}
+    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": steps_text(recs, cat, cat.t("rot.heading", conv=name, maps=conv["maps"]))}

@@ -332,14 +332,12 @@ def _against_printed(cat: Catalogue, name: str, value, kind: str, printed: str) 
 
 
 def steps_text(records: list[dict], cat: Catalogue, heading: str) -> str:
+    """Numbered steps: title — source, then the formula and substitution lines, then the paper's figures."""
     lines = [heading, ""]
     for i, r in enumerate(records, 1):
         lines.append(f"{i}. {r['title']} — {r['ref']}")
-        if r["formula"]:
-            lines.append(f"   {r['formula']}")
-        if r["substitution"]:
-            lines.append(f"   {r['substitution']}")
-        for p in r["paper"]:
+        lines += ["   " + line for line in f"{r['formula']}\n{r['substitution']}".split("\n") if line]
+        for p in r.get("paper", ()):
             lines.append("   " + cat.t("paper.same" if p["same"] else "paper.differs", name=cat.t("sym." + p["name"]),
                                           printed=p["printed"]))
     return "\n".join(lines)
