@@ -408,3 +408,17 @@ def _dec(q, places):
     from eo_reference.precision import fraction_text
 
     return fraction_text(q, -places)
+
+
+@pytest.mark.parametrize("name, lang", [("image-357.svg", "en"), ("image-357-ru.svg", "ru")])
+def test_committed_figures_of_image_357_are_fresh(capsys, tmp_path, name, lang):
+    """docs/figures (shown in REPORT.md) equal a fresh drawing, with the pinned matplotlib."""
+    mpl = pytest.importorskip("matplotlib")
+    pinned = re.search(r"^matplotlib==(\S+)", (ROOT / "constraints.txt").read_text(), re.M).group(1)
+    if mpl.__version__ != pinned:
+        pytest.skip(f"matplotlib {mpl.__version__}, the figures are drawn with {pinned}")
+    fresh = tmp_path / name
+    status, _, err = cli(capsys, "solve", "tacheometer", "--input", EXAMPLE_357, "--figure", str(fresh), "--lang", lang)
+    assert status == 0, err
+    assert fresh.read_bytes() == (ROOT / "docs" / "figures" / name).read_bytes(), \
+        f"regenerate: eo-reference solve tacheometer --input examples/tacheometer-357.json --figure docs/figures/{name} --lang {lang}"
