@@ -39,7 +39,7 @@ PAPER_PLACES = {
     "A": 7, "B": 7, "C": 7, "D": 5, "residual": 1, "X_S": 6, "Y_S": 6, "Z_S": 6, "lambda": 7, "l": 5,
     "X_N": 5, "Y_N": 5, "Z_N": 5, "check": 6, "dX": 6, "dY": 5, "ratio": 7, "rhumb": 3, "gamma_Y": 3,
     "gamma_YV": 3, "alpha": 2, "nu": 1, "omega": 1, "kappa": 1, "gamma": 1, "theta": 1, "Mz": 1,
-    "d_alpha": 1, "d_omega": 1, "d_kappa": 1,
+    "d_alpha": 1, "d_omega": 1, "d_kappa": 1, "oX": 6, "oY": 6, "oZ": 6,
 }
 #: the printed figure of each quantity of image 357 (reference.printed), by step field name
 def _printed_357() -> dict:
@@ -167,7 +167,8 @@ def tacheometer_chain(case: tacheometer.TacheometerCase, chain: Chain) -> dict:
         given = {"X_I": (case.station[0], "in"), "Y_I": (case.station[1], "in"), "Z_I": (case.station[2], "in"),
                  "dX_o": (case.camera_offset[0], "in"), "dY_o": (case.camera_offset[1], "in"),
                  "dZ_o": (case.camera_offset[2], "in"),
-                 "gamma": (gamma, "ang"), "nu": (nu_exact, "ang")}
+                 "gamma": (gamma, "ang"), "nu": (nu_exact, "ang"),
+                 "oX": (o[0], "len"), "oY": (o[1], "len"), "oZ": (o[2], "len")}
         S = chain.step("S", "S_offset", given, {f"{a}_S": (I[i] + o[i], "len") for i, a in enumerate("XYZ")})
     S = [S["X_S"], S["Y_S"], S["Z_S"]]
 
