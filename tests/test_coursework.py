@@ -422,3 +422,11 @@ def test_committed_figures_of_image_357_are_fresh(capsys, tmp_path, name, lang):
     assert status == 0, err
     assert fresh.read_bytes() == (ROOT / "docs" / "figures" / name).read_bytes(), \
         f"regenerate: eo-reference solve tacheometer --input examples/tacheometer-357.json --figure docs/figures/{name} --lang {lang}"
+
+
+def test_degrees_given_for_radians_are_named(sheets, capsys, tmp_path):
+    key = json.loads((sheets / "dms-v1-key.json").read_text())
+    p = next(q for q in key["problems"] if q["kind"] == "dms")
+    ans = {"deg": p["key"]["deg"].replace(".", ","), "rad": p["key"]["deg"]}
+    status, res = _check(capsys, sheets / "dms-v1-key.json", _answers(tmp_path, "d.json", {p["id"]: ans}))
+    assert status == 1 and res[0]["first_wrong"] == "rad" and res[0]["cause"] == "cause.deg_as_rad"
