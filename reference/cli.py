@@ -30,6 +30,12 @@ class _Parser(argparse.ArgumentParser):
         raise EOError("usage", message)
 
 
+def _coursework(p: argparse.ArgumentParser, **kw) -> None:
+    from .steps import add_options
+
+    add_options(p, **kw)
+
+
 def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
@@ -79,11 +85,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("solve", help="the whole chain for your own case")
     p.add_argument("kind", choices=["tacheometer"])
     p.add_argument("--input", required=True, type=Path, help="case file (format: DESIGN.md, Case files)")
+    _coursework(p)
     _common(p)
 
     p = sub.add_parser("resect", help="single-image space resection (lecture Q7–Q9)")
     p.add_argument("--input", required=True, type=Path, help="resection case file (format: DESIGN.md, Case files)")
     p.add_argument("--method", choices=["gauss-newton", "separate"], default="gauss-newton")
+    _coursework(p, paper_rounding=False)
     _common(p)
 
     p = sub.add_parser("rotation", help="the matrix for angles, or every angle solution for a matrix")
@@ -93,7 +101,30 @@ def build_parser() -> argparse.ArgumentParser:
     what.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="nine entries, by rows")
     p.add_argument("--unit", choices=["dms", "deg", "rad", "gon"], default="deg", help="unit of --angles (default deg)")
     p.add_argument("--tolerance", default="1e-9", help="largest |MᵀM − I| accepted for --matrix (default 1e-9)")
+    _coursework(p, figure=False, paper_rounding=False)
     _common(p)
+
+    p = sub.add_parser("project", help="collinearity: object → image and image → object on a plane (lecture Q5–Q6)")
+    p.add_argument("--input", required=True, type=Path, help="projection case file (docs/coursework.md)")
+    _coursework(p, figure=False, paper_rounding=False)
+    _common(p)
+
+    p = sub.add_parser("exercise", help="problem sheets with answer keys (docs/coursework.md)")
+    p.add_argument("--topic", required=True, help="dms, plane, tacheometer, rotation, collinearity, resection or all")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--variants", type=int, default=1)
+    p.add_argument("--lang", choices=["ru", "en"], default="en")
+    p.add_argument("--format", choices=["md", "json"], default="md")
+    p.add_argument("--out", type=Path, required=True, help="folder for the sheets and keys")
+    _common(p, digits=False)
+
+    p = sub.add_parser("check", help="check a student's answers step by step against a key")
+    p.add_argument("--key", required=True, type=Path)
+    p.add_argument("--answers", required=True, type=Path)
+    p.add_argument("--tolerance", action="append", default=[], metavar="KIND=VALUE",
+                   help="length=0.0005 (m), angle=0.1 (arc seconds), coef=5e-7, image=0.0005, matrix=5e-7 (the defaults; repeatable)")
+    p.add_argument("--lang", choices=["ru", "en"], default="en")
+    _common(p, digits=False)
 
     p = sub.add_parser("conventions", help="list the registry, or identify the convention behind angle→matrix pairs")
     p.add_argument("action", nargs="?", choices=["list", "identify"], default="list")
@@ -163,9 +194,11 @@ def _solve(args) -> tuple[object, str]:
     from . import casefile, tacheometer
     from .precision import certify
 
+    from .coursework import solve_extras
+
     case = casefile.tacheometer_case(casefile.read_json(args.input))
     exact = render(certify(lambda: tacheometer.solve(case), args.digits))
-    return {"exact": exact, "digits": str(args.digits)}, _chain_text(exact)
+    return solve_extras(args, case, {"exact": exact, "digits": str(args.digits)}, _chain_text(exact))
 
 
 def _chain_text(chain: dict) -> str:
@@ -204,9 +237,11 @@ def _resect(args) -> tuple[object, str]:
     from . import casefile
     from .resection import resect_certified
 
+    from .coursework import resect_extras
+
     case = casefile.resection_case(casefile.read_json(args.input))
     data = resect_certified(case, args.method, args.digits)
-    return data, _resection_text(data)
+    return resect_extras(args, case, data, _resection_text(data))
 
 
 def _resection_text(d: dict) -> str:
@@ -260,6 +295,8 @@ def _rotation(args) -> tuple[object, str]:
             solutions = [{n: angle_value(a) for n, a in zip(names, s)} for s in sol.solutions]
             return {"angles": solutions[0], "solutions": solutions, "gimbal_lock": sol.gimbal_lock,
                     "matrix": [list(row) for row in R], "orthogonality_defect": defect}
+    from .coursework import rotation_extras
+
     result = render(certify(compute, args.digits))
     data = {"convention": args.convention, "maps": conv["maps"], **result}
     lines = [f"{args.convention} ({conv['maps']}; {conv['description']})", ""]
@@ -269,7 +306,7 @@ def _rotation(args) -> tuple[object, str]:
         lines.append(f"{label}: " + ", ".join(f"{n} = {_short_dms(sol[n]['deg'])}" for n in names))
     if result.get("gimbal_lock"):
         lines.append(f"gimbal lock: only {result['gimbal_lock']} is determined (reported with {names[2]} = 0)")
-    return data, "\n".join(lines)
+    return rotation_extras(args, data, "\n".join(lines))
 
 
 def _conventions(args) -> tuple[object, str]:
@@ -366,7 +403,25 @@ def _conform(args) -> tuple[object, str]:
     raise _Exit(status, summary, text)
 
 
-COMMANDS = {"golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
+def _project(args):
+    from .project import command
+
+    return command(args)
+
+
+def _exercise(args):
+    from .exercise import command
+
+    return command(args)
+
+
+def _check(args):
+    from .check import command
+
+    return command(args)
+
+
+COMMANDS = {"project": _project, "exercise": _exercise, "check": _check, "golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
             "conventions": _conventions, "audit": _audit}
 
 
