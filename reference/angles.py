@@ -30,7 +30,7 @@ import mpmath
 from mpmath import mp
 
 from .errors import EOError
-from .numbers import parse_decimal
+from .reading import check_length, exact_digits, parse_decimal, where
 from .precision import Certified, fraction_of, to_mpf
 
 UNITS = ("dms", "deg", "rad", "gon")
@@ -39,13 +39,14 @@ _SEC = r"(?:\"|″|”|''|s)"
 _MIN = r"(?:'|′|’|m)"
 _DEG = r"(?:°|º|d)"
 _MARKED = re.compile(
-    rf"""^(?P<sign>[+-]?)\s*(?P<d>\d+)(?:[.,](?P<df>\d+))?\s*{_DEG}\s*
-    (?:(?P<m>\d+)(?:[.,](?P<mf>\d+))?\s*{_MIN}\s*
-       (?:(?P<s>\d+)(?:[.,](?P<sf>\d+))?\s*{_SEC}(?:[.,](?P<sf2>\d+))?\s*)?
-    )?$""",
+    rf"""^(?P<sign>[+-]?)[ \t]*(?P<d>[0-9]+)(?:[.,](?P<df>[0-9]+))?[ \t]*{_DEG}[ \t]*
+    (?:(?P<m>[0-9]+)(?:[.,](?P<mf>[0-9]+))?[ \t]*{_MIN}[ \t]*
+       (?:(?P<s>[0-9]+)(?:[.,](?P<sf>[0-9]+))?[ \t]*{_SEC}(?:[.,](?P<sf2>[0-9]+))?[ \t]*)?
+    )?\Z""",
     re.VERBOSE,
 )
-_SPACED = re.compile(r"^(?P<sign>[+-]?)(?P<d>\d+)\s+(?P<m>\d+)(?:\s+(?P<s>\d+)(?:[.,](?P<sf>\d+))?)?$")
+# ASCII digits and blanks only: Python's \d and \s also match Arabic-Indic, fullwidth, Persian … digits
+_SPACED = re.compile(r"^(?P<sign>[+-]?)(?P<d>[0-9]+)[ \t]+(?P<m>[0-9]+)(?:[ \t]+(?P<s>[0-9]+)(?:[.,](?P<sf>[0-9]+))?)?\Z")
 
 
 @dataclass(frozen=True)
@@ -74,11 +75,6 @@ class ExactAngle:
         raise ValueError("a radian value has no exact degree form")
 
 
-def _frac(whole: str, frac: str | None) -> Fraction:
-    frac = frac or ""
-    return Fraction(int(whole + frac), 10 ** len(frac))
-
-
 def parse_dms(text: object, field: str = "angle") -> Fraction:
     """Exact degrees of DMS text (see module conventions); ``dms-syntax`` if it is not.
 
@@ -88,28 +84,30 @@ def parse_dms(text: object, field: str = "angle") -> Fraction:
     True
     """
     if not isinstance(text, str):
-        raise EOError("dms-syntax", f"{field}: expected DMS text, got {type(text).__name__} {text!r}")
-    t = text.strip()
+        raise EOError("dms-syntax", f"{where(text, field)}: expected DMS text, got {type(text).__name__} {text!r}")
+    check_length(text, field)
+    t = text.strip(" \t\r\n")
     m = _MARKED.match(t) or _SPACED.match(t)
     if not m:
-        raise EOError("dms-syntax", f"{field}: {text!r} is not degrees-minutes-seconds text")
+        raise EOError("dms-syntax", f"{where(text, field)}: {text!r} is not degrees-minutes-seconds text "
+                      "(ASCII digits)")
     g = m.groupdict()
     sf = g.get("sf")
     if g.get("sf2"):
         if sf:
-            raise EOError("dms-syntax", f"{field}: {text!r} has two fractions of a second")
+            raise EOError("dms-syntax", f"{where(text, field)}: {text!r} has two fractions of a second")
         sf = g["sf2"]
     if g.get("df") and g.get("m") is not None:
-        raise EOError("dms-syntax", f"{field}: {text!r}: only the last component may have a fraction")
+        raise EOError("dms-syntax", f"{where(text, field)}: {text!r}: only the last component may have a fraction")
     if g.get("mf") and g.get("s") is not None:
-        raise EOError("dms-syntax", f"{field}: {text!r}: only the last component may have a fraction")
-    degrees = _frac(g["d"], g.get("df"))
-    minutes = _frac(g["m"], g.get("mf")) if g.get("m") is not None else Fraction(0)
-    seconds = _frac(g["s"], sf) if g.get("s") is not None else Fraction(0)
+        raise EOError("dms-syntax", f"{where(text, field)}: {text!r}: only the last component may have a fraction")
+    degrees = exact_digits(g["d"], g.get("df"))
+    minutes = exact_digits(g["m"], g.get("mf")) if g.get("m") is not None else Fraction(0)
+    seconds = exact_digits(g["s"], sf) if g.get("s") is not None else Fraction(0)
     if minutes >= 60:
-        raise EOError("dms-syntax", f"{field}: {text!r}: minutes must be below 60")
+        raise EOError("dms-syntax", f"{where(text, field)}: {text!r}: minutes must be below 60")
     if seconds >= 60:
-        raise EOError("dms-syntax", f"{field}: {text!r}: seconds must be below 60")
+        raise EOError("dms-syntax", f"{where(text, field)}: {text!r}: seconds must be below 60")
     value = degrees + minutes / 60 + seconds / 3600
     return -value if g["sign"] == "-" else value
 
@@ -119,10 +117,7 @@ def parse_angle(text: object, unit: str = "dms", field: str = "angle") -> ExactA
     if unit == "dms":
         return ExactAngle(parse_dms(text, field), "deg")
     if unit in ("deg", "rad", "gon"):
-        try:
-            return ExactAngle(parse_decimal(text, field), unit)
-        except EOError as exc:
-            raise EOError("dms-syntax" if unit == "deg" else "number-syntax", exc.message) from None
+        return ExactAngle(parse_decimal(text, field), unit)   # a decimal: number-syntax, not dms-syntax
     raise EOError("usage", f"unknown angle unit {unit!r}; use one of {', '.join(UNITS)}")
 
 

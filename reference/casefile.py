@@ -4,6 +4,7 @@ Conventions
 -----------
 * Every number is a JSON string holding a decimal; a bare JSON number is accepted and read
   through its own text (reference.numbers.loads_exact), never through ``float``.
+* Files are read by :mod:`eo_reference.reading` (encoding, JSON, duplicate keys, limits).
 * Structure is checked with JSON Schema (``jsonschema``); a violation is ``bad-case`` naming
   the field by its path (``control_points[2].xyz``).  Numbers and angles that do not parse are
   ``number-syntax`` and ``dms-syntax``, also naming the field.
@@ -12,14 +13,13 @@ Conventions
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import jsonschema
 
 from .angles import parse_angle
 from .errors import EOError
-from .numbers import loads_exact, parse_decimal
+from .reading import locate, parse_decimal, read_json, where
 from .tacheometer import MODELS, TacheometerCase
 
 _NUMBER = {"type": "string"}
@@ -113,19 +113,11 @@ def validate(data: Any, schema: dict) -> None:
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
         err = jsonschema.exceptions.best_match(errors)
-        raise EOError("bad-case", f"{_field(err.absolute_path)}: {err.message}")
+        message = err.message if len(err.message) <= 200 else err.message[:160] + " … " + err.message[-30:]
+        raise EOError("bad-case", f"{where(locate(data, err.absolute_path), _field(err.absolute_path))}: {message}")
 
 
-def read_json(source: str | Path) -> Any:
-    """Parse a case file (path) exactly; ``bad-case`` if it is not JSON."""
-    try:
-        text = Path(source).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise EOError("bad-case", f"cannot read {source}: {exc.strerror}") from None
-    try:
-        return loads_exact(text)
-    except ValueError as exc:
-        raise EOError("bad-case", f"{source}: not valid JSON ({exc})") from None
+__all__ = ["read_json", "validate", "resection_case", "tacheometer_case"]   # read_json: eo_reference.reading
 
 
 def _triple(values: list[str], field: str):

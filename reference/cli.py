@@ -22,7 +22,10 @@ from .errors import EOError
 from .output import brief as _brief
 from .output import dumps, render
 from .output import short_dms as _short_dms
-from .precision import DEFAULT_DIGITS
+from .precision import DEFAULT_DIGITS, MIN_CERTIFIED_DIGITS
+from .reading import MAX_DIGITS, parse_count
+
+MIN_DIGITS = MIN_CERTIFIED_DIGITS
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,8 +37,13 @@ def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
     if digits:
-        p.add_argument("--digits", type=int, default=DEFAULT_DIGITS,
+        p.add_argument("--digits", type=_count("--digits", MIN_DIGITS, MAX_DIGITS), default=DEFAULT_DIGITS,
                        help=f"significant decimal digits sought (default {DEFAULT_DIGITS}); certified by a second, higher precision")
+
+
+def _count(option: str, low: int, high: int):
+    """argparse type for an integer option, read by the reading layer (ASCII digits, a stated range)."""
+    return lambda text: parse_count(text, option, low, high)
 
 
 _SEP = "\x1f"
@@ -108,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--family", action="append", help="a family (repeatable; default all)")
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=1, help="worker processes")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
     p.add_argument("--no-progress", action="store_true")
     _common(p, digits=False)

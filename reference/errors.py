@@ -11,7 +11,12 @@ from __future__ import annotations
 #: code -> one-line meaning; the contract users match on.
 CODES = {
     "dms-syntax": "angle text does not parse, or minutes/seconds are 60 or more",
-    "number-syntax": "a number is not a decimal string",
+    "number-syntax": "a number is not a decimal string (ASCII digits only)",
+    "too-large": "an input exceeds a stated limit (file bytes, number length, exponent, nesting, points): docs/limits.md",
+    "unreadable": "an input file cannot be read: missing, a folder, or not permitted",
+    "bad-encoding": "an input file is not UTF-8 (or UTF-16 with its byte-order mark)",
+    "bad-json": "an input is not JSON (RFC 8259: no NaN, comments or trailing commas)",
+    "duplicate-key": "a JSON object names the same key twice",
     "too-few-points": "fewer points than the unknowns need",
     "degenerate-plane": "control points coincide or are collinear: no unique plane",
     "camera-on-plane": "the camera centre lies on the facade plane: no nadir direction",

@@ -133,12 +133,12 @@ def test_misuse_is_a_clean_error(args):
     assert r.returncode == 2 and r.stderr.startswith("error: ") and "Traceback" not in r.stderr
 
 
-def test_unreadable_file_is_bad_case(tmp_path):
+def test_unreadable_file_and_bad_json_have_their_codes(tmp_path):
     r = run_cli("solve", "tacheometer", "--input", str(tmp_path / "missing.json"))
-    assert r.returncode == 2 and r.stderr.startswith("error: bad-case: ")
+    assert r.returncode == 2 and r.stderr.startswith("error: unreadable: ")
     (tmp_path / "x.json").write_text("{not json", encoding="utf-8")
     r = run_cli("solve", "tacheometer", "--input", str(tmp_path / "x.json"))
-    assert r.returncode == 2 and r.stderr.startswith("error: bad-case: ")
+    assert r.returncode == 2 and r.stderr.startswith("error: bad-json: ") and "x.json line 1" in r.stderr
 
 
 def test_error_codes_are_documented():

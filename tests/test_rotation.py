@@ -160,7 +160,7 @@ def test_cli_dms_with_leading_minus_is_an_angle_not_an_option():
     (["--convention", "rzyx", "--angles", "1", "2"], "usage"),
     (["--convention", "rzyx", "--matrix", "1", "0", "0", "0", "1", "0", "0", "0", "-1"], "not-rotation"),
     (["--convention", "rzyx", "--matrix", "1", "0", "0", "0", "1", "0", "0", "0"], "usage"),
-    (["--convention", "rzyx", "--angles", "1", "x", "3"], "dms-syntax"),
+    (["--convention", "rzyx", "--angles", "1", "x", "3"], "number-syntax"),   # deg is a decimal, not DMS
 ])
 def test_cli_rotation_errors(args, code):
     r = run_cli("rotation", *args)
