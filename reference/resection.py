@@ -46,6 +46,17 @@ START_TRIPLES = 4            # P3P is tried on this many best-spread triples (la
 START_DIGITS = 25            # the closed-form start is computed at this precision (then refined)
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
+# --- stated limits and thresholds (docs/limits.md) ------------------------------------------
+MAX_POINTS = 1000            # Gauss–Newton: O(n) per iteration, at two precisions
+MAX_POINTS_SEPARATE = 100    # separate determination: all n(n−1)/2 pairs per iteration
+MIN_POINTS_SEPARATE = 4      # with 3 points the P3P poses are ambiguous: the equal-angle equations have several roots
+FOCAL_RATIO = Fraction(10) ** 6      # image coordinates may reach at most 10^6·f from the principal point, …
+PARALLEL_RATIO = Fraction(10) ** 12  # … and must reach at least f/10^12 (else every ray is parallel to the axis)
+WEIGHT_RATIO = Fraction(10) ** 12    # largest weight / smallest weight
+OBJECT_MAX = Fraction(10) ** 15      # |object coordinate| at most this (object units) …
+OBJECT_SPREAD_MIN = Fraction(1, 10**12)   # … the points' spread (largest distance from their centroid) at least this …
+OBJECT_OFFSET_RATIO = Fraction(10) ** 15  # … and max |coordinate| / spread at most this
+
 
 @dataclass(frozen=True)
 class ControlPoint:
@@ -143,7 +154,7 @@ def _check_geometry(P):
             for j in range(3):
                 M[i, j] += d[i] * d[j]
     ev = sorted(mp.eigsy(M)[0])
-    scale = max([abs(x) for p in P for x in p] + [mpmath.mpf(1)]) ** 2
+    scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     if ev[2] <= scale * tiny:
         raise EOError("degenerate-geometry", "the control points coincide")
@@ -154,7 +165,9 @@ def _check_geometry(P):
 class _Problem:
     """The case at the working precision."""
 
-    def __init__(self, case: ResectionCase):
+    def __init__(self, case: ResectionCase, checked: bool = False):
+        if not checked:
+            validate_case(case)
         self.case = case
         self.conv, self.forward, self.jacobian = _fns(case.convention)
         self.ids = [p.id for p in case.points]
@@ -281,17 +294,25 @@ class _Problem:
         triples.sort(key=lambda t: (-area(t), t))
         return triples[:START_TRIPLES]
 
+    def user_start(self) -> list[mpmath.mpf] | None:
+        if self.case.initial_position is None:
+            return None
+        p = [to_mpf(v) for v in self.case.initial_position] + [a.radians() for a in self.case.initial_angles]
+        if self.case.interior:
+            p += [self.f, self.x0, self.y0]
+        return p
+
     def starts(self) -> list[list[mpmath.mpf]]:
-        if self.case.initial_position is not None:
-            p = [to_mpf(v) for v in self.case.initial_position] + [a.radians() for a in self.case.initial_angles]
-            if self.case.interior:
-                p += [self.f, self.x0, self.y0]
-            return [p]
+        user = self.user_start()
+        return [user] if user is not None else self.closed_form_starts()
+
+    def closed_form_starts(self) -> list[list[mpmath.mpf]]:
+        """The P3P poses over well-spread triples, best first (see the module doc)."""
         # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
-            coarse = _Problem(self.case)
+            coarse = _Problem(self.case, checked=True)
             candidates = []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
             for t in coarse.triples():
@@ -379,10 +400,11 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
-    prob = _Problem(case)
-    starts = prob.starts()
+    validate_case(case, method)
+    prob = _Problem(case, checked=True)
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
+        starts = prob.closed_form_starts()
         solutions = []
         for s in starts:
             p, it, hist, ok = gauss_newton(prob, s)
@@ -396,18 +418,163 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
         out["ambiguous"] = len(solutions) > 1
         out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
         return out
-    p, it, hist, ok = gauss_newton(prob, starts[0])
+    start, p, it, hist, notes = _refine(prob)
+    out = _assemble(prob, p, it, hist, method) if method == "gauss-newton" else separate(prob, start, p)
+    out["start"] = Info(notes)
+    return out
+
+
+def validate_case(case: ResectionCase, method: str = "gauss-newton") -> None:
+    """Refuse, before any division, what the oracle cannot solve honestly (thresholds: module constants).
+
+    ``too-large`` (points), ``too-few-points`` (separate with 3), ``out-of-range`` (f, weights,
+    scales), ``bad-case`` (a weight that is not positive), ``degenerate-geometry`` (every image point
+    on the principal point).
+    """
+    n = len(case.points)
+    limit = MAX_POINTS_SEPARATE if method == "separate" else MAX_POINTS
+    if n > limit:
+        raise EOError("too-large", f"points: {n} control points; {method} solves at most {limit} (docs/limits.md)")
+    if method == "separate" and n < MIN_POINTS_SEPARATE:
+        raise EOError("too-few-points", f"the separate determination needs at least {MIN_POINTS_SEPARATE} points, got {n} "
+                      "(with 3 the equal-angle equations have several solutions; use gauss-newton, which lists them)")
+    if n == 0:
+        raise EOError("too-few-points", "no control points")
+    if case.f <= 0:
+        raise EOError("out-of-range", f"camera.f: the principal distance must be positive, got {_brief(case.f)} "
+                      "(the convention's depth sign sets the direction of the camera axis)")
+    extent = max(max(abs(p.image[0] - case.x0), abs(p.image[1] - case.y0)) for p in case.points)
+    if extent > FOCAL_RATIO * case.f:
+        raise EOError("out-of-range", f"camera.f = {_brief(case.f)} is below 1/{FOCAL_RATIO} of the image coordinates "
+                      f"(up to {_brief(extent)} from the principal point): a field of view beyond 179.9998°")
+    if extent == 0:
+        raise EOError("degenerate-geometry", "every image point lies on the principal point: one ray, no pose")
+    if extent * PARALLEL_RATIO < case.f:
+        raise EOError("out-of-range", f"camera.f = {_brief(case.f)} exceeds 10^12 times the image coordinates "
+                      f"(at most {_brief(extent)}): every ray is parallel to the camera axis to 12 digits")
+    for i, p in enumerate(case.points):
+        if p.weight <= 0:
+            raise EOError("bad-case", f"points[{i}].weight: weights must be positive, got {_brief(p.weight)}")
+    weights = [p.weight for p in case.points]
+    if max(weights) > WEIGHT_RATIO * min(weights):
+        raise EOError("out-of-range", f"points: the weights span {_brief(max(weights) / min(weights))}; at most "
+                      f"10^12 between the largest and the smallest (one point would outweigh the rest to the working precision)")
+    coords = [c for p in case.points for c in p.object]
+    big = max(abs(c) for c in coords)
+    if big > OBJECT_MAX:
+        raise EOError("out-of-range", f"points: an object coordinate of {_brief(big)}; at most 10^15 in magnitude "
+                      "(express the object in a larger unit, or reduce the coordinates to a nearby origin)")
+    centroid = [sum(p.object[i] for p in case.points) / n for i in range(3)]
+    spread2 = max(sum((p.object[i] - centroid[i]) ** 2 for i in range(3)) for p in case.points)
+    if n > 1 and spread2 != 0 and (spread2 < OBJECT_SPREAD_MIN ** 2 or big ** 2 > OBJECT_OFFSET_RATIO ** 2 * spread2):
+        raise EOError("out-of-range", f"points: the control points spread over {_brief(spread2, sqrt=True)} object units "
+                      f"around coordinates up to {_brief(big)}; the spread must be at least 10^-12 and at least "
+                      "10^-15 of the largest coordinate (reduce the coordinates to a nearby origin, or change the unit)")
+
+
+def _brief(q: Fraction, sqrt: bool = False) -> str:
+    with mp.workdps(15):
+        v = to_mpf(q)
+        return mpmath.nstr(mpmath.sqrt(v) if sqrt else v, 6)
+
+
+def _start_problem(prob: _Problem, p) -> str | None:
+    """Why a user start cannot be iterated from (or None): on a control point, not facing every point."""
+    spread = max(_norm(_sub(P, prob.P[0])) for P in prob.P)
+    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    near = min(range(len(prob.P)), key=lambda i: _norm(_sub(prob.P[i], p[:3])))
+    if _norm(_sub(prob.P[near], p[:3])) <= tiny * spread:
+        return f"the initial position lies on control point {prob.ids[near]!r}"
+    behind = sum(1 for ok in prob.in_front(p) if not ok)
+    if behind:
+        return f"{behind} of {len(prob.P)} control points lie behind the camera at the initial pose (upside down?)"
+    return None
+
+
+def _start_warning(reason: str) -> dict:
+    return {"code": "start-replaced", "message": f"{reason}; the closed-form (P3P) start was used instead"}
+
+
+def _refine(prob: _Problem):
+    """Gauss–Newton from the user's start if it is sound and reaches the best fit, else from the closed form.
+
+    Returns (start, p, iterations, history, notes); ``notes`` are warnings (``start-replaced``).
+    A singular normal matrix from the closed-form start is ``degenerate-geometry`` only when the
+    design has deficient rank there (:func:`_rank_verdict`), else ``not-converged``.
+    """
+    user = prob.user_start()
+    reason = None
+    closed = None
+    if user is not None:
+        reason = _start_problem(prob, user)
+        if reason is None:
+            try:
+                p, it, hist, ok = gauss_newton(prob, user)
+            except EOError as exc:
+                if exc.code != "degenerate-geometry":
+                    raise
+                ok, reason = False, "the normal matrix became singular on the way from the initial pose"
+            else:
+                if not ok:
+                    reason = f"no convergence in {MAX_ITERATIONS} iterations from the initial pose"
+                elif not all(prob.in_front(p)):
+                    reason = "the iteration from the initial pose ended at the mirror pose (points behind the camera)"
+            if reason is None:
+                try:
+                    closed = prob.closed_form_starts()
+                except EOError:
+                    return user, p, it, hist, []
+                got, best = prob.cost(p), prob.cost(closed[0])
+                if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + mpmath.mpf(10) ** (-mp.dps):
+                    return user, p, it, hist, []
+                reason = "the iteration from the initial pose ended at a worse fit than the closed-form start"
+    if closed is None:
+        closed = prob.closed_form_starts()
+    start = closed[0]
+    try:
+        p, it, hist, ok = gauss_newton(prob, start)
+    except EOError as exc:
+        if exc.code != "degenerate-geometry":
+            raise
+        raise _rank_verdict(prob, start) from None
     if not ok:
         raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
                       + ", ".join(mpmath.nstr(h, 3) for h in hist[-5:]))
     behind = sum(1 for ok in prob.in_front(p) if not ok)
     if behind:
         raise EOError("degenerate-geometry", f"{behind} of {len(prob.P)} control points lie behind the camera at the "
-                      "solution (the collinearity equations also fit the mirror image through S): give a start "
-                      "that faces the points, or none")
-    if method == "gauss-newton":
-        return _assemble(prob, p, it, hist, method)
-    return separate(prob, starts[0], p)
+                      "solution reached from the closed-form start (the collinearity equations also fit the mirror "
+                      "image through S)")
+    return start, p, it, hist, [_start_warning(reason)] if reason else []
+
+
+def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:
+    """Numerical rank of the weighted design at ``p`` and the scaled condition number of its normal matrix.
+
+    The normal matrix N = JᵀPJ is scaled to unit diagonal; an eigenvalue counts when it exceeds
+    10^(−dps/2) of the largest (rank of J = rank of N).
+    """
+    N, _, _ = prob.normal(p)
+    u = prob.u
+    diag = [N[i, i] for i in range(u)]
+    if any(d <= 0 for d in diag):
+        return sum(1 for d in diag if d > 0), mpmath.inf
+    d = [1 / mpmath.sqrt(x) for x in diag]
+    scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(u)] for i in range(u)])
+    ev = sorted(abs(e) for e in mp.eigsy(scaled)[0])
+    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    rank = sum(1 for e in ev if e > ev[-1] * tiny)
+    return rank, (ev[-1] / ev[0] if ev[0] > 0 else mpmath.inf)
+
+
+def _rank_verdict(prob: _Problem, start) -> EOError:
+    rank, cond = design_rank(prob, start)
+    if rank < prob.u:
+        return EOError("degenerate-geometry", f"the design matrix has rank {rank} < {prob.u} at the closed-form start: "
+                       "the points do not determine the pose")
+    return EOError("not-converged", f"the normal matrix became numerically singular during the iteration although the "
+                   f"design has full rank {prob.u} at the closed-form start (scaled condition number "
+                   f"{mpmath.nstr(cond, 3)}): raise --digits")
 
 
 def _assemble(prob, p, iterations, history, method) -> dict:
@@ -484,6 +651,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
         warnings.append({"code": "ill-conditioned", "message":
                          f"scaled condition number {mpmath.nstr(cond.value, 3)}; the fewest certified significant digits "
                          f"of a published value: {fewest} (points near the critical cylinder, or too little spread)"})
+    warnings = list(result.pop("start", None) or []) + warnings
     out = render(result)
     arcsec = out.pop("std_arcsec", None) or {}
     if out.get("std"):
