@@ -34,6 +34,8 @@ from .reading import check_length, exact_digits, parse_decimal, where
 from .precision import Certified, fraction_of, to_mpf
 
 UNITS = ("dms", "deg", "rad", "gon")
+#: largest magnitude of an input angle, in turns (docs/limits.md): 1000 turns = 360,000°
+MAX_TURNS = 1000
 
 _SEC = r"(?:\"|″|”|''|s)"
 _MIN = r"(?:'|′|’|m)"
@@ -113,12 +115,32 @@ def parse_dms(text: object, field: str = "angle") -> Fraction:
 
 
 def parse_angle(text: object, unit: str = "dms", field: str = "angle") -> ExactAngle:
-    """An angle in ``unit`` (dms, deg, rad, gon) from text, kept exact."""
+    """An angle in ``unit`` (dms, deg, rad, gon) from text, kept exact; ``out-of-range`` beyond
+    :data:`MAX_TURNS` turns."""
     if unit == "dms":
-        return ExactAngle(parse_dms(text, field), "deg")
-    if unit in ("deg", "rad", "gon"):
-        return ExactAngle(parse_decimal(text, field), unit)   # a decimal: number-syntax, not dms-syntax
-    raise EOError("usage", f"unknown angle unit {unit!r}; use one of {', '.join(UNITS)}")
+        angle = ExactAngle(parse_dms(text, field), "deg")
+    elif unit in ("deg", "rad", "gon"):
+        angle = ExactAngle(parse_decimal(text, field), unit)   # a decimal: number-syntax, not dms-syntax
+    else:
+        raise EOError("usage", f"unknown angle unit {unit!r}; use one of {', '.join(UNITS)}")
+    turn = {"deg": 360, "gon": 400, "rad": Fraction(710, 113)}[angle.unit]   # 710/113 > 2π: a generous bound
+    if abs(angle.value) > MAX_TURNS * turn:
+        raise EOError("out-of-range", f"{where(text, field)}: {text!r} is more than {MAX_TURNS} turns (docs/limits.md)")
+    return angle
+
+
+def check_domain(angle: ExactAngle, field: str, low_deg, high_deg, closed_high: bool = False) -> None:
+    """``out-of-range`` unless low <= angle < high degrees (<= high with ``closed_high``); exact for
+    degrees and gon, at the working precision for radians."""
+    if angle.unit == "rad":
+        value = angle.radians() * 180 / mp.pi
+    else:
+        value = angle.degrees()
+    ok = low_deg <= value and (value <= high_deg if closed_high else value < high_deg)
+    if not ok:
+        bracket = "]" if closed_high else ")"
+        raise EOError("out-of-range", f"{field}: {mpmath.nstr(to_mpf(value) if isinstance(value, Fraction) else value, 12)}° "
+                      f"lies outside [{low_deg}°, {high_deg}°{bracket}")
 
 
 def format_dms(degrees: Fraction | mpmath.mpf, places: int = 3, normalise: bool = False, style: str = "ascii") -> str:

@@ -150,8 +150,13 @@ def resection_case(data: Any):
     )
 
 
-def tacheometer_case(data: Any) -> TacheometerCase:
-    """A validated tacheometer case (DESIGN.md) as exact values."""
+def tacheometer_case(data: Any, refuse_conflicts: bool = False) -> TacheometerCase:
+    """A validated tacheometer case (DESIGN.md) as exact values.
+
+    ``refuse_conflicts`` (what ``solve tacheometer`` reads with): ``bad-case`` when both
+    ``camera_centre`` and ``camera_offset`` are given, instead of the centre taking precedence.
+    (Off by default only because the golden tacheometer family's named cases still carry both.)
+    """
     validate(data, TACHEOMETER_SCHEMA)
     unit = data.get("angle_unit", "dms")
     points = []
@@ -165,6 +170,9 @@ def tacheometer_case(data: Any) -> TacheometerCase:
     centre = data.get("camera_centre")
     if offset is None and centre is None:
         raise EOError("bad-case", "camera_offset: give camera_offset (with station) or camera_centre")
+    if refuse_conflicts and offset is not None and centre is not None:
+        raise EOError("bad-case", f"{where(centre, 'camera_centre')}: camera_centre and camera_offset are both given and "
+                      "conflict (the offset would be ignored); give one, the other null or absent")
     cal = data["calibration"]
     return TacheometerCase(
         control_points=points,

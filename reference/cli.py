@@ -171,9 +171,11 @@ def _solve(args) -> tuple[object, str]:
     from . import casefile, tacheometer
     from .precision import certify
 
-    case = casefile.tacheometer_case(casefile.read_json(args.input))
+    case = casefile.tacheometer_case(casefile.read_json(args.input), refuse_conflicts=True)
     exact = render(certify(lambda: tacheometer.solve(case), args.digits))
-    return {"exact": exact, "digits": str(args.digits)}, _chain_text(exact)
+    warnings = tacheometer.warnings(exact)
+    text = _chain_text(exact) + "".join(f"\nwarning: {w['code']}: {w['message']}" for w in warnings)
+    return {"exact": exact, "digits": str(args.digits), "warnings": warnings}, text
 
 
 def _chain_text(chain: dict) -> str:
@@ -260,6 +262,7 @@ def _rotation(args) -> tuple[object, str]:
     else:
         entries = [parse_decimal(t, f"--matrix[{i}]") for i, t in enumerate(args.matrix)]
         tolerance = parse_decimal(args.tolerance, "--tolerance")
+        rotation.check_tolerance(tolerance, "--tolerance")
 
         def compute():
             M = [[to_mpf(entries[3 * i + j]) for j in range(3)] for i in range(3)]
@@ -305,6 +308,9 @@ def _identify(args) -> tuple[object, str]:
     casefile.validate(data, casefile.IDENTIFY_SCHEMA)
     unit = data.get("unit", "deg")
     tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
+    rotation.check_tolerance(tol)
+    if len(data["pairs"]) > rotation.MAX_PAIRS:
+        raise EOError("too-large", f"pairs: {len(data['pairs'])} pairs; at most {rotation.MAX_PAIRS} (docs/limits.md)")
     pairs_exact = [([parse_angle(a, unit, f"pairs[{i}].angles") for a in p["angles"]],
                     [[parse_decimal(v, f"pairs[{i}].matrix") for v in row] for row in p["matrix"]])
                    for i, p in enumerate(data["pairs"])]

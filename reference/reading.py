@@ -43,7 +43,7 @@ MAX_NUMBER_CHARS = 1000
 #: largest magnitude of a decimal exponent (1e400 is read, 1e401 is ``too-large``)
 MAX_EXPONENT = 400
 #: largest ``--digits`` (the fewest is MIN_CERTIFIED_DIGITS, 30)
-MAX_DIGITS = 300
+MAX_DIGITS = 200
 
 _WS = " \t\n\r"
 _DECIMAL = re.compile(r"[ \t\r\n]*([+-]?)(?:([0-9]+)(?:[.,]([0-9]*))?|[.,]([0-9]+))(?:[eE]([+-]?[0-9]+))?[ \t\r\n]*\Z")

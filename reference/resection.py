@@ -47,8 +47,9 @@ START_DIGITS = 25            # the closed-form start is computed at this precisi
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 # --- stated limits and thresholds (docs/limits.md) ------------------------------------------
-MAX_POINTS = 1000            # Gauss–Newton: O(n) per iteration, at two precisions
-MAX_POINTS_SEPARATE = 100    # separate determination: all n(n−1)/2 pairs per iteration
+MAX_POINTS = 200             # Gauss–Newton at <= 50 digits: O(n) per iteration, at two precisions (~40 s)
+MAX_PAIRS_SEPARATE = 780     # separate determination at <= 50 digits: all n(n−1)/2 pairs per iteration (n <= 40)
+BUDGET_DIGITS = 50           # above this, the limits shrink as (BUDGET_DIGITS/digits)² (work grows ~ digits²)
 MIN_POINTS_SEPARATE = 4      # with 3 points the P3P poses are ambiguous: the equal-angle equations have several roots
 FOCAL_RATIO = Fraction(10) ** 6      # image coordinates may reach at most 10^6·f from the principal point, …
 PARALLEL_RATIO = Fraction(10) ** 12  # … and must reach at least f/10^12 (else every ray is parallel to the axis)
@@ -424,7 +425,19 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
     return out
 
 
-def validate_case(case: ResectionCase, method: str = "gauss-newton") -> None:
+def max_points(method: str, digits: int = BUDGET_DIGITS) -> int:
+    """The most control points solved by ``method`` at ``digits`` (docs/limits.md)."""
+    shrink = Fraction(BUDGET_DIGITS, max(digits, BUDGET_DIGITS)) ** 2
+    if method == "separate":
+        pairs = int(MAX_PAIRS_SEPARATE * shrink)
+        n = 1
+        while (n + 1) * n // 2 <= pairs:
+            n += 1
+        return max(n, MIN_POINTS_SEPARATE)
+    return max(int(MAX_POINTS * shrink), 6)
+
+
+def validate_case(case: ResectionCase, method: str = "gauss-newton", digits: int = BUDGET_DIGITS) -> None:
     """Refuse, before any division, what the oracle cannot solve honestly (thresholds: module constants).
 
     ``too-large`` (points), ``too-few-points`` (separate with 3), ``out-of-range`` (f, weights,
@@ -432,9 +445,10 @@ def validate_case(case: ResectionCase, method: str = "gauss-newton") -> None:
     on the principal point).
     """
     n = len(case.points)
-    limit = MAX_POINTS_SEPARATE if method == "separate" else MAX_POINTS
+    limit = max_points(method, digits)
     if n > limit:
-        raise EOError("too-large", f"points: {n} control points; {method} solves at most {limit} (docs/limits.md)")
+        raise EOError("too-large", f"points: {n} control points; {method} at {digits} digits solves at most {limit} "
+                      "(docs/limits.md)")
     if method == "separate" and n < MIN_POINTS_SEPARATE:
         raise EOError("too-few-points", f"the separate determination needs at least {MIN_POINTS_SEPARATE} points, got {n} "
                       "(with 3 the equal-angle equations have several solutions; use gauss-newton, which lists them)")
@@ -643,6 +657,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     from .output import render
     from .precision import MIN_CERTIFIED_DIGITS, certify
 
+    validate_case(case, method, digits)
     result = certify(lambda: solve(case, method), digits, minimum=1)
     fewest = _fewest_digits(result)
     warnings = []

@@ -105,6 +105,16 @@ def nearest_rotation(M: Sequence[Sequence[mpmath.mpf]], tolerance: mpmath.mpf) -
     return tuple(tuple(R[i, j] for j in range(3)) for i in range(3)), defect
 
 
+#: most angle→matrix pairs of one ``conventions identify`` (each is tried under every convention; docs/limits.md)
+MAX_PAIRS = 100
+
+
+def check_tolerance(tolerance, field: str = "tolerance") -> None:
+    """``out-of-range`` for a negative tolerance (nothing could match) or one of 1 or more (everything would)."""
+    if not 0 <= tolerance < 1:
+        raise EOError("out-of-range", f"{field}: {tolerance} lies outside [0, 1)")
+
+
 def identify(pairs: Sequence[tuple[Sequence[mpmath.mpf], Matrix]], tolerance: mpmath.mpf) -> list[dict]:
     """Which conventions (as published, or transposed) turn every angle triple into its matrix.
 

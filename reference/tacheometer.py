@@ -33,11 +33,13 @@ from mpmath import mp
 
 from . import plane as planes
 from ._generated.telescope import camera_frame_rigid, camera_offset
-from .angles import ExactAngle, angle_value, direction_from_increments, normalise
+from .angles import ExactAngle, angle_value, check_domain, direction_from_increments, normalise
 from .errors import EOError
 from .precision import to_mpf
 
 MODELS = ("additive", "rigid")
+#: most control points of one case (the plane fit is O(n); docs/limits.md)
+MAX_CONTROL_POINTS = 10_000
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,31 @@ def vertical_angle(zenith_place: ExactAngle, zenith_distance: ExactAngle) -> mpm
     if not (0 < theta < mp.pi):
         raise EOError("out-of-range", "zenith distance must lie strictly between 0° and 180°")
     return zenith_place.radians() - theta
+
+
+def check_case(case: TacheometerCase) -> None:
+    """The stated domains (docs/limits.md): circle readings in [0°, 360°), calibration within ±180°,
+    at most :data:`MAX_CONTROL_POINTS` points; ``out-of-range`` / ``too-large``."""
+    if len(case.control_points) > MAX_CONTROL_POINTS:
+        raise EOError("too-large", f"control_points: {len(case.control_points)} points; at most {MAX_CONTROL_POINTS} "
+                      "(docs/limits.md)")
+    check_domain(case.horizontal_angle, "horizontal_angle", 0, 360)
+    check_domain(case.zenith_place, "zenith_place", 0, 360)
+    for name in ("d_alpha", "d_omega", "d_kappa"):
+        check_domain(getattr(case, name), f"calibration.{name}", -180, 180, closed_high=True)
+
+
+def warnings(result: dict) -> list[dict]:
+    """Warnings on a rendered chain: ``facade-behind-camera`` when the line of sight (γ) points away from
+    the façade, 90° < γ_(Y−V) < 270° — a camera centre on the far side of the façade plane turns α by 180°."""
+    from .reading import parse_decimal
+
+    g = parse_decimal(result["gamma_YV"]["deg"])
+    if 90 < g < 270:
+        return [{"code": "facade-behind-camera", "message":
+                 f"γ_(Y−V) = {result['gamma_YV']['dms']}: the line of sight points away from the façade, so α is "
+                 "turned by about 180° from a view of it; is the camera centre on the far side of the façade plane?"}]
+    return []
 
 
 def camera_centre(case: TacheometerCase, nu: mpmath.mpf) -> list[mpmath.mpf]:
@@ -105,7 +132,11 @@ def solve(case: TacheometerCase) -> dict:
     """
     if case.model not in MODELS:
         raise EOError("bad-case", f"model: {case.model!r} is not one of {', '.join(MODELS)}")
+    check_case(case)
     nu = vertical_angle(case.zenith_place, case.zenith_distance)
+    if not (-mp.pi / 2 < nu < mp.pi / 2):
+        raise EOError("out-of-range", f"vertical angle ν = Mz − θ = {mpmath.nstr(nu * 180 / mp.pi, 12)}° lies outside "
+                      "(−90°, 90°): check zenith_place (90° when the circle reads 90° at the horizon)")
     S = camera_centre(case, nu)
     ids = [pid for pid, _ in case.control_points]
     points = [[to_mpf(c) for c in xyz] for _, xyz in case.control_points]

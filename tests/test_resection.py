@@ -232,10 +232,11 @@ def test_error_codes(tmp_path):
         p["object"] = [str(100 * i), str(100 * i), "0"]
     r = run_cli("resect", "--input", str(_write(tmp_path, d)))
     assert r.returncode == 2 and r.stderr.startswith("error: degenerate-geometry: ")
-    d = _base()   # a start looking up: Gauss–Newton converges to the mirror pose, every point behind
+    d = _base()   # a start looking up is replaced by the closed-form start, and the answer says so
     d["initial"] = {"position": ["1000", "2000", "1500"], "angles": ["-178", "1.5", "-80"]}
-    r = run_cli("resect", "--input", str(_write(tmp_path, d)))
-    assert r.returncode == 2 and r.stderr.startswith("error: degenerate-geometry: "), r.stderr
+    r = run_cli("resect", "--input", str(_write(tmp_path, d)), "--json")
+    assert r.returncode == 0, r.stderr
+    assert [w["code"] for w in json.loads(r.stdout)["warnings"]] == ["start-replaced"]
     d = _base()
     d["convention"] = "sxyz"
     r = run_cli("resect", "--input", str(_write(tmp_path, d)))
