@@ -137,6 +137,30 @@ VALUES = st.one_of(
 )
 
 
+def _readable(value) -> bool:
+    """Whether a value could pass as a number or an angle (then an edit may leave the case solvable)."""
+    from eo_reference.angles import parse_dms
+    from eo_reference.errors import EOError
+    from eo_reference.reading import parse_decimal
+
+    for read in (parse_decimal, parse_dms):
+        try:
+            read(value)
+            return True
+        except EOError:
+            pass
+    return False
+
+
+#: values no field accepts as a number or angle: the cheap tier's edits, refused before any solver runs
+INVALID = st.one_of(
+    st.sampled_from([v for v in ODD_NUMBERS if not _readable(v)]),
+    st.text(max_size=12).filter(lambda t: not _readable(t)),
+    st.booleans(), st.none(),
+    st.sampled_from([[], {}, [[]], ["1", "2"], ["1", "2", "3", "4"], {"id": "x"}, [True], [None, None, None]]),
+)
+
+
 def paths(node, prefix=()):
     """Every place in a JSON tree (the root excluded), as tuples of keys and indices."""
     out = []
@@ -168,13 +192,16 @@ def mutated_tree(draw, base: dict, cheap: bool):
             break
         path = draw(st.sampled_from(places))
         parent = _parent(tree, path)
-        action = draw(st.sampled_from(["replace"] * 6 + ["delete", "add", "duplicate"]))
+        action = draw(st.sampled_from(["replace", "add"] if cheap else ["replace"] * 6 + ["delete", "add", "duplicate"]))
+        if cheap and not isinstance(parent, dict):
+            action = "replace"
         if action == "replace":
-            parent[path[-1]] = draw(VALUES)
+            parent[path[-1]] = copy.deepcopy(draw(INVALID if cheap else VALUES))   # sampled constants are shared
         elif action == "delete":
             del parent[path[-1]]
         elif action == "add" and isinstance(parent, dict):
-            parent[draw(st.sampled_from(["extra", "weight", "initial", "camera_centre", "model", "unit", "x"]))] = draw(VALUES)
+            parent[draw(st.sampled_from(["extra", "weight", "initial", "camera_centre", "model", "unit", "x"]))] = copy.deepcopy(
+                draw(INVALID if cheap else VALUES))
         elif action == "duplicate" and isinstance(parent, list):
             parent.append(copy.deepcopy(parent[path[-1]]))
     if not cheap and draw(st.integers(0, 3)) == 0:
@@ -216,7 +243,7 @@ def degenerate(draw, tree):
     return tree
 
 
-ENCODINGS = ["utf-8"] * 6 + ["utf-8-bom", "utf-16", "utf-16-le", "utf-32", "latin-1", "invalid-byte", "truncate",
+ENCODINGS = ["utf-8"] * 14 + ["utf-8-bom", "utf-16", "utf-16-le", "utf-32", "latin-1", "invalid-byte", "truncate",
                              "deep", "duplicate-key", "flip", "empty", "binary"]
 
 
@@ -256,7 +283,7 @@ def case_input(draw, entry: str, cheap: bool):
     base = BASES[entry]()
     tree = draw(mutated_tree(base, cheap))
     data = draw(file_bytes(tree))
-    extra = draw(st.sampled_from([[], [], ["--json"], ["--digits", "201"], ["--digits", "١٢"], ["--digits", "10"]]))
+    extra = draw(st.sampled_from([[]] * 6 + [["--json"]] * 3 + [["--digits", "201"], ["--digits", "١٢"], ["--digits", "10"]]))
     return data, extra
 
 
@@ -265,11 +292,16 @@ _ANGLE_TOKENS = st.one_of(st.sampled_from(ODD_NUMBERS), st.text(max_size=8), st.
 
 @st.composite
 def rotation_argv(draw):
-    conv = draw(st.one_of(st.sampled_from(list(rotation.REGISTRY)), st.sampled_from(["", "nope", "SXYZ", "s xyz"])))
+    conv = draw(st.sampled_from(list(rotation.REGISTRY) * 3 + ["", "nope", "SXYZ", "s xyz"]))
     argv = ["rotation", "--convention", conv]
     if draw(st.booleans()):
-        argv += ["--angles", *draw(st.lists(_ANGLE_TOKENS, min_size=2, max_size=4))]
-        argv += draw(st.sampled_from([[], ["--unit", "dms"], ["--unit", "rad"], ["--unit", "gon"], ["--unit", "mil"]]))
+        angles = [draw(st.sampled_from(["0", "1.5", "-30", "90", "179.999", "-180", "45"])) for _ in range(3)]
+        for _ in range(draw(st.integers(0, 2))):
+            angles[draw(st.integers(0, 2))] = draw(_ANGLE_TOKENS)
+        if draw(st.integers(0, 7)) == 0:
+            angles = angles[: draw(st.integers(0, 2))] if draw(st.booleans()) else angles + ["1"]
+        argv += ["--angles", *angles]
+        argv += draw(st.sampled_from([[], [], ["--unit", "dms"], ["--unit", "rad"], ["--unit", "gon"], ["--unit", "mil"]]))
     else:
         entries = ["1", "0", "0", "0", "1", "0", "0", "0", "1"]
         for _ in range(draw(st.integers(0, 3))):
@@ -279,7 +311,7 @@ def rotation_argv(draw):
         argv += ["--matrix", *entries]
         argv += draw(st.sampled_from([[], ["--tolerance", "1e-3"], ["--tolerance", "-1"], ["--tolerance", "1e401"],
                                       ["--tolerance", "١"], ["--tolerance", "0"]]))
-    argv += ["--digits", draw(st.sampled_from([DIGITS, DIGITS, "200", "29", "1" * 30, "x"]))]
+    argv += ["--digits", draw(st.sampled_from([DIGITS] * 8 + ["200", "29", "1" * 30, "x"]))]
     if draw(st.booleans()):
         argv.append("--json")
     return argv

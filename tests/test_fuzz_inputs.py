@@ -22,6 +22,7 @@ from .conftest import ROOT
 
 CI_EXAMPLES = 200
 SLOW_EXAMPLES = 10_000
+SLOW_SOLVER_EXAMPLES = 300
 _SETTINGS = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
 
 STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
@@ -45,10 +46,10 @@ def _strategy(entry: str, cheap: bool):
     return fz.rotation_argv() if entry == "rotation" else fz.case_input(entry, cheap)
 
 
-def _tier(entry: str, examples: int, cheap: bool, tmp_path_factory):
+def _tier(entry: str, examples: int, cheap: bool, tmp_path_factory, derandomize: bool = True):
     folder = tmp_path_factory.mktemp("fuzz")
 
-    @settings(max_examples=examples, derandomize=cheap, **_SETTINGS)
+    @settings(max_examples=examples, derandomize=derandomize, **_SETTINGS)
     @given(_strategy(entry, cheap))
     def check(drawn):
         _one(entry, drawn, folder)
@@ -89,9 +90,15 @@ def test_subprocess_file_inputs_end_in_time(tmp_path, payload, code):
 @pytest.mark.slow
 @pytest.mark.parametrize("entry", fz.ENTRY_POINTS)
 def test_fuzz_slow_tier(entry, tmp_path_factory):
+    """10,000 inputs per entry point.  A resection that reaches the solver costs seconds, so the resection
+    entry points get their 10,000 from edits refused before solving plus SLOW_SOLVER_EXAMPLES that may solve
+    (all edits, degenerate geometry, bad starts)."""
     start = time.monotonic()
     before = collections.Counter(STATS[entry])
-    _tier(entry, SLOW_EXAMPLES, False, tmp_path_factory)
+    resect = entry.startswith("resect")
+    _tier(entry, SLOW_EXAMPLES, resect, tmp_path_factory)
+    if resect:
+        _tier(entry, SLOW_SOLVER_EXAMPLES, False, tmp_path_factory)
     got = STATS[entry] - before
     got["seconds"] = round(time.monotonic() - start)
     _record(entry, got)
@@ -100,10 +107,18 @@ def test_fuzz_slow_tier(entry, tmp_path_factory):
 
 def _record(entry: str, counts: collections.Counter) -> None:
     """Merge one entry point's figures into docs/fuzz-results.json and rewrite docs/fuzz-results.md."""
+    import fcntl
+
     store = ROOT / "docs" / "fuzz-results.json"
-    data = json.loads(store.read_text(encoding="utf-8")) if store.exists() else {}
-    data[entry] = dict(sorted(counts.items()))
-    store.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    with open(ROOT / "docs" / ".fuzz-results.lock", "w") as lock:   # slow tiers may run in parallel processes
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        data = json.loads(store.read_text(encoding="utf-8")) if store.exists() else {}
+        data[entry] = dict(sorted(counts.items()))
+        store.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+        _write_table(data)
+
+
+def _write_table(data: dict) -> None:
     lines = ["# Fuzz results (slow tier)", "",
              "Written by `tests/test_fuzz_inputs.py::test_fuzz_slow_tier` (run: `nice -n 10 python -m pytest "
              "tests/test_fuzz_inputs.py -m slow`); the inputs are those of tests/fuzz_inputs.py, run in-process "
