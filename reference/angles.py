@@ -47,7 +47,7 @@ _MARKED = re.compile(
     )?\Z""",
     re.VERBOSE,
 )
-# ASCII digits and blanks only: Python's \d and \s also match Arabic-Indic, fullwidth, Persian … digits
+# ASCII digits and blanks only: Python's digit and space classes also match Arabic-Indic, fullwidth, Persian … digits
 _SPACED = re.compile(r"^(?P<sign>[+-]?)(?P<d>[0-9]+)[ \t]+(?P<m>[0-9]+)(?:[ \t]+(?P<s>[0-9]+)(?:[.,](?P<sf>[0-9]+))?)?\Z")
 
 

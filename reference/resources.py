@@ -13,7 +13,6 @@ Conventions
 
 from __future__ import annotations
 
-import json
 import os
 from importlib import resources
 from pathlib import Path
@@ -40,7 +39,9 @@ def example_path(name: str) -> Path:
 
 
 def read_example(name: str) -> dict:
-    return json.loads(example_path(name).read_text(encoding="utf-8"))
+    from .reading import read_json
+
+    return read_json(example_path(name))
 
 
 def checkout_root() -> Path | None:

@@ -296,3 +296,31 @@ def test_input_file_is_never_rewritten(tmp_path):
     before = sorted(p.name for p in tmp_path.iterdir())
     cli("resect", "--input", path, "--digits", "30")
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+# --- one reading layer, stated limits ---------------------------------------------------------------
+def test_limits_doc_states_the_limits_in_force():
+    from eo_reference import angles, rotation, tacheometer
+    from .conftest import ROOT
+
+    doc = (ROOT / "docs" / "limits.md").read_text(encoding="utf-8")
+    stated = {
+        f"**{reading.MAX_FILE_BYTES // 2**20} MiB**": True, f"**{reading.MAX_NESTING}**": True,
+        f"**{reading.MAX_NUMBER_CHARS:,} characters**": True, f"**{reading.MAX_EXPONENT}**": True,
+        f"**{reading.MAX_DIGITS}**": True, f"**{resection.MAX_POINTS}**": True,
+        f"**{resection.MAX_PAIRS_SEPARATE}**": True, f"**{resection.max_points('separate')}** points": True,
+        f"**{tacheometer.MAX_CONTROL_POINTS:,}**": True, f"**{rotation.MAX_PAIRS}**": True,
+        f"**{angles.MAX_TURNS:,} turns**": True,
+    }
+    missing = [s for s in stated if s not in doc]
+    assert not missing, missing
+
+
+def test_no_reader_outside_the_reading_layer():
+    """The modules on the path of a user's input neither parse JSON nor match digits with \\d or \\s."""
+    from .conftest import ROOT
+
+    for name in ("casefile", "numbers", "angles", "cli", "resection", "tacheometer", "rotation", "resources", "reading"):
+        text = (ROOT / "reference" / f"{name}.py").read_text(encoding="utf-8")
+        assert "json.load" not in text and ("read_text(" not in text or name == "reading"), name
+        assert "\\d" not in text.replace("\\\\d", "") and "\\s" not in text.replace("\\\\s", ""), name
