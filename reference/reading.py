@@ -111,8 +111,8 @@ def read_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes:
             if size is not None and size > max_bytes:
                 raise EOError("too-large", f"{p}: {size} bytes; at most {max_bytes} are read (docs/limits.md)")
             data = fh.read(max_bytes + 1)
-    except OSError as exc:
-        raise EOError("unreadable", f"cannot read {p}: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:   # ValueError: a NUL byte in the path
+        raise EOError("unreadable", f"cannot read {p}: {getattr(exc, 'strerror', None) or exc}") from None
     if len(data) > max_bytes:
         raise EOError("too-large", f"{p}: more than {max_bytes} bytes; at most {max_bytes} are read (docs/limits.md)")
     return data
