@@ -107,9 +107,19 @@ def _field(path: Any) -> str:
     return text or "(case)"
 
 
+_VALIDATORS: dict[int, Any] = {}
+
+
+def _validator(key: int, schema: dict):
+    """One compiled validator per schema object (they are module constants)."""
+    if key not in _VALIDATORS or _VALIDATORS[key][0] is not schema:
+        _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(schema))
+    return _VALIDATORS[key][1]
+
+
 def validate(data: Any, schema: dict) -> None:
     """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``."""
-    validator = jsonschema.Draft202012Validator(schema)
+    validator = _validator(id(schema), schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
         err = jsonschema.exceptions.best_match(errors)

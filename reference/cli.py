@@ -11,6 +11,7 @@ run at higher precision), and no command accepts an option it does not use.  A r
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import sys
 import traceback
@@ -136,6 +137,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--output", type=Path, default=Path("REPORT.md"))
     _common(p)
     return parser
+
+
+@functools.lru_cache(maxsize=1)
+def _parser() -> argparse.ArgumentParser:
+    """The parser, built once per process (building it costs more than most refusals)."""
+    return build_parser()
 
 
 def _example(args) -> tuple[object, str]:
@@ -399,7 +406,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(argv: list[str], want_json: bool) -> int:
     try:
-        args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
+        args = _parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)
