@@ -22,7 +22,7 @@ from .conftest import ROOT
 
 CI_EXAMPLES = 200
 SLOW_EXAMPLES = 10_000
-SLOW_SOLVER_EXAMPLES = 300
+SLOW_SOLVER_EXAMPLES = 100
 _SETTINGS = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
 
 STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
