@@ -4,6 +4,7 @@ Conventions
 -----------
 * Every number is a JSON string holding a decimal; a bare JSON number is accepted and read
   through its own text (eo_reference.numbers.loads_exact), never through ``float``.
+* Files are read by :mod:`eo_reference.reading` (encoding, JSON, duplicate keys, limits).
 * Structure is checked with JSON Schema (``jsonschema``); a violation is ``bad-case`` naming
   the field by its path (``control_points[2].xyz``).  Numbers and angles that do not parse are
   ``number-syntax`` and ``dms-syntax``, also naming the field.
@@ -12,14 +13,13 @@ Conventions
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import jsonschema
 
 from .angles import parse_angle
 from .errors import EOError
-from .numbers import loads_exact, parse_decimal
+from .reading import locate, parse_decimal, read_json, where
 from .tacheometer import MODELS, TacheometerCase
 
 _NUMBER = {"type": "string"}
@@ -107,25 +107,27 @@ def _field(path: Any) -> str:
     return text or "(case)"
 
 
+_VALIDATORS: dict[int, Any] = {}
+
+
+def _validator(key: int, schema: dict):
+    """One compiled validator per schema object (they are module constants)."""
+    if key not in _VALIDATORS or _VALIDATORS[key][0] is not schema:
+        _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(schema))
+    return _VALIDATORS[key][1]
+
+
 def validate(data: Any, schema: dict) -> None:
     """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``."""
-    validator = jsonschema.Draft202012Validator(schema)
+    validator = _validator(id(schema), schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
         err = jsonschema.exceptions.best_match(errors)
-        raise EOError("bad-case", f"{_field(err.absolute_path)}: {err.message}")
+        message = err.message if len(err.message) <= 200 else err.message[:160] + " … " + err.message[-30:]
+        raise EOError("bad-case", f"{where(locate(data, err.absolute_path), _field(err.absolute_path))}: {message}")
 
 
-def read_json(source: str | Path) -> Any:
-    """Parse a case file (path) exactly; ``bad-case`` if it is not JSON."""
-    try:
-        text = Path(source).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise EOError("bad-case", f"cannot read {source}: {exc.strerror}") from None
-    try:
-        return loads_exact(text)
-    except ValueError as exc:
-        raise EOError("bad-case", f"{source}: not valid JSON ({exc})") from None
+__all__ = ["read_json", "validate", "resection_case", "tacheometer_case"]   # read_json: eo_reference.reading
 
 
 def _triple(values: list[str], field: str):
@@ -158,8 +160,13 @@ def resection_case(data: Any):
     )
 
 
-def tacheometer_case(data: Any) -> TacheometerCase:
-    """A validated tacheometer case (DESIGN.md) as exact values."""
+def tacheometer_case(data: Any, refuse_conflicts: bool = False) -> TacheometerCase:
+    """A validated tacheometer case (DESIGN.md) as exact values.
+
+    ``refuse_conflicts`` (what ``solve tacheometer`` reads with): ``bad-case`` when both
+    ``camera_centre`` and ``camera_offset`` are given, instead of the centre taking precedence.
+    (Off by default only because the golden tacheometer family's named cases still carry both.)
+    """
     validate(data, TACHEOMETER_SCHEMA)
     unit = data.get("angle_unit", "dms")
     points = []
@@ -173,6 +180,9 @@ def tacheometer_case(data: Any) -> TacheometerCase:
     centre = data.get("camera_centre")
     if offset is None and centre is None:
         raise EOError("bad-case", "camera_offset: give camera_offset (with station) or camera_centre")
+    if refuse_conflicts and offset is not None and centre is not None:
+        raise EOError("bad-case", f"{where(centre, 'camera_centre')}: camera_centre and camera_offset are both given and "
+                      "conflict (the offset would be ignored); give one, the other null or absent")
     cal = data["calibration"]
     return TacheometerCase(
         control_points=points,

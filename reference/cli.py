@@ -11,6 +11,7 @@ run at higher precision), and no command accepts an option it does not use.  A r
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import sys
 import traceback
@@ -22,7 +23,10 @@ from .errors import EOError
 from .output import brief as _brief
 from .output import dumps, render
 from .output import short_dms as _short_dms
-from .precision import DEFAULT_DIGITS
+from .precision import DEFAULT_DIGITS, MIN_CERTIFIED_DIGITS
+from .reading import MAX_DIGITS, parse_count
+
+MIN_DIGITS = MIN_CERTIFIED_DIGITS
 
 
 class _Parser(argparse.ArgumentParser):
@@ -40,8 +44,13 @@ def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
     if digits:
-        p.add_argument("--digits", type=int, default=DEFAULT_DIGITS,
+        p.add_argument("--digits", type=_count("--digits", MIN_DIGITS, MAX_DIGITS), default=DEFAULT_DIGITS,
                        help=f"significant decimal digits sought (default {DEFAULT_DIGITS}); certified by a second, higher precision")
+
+
+def _count(option: str, low: int, high: int):
+    """argparse type for an integer option, read by the reading layer (ASCII digits, a stated range)."""
+    return lambda text: parse_count(text, option, low, high)
 
 
 _SEP = "\x1f"
@@ -139,7 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--family", action="append", help="a family (repeatable; default all)")
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=1, help="worker processes")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default: $EO_GOLDEN_DIR, else the installed golden data)")
     p.add_argument("--no-progress", action="store_true")
     _common(p, digits=False)
@@ -159,6 +168,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--output", type=Path, default=Path("REPORT.md"))
     _common(p)
     return parser
+
+
+@functools.lru_cache(maxsize=1)
+def _parser() -> argparse.ArgumentParser:
+    """The parser, built once per process (building it costs more than most refusals)."""
+    return build_parser()
 
 
 def _example(args) -> tuple[object, str]:
@@ -196,9 +211,11 @@ def _solve(args) -> tuple[object, str]:
 
     from .coursework import solve_extras
 
-    case = casefile.tacheometer_case(casefile.read_json(args.input))
+    case = casefile.tacheometer_case(casefile.read_json(args.input), refuse_conflicts=True)
     exact = render(certify(lambda: tacheometer.solve(case), args.digits))
-    return solve_extras(args, case, {"exact": exact, "digits": str(args.digits)}, _chain_text(exact))
+    warnings = tacheometer.warnings(exact)
+    text = _chain_text(exact) + "".join(f"\nwarning: {w['code']}: {w['message']}" for w in warnings)
+    return solve_extras(args, case, {"exact": exact, "digits": str(args.digits), "warnings": warnings}, text)
 
 
 def _chain_text(chain: dict) -> str:
@@ -287,6 +304,7 @@ def _rotation(args) -> tuple[object, str]:
     else:
         entries = [parse_decimal(t, f"--matrix[{i}]") for i, t in enumerate(args.matrix)]
         tolerance = parse_decimal(args.tolerance, "--tolerance")
+        rotation.check_tolerance(tolerance, "--tolerance")
 
         def compute():
             M = [[to_mpf(entries[3 * i + j]) for j in range(3)] for i in range(3)]
@@ -334,6 +352,9 @@ def _identify(args) -> tuple[object, str]:
     casefile.validate(data, casefile.IDENTIFY_SCHEMA)
     unit = data.get("unit", "deg")
     tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
+    rotation.check_tolerance(tol)
+    if len(data["pairs"]) > rotation.MAX_PAIRS:
+        raise EOError("too-large", f"pairs: {len(data['pairs'])} pairs; at most {rotation.MAX_PAIRS} (docs/limits.md)")
     pairs_exact = [([parse_angle(a, unit, f"pairs[{i}].angles") for a in p["angles"]],
                     [[parse_decimal(v, f"pairs[{i}].matrix") for v in row] for row in p["matrix"]])
                    for i, p in enumerate(data["pairs"])]
@@ -445,7 +466,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(argv: list[str], want_json: bool) -> int:
     try:
-        args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
+        args = _parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)

@@ -90,9 +90,9 @@ BAD = {
     "dms-syntax": dict(horizontal_angle="241°61'00\""),
     "too-few-points": dict(control_points=_points(("0", "-20", "0"), ("1", "-20", "0"))),
     "degenerate-plane": dict(control_points=_points(("0", "-20", "0"), ("1", "-20", "0"), ("2", "-20", "0"))),
-    "camera-on-plane": dict(camera_centre=["0", "-20", "0"],
+    "camera-on-plane": dict(camera_centre=["0", "-20", "0"], camera_offset=None,
                             control_points=_points(("0", "-20", "0"), ("1", "-20", "0"), ("0", "-20", "1"))),
-    "undefined-direction": dict(camera_centre=["0", "0", "5"],
+    "undefined-direction": dict(camera_centre=["0", "0", "5"], camera_offset=None,
                                 control_points=_points(("0", "0", "0"), ("1", "0", "0"), ("0", "1", "0"))),
     "out-of-range": dict(zenith_distance="180°00'00\""),
     "bad-case": dict(calibration={"d_alpha": "0°21'38.2\"", "d_omega": "0°07'38.6\""}),
@@ -135,12 +135,12 @@ def test_misuse_is_a_clean_error(args):
     assert r.returncode == 2 and r.stderr.startswith("error: ") and "Traceback" not in r.stderr
 
 
-def test_unreadable_file_is_bad_case(tmp_path):
+def test_unreadable_file_and_bad_json_have_their_codes(tmp_path):
     r = run_cli("solve", "tacheometer", "--input", str(tmp_path / "missing.json"))
-    assert r.returncode == 2 and r.stderr.startswith("error: bad-case: ")
+    assert r.returncode == 2 and r.stderr.startswith("error: unreadable: ")
     (tmp_path / "x.json").write_text("{not json", encoding="utf-8")
     r = run_cli("solve", "tacheometer", "--input", str(tmp_path / "x.json"))
-    assert r.returncode == 2 and r.stderr.startswith("error: bad-case: ")
+    assert r.returncode == 2 and r.stderr.startswith("error: bad-json: ") and "x.json line 1" in r.stderr
 
 
 def test_error_codes_are_documented():

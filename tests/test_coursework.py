@@ -186,7 +186,7 @@ def test_resection_figure_draws_residual_vectors(capsys, tmp_path):
 
 
 def test_figure_needs_a_known_suffix(capsys, tmp_path):
-    status, _, err = cli(capsys, "solve", "tacheometer", "--input", EXAMPLE_357, "--figure", str(tmp_path / "x.pdf"))
+    status, _, err = cli(capsys, "solve", "tacheometer", "--input", EXAMPLE_357, "--figure", str(tmp_path / "figure.tiff"))
     assert status == 2 and "usage" in err
 
 

@@ -19,9 +19,10 @@ from .conftest import ROOT
 
 #: extensions of document files; a reference to one must resolve inside the repository
 DOCUMENT = ("md", "rst", "txt", "pdf", "html")
-#: a path-like token ending in a document extension, not glued to a word, ``$var`` or ``{…}``
+#: a path-like token ending in a document extension, not glued to a word, ``$var``, ``{…}`` or a
+#: ``<placeholder>`` (``<topic>-key.md`` names a file a command writes, not a document)
 #: (so ``"$work/example.txt"`` in a shell script is not taken for a document of the repository)
-REFERENCE = re.compile(r"(?<![\w$}.\-/])((?:\.{1,2}/|/)?(?:[\w.\-]+/)*[\w\-]+(?:\.[\w\-]+)*\.(?:%s))(?![\w/])"
+REFERENCE = re.compile(r"(?<![\w$}.\-/>])((?:\.{1,2}/|/)?(?:[\w.\-]+/)*[\w\-]+(?:\.[\w\-]+)*\.(?:%s))(?![\w/])"
                        % "|".join(DOCUMENT))
 URL = re.compile(r"[a-z][a-z0-9+.\-]*://\S+")
 
@@ -48,7 +49,8 @@ def resolves(ref: str, source: Path) -> bool:
     if ref.startswith("/"):
         return False   # an absolute path is outside the repository by definition
     root = ROOT.resolve()
-    for base in (source.parent, ROOT):
+    bases = (source.parent, ROOT) + (() if ref.startswith("..") else (ROOT / "docs",))   # docs/ holds the topic pages
+    for base in bases:
         target = (base / ref).resolve()
         if target.is_relative_to(root) and target.is_file():
             return True
