@@ -123,7 +123,10 @@ def _write_table(data: dict) -> None:
              "Written by `tests/test_fuzz_inputs.py::test_fuzz_slow_tier` (run: `nice -n 10 python -m pytest "
              "tests/test_fuzz_inputs.py -m slow`); the inputs are those of tests/fuzz_inputs.py, run in-process "
              f"through `eo_reference.cli.main` under a {fz.HANG_SECONDS} s hang guard. Any `internal` exit, unknown "
-             "code, traceback, hang or changed file fails the run, so a row exists only if it had none.", "",
+             "code, traceback, hang or changed file fails the run, so a row exists only if it had none. "
+             f"The resection rows are {SLOW_EXAMPLES:,} edits refused before solving (a solve costs seconds) plus "
+             f"{SLOW_SOLVER_EXAMPLES} drawn from every edit, degenerate geometry and bad starts; the others are "
+             f"{SLOW_EXAMPLES:,} drawn from every edit. Seconds are wall-clock on a shared, loaded machine at nice 10.", "",
              "| entry point | inputs | refusals | successes | internal | hangs | files changed | seconds |",
              "|---|---|---|---|---|---|---|---|"]
     for name, c in data.items():
