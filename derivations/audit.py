@@ -2,7 +2,11 @@
 
 Every verdict is computed here — by exact identity tests (rotations.trig_zero), determinants,
 a search over rotation orders, series expansion with a proved truncation bound, exact
-rational arithmetic and ranks — never typed.  The vocabulary is fixed (:data:`VERDICTS`).
+rational arithmetic and ranks — never typed, with one labelled exception: a formula that merely
+defines the paper's model (nothing in it can be refuted) carries ``basis`` = "reader's
+judgement: …" with the reason; every other entry has ``basis`` = "computed".  Counts of
+printings are the lengths of the transcribed printings (seed_formulas.py).  The vocabulary is
+fixed (:data:`VERDICTS`).
 
 Truncation bounds (small-angle forms) use majorant series: every entry is a sum of terms
 c·Π sin^p(t)·cos^q(t); replacing sin by sinh, cos by cosh and c by |c| gives a function G(s)
@@ -21,7 +25,7 @@ from . import seed_formulas as S
 from .collinearity import horizontal_from_tilted, image_from_object, jacobian, object_from_image
 from .collinearity import PARAMS as CPARAMS
 from .collinearity import c as plane_c
-from .conventions import REGISTRY, matrix, t1, t2, t3
+from .conventions import ALL, REGISTRY, matrix, t1, t2, t3
 from .rotations import elementary, is_rotation, trig_zero
 from .small_angle import bound_text as _up
 from .small_angle import taylor, truncation_bound
@@ -71,9 +75,9 @@ def same_rational(p, q) -> bool:
 
 
 def orders(P: sp.Matrix) -> list[str]:
-    """Registry conventions (any assignment of α, ω, κ to their angles) whose matrix equals P."""
+    """Registry and profile conventions (any assignment of α, ω, κ to their angles) whose matrix equals P."""
     hits = []
-    for name, conv in REGISTRY.items():
+    for name, conv in ALL.items():
         Mx = matrix(conv)
         for perm in itertools.permutations((al, om, ka)):
             if same(Mx.subs(dict(zip((t1, t2, t3), perm)), simultaneous=True), P):
@@ -81,10 +85,31 @@ def orders(P: sp.Matrix) -> list[str]:
     return hits
 
 
-def entry(ref, printed, derived, verdict, correction, detail):
+COMPUTED = "computed"
+
+
+def entry(ref, printed, derived, verdict, correction, detail, basis=COMPUTED):
     assert verdict in VERDICTS, verdict
+    assert basis == COMPUTED or basis.startswith("reader's judgement: "), basis
     return {"ref": ref, "printed": printed, "derived": derived, "verdict": verdict,
-            "correction": correction, "detail": detail}
+            "correction": correction, "detail": detail, "basis": basis}
+
+
+#: the basis of the verdicts on formulas that only define the paper's additive model
+DEF = ("reader's judgement: a definition of the paper's additive model — nothing in it can be refuted; "
+       "its use is checked in the Table 7 entries")
+
+_TIMES = {1: "once", 2: "twice", 3: "three times", 4: "four times"}
+
+
+def printings(items) -> str:
+    """'Printed N times (where, where), identically' from transcribed printings [(where, expr)]."""
+    exprs = [e for _, e in items]
+    first = exprs[0]
+    ident = all((same(sp.Matrix(3, 3, list(e.values())), sp.Matrix(3, 3, list(first.values()))) if isinstance(e, dict)
+                 else same(e, first)) for e in exprs)
+    return (f"Printed {_TIMES.get(len(items), f'{len(items)} times')} ({', '.join(w for w, _ in items)})"
+            + (", identically." if ident else ", not identically."))
 
 
 def _sign_fix(P, derived, derived_name) -> str:
@@ -167,7 +192,7 @@ def lecture_q2() -> list[dict]:
         ("equals the first A_α times A_ω." if aw_first else
          ("equals the *second* printed A_α times A_ω, not the first; with the first A_α (and the a1…c3 list) the "
           "α-terms change sign." if aw_second else "equals neither printed A_α times A_ω."))
-        + " Printed twice, identically."))
+        + " " + printings(S.A_ALPHA_OMEGA_PRINTINGS)))
     prod_ok = same(A_alpha * A_omega * A_kappa, A)
     out.append(entry("lecture.Q2.product", "A = A_α·A_ω^A·A_χ", "A = A_α·A_ω·A_κ (lecture-first-system)",
                      "holds" if prod_ok else "inconsistent with another printed formula", "",
@@ -178,22 +203,33 @@ def lecture_q2() -> list[dict]:
                      "A = R_Y(α)·R_X(ω)·R_Z(κ): " + txt(A),
                      "holds" if not bad else "sign error", "" if not bad else ", ".join(bad),
                      ("all nine direction cosines are the entries of A_α·A_ω·A_κ with the first A_α "
-                      "(printed twice, identically; χ is the seed's κ)." if not bad else f"entries {bad} differ.")))
+                      f"(χ is the seed's κ). {printings(S.A_LIST_PRINTINGS)}" if not bad else f"entries {bad} differ.")))
     # a11 … a33
     P = sp.Matrix(3, 3, list(S.AIJ_LIST.values()))
     hits = orders(P)
+    xyz = same(P, elementary(0, om) * elementary(1, al) * elementary(2, ka))
+    second_system = any(h.startswith("lecture-second-system(") for h in hits)
     out.append(entry("lecture.Q2.aij_list", "; ".join(f"{k} = {txt(v)}" for k, v in S.AIJ_LIST.items()),
                      "A = R_Y(α)·R_X(ω)·R_Z(κ): " + txt(A),
                      "holds" if same(P, A) else ("different rotation order" if hits else "inconsistent with another printed formula"),
-                     "" if same(P, A) else "label it as the second system, or use a1…c3 for A_α·A_ω·A_κ",
-                     (f"a proper rotation, but not A_α·A_ω·A_κ: it equals {', '.join(hits)}, i.e. "
-                      "R_X(ω)·R_Y(α)·R_Z(κ) — ω applied first, about the fixed X — the order of the second system. "
-                      "It is printed beside a1…c3 without saying so.") if hits else ""))
+                     "" if same(P, A) else ("label it as the ω-φ-κ product R_X(ω)·R_Y(α)·R_Z(κ) (α in φ's place), or use a1…c3 "
+                                            "for A_α·A_ω·A_κ" if xyz else "use a1…c3 for A_α·A_ω·A_κ"),
+                     (f"a proper rotation, but not A_α·A_ω·A_κ: it equals {', '.join(hits)}"
+                      + (", i.e. R_X(ω)·R_Y(α)·R_Z(κ) — ω applied first, about the fixed X: the ω-φ-κ product of Pix4D, "
+                         "Metashape and PATB with α for φ" if xyz else "")
+                      + (". It is not the lecture's second system (direction angle, tilt, swing: "
+                         "lecture-second-system), which the search finds no match for" if not second_system else
+                         ". It is the lecture's second system")
+                      + ". It is printed beside a1…c3 without saying so.") if hits else ""))
     P2 = sp.Matrix(3, 3, list(S.AIJ_LIST_SECOND.values()))
     col1 = sp.simplify(sum(P2[i, 0] ** 2 for i in range(3)))
     rotation = is_rotation(P2)
+    differs = not same(P2, P)
+    # which single symbol, misprinted as another, turns the first printing into the second
+    slips = [(a, b) for a, b in itertools.permutations((al, om, ka), 2) if same(P.subs(a, b), P2)]
     out.append(entry("lecture.Q2.aij_list_second", "a11 = cos α·cos α; a12 = −cos α·sin α; … (second printing)",
-                     "the first printing", "typo", "restore ℵ (κ) where the second printing has α",
+                     "the first printing", "holds" if not differs else ("typo" if slips else "inconsistent with another printed formula"),
+                     "; ".join(f"restore {txt(a)} where the second printing has {txt(b)}" for a, b in slips),
                      "the second printing is the first with ℵ replaced by α everywhere; "
                      + ("it is still a rotation." if rotation else
                         f"as printed it is no rotation: its first column has squared length {txt(col1)}, not 1.")))
@@ -264,6 +300,13 @@ def lecture_q5_q6() -> list[dict]:
                      "holds" if ok_x and ok_y and ok_h else "sign error", "",
                      "image → object on a plane of known Z (R = N·r with N = (Z − Z_S)/Z′); the −H form with H = Z_S − Z "
                      "holds too. Printed twice (Q5, Q6), identically."))
+    wrong = [(a, b, o) for a, b, o in S.Q5_VECTOR_CAPTIONS if o != a]
+    out.append(entry("lecture.Q5.caption_OM", "; ".join(f"|{a}{b}| — the position of {b} relative to {o}" for a, b, o in S.Q5_VECTOR_CAPTIONS),
+                     "; ".join(f"|{a}{b}| — the position of {b} relative to {a}" for a, b, _ in S.Q5_VECTOR_CAPTIONS),
+                     "typo" if wrong else "holds",
+                     "; ".join(f"|{a}{b}|: relative to {a}, not {o}" for a, b, o in wrong),
+                     "a position vector |PQ| gives Q relative to its origin P; the caption of figure 31 names S as the "
+                     "origin of |OM| (copied from the line for |SM|), where O is meant: R_M = R_S + R."))
     out.append(entry("lecture.Q5.matrix_4", "(X′, Y′, Z′) = [a1 a2 a3; b1 b2 b3; c1 c2 c2]·(x, y, −f)", "third row c1 c2 c3",
                      "typo" if S.Q5_MATRIX_4[2, 2] != sp.Symbol("c3", real=True) else "holds", "c3 in row 3, column 3",
                      "row 3 repeats c2 where c3 belongs; everywhere else the lecture has c3."))
@@ -349,6 +392,15 @@ def lecture_q7_q9() -> list[dict]:
                      "l_i = √((x_i − x0)² + (y_i − y0)² + f²)",
                      "typo" if sp.expand(l2_printed - l2) != 0 else "holds", "square the (y_i − y0) term",
                      "the printed l_i is not the length of the image ray (x − x0, y − y0, −f): an exponent is lost."))
+    def points(expr) -> set[str]:
+        return {str(sym).split("_")[1] for sym in expr.free_symbols if str(sym) in ("x_a", "y_a", "x_b", "y_b")}
+    two_point = [k for k, e in S.Q9_NUMBERED.items() if len(points(e)) == 2]
+    ref_ok = S.Q9_TWO_POINT_REFERENCE in two_point
+    out.append(entry("lecture.Q9.reference_9_2", S.Q9_TWO_POINT_SENTENCE,
+                     f"an equation for two points A, B is {', '.join(two_point)}; (9.2) involves {len(points(S.Q9_NUMBERED['(9.2)']))} point",
+                     "holds" if ref_ok else "typo", "" if ref_ok else f"{', '.join(two_point)} in place of {S.Q9_TWO_POINT_REFERENCE}",
+                     "(9.2) defines the ray lengths l_i, L_i of one point; the equation written for the pair A, B — the "
+                     "one that counts n(n − 1)/2 times — is (9.1)."))
     r_a = sp.Matrix([S.xa, S.ya, -S.f])
     r_b = sp.Matrix([S.xb, S.yb, -S.f])
     dot_ok = sp.expand((r_a.T * r_b)[0] - S.Q9_91_LEFT_NUMERATOR) == 0
@@ -400,8 +452,12 @@ def paper() -> list[dict]:
                      "incorrect claim" if rank == 3 else "holds", "three points in general position suffice",
                      "(1) is the plane of the façade, not a line; being homogeneous it has three degrees of freedom, so "
                      "three non-collinear points determine it and the paper's five give two redundant observations."))
+    n_len = sp.sqrt(S.A_ ** 2 + S.B_ ** 2 + S.C_ ** 2)
+    foot = [S.Xi - S.A_ / n_len * S.PAPER_2, S.Yi - S.B_ / n_len * S.PAPER_2, S.Zi - S.C_ / n_len * S.PAPER_2]
+    on_plane = sp.simplify(S.PAPER_1.subs({S.Xi: foot[0], S.Yi: foot[1], S.Zi: foot[2]}, simultaneous=True)) == 0
     out.append(entry("paper.(2)", "l = (A X + B Y + C Z + D)/√(A² + B² + C²), λ = 1/√(A² + B² + C²)",
-                     "signed distance from the plane", "holds", "", "the normal form of the plane."))
+                     "signed distance from the plane", "holds" if on_plane else "incorrect claim", "",
+                     "the normal form of the plane: the point moved by −l along the unit normal lies on the plane (exact)."))
     norm2 = T2["A"] ** 2 + T2["B"] ** 2 + T2["C"] ** 2
     distance = (T2["A"] * S.TABLE_7_S[0] + T2["B"] * S.TABLE_7_S[1] + T2["C"] * S.TABLE_7_S[2] + T2["D"]) / sp.sqrt(norm2)
     miss = sp.N(distance * (1 - 1 / sp.sqrt(norm2)), 3)
@@ -409,21 +465,38 @@ def paper() -> list[dict]:
                      "holds under a condition", "divide A, B, C by √(A² + B² + C²)",
                      f"(3) is the foot of the perpendicular only when A² + B² + C² = 1; Table 2's printed coefficients give "
                      f"{sp.N(norm2, 15)}, which moves N by about {miss} m along the normal — below Table 4's 1e-5 m."))
+    def quarter(dx, dy):   # the geodetic quarter rule on the rhumb r = |arctg(ΔY/ΔX)|
+        r = sp.atan(sp.Abs(dy / dx))
+        return {(1, 1): r, (-1, 1): sp.pi - r, (-1, -1): sp.pi + r, (1, -1): 2 * sp.pi - r}[(sp.sign(dx), sp.sign(dy))]
+    samples = ((3, 4), (-3, 4), (-3, -4), (3, -4))
+    quarter_ok = all(abs(sp.N(quarter(dx, dy) - sp.Mod(sp.atan2(dy, dx), 2 * sp.pi), 50)) < sp.Float("1e-45")
+                     for dx, dy in samples)   # one direction per quarter, at 50 digits
     out.append(entry("paper.(4)", "r_{S−N} = arctg(ΔY/ΔX), quarter \"by the usual method\"",
-                     "direction angle = atan2(ΔY, ΔX) mod 360°", "holds", "",
+                     "direction angle = atan2(ΔY, ΔX) mod 360°", "holds" if quarter_ok else "incorrect claim", "",
                      "the arctangent of the ratio gives only the rhumb; the geodetic quarter rule restores the direction "
                      "(I: r, II: 180° − r, III: 180° + r, IV: 360° − r)."))
     out.append(entry("paper.(5)", "γ_{Y−V} = γ_i − γ_Y", "γ_{Y−V} = (γ_i − γ_Y) mod 360°", "holds", "",
-                     "for image 357 the difference is negative and the paper adds 360° implicitly."))
+                     "for image 357 the difference is negative and the paper adds 360° implicitly.", DEF))
     out.append(entry("paper.(6)", "α = γ_{Y−V} + Δα", "additive model", "holds", "",
                      "exact for the additive model the paper defines; the rigid camera-on-telescope model composes "
-                     "rotations instead (see the report)."))
+                     "rotations instead (see the report).", DEF))
     ar = S.TABLE_7_ARITHMETIC
     mz = ar["nu"] + ar["theta"]
-    out.append(entry("paper.(7)", "ν = Mz − θ", f"Mz = ν + θ = {mz}° from the printed figures", "holds", "",
-                     "the paper prints no Mz; its ν^357 and θ_357 imply Mz = 90°."))
+    out.append(entry("paper.(7)", "ν = Mz − θ", f"Mz = ν + θ = {mz}° from the printed figures",
+                     "holds" if mz == 90 else "holds under a condition", "" if mz == 90 else "state Mz",
+                     "the paper prints no Mz; its ν^357 and θ_357 imply Mz = 90°." if mz == 90 else
+                     f"the paper prints no Mz; its ν^357 and θ_357 imply Mz = {mz}°."))
     out.append(entry("paper.(8)", "ω = ν − Δω", "ω = ν − Δω", "holds", "", "the text: adding the calibration to the "
-                     "zenith distance decreases ω."))
+                     "zenith distance decreases ω.", DEF))
+    missing = [k for k in S.TABLE_6_CAPTION_SYMBOLS if k not in S.TABLE_6_ROWS]
+    names = {"gamma": "γ_357", "theta": "θ_357", "nu": "ν^357"}
+    out.append(entry("paper.Table6.caption", "Table 6 — measured horizontal angle γ_357, zenith distance θ_357 and the "
+                     "computed vertical angle ν^357 during photographing",
+                     "rows: " + ", ".join(names[k] for k in S.TABLE_6_ROWS),
+                     "incorrect claim" if missing else "holds",
+                     "" if not missing else f"drop {', '.join(names[k] for k in missing)} from the caption, or add the row "
+                     "(it is printed in Table 7 as ν_Y^357)",
+                     "the caption promises a row the table does not have." if missing else "every promised row is there."))
     gyv = (ar["gamma_357"] - ar["gamma_Y"]) % 360
     slip = (ar["gamma_YV"] - gyv) * 3600
     alpha_ok = ar["gamma_YV"] + ar["d_alpha"] - ar["alpha"]

@@ -108,8 +108,32 @@ CAMERA = (
     ),
 )
 
+def _from_profile(p: dict) -> Convention:
+    """The convention of a software/textbook profile that gives its own rotation (reference/profiles/*.json)."""
+    r = p["rotation"]
+    src = "; ".join(s["title"] + (f" <{s['url']}>" if s.get("url") else "") for s in p["sources"])
+    return Convention(
+        name=p["name"], angles=tuple(p["angles"]), axes=r["axes"], frame=r["frame"], signs=tuple(r["signs"]),
+        transpose=r["transpose"], maps=p["maps"].replace("camera", "image").replace("world", "object"),
+        source=src, description=p["title"] + (f"; {p['notes']}" if p.get("notes") else ""),
+        positive=tuple(p["positive"]))
+
+
+def _profile_conventions() -> tuple[Convention, ...]:
+    from eo_reference.profiles import profiles   # a leaf module (standard library only)
+
+    return tuple(_from_profile(p) for p in profiles().values() if p["representation"] == "euler" and "rotation" in p)
+
+
+PROFILE_CONVENTIONS = _profile_conventions()
+
 REGISTRY: dict[str, Convention] = {c.name: c for c in CAMERA}
 REGISTRY.update({n: _euler(n) for n in EULER_NAMES})
+#: conventions of the software/textbook profiles that give their own rotation; kept apart from
+#: REGISTRY (the 3 camera conventions and 24 Euler sequences) so that what draws from the
+#: registry (golden strategies) is unchanged by adding a profile
+PROFILE_REGISTRY: dict[str, Convention] = {c.name: c for c in PROFILE_CONVENTIONS}
+ALL: dict[str, Convention] = {**REGISTRY, **PROFILE_REGISTRY}
 
 
 def active_product(c: Convention) -> sp.Matrix:
@@ -246,10 +270,10 @@ def py_name(name: str) -> str:
     return name.replace("-", "_")
 
 
-def registry_data() -> dict:
+def registry_data(registry: dict | None = None) -> dict:
     """The registry as plain data (str/int/tuples), with the derived extraction recipe."""
     out = {}
-    for name, c in REGISTRY.items():
+    for name, c in (REGISTRY if registry is None else registry).items():
         e = extraction(c)
         out[name] = {
             "angles": c.angles, "axes": c.axes, "frame": c.frame, "signs": c.signs, "transpose": c.transpose,
@@ -266,11 +290,40 @@ def registry_data() -> dict:
     return out
 
 
+qw, qx, qy, qz = sp.symbols("qw qx qy qz", real=True)
+
+
+def quaternion_matrix() -> sp.Matrix:
+    """R(q) for a Hamilton quaternion q = w + xi + yj + zk (not normalised: divided by |q|²),
+    derived from the sandwich v ↦ q·v·q̄ with SymPy's quaternion algebra (i² = j² = k² = ijk = −1)."""
+    q = sp.Quaternion(qw, qx, qy, qz)
+    n2 = qw**2 + qx**2 + qy**2 + qz**2
+    cols = []
+    for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
+        v = q * sp.Quaternion(0, *e) * sp.Quaternion(qw, -qx, -qy, -qz)
+        cols.append([sp.expand(v.b) / n2, sp.expand(v.c) / n2, sp.expand(v.d) / n2])
+    return sp.Matrix(3, 3, lambda i, j: cols[j][i])
+
+
+def quaternion_facts() -> dict[str, bool]:
+    R = quaternion_matrix()
+    unit = {qw: sp.sqrt(1 - qx**2 - qy**2 - qz**2)}
+    ortho = all(sp.simplify(e.subs(unit)) == 0 for e in (R.T * R - sp.eye(3)))
+    axis_angle = sp.Symbol("theta", real=True)
+    # R(cos θ/2, sin θ/2·e_z) is the active rotation by θ about z (Rodrigues), for the sense check
+    rz = R.subs({qw: sp.cos(axis_angle / 2), qx: 0, qy: 0, qz: sp.sin(axis_angle / 2)})
+    sense = all(trig_zero(sp.simplify(e)) for e in (rz - elementary(2, axis_angle)))
+    return {"R(q) of a unit Hamilton quaternion is orthogonal": ortho,
+            "R(cos θ/2, sin θ/2·ẑ) = R_z(θ): the active, right-handed sense": sense}
+
+
 def functions(backend: str) -> list[str]:
     from .codegen import function_source
 
-    out = []
-    for name, c in REGISTRY.items():
+    out = [function_source("matrix_from_quaternion", [qw, qx, qy, qz], quaternion_matrix(),
+                           "R(q) for the Hamilton quaternion q = qw + qx·i + qy·j + qz·k (any non-zero norm; "
+                           "active: v ↦ q·v·q̄). Derived in derivations/conventions.py.", backend)]
+    for name, c in ALL.items():
         a, b, k = c.angles
         doc = (f"{name}: published matrix ({c.maps}) for angles {a}={t1}, {b}={t2}, {k}={t3} in radians; by rows. "
                f"Derived in derivations/conventions.py.")
@@ -297,7 +350,7 @@ def markdown() -> str:
     lines = ["# Rotation conventions", "",
              "Each matrix is the product of elementary rotations derived by Rodrigues' formula; "
              "RᵀR = I and det R = +1 are proved exactly for every entry.", ""]
-    for name, c in REGISTRY.items():
+    for name, c in ALL.items():
         e = extraction(c)
         M = matrix(c)
         names = dict(zip((t1, t2, t3), sp.symbols(" ".join(c.angles))))
@@ -312,16 +365,24 @@ def markdown() -> str:
                   f"{c.angles[0]} {'+' if e.lock_combination[1] > 0 else '−'} {c.angles[2]} (second pole) are determined",
                   f"- angles from M: {_formulas(c, e)}",
                   "", "```", sp.pretty(M.subs(names), use_unicode=True, wrap_line=False), "```", ""]
-    lines += ["Proved:", ""] + [f"- {k}: {'yes' if v else 'NO'}" for c in REGISTRY.values() for k, v in facts(c).items()]
+    lines += ["Proved:", ""] + [f"- {k}: {'yes' if v else 'NO'}" for c in ALL.values() for k, v in facts(c).items()]
     return "\n".join(l for l in lines if l is not None) + "\n"
 
 
 def all_facts() -> dict[str, bool]:
-    out: dict[str, bool] = {}
-    for c in REGISTRY.values():
+    out: dict[str, bool] = dict(quaternion_facts())
+    for c in ALL.values():
         out.update(facts(c))
     return out
 
 
 def data() -> dict:
-    return {"REGISTRY": registry_data()}
+    from eo_reference.profiles import profiles
+
+    return {"REGISTRY": registry_data(), "PROFILE_REGISTRY": registry_data(PROFILE_REGISTRY),
+            # the profiles as read from reference/profiles/*.json (for the candidates, which read no reference code)
+            "PROFILES": {name: {k: (tuple(map(tuple, v)) if k in ("camera_from_photogrammetric", "world_from_object") else v)
+                                for k, v in p.items() if k in ("representation", "convention", "unit", "maps", "quaternion",
+                                                               "camera_from_photogrammetric", "world_from_object", "position",
+                                                               "angles")}
+                         for name, p in profiles().items()}}

@@ -44,6 +44,17 @@ A_ALPHA_OMEGA = M([[cos(al), -sin(al) * sin(om), -sin(al) * cos(om)],
                    [0, cos(om), -sin(om)],
                    [sin(al), cos(al) * sin(om), cos(al) * cos(om)]])
 
+# Every printing of A_αω, each transcribed where it stands (Q2 twice in a row, Q4 once more).
+A_ALPHA_OMEGA_PRINTINGS = (
+    ("Q2", A_ALPHA_OMEGA),
+    ("Q2 again", M([[cos(al), -sin(al) * sin(om), -sin(al) * cos(om)],
+                        [0, cos(om), -sin(om)],
+                        [sin(al), cos(al) * sin(om), cos(al) * cos(om)]])),
+    ("Q4", M([[cos(al), -sin(al) * sin(om), -sin(al) * cos(om)],
+              [0, cos(om), -sin(om)],
+              [sin(al), cos(al) * sin(om), cos(al) * cos(om)]])),
+)
+
 A_LIST = {  # a1 … c3 (α, ω, χ)
     "a1": cos(al) * cos(ka) + sin(al) * sin(om) * sin(ka),
     "a2": -cos(al) * sin(ka) + sin(al) * sin(om) * cos(ka),
@@ -55,6 +66,18 @@ A_LIST = {  # a1 … c3 (α, ω, χ)
     "c2": sin(al) * sin(ka) + cos(al) * sin(om) * cos(ka),
     "c3": cos(al) * cos(om),
 }
+A_LIST_Q4 = {  # the a1 … c3 list printed again in Q4, transcribed separately
+    "a1": cos(al) * cos(ka) + sin(al) * sin(om) * sin(ka),
+    "a2": -cos(al) * sin(ka) + sin(al) * sin(om) * cos(ka),
+    "a3": sin(al) * cos(om),
+    "b1": cos(om) * sin(ka),
+    "b2": cos(om) * cos(ka),
+    "b3": -sin(om),
+    "c1": -sin(al) * cos(ka) + cos(al) * sin(om) * sin(ka),
+    "c2": sin(al) * sin(ka) + cos(al) * sin(om) * cos(ka),
+    "c3": cos(al) * cos(om),
+}
+A_LIST_PRINTINGS = (("Q2", A_LIST), ("Q4", A_LIST_Q4))
 A_POSITIONS = {n: (i, j) for n, (i, j) in zip(A_LIST, [(i, j) for i in range(3) for j in range(3)])}
 
 AIJ_LIST = {  # a11 … a33 (α, ω, ℵ), first printing
@@ -100,6 +123,19 @@ Q9_91_LEFT_NUMERATOR = xa * xb + ya * yb + f**2
 Q9_93 = {"X": (X - XS) * k_ - (a1 * x + a2 * y - a3 * f),
          "Y": (Y - YS) * k_ - (b1 * x + b2 * y - b3 * f),
          "Z": (Z - ZS) * k_ - (c1 * x + c2 * y - c3 * f)}
+# "Для двух опорных точек A и B можно составить одно уравнение вида (9.2)": the formula the
+# sentence points to, and the points each numbered formula involves (its image-coordinate symbols)
+Q9_TWO_POINT_SENTENCE = "for two control points A and B one equation of the form (9.2) can be written"
+Q9_TWO_POINT_REFERENCE = "(9.2)"
+Q9_NUMBERED = {"(9.1)": Q9_91_LEFT_NUMERATOR, "(9.2)": Q9_LA}
+
+# Q5, figure 31 caption: each vector, and the point it is said to be "relative to" (its origin)
+Q5_VECTOR_CAPTIONS = (  # (vector from, to, point the caption names as the origin)
+    ("O", "S", "O"),    # |OS| = Rs — the position of S relative to O
+    ("O", "M", "S"),    # |OM| = RM — "the position of M relative to S"
+    ("S", "M", "S"),    # |SM| = R — the position of M relative to S
+)
+
 Q9_ANGLES = {"alpha": sp.atan(a3 / c3), "omega": sp.asin(-b3), "alpha (sic)": sp.atan(b1 / b2)}
 
 # ---- the paper ----------------------------------------------------------------------------
@@ -139,6 +175,10 @@ def _paper():
     from eo_reference import printed   # a leaf module: readable before reference/_generated exists
     return printed
 
+
+# Table 6: its caption promises γ_357, θ_357 and the computed vertical angle ν^357; its rows
+TABLE_6_CAPTION_SYMBOLS = ("gamma", "theta", "nu")
+TABLE_6_ROWS = tuple(k for k, _ in _paper().TABLE_6)
 
 TABLE_1 = tuple(tuple(_printed_number(c) for c in xyz) for _, xyz in _paper().TABLE_1)
 TABLE_2 = {k: _printed_number(v) for k, v in _paper().TABLE_2}

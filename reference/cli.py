@@ -96,11 +96,22 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
 
     p = sub.add_parser("conventions", help="list the registry, or identify the convention behind angle→matrix pairs")
-    p.add_argument("action", nargs="?", choices=["list", "identify"], default="list")
+    p.add_argument("action", nargs="?", choices=["list", "identify", "profiles"], default="list")
     p.add_argument("--input", type=Path, help="for identify: {\"unit\", \"tolerance\", \"pairs\": [{\"angles\", \"matrix\"}]}")
     _common(p)
 
-    p = sub.add_parser("audit", help="every formula printed in the seeds, held against the derivation")
+    p = sub.add_parser("convert", help="a pose from one software/textbook profile to another, certified")
+    from .convert_cli import add_arguments as _convert_arguments
+    _convert_arguments(p)
+    _common(p)
+
+    p = sub.add_parser("audit", help="every formula printed in the seeds, or your own matrix, held against the derivation")
+    p.add_argument("--matrix-expr", help="a 3×3 matrix in SymPy syntax, e.g. \"[[cos(a), 0, sin(a)], [0, 1, 0], [-sin(a), 0, cos(a)]]\" (needs the audit extra)")
+    p.add_argument("--angles", help="with --matrix-expr: the angle names it uses, e.g. a,w,k")
+    p.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="a numeric matrix (with --angle-values): which composition made it")
+    p.add_argument("--angle-values", type=_tokens(3), metavar="A B C", help="with --matrix: the three angles it was made from")
+    p.add_argument("--unit", choices=["deg", "rad", "gon"], default="deg", help="unit the --angle-values are given in (all are searched)")
+    p.add_argument("--tolerance", default="1e-9", help="with --matrix: largest entry deviation of a match")
     _common(p, digits=False)
 
     p = sub.add_parser("golden", help="write or re-check the golden files")
@@ -258,8 +269,12 @@ def _rotation(args) -> tuple[object, str]:
             R, defect = rotation.nearest_rotation(M, to_mpf(tolerance))
             sol = rotation.angles_from_matrix(args.convention, R)
             solutions = [{n: angle_value(a) for n, a in zip(names, s)} for s in sol.solutions]
+            naive = rotation.angles_naive(args.convention, M)
             return {"angles": solutions[0], "solutions": solutions, "gimbal_lock": sol.gimbal_lock,
-                    "matrix": [list(row) for row in R], "orthogonality_defect": defect}
+                    "matrix": [list(row) for row in R], "orthogonality_defect": defect,
+                    "method": "nearest rotation (polar factor of the SVD), then atan2",
+                    "naive": None if naive is None else {n: angle_value(a) for n, a in zip(names, naive)},
+                    "naive_method": "per-element formulas on the matrix as given (asin/acos of one entry, atan2 of raw entries)"}
     result = render(certify(compute, args.digits))
     data = {"convention": args.convention, "maps": conv["maps"], **result}
     lines = [f"{args.convention} ({conv['maps']}; {conv['description']})", ""]
@@ -269,12 +284,19 @@ def _rotation(args) -> tuple[object, str]:
         lines.append(f"{label}: " + ", ".join(f"{n} = {_short_dms(sol[n]['deg'])}" for n in names))
     if result.get("gimbal_lock"):
         lines.append(f"gimbal lock: only {result['gimbal_lock']} is determined (reported with {names[2]} = 0)")
+    if "orthogonality_defect" in result:
+        lines.append(f"(solutions above: {result['method']}; orthogonality defect max |MᵀM − I| = {result['orthogonality_defect']})")
+        lines.append(f"naive, {result['naive_method']}: " + (", ".join(f"{n} = {_short_dms(result['naive'][n]['deg'])}" for n in names)
+                                                              if result["naive"] else "none (the entry exceeds 1)"))
     return data, "\n".join(lines)
 
 
 def _conventions(args) -> tuple[object, str]:
     from . import rotation
 
+    if args.action == "profiles":
+        from .convert_cli import list_profiles
+        return list_profiles()
     if args.action == "list":
         if "--digits" in sys.argv[1:] or args.input is not None:
             raise EOError("usage", "conventions list takes no --digits or --input (they belong to identify)")
@@ -286,41 +308,29 @@ def _conventions(args) -> tuple[object, str]:
 
 
 def _identify(args) -> tuple[object, str]:
-    from . import casefile, rotation
-    from .angles import parse_angle
-    from .numbers import parse_decimal
-    from .precision import to_mpf, working_precision
+    from .audit_cli import render_identification
+    from .identify import identify_file
 
     if args.input is None:
         raise EOError("usage", "conventions identify needs --input FILE")
-    data = casefile.read_json(args.input)
-    casefile.validate(data, casefile.IDENTIFY_SCHEMA)
-    unit = data.get("unit", "deg")
-    tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
-    pairs_exact = [([parse_angle(a, unit, f"pairs[{i}].angles") for a in p["angles"]],
-                    [[parse_decimal(v, f"pairs[{i}].matrix") for v in row] for row in p["matrix"]])
-                   for i, p in enumerate(data["pairs"])]
-    with working_precision(args.digits):
-        pairs = [([a.radians() for a in angles], [[to_mpf(v) for v in row] for row in M]) for angles, M in pairs_exact]
-        ranked = rotation.identify(pairs, to_mpf(tol))
-        from mpmath import nstr
-        rows = [{"convention": r["convention"], "variant": r["variant"], "worst": nstr(r["worst"], 3),
-                 "matches": r["matches"]} for r in ranked]
-    matches = [r for r in rows if r["matches"]]
-    out = {"matches": matches, "nearest": rows[:5], "pairs": str(len(pairs))}
-    if matches:
-        text = "\n".join(f"matches {r['convention']} ({r['variant']}); worst entry deviation {r['worst']}" for r in matches)
-    else:
-        text = "no registry convention matches; nearest:\n" + "\n".join(
-            f"  {r['convention']} ({r['variant']}): worst {r['worst']}" for r in rows[:5])
-    return out, text
+    out = identify_file(args.input, args.digits)
+    return out, render_identification(out)
+
+
+def _convert(args) -> tuple[object, str]:
+    from .convert_cli import run
+    return run(args)
 
 
 def _audit(args) -> tuple[object, str]:
     from .audit import counts, entries
 
+    if args.matrix_expr is not None or args.matrix is not None:
+        from .audit_cli import run
+        return run(args)
     data = entries()
-    lines = [f"{e['ref']:34s} {e['verdict']:42s} {e['correction'][:70]}" for e in data]
+    lines = [f"{e['ref']:34s} {e['verdict'] + ('' if e.get('basis', 'computed') == 'computed' else ' (reader)'):42s} "
+             f"{e['correction'][:70]}" for e in data]
     lines += ["", ", ".join(f"{v}: {n}" for v, n in counts().items())]
     return data, "\n".join(lines)
 
@@ -367,7 +377,7 @@ def _conform(args) -> tuple[object, str]:
 
 
 COMMANDS = {"golden": _golden, "conform": _conform, "example": _example, "solve": _solve, "report": _report, "rotation": _rotation, "resect": _resect,
-            "conventions": _conventions, "audit": _audit}
+            "conventions": _conventions, "audit": _audit, "convert": _convert}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -385,7 +395,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(argv: list[str], want_json: bool) -> int:
     try:
-        args = build_parser().parse_args(_gather(_gather(argv, "--angles", 3), "--matrix", 9))
+        args = build_parser().parse_args(_gather(_gather(_gather(argv, "--angles", 3), "--matrix", 9), "--angle-values", 3))
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)

@@ -29,6 +29,7 @@ CODES = {
     "uncertified": "fewer digits than required survive the two-precision comparison",
     "usage": "the command line is misused",
     "output-path": "an output path cannot be written: missing folder, a folder, or one of the command's inputs",
+    "missing-dependency": "an optional dependency this command needs is not installed (its extra names it)",
     "internal": "a defect of eo-reference itself (exit status 3, not 2): please report the case",
 }
 

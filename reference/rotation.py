@@ -29,12 +29,14 @@ from ._generated import rotation as generated
 from .errors import EOError
 
 REGISTRY = generated.REGISTRY
+#: the registry and the conventions of the software/textbook profiles (reference/profiles)
+ALL = {**generated.REGISTRY, **generated.PROFILE_REGISTRY}
 Matrix = tuple[tuple[mpmath.mpf, ...], ...]
 
 
 def convention(name: str) -> dict:
     try:
-        return REGISTRY[name]
+        return ALL[name]
     except KeyError:
         raise EOError("unknown-convention", f"{name!r} is not a registry convention; see `eo-reference conventions`") from None
 
@@ -90,6 +92,27 @@ def angles_from_matrix(name: str, M: Sequence[Sequence[mpmath.mpf]]) -> AngleSol
     k = e["lock_combination"][pole]
     a, _, c = conv["angles"]
     return AngleSolutions([(t1, t2, mpmath.mpf(0))], f"{a} {'+' if k > 0 else '−'} {c}")
+
+
+def angles_naive(name: str, M: Sequence[Sequence[mpmath.mpf]]) -> tuple[mpmath.mpf, mpmath.mpf, mpmath.mpf] | None:
+    """The per-element ("naive") angles of a matrix that need not be orthogonal: the middle angle
+    as asin (Tait–Bryan) or acos (proper Euler) of its one entry, the outer angles as atan2 of
+    their raw entries — what a textbook formula applied to a rounded matrix gives.  None when that
+    entry exceeds 1 in magnitude (the formula has no real answer)."""
+    conv = convention(name)
+    e = conv["extraction"]
+
+    def entry(spec):
+        r, k, s = spec
+        return s * mpmath.mpf(M[r][k])
+
+    m = entry(e["middle"])
+    if abs(m) > 1:
+        return None
+    t2 = mpmath.acos(m) if e["proper"] else mpmath.asin(m)
+    t1 = _wrap(mpmath.atan2(entry(e["first"][0]), entry(e["first"][1])))
+    t3 = _wrap(mpmath.atan2(entry(e["third"][0]), entry(e["third"][1])))
+    return (t1, t2, t3)
 
 
 def nearest_rotation(M: Sequence[Sequence[mpmath.mpf]], tolerance: mpmath.mpf) -> tuple[Matrix, mpmath.mpf]:

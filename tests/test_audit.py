@@ -21,7 +21,8 @@ BY_REF = {e["ref"]: e for e in AUDIT}
 def test_every_entry_has_the_contracted_fields_and_a_known_verdict():
     assert len(BY_REF) == len(AUDIT) >= 35
     for e in AUDIT:
-        assert set(e) == {"ref", "printed", "derived", "verdict", "correction", "detail"}
+        assert set(e) == {"ref", "printed", "derived", "verdict", "correction", "detail", "basis"}
+        assert e["basis"] == "computed" or e["basis"].startswith("reader's judgement: ")
         assert e["verdict"] in VERDICTS
         if e["verdict"] not in ("holds",):
             assert e["detail"]
@@ -90,3 +91,21 @@ def test_cli_audit_json():
     d = json.loads(r.stdout)
     assert [e["ref"] for e in d] == [e["ref"] for e in AUDIT]
     assert run_cli("audit").returncode == 0
+
+
+def test_the_three_missed_slips_are_found():
+    assert BY_REF["lecture.Q9.reference_9_2"]["verdict"] == "typo" and "(9.1)" in BY_REF["lecture.Q9.reference_9_2"]["correction"]
+    assert BY_REF["lecture.Q5.caption_OM"]["verdict"] == "typo" and "relative to O" in BY_REF["lecture.Q5.caption_OM"]["correction"]
+    assert BY_REF["paper.Table6.caption"]["verdict"] == "incorrect claim" and "ν^357" in BY_REF["paper.Table6.caption"]["correction"]
+
+
+def test_printings_are_counted_and_the_aij_list_is_not_the_second_system():
+    assert "Printed three times" in BY_REF["lecture.Q2.A_alpha_omega"]["detail"]
+    d = BY_REF["lecture.Q2.aij_list"]["detail"]
+    assert "not the lecture's second system" in d and "order of the second system" not in d
+
+
+def test_reader_judgements_are_few_and_give_their_reason():
+    from eo_reference.audit import judgements
+    refs = {e["ref"] for e in judgements()}
+    assert refs == {"paper.(5)", "paper.(6)", "paper.(8)"}

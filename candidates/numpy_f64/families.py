@@ -195,9 +195,12 @@ def matrix_of(name: str, rad) -> np.ndarray:
     return np.array(fn(*rad), dtype=float)
 
 
+_ALL = {**REG, **ROT.PROFILE_REGISTRY}   # the registry and the profiles' own conventions
+
+
 def angles_of(name: str, M: np.ndarray):
     """Principal solution (radians) and the gimbal-lock label, by the registry's extraction recipe."""
-    e = REG[name]["extraction"]
+    e = _ALL[name]["extraction"]
 
     def entry(spec):
         r, k, s = spec
@@ -213,7 +216,7 @@ def angles_of(name: str, M: np.ndarray):
     pole = 0 if m > 0 else 1
     t2 = (0.0 if pole == 0 else np.pi) if e["proper"] else (np.pi / 2 if pole == 0 else -np.pi / 2)
     ls, lc = e["lock_first"][pole]
-    a, _, c = REG[name]["angles"]
+    a, _, c = _ALL[name]["angles"]
     k = e["lock_combination"][pole]
     return (np.arctan2(entry(ls), entry(lc)), t2, 0.0), f"{a} {'+' if k > 0 else '−'} {c}"
 
@@ -400,3 +403,5 @@ def separate(inp):
 FAMILIES = {"dms": dms, "direction": direction, "plane": plane, "nadir": nadir, "tacheometer": tacheometer,
             "rotation": rotation, "collinearity": collinearity, "jacobian": jacobian, "resection": resection,
             "separate": separate}
+from .convert import convert as _convert  # noqa: E402  (the convert family: candidates/numpy_f64/convert.py)
+FAMILIES["convert"] = _convert

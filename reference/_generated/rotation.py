@@ -6,6 +6,29 @@
 import mpmath
 
 
+def matrix_from_quaternion(qw, qx, qy, qz):
+    """R(q) for the Hamilton quaternion q = qw + qx·i + qy·j + qz·k (any non-zero norm; active: v ↦ q·v·q̄). Derived in derivations/conventions.py."""
+    _x0 = qy**mpmath.mpf(2)
+    _x1 = qz**mpmath.mpf(2)
+    _x2 = qw**mpmath.mpf(2)
+    _x3 = qx**mpmath.mpf(2)
+    _x4 = _x2 + _x3
+    _x5 = 1/(_x0 + _x1 + _x4)
+    _x6 = -_x0
+    _x7 = -_x1
+    _x8 = mpmath.mpf(2)*qw
+    _x9 = _x8*qz
+    _x10 = _x8*qy
+    _x11 = mpmath.mpf(2)*qx
+    _x12 = _x2 - _x3
+    _x13 = _x8*qx
+    return (
+        (_x5*(_x4 + _x6 + _x7), _x5*(-_x9 + mpmath.mpf(2)*qx*qy), _x5*(_x10 + _x11*qz)),
+        (_x5*(_x11*qy + _x9), _x5*(_x0 + _x12 + _x7), _x5*(-_x13 + mpmath.mpf(2)*qy*qz)),
+        (_x5*(-_x10 + mpmath.mpf(2)*qx*qz), _x5*(_x13 + mpmath.mpf(2)*qy*qz), _x5*(_x1 + _x12 + _x6)),
+    )
+
+
 def matrix_lecture_first_system(t1, t2, t3):
     """lecture-first-system: published matrix (object ← image) for angles alpha=t1, omega=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
     _x0 = mpmath.cos(t1)
@@ -489,6 +512,150 @@ def matrix_rzyz(t1, t2, t3):
         (-_x2 + _x3*_x4*_x5, -_x4*_x7 - _x6, _x3*_x8),
         (_x4*_x6 + _x7, -_x2*_x4 + _x3*_x5, _x0*_x8),
         (-_x5*_x8, _x1*_x8, _x4),
+    )
+
+
+def matrix_aircraft_ypr_enu(t1, t2, t3):
+    """aircraft-ypr-enu: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t1)
+    _x1 = mpmath.cos(t2)
+    _x2 = mpmath.sin(t1)
+    _x3 = mpmath.cos(t3)
+    _x4 = _x2*_x3
+    _x5 = mpmath.sin(t2)
+    _x6 = mpmath.sin(t3)
+    _x7 = _x2*_x6
+    _x8 = _x0*_x3
+    return (
+        (_x0*_x1, _x0*_x5*_x6 - _x4, _x5*_x8 + _x7),
+        (_x1*_x2, _x5*_x7 + _x8, -_x0*_x6 + _x4*_x5),
+        (-_x5, _x1*_x6, _x1*_x3),
+    )
+
+
+def matrix_aircraft_ypr_ned(t1, t2, t3):
+    """aircraft-ypr-ned: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t1)
+    _x1 = mpmath.cos(t2)
+    _x2 = mpmath.sin(t1)
+    _x3 = mpmath.cos(t3)
+    _x4 = _x2*_x3
+    _x5 = mpmath.sin(t2)
+    _x6 = mpmath.sin(t3)
+    _x7 = _x2*_x6
+    _x8 = _x0*_x3
+    return (
+        (_x0*_x1, _x0*_x5*_x6 - _x4, _x5*_x8 + _x7),
+        (_x1*_x2, _x5*_x7 + _x8, -_x0*_x6 + _x4*_x5),
+        (-_x5, _x1*_x6, _x1*_x3),
+    )
+
+
+def matrix_chinese_phi_omega_kappa(t1, t2, t3):
+    """chinese-phi-omega-kappa: published matrix (object ← image) for angles phi=t1, omega=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t1)
+    _x1 = mpmath.cos(t3)
+    _x2 = mpmath.sin(t2)
+    _x3 = mpmath.sin(t1)
+    _x4 = mpmath.sin(t3)
+    _x5 = _x3*_x4
+    _x6 = _x0*_x4
+    _x7 = _x1*_x3
+    _x8 = mpmath.cos(t2)
+    return (
+        (_x0*_x1 - _x2*_x5, -_x2*_x7 - _x6, -_x3*_x8),
+        (_x4*_x8, _x1*_x8, -_x2),
+        (_x2*_x6 + _x7, _x0*_x1*_x2 - _x5, _x0*_x8),
+    )
+
+
+def matrix_lecture_second_system(t1, t2, t3):
+    """lecture-second-system: published matrix (object ← image) for angles t=t1, nu=t2, ae=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t1)
+    _x1 = mpmath.cos(t3)
+    _x2 = mpmath.cos(t2)
+    _x3 = mpmath.sin(t1)
+    _x4 = mpmath.sin(t3)
+    _x5 = _x3*_x4
+    _x6 = _x0*_x4
+    _x7 = _x1*_x3
+    _x8 = mpmath.sin(t2)
+    return (
+        (_x0*_x1 - _x2*_x5, -_x2*_x7 - _x6, _x3*_x8),
+        (_x2*_x6 + _x7, _x0*_x1*_x2 - _x5, -_x0*_x8),
+        (_x4*_x8, _x1*_x8, _x2),
+    )
+
+
+def matrix_metashape_opk(t1, t2, t3):
+    """metashape-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t2)
+    _x1 = mpmath.cos(t3)
+    _x2 = mpmath.sin(t3)
+    _x3 = mpmath.sin(t2)
+    _x4 = mpmath.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = mpmath.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
+    )
+
+
+def matrix_metashape_ypr(t1, t2, t3):
+    """metashape-ypr: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t1)
+    _x1 = mpmath.cos(t3)
+    _x2 = _x0*_x1
+    _x3 = mpmath.sin(t2)
+    _x4 = mpmath.sin(t1)
+    _x5 = mpmath.sin(t3)
+    _x6 = _x4*_x5
+    _x7 = mpmath.cos(t2)
+    _x8 = _x1*_x4
+    return (
+        (_x2 + _x3*_x6, _x4*_x7, _x0*_x5 - _x3*_x8),
+        (_x0*_x3*_x5 - _x8, _x0*_x7, -_x2*_x3 - _x6),
+        (-_x5*_x7, _x3, _x1*_x7),
+    )
+
+
+def matrix_patb_opk(t1, t2, t3):
+    """patb-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t2)
+    _x1 = mpmath.cos(t3)
+    _x2 = mpmath.sin(t3)
+    _x3 = mpmath.sin(t2)
+    _x4 = mpmath.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = mpmath.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
+    )
+
+
+def matrix_pix4d_opk(t1, t2, t3):
+    """pix4d-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = mpmath.cos(t2)
+    _x1 = mpmath.cos(t3)
+    _x2 = mpmath.sin(t3)
+    _x3 = mpmath.sin(t2)
+    _x4 = mpmath.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = mpmath.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
     )
 
 
@@ -980,3 +1147,293 @@ REGISTRY = {'lecture-first-system': {'angles': ('alpha', 'omega', 'kappa'),
                          'lock_first': (((0, 1, -1), (0, 0, 1)), ((0, 1, -1), (0, 0, -1))),
                          'lock_combination': (1, -1)},
           'matrix_function': 'matrix_rzyz'}}
+
+
+PROFILE_REGISTRY = {'aircraft-ypr-enu': {'angles': ('yaw', 'pitch', 'roll'),
+                      'axes': 'zyx',
+                      'frame': 'rotating',
+                      'signs': (1, 1, 1),
+                      'transpose': False,
+                      'maps': 'object ← image',
+                      'source': 'REP 103 (ROS): Standard Units of Measure and Coordinate Conventions (ENU, '
+                                'FLU body, Z-Y-X) <https://www.ros.org/reps/rep-0103.html>',
+                      'description': 'yaw, pitch, roll in ENU (x forward y left z up body) with a nadir '
+                                     'camera',
+                      'positive': ('counter-clockwise from east, seen from above',
+                                   'nose down (right-hand rule about the left-pointing y)',
+                                   'right-hand rule about x forward'),
+                      'camera': None,
+                      'extraction': {'proper': False,
+                                     'middle': (2, 0, -1),
+                                     'first': ((1, 0, 1), (0, 0, 1)),
+                                     'third': ((2, 1, 1), (2, 2, 1)),
+                                     'lock_first': (((0, 1, -1), (0, 2, 1)), ((0, 1, -1), (0, 2, -1))),
+                                     'lock_combination': (-1, 1)},
+                      'matrix_function': 'matrix_aircraft_ypr_enu'},
+ 'aircraft-ypr-ned': {'angles': ('yaw', 'pitch', 'roll'),
+                      'axes': 'zyx',
+                      'frame': 'rotating',
+                      'signs': (1, 1, 1),
+                      'transpose': False,
+                      'maps': 'object ← image',
+                      'source': 'ISO 1151-2 / DIN 9300 flight-mechanics angles: ψ, θ, φ, Z-Y-X; Pix4D '
+                                'support: Yaw, Pitch, Roll and Omega, Phi, Kappa angles (camera looking '
+                                'down, image top to the front of the aircraft) '
+                                '<https://support.pix4d.com/hc/en-us/articles/202558969>',
+                      'description': 'aircraft yaw, pitch, roll (NED, x forward y right z down body) with a '
+                                     'nadir camera',
+                      'positive': ('heading, clockwise from north', 'nose up', 'right wing down'),
+                      'camera': None,
+                      'extraction': {'proper': False,
+                                     'middle': (2, 0, -1),
+                                     'first': ((1, 0, 1), (0, 0, 1)),
+                                     'third': ((2, 1, 1), (2, 2, 1)),
+                                     'lock_first': (((0, 1, -1), (0, 2, 1)), ((0, 1, -1), (0, 2, -1))),
+                                     'lock_combination': (-1, 1)},
+                      'matrix_function': 'matrix_aircraft_ypr_ned'},
+ 'chinese-phi-omega-kappa': {'angles': ('phi', 'omega', 'kappa'),
+                             'axes': 'yxz',
+                             'frame': 'rotating',
+                             'signs': (-1, 1, 1),
+                             'transpose': False,
+                             'maps': 'object ← image',
+                             'source': 'Wang Zhizhuo (王之卓), Principles of Photogrammetry (摄影测量原理), '
+                                       '1979/1990, ch. 2: the φ-ω-κ rotation system; Zhang Jianqing, Pan Li, '
+                                       'Wang Shugen, Photogrammetry (摄影测量学), Wuhan University Press, §2.4',
+                             'description': 'φ-ω-κ system of Chinese photogrammetry textbooks (R = '
+                                            'R_φ·R_ω·R_κ, Y-principal axis)',
+                             'positive': ('R_φ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]: '
+                                          'left-hand sense about Y',
+                                          'right-hand rule about the once-turned X',
+                                          'right-hand rule about the twice-turned Z'),
+                             'camera': None,
+                             'extraction': {'proper': False,
+                                            'middle': (1, 2, -1),
+                                            'first': ((0, 2, -1), (2, 2, 1)),
+                                            'third': ((1, 0, 1), (1, 1, 1)),
+                                            'lock_first': (((0, 1, -1), (0, 0, 1)), ((0, 1, 1), (0, 0, 1))),
+                                            'lock_combination': (1, -1)},
+                             'matrix_function': 'matrix_chinese_phi_omega_kappa'},
+ 'lecture-second-system': {'angles': ('t', 'nu', 'ae'),
+                           'axes': 'zxz',
+                           'frame': 'rotating',
+                           'signs': (1, 1, 1),
+                           'transpose': False,
+                           'maps': 'object ← image',
+                           'source': 'the lecture, Q4: second system — direction angle of the taking '
+                                     'direction, tilt of the image, angle between the image y axis and the '
+                                     'trace of the principal vertical plane; Lobanov A. N., Аналитическая '
+                                     'фотограмметрия (1984), §4: A = A_t·A_ν·A_æ (Z, X, Z)',
+                           'description': "the lecture's second system of exterior orientation (direction "
+                                          "angle t, tilt ν, swing æ); reader's judgement: the lecture lists "
+                                          'the three angles by name and prints no matrix; the Z-X-Z product '
+                                          'with right-hand senses is the textbook form, recorded here as an '
+                                          'assumption',
+                           'positive': ("about Z (reader's reconstruction: the lecture names the angle, not "
+                                        'its sense)',
+                                        'about the once-turned X',
+                                        'about the twice-turned Z'),
+                           'camera': None,
+                           'extraction': {'proper': True,
+                                          'middle': (2, 2, 1),
+                                          'first': ((0, 2, 1), (1, 2, -1)),
+                                          'third': ((2, 0, 1), (2, 1, 1)),
+                                          'lock_first': (((0, 1, -1), (0, 0, 1)), ((0, 1, 1), (0, 0, 1))),
+                                          'lock_combination': (1, -1)},
+                           'matrix_function': 'matrix_lecture_second_system'},
+ 'metashape-opk': {'angles': ('omega', 'phi', 'kappa'),
+                   'axes': 'xyz',
+                   'frame': 'rotating',
+                   'signs': (1, 1, 1),
+                   'transpose': False,
+                   'maps': 'object ← image',
+                   'source': 'Agisoft Metashape Python API reference, Metashape.Utils.opk2mat / mat2opk '
+                             '<https://www.agisoft.com/pdf/metashape_python_api_2_1_0.pdf>; Agisoft '
+                             'Metashape User Manual, Professional Edition: reference pane, omega/phi/kappa '
+                             '<https://www.agisoft.com/downloads/user-manuals/>',
+                   'description': 'Agisoft Metashape ω, φ, κ; the classical OPK (as Pix4D and PATB); κ ≈ '
+                                  '−yaw for a nadir flight',
+                   'positive': ('right-hand rule about X',
+                                'right-hand rule about Y',
+                                'right-hand rule about Z'),
+                   'camera': None,
+                   'extraction': {'proper': False,
+                                  'middle': (0, 2, 1),
+                                  'first': ((1, 2, -1), (2, 2, 1)),
+                                  'third': ((0, 1, -1), (0, 0, 1)),
+                                  'lock_first': (((1, 0, 1), (1, 1, 1)), ((1, 0, -1), (1, 1, 1))),
+                                  'lock_combination': (1, -1)},
+                   'matrix_function': 'matrix_metashape_opk'},
+ 'metashape-ypr': {'angles': ('yaw', 'pitch', 'roll'),
+                   'axes': 'zxy',
+                   'frame': 'rotating',
+                   'signs': (-1, 1, 1),
+                   'transpose': False,
+                   'maps': 'object ← image',
+                   'source': 'Agisoft Metashape Python API reference, Metashape.Utils.ypr2mat / mat2ypr '
+                             '<https://www.agisoft.com/pdf/metashape_python_api_2_1_0.pdf>; Agisoft forum: '
+                             'Yaw, Pitch & Roll values for horizontal photos (a printed ypr2mat((30, 91, 0)) '
+                             'and the equivalent (y+180, 180−p, r+180)) '
+                             '<https://www.agisoft.com/forum/index.php?topic=12200.0>; Agisoft forum: '
+                             "diag(1, −1, −1, 1) between Metashape's camera frame (z along the view) and the "
+                             'classical one <https://www.agisoft.com/forum/index.php?topic=12982.0>',
+                   'description': 'Agisoft Metashape yaw, pitch, roll; ypr2mat(yaw, pitch, roll) = '
+                                  "R_Z(−yaw)·R_X(pitch)·R_Y(roll); the forum's printed ypr2mat((30, 91, 0)) "
+                                  'is reproduced by this product (tests/test_profiles.py).',
+                   'positive': ('clockwise from north seen from above (heading)',
+                                'nose up about the camera x (right) axis; 0 = nadir',
+                                'about the camera y (image top) axis'),
+                   'camera': None,
+                   'extraction': {'proper': False,
+                                  'middle': (2, 1, 1),
+                                  'first': ((0, 1, 1), (1, 1, 1)),
+                                  'third': ((2, 0, -1), (2, 2, 1)),
+                                  'lock_first': (((0, 2, -1), (0, 0, 1)), ((0, 2, 1), (0, 0, 1))),
+                                  'lock_combination': (-1, 1)},
+                   'matrix_function': 'matrix_metashape_ypr'},
+ 'patb-opk': {'angles': ('omega', 'phi', 'kappa'),
+              'axes': 'xyz',
+              'frame': 'rotating',
+              'signs': (1, 1, 1),
+              'transpose': False,
+              'maps': 'object ← image',
+              'source': 'Pix4D support: How are the Internal and External Camera Parameters defined? (ω, φ, '
+                        'κ, PATB convention) <https://support.pix4d.com/hc/en-us/articles/202559089>; '
+                        'Orthority docs: Coordinate systems (the PATB axis convention: x right, y up, z '
+                        'backwards) <https://orthority.readthedocs.io/en/latest/background/coordinates.html>',
+              'description': 'PATB / Inpho / BINGO ω, φ, κ in gon; the same matrix as pix4d-opk with angles '
+                             'in gon (400 gon = 360°)',
+              'positive': ('right-hand rule about X', 'right-hand rule about Y', 'right-hand rule about Z'),
+              'camera': None,
+              'extraction': {'proper': False,
+                             'middle': (0, 2, 1),
+                             'first': ((1, 2, -1), (2, 2, 1)),
+                             'third': ((0, 1, -1), (0, 0, 1)),
+                             'lock_first': (((1, 0, 1), (1, 1, 1)), ((1, 0, -1), (1, 1, 1))),
+                             'lock_combination': (1, -1)},
+              'matrix_function': 'matrix_patb_opk'},
+ 'pix4d-opk': {'angles': ('omega', 'phi', 'kappa'),
+               'axes': 'xyz',
+               'frame': 'rotating',
+               'signs': (1, 1, 1),
+               'transpose': False,
+               'maps': 'object ← image',
+               'source': 'Pix4D support: How does Pix4Dmapper define Omega, Phi, Kappa? '
+                         '<https://support.pix4d.com/hc/en-us/articles/202558969>; Pix4D support: How are '
+                         "the Internal and External Camera Parameters defined? (R = R_x(ω)·R_y(φ)·R_z(κ), X' "
+                         '= Rᵀ(X − T), PATB convention) '
+                         '<https://support.pix4d.com/hc/en-us/articles/202559089>',
+               'description': "Pix4D (PIX4Dmapper) ω, φ, κ; R is the transpose of Wolf's M: the same angles "
+                              'give the same pose as wolf-opk.',
+               'positive': ('right-hand rule about X', 'right-hand rule about Y', 'right-hand rule about Z'),
+               'camera': None,
+               'extraction': {'proper': False,
+                              'middle': (0, 2, 1),
+                              'first': ((1, 2, -1), (2, 2, 1)),
+                              'third': ((0, 1, -1), (0, 0, 1)),
+                              'lock_first': (((1, 0, 1), (1, 1, 1)), ((1, 0, -1), (1, 1, 1))),
+                              'lock_combination': (1, -1)},
+               'matrix_function': 'matrix_pix4d_opk'}}
+
+
+PROFILES = {'aircraft-ypr-enu': {'representation': 'euler',
+                      'angles': ['yaw', 'pitch', 'roll'],
+                      'unit': 'deg',
+                      'maps': 'world ← camera',
+                      'camera_from_photogrammetric': ((0, 1, 0), (-1, 0, 0), (0, 0, 1)),
+                      'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                      'position': 'centre'},
+ 'aircraft-ypr-ned': {'representation': 'euler',
+                      'angles': ['yaw', 'pitch', 'roll'],
+                      'unit': 'deg',
+                      'maps': 'world ← camera',
+                      'camera_from_photogrammetric': ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
+                      'world_from_object': ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
+                      'position': 'centre'},
+ 'chinese-phi-omega-kappa': {'representation': 'euler',
+                             'angles': ['phi', 'omega', 'kappa'],
+                             'unit': 'deg',
+                             'maps': 'world ← camera',
+                             'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                             'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                             'position': 'centre'},
+ 'colmap': {'representation': 'quaternion',
+            'quaternion': 'hamilton-wxyz',
+            'maps': 'camera ← world',
+            'camera_from_photogrammetric': ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
+            'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+            'position': 'translation'},
+ 'lecture-first-system': {'representation': 'euler',
+                          'convention': 'lecture-first-system',
+                          'angles': ['alpha', 'omega', 'kappa'],
+                          'unit': 'deg',
+                          'maps': 'world ← camera',
+                          'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                          'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                          'position': 'centre'},
+ 'lecture-second-system': {'representation': 'euler',
+                           'angles': ['t', 'nu', 'ae'],
+                           'unit': 'deg',
+                           'maps': 'world ← camera',
+                           'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                           'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                           'position': 'centre'},
+ 'metashape-opk': {'representation': 'euler',
+                   'angles': ['omega', 'phi', 'kappa'],
+                   'unit': 'deg',
+                   'maps': 'world ← camera',
+                   'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                   'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                   'position': 'centre'},
+ 'metashape-ypr': {'representation': 'euler',
+                   'angles': ['yaw', 'pitch', 'roll'],
+                   'unit': 'deg',
+                   'maps': 'world ← camera',
+                   'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                   'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                   'position': 'centre'},
+ 'opencv-rvec': {'representation': 'rotation-vector',
+                 'maps': 'camera ← world',
+                 'camera_from_photogrammetric': ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
+                 'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                 'position': 'translation'},
+ 'opensfm': {'representation': 'rotation-vector',
+             'maps': 'camera ← world',
+             'camera_from_photogrammetric': ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
+             'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+             'position': 'translation'},
+ 'patb-opk': {'representation': 'euler',
+              'angles': ['omega', 'phi', 'kappa'],
+              'unit': 'gon',
+              'maps': 'world ← camera',
+              'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+              'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+              'position': 'centre'},
+ 'photo-theodolite': {'representation': 'euler',
+                      'convention': 'photo-theodolite',
+                      'angles': ['alpha', 'omega', 'kappa'],
+                      'unit': 'deg',
+                      'maps': 'world ← camera',
+                      'camera_from_photogrammetric': ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
+                      'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                      'position': 'centre'},
+ 'pix4d-calibrated': {'representation': 'matrix',
+                      'maps': 'camera ← world',
+                      'camera_from_photogrammetric': ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
+                      'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+                      'position': 'centre'},
+ 'pix4d-opk': {'representation': 'euler',
+               'angles': ['omega', 'phi', 'kappa'],
+               'unit': 'deg',
+               'maps': 'world ← camera',
+               'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+               'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+               'position': 'centre'},
+ 'wolf-opk': {'representation': 'euler',
+              'convention': 'wolf-opk',
+              'angles': ['omega', 'phi', 'kappa'],
+              'unit': 'deg',
+              'maps': 'camera ← world',
+              'camera_from_photogrammetric': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+              'world_from_object': ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+              'position': 'centre'}}

@@ -6,6 +6,29 @@
 from mpmath import iv
 
 
+def matrix_from_quaternion(qw, qx, qy, qz):
+    """R(q) for the Hamilton quaternion q = qw + qx·i + qy·j + qz·k (any non-zero norm; active: v ↦ q·v·q̄). Derived in derivations/conventions.py."""
+    _x0 = qy**iv.mpf(2)
+    _x1 = qz**iv.mpf(2)
+    _x2 = qw**iv.mpf(2)
+    _x3 = qx**iv.mpf(2)
+    _x4 = _x2 + _x3
+    _x5 = 1/(_x0 + _x1 + _x4)
+    _x6 = -_x0
+    _x7 = -_x1
+    _x8 = iv.mpf(2)*qw
+    _x9 = _x8*qz
+    _x10 = _x8*qy
+    _x11 = iv.mpf(2)*qx
+    _x12 = _x2 - _x3
+    _x13 = _x8*qx
+    return (
+        (_x5*(_x4 + _x6 + _x7), _x5*(-_x9 + iv.mpf(2)*qx*qy), _x5*(_x10 + _x11*qz)),
+        (_x5*(_x11*qy + _x9), _x5*(_x0 + _x12 + _x7), _x5*(-_x13 + iv.mpf(2)*qy*qz)),
+        (_x5*(-_x10 + iv.mpf(2)*qx*qz), _x5*(_x13 + iv.mpf(2)*qy*qz), _x5*(_x1 + _x12 + _x6)),
+    )
+
+
 def matrix_lecture_first_system(t1, t2, t3):
     """lecture-first-system: published matrix (object ← image) for angles alpha=t1, omega=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
     _x0 = iv.cos(t1)
@@ -489,4 +512,148 @@ def matrix_rzyz(t1, t2, t3):
         (-_x2 + _x3*_x4*_x5, -_x4*_x7 - _x6, _x3*_x8),
         (_x4*_x6 + _x7, -_x2*_x4 + _x3*_x5, _x0*_x8),
         (-_x5*_x8, _x1*_x8, _x4),
+    )
+
+
+def matrix_aircraft_ypr_enu(t1, t2, t3):
+    """aircraft-ypr-enu: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t1)
+    _x1 = iv.cos(t2)
+    _x2 = iv.sin(t1)
+    _x3 = iv.cos(t3)
+    _x4 = _x2*_x3
+    _x5 = iv.sin(t2)
+    _x6 = iv.sin(t3)
+    _x7 = _x2*_x6
+    _x8 = _x0*_x3
+    return (
+        (_x0*_x1, _x0*_x5*_x6 - _x4, _x5*_x8 + _x7),
+        (_x1*_x2, _x5*_x7 + _x8, -_x0*_x6 + _x4*_x5),
+        (-_x5, _x1*_x6, _x1*_x3),
+    )
+
+
+def matrix_aircraft_ypr_ned(t1, t2, t3):
+    """aircraft-ypr-ned: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t1)
+    _x1 = iv.cos(t2)
+    _x2 = iv.sin(t1)
+    _x3 = iv.cos(t3)
+    _x4 = _x2*_x3
+    _x5 = iv.sin(t2)
+    _x6 = iv.sin(t3)
+    _x7 = _x2*_x6
+    _x8 = _x0*_x3
+    return (
+        (_x0*_x1, _x0*_x5*_x6 - _x4, _x5*_x8 + _x7),
+        (_x1*_x2, _x5*_x7 + _x8, -_x0*_x6 + _x4*_x5),
+        (-_x5, _x1*_x6, _x1*_x3),
+    )
+
+
+def matrix_chinese_phi_omega_kappa(t1, t2, t3):
+    """chinese-phi-omega-kappa: published matrix (object ← image) for angles phi=t1, omega=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t1)
+    _x1 = iv.cos(t3)
+    _x2 = iv.sin(t2)
+    _x3 = iv.sin(t1)
+    _x4 = iv.sin(t3)
+    _x5 = _x3*_x4
+    _x6 = _x0*_x4
+    _x7 = _x1*_x3
+    _x8 = iv.cos(t2)
+    return (
+        (_x0*_x1 - _x2*_x5, -_x2*_x7 - _x6, -_x3*_x8),
+        (_x4*_x8, _x1*_x8, -_x2),
+        (_x2*_x6 + _x7, _x0*_x1*_x2 - _x5, _x0*_x8),
+    )
+
+
+def matrix_lecture_second_system(t1, t2, t3):
+    """lecture-second-system: published matrix (object ← image) for angles t=t1, nu=t2, ae=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t1)
+    _x1 = iv.cos(t3)
+    _x2 = iv.cos(t2)
+    _x3 = iv.sin(t1)
+    _x4 = iv.sin(t3)
+    _x5 = _x3*_x4
+    _x6 = _x0*_x4
+    _x7 = _x1*_x3
+    _x8 = iv.sin(t2)
+    return (
+        (_x0*_x1 - _x2*_x5, -_x2*_x7 - _x6, _x3*_x8),
+        (_x2*_x6 + _x7, _x0*_x1*_x2 - _x5, -_x0*_x8),
+        (_x4*_x8, _x1*_x8, _x2),
+    )
+
+
+def matrix_metashape_opk(t1, t2, t3):
+    """metashape-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t2)
+    _x1 = iv.cos(t3)
+    _x2 = iv.sin(t3)
+    _x3 = iv.sin(t2)
+    _x4 = iv.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = iv.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
+    )
+
+
+def matrix_metashape_ypr(t1, t2, t3):
+    """metashape-ypr: published matrix (object ← image) for angles yaw=t1, pitch=t2, roll=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t1)
+    _x1 = iv.cos(t3)
+    _x2 = _x0*_x1
+    _x3 = iv.sin(t2)
+    _x4 = iv.sin(t1)
+    _x5 = iv.sin(t3)
+    _x6 = _x4*_x5
+    _x7 = iv.cos(t2)
+    _x8 = _x1*_x4
+    return (
+        (_x2 + _x3*_x6, _x4*_x7, _x0*_x5 - _x3*_x8),
+        (_x0*_x3*_x5 - _x8, _x0*_x7, -_x2*_x3 - _x6),
+        (-_x5*_x7, _x3, _x1*_x7),
+    )
+
+
+def matrix_patb_opk(t1, t2, t3):
+    """patb-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t2)
+    _x1 = iv.cos(t3)
+    _x2 = iv.sin(t3)
+    _x3 = iv.sin(t2)
+    _x4 = iv.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = iv.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
+    )
+
+
+def matrix_pix4d_opk(t1, t2, t3):
+    """pix4d-opk: published matrix (object ← image) for angles omega=t1, phi=t2, kappa=t3 in radians; by rows. Derived in derivations/conventions.py."""
+    _x0 = iv.cos(t2)
+    _x1 = iv.cos(t3)
+    _x2 = iv.sin(t3)
+    _x3 = iv.sin(t2)
+    _x4 = iv.cos(t1)
+    _x5 = _x2*_x4
+    _x6 = iv.sin(t1)
+    _x7 = _x1*_x6
+    _x8 = _x2*_x6
+    return (
+        (_x0*_x1, -_x0*_x2, _x3),
+        (_x3*_x7 + _x5, _x1*_x4 - _x3*_x8, -_x0*_x6),
+        (-_x1*_x3*_x4 + _x8, _x3*_x5 + _x7, _x0*_x4),
     )

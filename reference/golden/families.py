@@ -145,6 +145,8 @@ FAMILIES: dict[str, Callable[[dict], dict]] = {
     "rotation": rotation_family, "collinearity": collinearity, "jacobian": jacobian,
     "resection": resection_gn, "separate": separate,
 }
+from . import convert_family as _convert_family  # noqa: E402  (the convert family: reference/golden/convert_family.py)
+FAMILIES["convert"] = _convert_family.compute
 
 _ANGLES = ("alpha", "omega", "phi", "kappa")   # a tuple: the schema files must not depend on hash order
 UNITS: dict[str, dict[str, str]] = {
@@ -161,6 +163,7 @@ UNITS: dict[str, dict[str, str]] = {
     "jacobian": {f"d{c}_d{p}": "mixed" for c in "xy" for p in JACOBIAN_PARAMETERS},
     "resection": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
     "separate": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
+    "convert": _convert_family.UNITS,
 }
 
 

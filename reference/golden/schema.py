@@ -8,6 +8,7 @@ from pathlib import Path
 from .. import casefile
 from ..errors import CODES
 from . import SCHEMA_VERSION, TIERS
+from . import convert_family
 from .families import UNITS
 
 NUM = {"type": "string", "pattern": r"^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$"}
@@ -42,6 +43,7 @@ INPUTS = {
     "jacobian": _obj({**POSE, "mode": {"const": "object-to-image"}, "object": TRIPLE}),
     "resection": casefile.RESECTION_SCHEMA,
     "separate": casefile.RESECTION_SCHEMA,
+    "convert": convert_family.INPUT_SCHEMA,
 }
 HEX = {"type": "string", "pattern": r"^-?0x[01]\.[0-9a-f]{13}p[-+][0-9]+$|^0x0\.0p\+0$"}
 

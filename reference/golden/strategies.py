@@ -364,3 +364,5 @@ STRATEGIES = {
     "collinearity": (collinearity(), named_collinearity), "jacobian": (jacobian(), named_jacobian),
     "resection": (resection(), named_resection), "separate": (resection(), named_resection),
 }
+from . import convert_family as _convert_family  # noqa: E402
+STRATEGIES["convert"] = (_convert_family.strategy(), _convert_family.named)

@@ -1,0 +1,295 @@
+"""Which convention made these pairs: a search over registry × angle order × angle signs ×
+axis flips × transpose × unit, answering every exact explanation.
+
+Conventions
+-----------
+* A pair is ``{"angles": [a, b, c], "matrix": 3×3}`` (or ``"quaternion"``, four numbers, in place
+  of the matrix: tried as Hamilton w-first and Hamilton scalar-last; or ``"rotation_vector"`` in
+  place of the angles: R = exp([r]×), with r in radians).
+* An explanation is the composition M = D_L · F(R_conv(π(s ⊙ angles in unit))) · D_R: a
+  registry convention (reference/profiles included), a permutation π of the given angles, a
+  sign per angle, a unit (deg, rad, gon), F = identity or transpose, and axis flips D_L, D_R
+  = diag(±1, ±1, ±1) (both proper, or both improper so that M stays a rotation).  Every
+  composition whose worst entry deviation over all pairs is within the tolerance is reported,
+  simplest first (fewest changes from the convention as published).
+* Screening runs at 20 digits, and a survivor is confirmed at the working precision.
+* Every matrix is checked first: ``not-rotation`` if max |MᵀM − I| exceeds max(tolerance, 1e-6)
+  or det M ≤ 0.
+* Flags: a pair is ``identity`` when every angle is zero (within the tolerance), ``small-angles``
+  when the largest angle in radians is below √tolerance (the product's order and the
+  second-order terms are then below the tolerance, so the order cannot be told), and
+  ``gimbal-lock`` when an explaining convention has its middle angle at a pole.  Pairs without
+  a flag discriminate.
+"""
+
+from __future__ import annotations
+
+import itertools
+from fractions import Fraction
+from typing import Sequence
+
+import mpmath
+from mpmath import mp
+
+from . import representations as rep
+from . import rotation
+from .errors import EOError
+from .precision import to_mpf, working_precision
+
+UNITS = ("deg", "rad", "gon")
+ORDERS = tuple(itertools.permutations(range(3)))
+SIGNS = tuple(itertools.product((1, -1), repeat=3))
+PROPER = ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))
+IMPROPER = tuple(tuple(-v for v in d) for d in PROPER)
+FLIPS = tuple((a, b) for a in PROPER for b in PROPER) + tuple((a, b) for a in IMPROPER for b in IMPROPER)
+LETTERS = ("a", "b", "c")
+
+
+def _to_rad(value: Fraction, unit: str) -> mpmath.mpf:
+    v = to_mpf(value)
+    if unit == "deg":
+        return v * mp.pi / 180
+    if unit == "gon":
+        return v * mp.pi / 200
+    return v
+
+
+def check_rotation(M, tolerance, where: str) -> None:
+    A = mpmath.matrix([[mpmath.mpf(v) for v in row] for row in M])
+    defect = max(abs(x) for x in (A.T * A - mpmath.eye(3)))
+    limit = max(tolerance, mpmath.mpf("1e-6"))
+    if defect > limit:
+        raise EOError("not-rotation", f"{where}: max |MᵀM − I| = {mpmath.nstr(defect, 3)} exceeds {mpmath.nstr(limit, 3)}: not a rotation")
+    if mpmath.det(A) <= 0:
+        raise EOError("not-rotation", f"{where}: det M ≤ 0: an improper matrix (a reflection) is no rotation")
+
+
+def _num(v, field: str) -> mpmath.mpf:
+    from .numbers import parse_decimal
+    return to_mpf(parse_decimal(v, field))
+
+
+def _targets(pair: dict, i: int = 0) -> list[tuple[str, tuple]]:
+    """(label, matrix) hypotheses for a pair's right-hand side."""
+    if "matrix" in pair:
+        if len(pair["matrix"]) != 3 or any(len(row) != 3 for row in pair["matrix"]):
+            raise EOError("bad-case", f"pairs[{i}].matrix must be 3×3")
+        return [("matrix", tuple(tuple(_num(v, f"pairs[{i}].matrix") for v in row) for row in pair["matrix"]))]
+    if "quaternion" not in pair or len(pair["quaternion"]) != 4:
+        raise EOError("bad-case", f"pairs[{i}] needs a 3×3 matrix or a quaternion of 4 numbers")
+    q = [_num(v, f"pairs[{i}].quaternion") for v in pair["quaternion"]]
+    return [(f"quaternion {order}", rep.matrix_from_quaternion(q, order, mpmath.mpf("1e-6")))
+            for order in ("hamilton-wxyz", "hamilton-xyzw")]
+
+
+def _variant_matrix(R, flip, transposed):
+    (dl, dr) = flip
+    if transposed:
+        R = rep.transpose(R)
+    return tuple(tuple(dl[i] * R[i][j] * dr[j] for j in range(3)) for i in range(3))
+
+
+def _deviation(A, B) -> mpmath.mpf:
+    return max(abs(A[i][j] - B[i][j]) for i in range(3) for j in range(3))
+
+
+def _changes(order, signs, unit, flip, transposed, given_unit) -> int:
+    return ((order != (0, 1, 2)) + sum(s < 0 for s in signs) + (unit != given_unit) + (flip != FLIPS[0])
+            + bool(transposed))
+
+
+def describe(conv: str, order, signs, unit, flip, transposed, target_label="matrix") -> str:
+    names = rotation.ALL[conv]["angles"]
+    ang = ", ".join(f"{'−' if s < 0 else ''}{LETTERS[k]}" for k, s in zip(order, signs))
+    parts = [f"{'transposed ' if transposed else ''}{conv}"]
+    dl, dr = flip
+    if dl != (1, 1, 1):
+        parts.insert(0, f"diag{dl} ×")
+    if dr != (1, 1, 1):
+        parts.append(f"× diag{dr}")
+    text = " ".join(parts) + f", ({', '.join(names)}) = ({ang}) in {unit}"
+    return text if target_label == "matrix" else text + f" [{target_label}]"
+
+
+def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given_unit):
+    """Compositions of one convention explaining every pair (at the current precision)."""
+    out = []
+    fn = rotation.matrix_from_angles
+    for unit in UNITS:
+        for order in orders:
+            for signs in signs_all:
+                worst_by = {}
+                alive = None
+                for p_index, (angles, tgts) in enumerate(zip(pairs_rad, targets)):
+                    a = angles[unit]
+                    R = fn(conv, [s * a[k] for k, s in zip(order, signs)])
+                    found = {}
+                    for t_index, (label, T) in enumerate(tgts):
+                        for transposed in (False, True):
+                            V = rep.transpose(R) if transposed else R
+                            if max(abs(abs(V[i][j]) - abs(T[i][j])) for i in range(3) for j in range(3)) > tol:
+                                continue   # no flip can help: the magnitudes differ
+                            for flip in flips:
+                                key = (t_index, transposed, flip)
+                                if alive is not None and key not in alive:
+                                    continue
+                                d = _deviation(_variant_matrix(V, flip, False), T)
+                                if d <= tol:
+                                    found[key] = max(d, worst_by.get(key, 0))
+                    alive = set(found)
+                    worst_by = found
+                    if not alive:
+                        break
+                for (t_index, transposed, flip), worst in (worst_by.items() if alive else ()):
+                    out.append({"convention": conv, "order": order, "signs": signs, "unit": unit, "flip": flip,
+                                "transposed": transposed, "target": targets[0][t_index][0], "residual": worst,
+                                "changes": _changes(order, signs, unit, flip, transposed, given_unit)})
+    return out
+
+
+_NUM = {"type": ["string", "number"]}
+_TRIPLE = {"type": "array", "minItems": 3, "maxItems": 3, "items": _NUM}
+SCHEMA = {
+    "type": "object", "additionalProperties": False, "required": ["pairs"],
+    "properties": {
+        "unit": {"enum": ["deg", "rad", "gon"]},
+        "tolerance": _NUM,
+        "pairs": {"type": "array", "minItems": 1, "items": {
+            "type": "object", "additionalProperties": False,
+            "properties": {"angles": _TRIPLE, "rotation_vector": _TRIPLE,
+                           "matrix": {"type": "array", "minItems": 3, "maxItems": 3, "items": _TRIPLE},
+                           "quaternion": {"type": "array", "minItems": 4, "maxItems": 4, "items": _NUM}},
+            "oneOf": [{"required": ["angles", "matrix"]}, {"required": ["angles", "quaternion"]},
+                      {"required": ["rotation_vector", "matrix"]}]}},
+    },
+}
+
+
+def identify_file(path, digits: int = 30) -> dict:
+    """``conventions identify --input FILE``: read, validate, search (see the module doc)."""
+    from . import casefile
+    from .numbers import parse_decimal
+
+    data = casefile.read_json(path)
+    casefile.validate(data, SCHEMA)
+    tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
+    if tol <= 0:
+        raise EOError("out-of-range", "the tolerance must be positive")
+    out = identify(data["pairs"], tol, data.get("unit", "deg"), digits=max(30, min(digits, 60)))
+    # the registry entries that match exactly as published (or transposed), in the given unit and order
+    out["matches"] = [{"convention": e["convention"], "variant": "transposed" if e["transposed"] else "as published"}
+                      for e in out["explanations"]
+                      if e["order"] == [0, 1, 2] and e["signs"] == [1, 1, 1] and e["unit"] == data.get("unit", "deg")
+                      and e["left_flip"] == [1, 1, 1] and e["right_flip"] == [1, 1, 1]]
+    return out
+
+
+def _pair_angles(pair: dict, i: int) -> dict:
+    from .numbers import parse_decimal
+
+    vals = [parse_decimal(v, f"pairs[{i}].angles") for v in pair["angles"]]
+    if len(vals) != 3:
+        raise EOError("bad-case", f"pairs[{i}].angles must hold 3 numbers")
+    return {u: [_to_rad(v, u) for v in vals] for u in UNITS}
+
+
+def identify(pairs: Sequence[dict], tolerance: Fraction, given_unit: str = "deg", conventions: Sequence[str] | None = None,
+             digits: int = 30, full_search: bool = True) -> dict:
+    """Every composition explaining all pairs, with flags (see the module doc)."""
+    if not pairs:
+        raise EOError("bad-case", "identify needs at least one pair")
+    names = list(conventions or rotation.ALL)
+    orders = ORDERS if full_search else ((0, 1, 2),)
+    signs_all = SIGNS if full_search else ((1, 1, 1),)
+    flips = FLIPS if full_search else (FLIPS[0],)
+    with working_precision(digits):
+        tol = to_mpf(tolerance)
+        targets = [_targets(p, i) for i, p in enumerate(pairs)]
+        for i, tg in enumerate(targets):
+            for label, T in tg:
+                check_rotation(T, tol, f"pairs[{i}] ({label})")
+        pairs_rad = [_pair_angles(p, i) if "angles" in p else None for i, p in enumerate(pairs)]
+        if any(p is None for p in pairs_rad):
+            return _identify_rvec(pairs, targets, tol)
+        with working_precision(20):
+            screened = [e for c in names for e in _explanations(c, pairs_rad, targets, tol * 2 + mpmath.mpf("1e-15"), orders, signs_all, flips, given_unit)]
+        confirmed = []
+        for e in screened:
+            got = _explanations(e["convention"], pairs_rad, targets, tol, (e["order"],), (e["signs"],), (e["flip"],), given_unit)
+            confirmed += [g for g in got if g["unit"] == e["unit"] and g["transposed"] == e["transposed"] and g["target"] == e["target"]]
+        confirmed.sort(key=lambda e: (e["changes"], e["residual"], e["convention"]))
+        flags = _flags(pairs_rad, confirmed, tol, given_unit)
+        nearest = [] if confirmed else _nearest(names, pairs_rad, targets, given_unit)
+        return {"tolerance": mpmath.nstr(tol, 3), "pairs": len(pairs),
+                "explanations": [_public(e) for e in confirmed],
+                "flags": flags,
+                "discriminating_pairs": [i for i, f in enumerate(flags) if not f],
+                "nearest": nearest}
+
+
+def _public(e: dict) -> dict:
+    return {"composition": describe(e["convention"], e["order"], e["signs"], e["unit"], e["flip"], e["transposed"], e["target"]),
+            "convention": e["convention"], "order": list(e["order"]), "signs": list(e["signs"]), "unit": e["unit"],
+            "left_flip": list(e["flip"][0]), "right_flip": list(e["flip"][1]), "transposed": e["transposed"],
+            "target": e["target"], "residual": mpmath.nstr(e["residual"], 3), "changes": e["changes"]}
+
+
+def _flags(pairs_rad, confirmed, tol, unit) -> list[list[str]]:
+    out = []
+    for i, angles in enumerate(pairs_rad):
+        a = angles[unit]
+        f = []
+        biggest = max(abs(v) for v in a)
+        if biggest <= tol:
+            f.append("identity")
+        elif biggest ** 2 <= tol:
+            f.append("small-angles")
+        for e in confirmed[:50]:
+            aa = angles[e["unit"]]
+            mid = e["signs"][1] * aa[e["order"][1]]
+            proper = rotation.ALL[e["convention"]]["extraction"]["proper"]
+            g = abs(mpmath.sin(mid)) if proper else abs(mpmath.cos(mid))
+            if g <= mpmath.sqrt(tol) and "gimbal-lock" not in f:
+                f.append("gimbal-lock")
+        out.append(f)
+    return out
+
+
+def _nearest(names, pairs_rad, targets, given_unit) -> list[dict]:
+    """The closest compositions (registry as published or transposed, every order and unit), with the tolerance each would need."""
+    best = []
+    with working_precision(20):
+        for conv in names:
+            for unit in UNITS:
+                for transposed in (False, True):
+                    worst = mpmath.mpf(0)
+                    for angles, tgts in zip(pairs_rad, targets):
+                        R = _variant_matrix(rotation.matrix_from_angles(conv, angles[unit]), FLIPS[0], transposed)
+                        worst = max(worst, min(_deviation(R, T) for _, T in tgts))
+                    best.append((worst, conv, unit, transposed))
+    best.sort(key=lambda b: (b[0], b[1]))
+    return [{"composition": describe(c, (0, 1, 2), (1, 1, 1), u, FLIPS[0], t), "tolerance_needed": mpmath.nstr(w, 3)}
+            for w, c, u, t in best[:5]]
+
+
+def _identify_rvec(pairs, targets, tol) -> dict:
+    """Pairs of a rotation vector and a matrix: is M = R(r) or R(r)ᵀ (radians)?"""
+    worst = {False: mpmath.mpf(0), True: mpmath.mpf(0)}
+    for i, (p, tg) in enumerate(zip(pairs, targets)):
+        if "rotation_vector" not in p:
+            raise EOError("bad-case", f"pairs[{i}] has neither angles nor rotation_vector")
+        from .numbers import parse_decimal
+        R = rep.matrix_from_rotation_vector([to_mpf(parse_decimal(v, f"pairs[{i}].rotation_vector")) for v in p["rotation_vector"]])
+        for t in (False, True):
+            worst[t] = max(worst[t], min(_deviation(_variant_matrix(R, FLIPS[0], t), T) for _, T in tg))
+    expl = [{"composition": ("transposed " if t else "") + "rotation vector (OpenCV Rodrigues: R = exp([r]×), radians)",
+             "transposed": t, "residual": mpmath.nstr(w, 3)} for t, w in worst.items() if w <= tol]
+    flags = [["identity"] if all(parse_abs_zero(v) for v in p["rotation_vector"]) else [] for p in pairs]
+    return {"tolerance": mpmath.nstr(tol, 3), "pairs": len(pairs), "explanations": expl, "flags": flags,
+            "discriminating_pairs": [i for i, f in enumerate(flags) if not f], "nearest": [] if expl else
+            [{"composition": ("transposed " if t else "") + "rotation vector", "tolerance_needed": mpmath.nstr(w, 3)} for t, w in worst.items()]}
+
+
+def parse_abs_zero(v) -> bool:
+    from .numbers import parse_decimal
+    return parse_decimal(v, "rotation_vector") == 0
