@@ -13,7 +13,7 @@ Conventions
   composition whose worst entry deviation over all pairs is within the tolerance is reported,
   simplest first (fewest changes from the convention as published).
 * Screening runs at 20 digits, and a survivor is confirmed at the working precision.
-* Every matrix is checked first: ``not-rotation`` if max |MᵀM − I| exceeds max(tolerance, 1e-6)
+* Every matrix is checked first: ``not-rotation`` if max |MᵀM − I| exceeds max(tolerance, 1e-3) (rounded matrices pass)
   or det M ≤ 0.
 * Flags: a pair is ``identity`` when every angle is zero (within the tolerance), ``small-angles``
   when the largest angle in radians is below √tolerance (the product's order and the
@@ -57,7 +57,7 @@ def _to_rad(value: Fraction, unit: str) -> mpmath.mpf:
 def check_rotation(M, tolerance, where: str) -> None:
     A = mpmath.matrix([[mpmath.mpf(v) for v in row] for row in M])
     defect = max(abs(x) for x in (A.T * A - mpmath.eye(3)))
-    limit = max(tolerance, mpmath.mpf("1e-6"))
+    limit = max(tolerance, mpmath.mpf("1e-3"))   # a matrix rounded to 4 decimals stays in
     if defect > limit:
         raise EOError("not-rotation", f"{where}: max |MᵀM − I| = {mpmath.nstr(defect, 3)} exceeds {mpmath.nstr(limit, 3)}: not a rotation")
     if mpmath.det(A) <= 0:

@@ -6,7 +6,9 @@ Conventions
   matrices themselves come from ``reference._generated.rotation`` (written by
   derivations/conventions.py); this module types no matrix.  Matrices are tuples of rows and act
   on column vectors.
-* Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π]; the
+* Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π] (a value
+  within 10^(−digits/2) of −π is reported as +π, so that both precisions of a certification
+  fall on the same side of the cut); the
   principal solution has its middle angle in [−π/2, π/2] (Tait–Bryan sequences) or [0, π]
   (proper Euler sequences); the second solution is (t1 + π, π − t2 or −t2, t3 + π).
 * Gimbal lock — the middle angle at a pole, |cos t2| (Tait–Bryan) or |sin t2| (proper) below
@@ -54,8 +56,8 @@ def _wrap(a: mpmath.mpf) -> mpmath.mpf:
     """Reduce to (−π, π]."""
     two_pi = 2 * mp.pi
     r = a - two_pi * mpmath.floor((a + mp.pi) / two_pi)
-    if r <= -mp.pi:
-        r += two_pi
+    if r <= -mp.pi + mpmath.mpf(10) ** (-(mp.dps // 2)):
+        r += two_pi   # −π, and what rounding puts next to it, is +π: one side of the cut at both precisions
     return r
 
 

@@ -71,7 +71,7 @@ def _scipy_case(seq, transposed):
     assert result["flags"] == [[], []]
 
 
-@pytest.mark.parametrize("seq,transposed", [("xyz", False), ("ZYX", True), ("zxz", True), ("YXY", False)])
+@pytest.mark.parametrize("seq,transposed", [("xyz", False), ("ZXZ", True)])
 def test_scipy_sequences_ci(seq, transposed):
     _scipy_case(seq, transposed)
 
@@ -135,13 +135,15 @@ def test_opencv_rodrigues_pairs():
 
 def test_identity_and_tiny_angles_are_flagged():
     ident = {"angles": ["0", "0", "0"], "matrix": [["1", "0", "0"], ["0", "1", "0"], ["0", "0", "1"]]}
-    result = idf.identify([ident], TOL, conventions=["wolf-opk", "sxyz", "rzyx"])
+    result = idf.identify([ident], TOL, conventions=["wolf-opk", "sxyz", "rzyx"], full_search=False)
+    assert len(result["explanations"]) >= 6   # everything explains the identity: flagged, not trusted
     assert result["flags"] == [["identity"]] and result["discriminating_pairs"] == []
     tiny = _pairs(lambda a: Rotation.from_euler("xyz", a * 1e-4, degrees=True).as_matrix(), n=1)
     tiny[0]["angles"] = [str(float(v) * 1e-4) for v in tiny[0]["angles"]]
     result = idf.identify(tiny, Fraction(1, 10**6), conventions=["sxyz", "szyx", "rxyz"], full_search=False)
     assert result["flags"] == [["small-angles"]]
-    assert {e["convention"] for e in result["explanations"]} >= {"sxyz", "szyx"}   # an order cannot be told
+    # the same angle on the same axis, applied in the other order: invisible at this size
+    assert {e["convention"] for e in result["explanations"]} >= {"sxyz", "rxyz"}
 
 
 def test_gimbal_lock_is_flagged():

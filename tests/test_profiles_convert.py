@@ -83,22 +83,32 @@ def _matrix_of(p, pose) -> list:
     """The published matrix from a converted pose's certified output (reading back through the profile)."""
     kind = p["representation"]
     if kind == "euler":
-        return [str(a["deg"].value) for a in pose["solutions"][0]]
+        return [a["deg"].text for a in pose["solutions"][0]]
     if kind == "rotation-vector":
-        return [str(v.value) for v in pose["rotation_vector"]]
+        return [v.text for v in pose["rotation_vector"]]
     if kind == "quaternion":
-        return [str(v.value) for v in pose["quaternion"]]
-    return [str(v.value) for row in pose["matrix"] for v in row]
+        return [v.text for v in pose["quaternion"]]
+    return [v.text for row in pose["matrix"] for v in row]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("src", PROFILES)
 def test_round_trip_every_pair_to_30_certified_digits(src):
+    _round_trip_from(src)
+
+
+@pytest.mark.parametrize("src", ["pix4d-opk", "colmap", "pix4d-calibrated"])
+def test_round_trip_from_three_representations_ci(src):
+    _round_trip_from(src)
+
+
+def _round_trip_from(src):
     rng = random.Random(src)
     rot, pos = _pose(profiles()[src], rng)
     for dst in PROFILES:
         there = cv.convert(src, dst, rot, pos, digits=40)
         back_rot = _matrix_of(profiles()[dst], there["pose"])
-        back = cv.convert(dst, src, back_rot, [str(v.value) for v in there["pose"]["position"]],
+        back = cv.convert(dst, src, back_rot, [v.text for v in there["pose"]["position"]],
                           unit="deg" if profiles()[dst]["representation"] == "euler" else None, digits=40)
         direct = cv.convert(src, src, rot, pos, digits=40)
         for a, b in zip(itertools.chain.from_iterable(back["pose"]["matrix"]), itertools.chain.from_iterable(direct["pose"]["matrix"])):

@@ -24,6 +24,12 @@ NAMES = tuple(profiles())
 UNITS = {**{f"m{i}{j}": "1" for i in (1, 2, 3) for j in (1, 2, 3)}, "p1": "m", "p2": "m", "p3": "m",
          "angle1": "angle", "angle2": "angle", "angle3": "angle", "gimbal": "text",
          "r1": "1", "r2": "1", "r3": "1", "q1": "1", "q2": "1", "q3": "1", "q4": "1"}
+INPUT_TEXT = ("`from`, `to` profile names (reference/profiles, `eo-reference conventions profiles`); `rotation` the "
+              "source's rotation in its representation (3 angles in the source profile's unit, 9 matrix entries by rows, "
+              "a rotation vector in radians, or a quaternion in the profile's order); `position` the source's camera centre "
+              "or translation t = −R·C (m). Fields: `m11`…`m33` the target's published matrix, `p1`…`p3` its position, "
+              "and `angle1`…`angle3` (degrees) with `gimbal`, or `r1`…`r3` (canonical rotation vector), or `q1`…`q4` "
+              "(canonical quaternion, scalar part > 0, in the target's order)")
 _NUM = {"type": "string", "pattern": r"^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$"}
 INPUT_SCHEMA = {"type": "object", "additionalProperties": False, "required": ["from", "to", "rotation", "position"],
                 "properties": {"from": {"type": "string"}, "to": {"type": "string"},

@@ -29,6 +29,8 @@ INPUT_TEXT = {
     "resection": "a resection case file; Gauss–Newton from no guess",
     "separate": "a resection case file; the lecture's separate determination (Q9)",
 }
+from .convert_family import INPUT_TEXT as _CONVERT_TEXT  # noqa: E402  (the convert family)
+INPUT_TEXT["convert"] = _CONVERT_TEXT
 
 
 def write_readme(folder: Path, manifest: dict) -> None:
