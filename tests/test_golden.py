@@ -44,7 +44,7 @@ def test_manifest_and_files_are_consistent():
     total = sum(v["cases"]["full"] for v in manifest["files"].values())
     size = sum(v["bytes"] for v in manifest["files"].values())
     assert total >= 10_000 and size < 40 * 2**20
-    assert sum(v["cases"]["smoke"] for v in manifest["files"].values()) <= 100
+    assert sum(v["cases"]["smoke"] for v in manifest["files"].values()) <= 10 * len(FAMILIES)   # ~10 a family
 
 
 def test_every_family_has_named_boundary_and_error_cases():

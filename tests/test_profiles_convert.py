@@ -210,3 +210,23 @@ def test_rounded_matrix_gives_both_polar_and_naive_angles_labelled(capsys):
     assert abs(float(out["naive"]["phi"]["deg"]) - naive_phi) < 1e-12
     polar_phi = float(out["angles"]["phi"]["deg"])
     assert 1e-6 < abs(polar_phi - naive_phi) < 1e-2
+
+
+def test_cli_lists_the_profiles(capsys):
+    from eo_reference.cli import main
+
+    assert main(["conventions", "profiles", "--json"]) == 0
+    names = {p["name"] for p in json.loads(capsys.readouterr().out)}
+    assert REQUIRED_NAMES <= names
+
+
+def test_cli_audit_numeric_matrix_names_the_composition(capsys):
+    from eo_reference.cli import main
+
+    with working_precision(30):
+        from eo_reference import rotation
+        M = rotation.matrix_from_angles("pix4d-opk", [mpmath.radians(v) for v in (10, -20, 35)])
+        entries = [mpmath.nstr(v, 25) for row in M for v in row]
+    assert main(["audit", "--matrix", *entries, "--angle-values", "10", "-20", "35", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert any(e["convention"] == "pix4d-opk" and e["changes"] == 0 for e in out["explanations"])

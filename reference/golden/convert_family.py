@@ -33,7 +33,7 @@ INPUT_TEXT = ("`from`, `to` profile names (reference/profiles, `eo-reference con
 _NUM = {"type": "string", "pattern": r"^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$"}
 INPUT_SCHEMA = {"type": "object", "additionalProperties": False, "required": ["from", "to", "rotation", "position"],
                 "properties": {"from": {"type": "string"}, "to": {"type": "string"},
-                               "rotation": {"type": "array", "items": _NUM, "minItems": 3, "maxItems": 9},
+                               "rotation": {"type": "array", "items": _NUM, "minItems": 1, "maxItems": 9},
                                "position": {"type": "array", "items": _NUM, "minItems": 3, "maxItems": 3}}}
 
 
