@@ -17,10 +17,12 @@ from fractions import Fraction
 
 import mpmath
 
-from .. import convert as cv
 from ..profiles import profiles
 
-NAMES = tuple(profiles())
+
+def _cv():
+    from .. import convert   # imported when a convert case is computed or drawn, not when the golden package loads
+    return convert
 UNITS = {**{f"m{i}{j}": "1" for i in (1, 2, 3) for j in (1, 2, 3)}, "p1": "m", "p2": "m", "p3": "m",
          "angle1": "angle", "angle2": "angle", "angle3": "angle", "gimbal": "text",
          "r1": "1", "r2": "1", "r3": "1", "q1": "1", "q2": "1", "q3": "1", "q4": "1"}
@@ -38,6 +40,7 @@ INPUT_SCHEMA = {"type": "object", "additionalProperties": False, "required": ["f
 
 
 def compute(inp: dict) -> dict:
+    cv = _cv()
     source, target = cv.profile(inp["from"]), cv.profile(inp["to"])
     values = cv.parse_rotation(source, inp["rotation"])
     position = [cv.parse_decimal(t, f"position[{i}]") for i, t in enumerate(inp["position"])]
@@ -77,6 +80,7 @@ def _rotation(p: dict, draw_int) -> list[str]:
     if kind == "quaternion":
         q = _unit_quaternion([draw_int(-1000, 1000) or 1 for _ in range(4)])
         return q
+    cv = _cv()
     # a matrix: diag(1, −1, −1)·M_Wolf of drawn angles, rounded to 15 digits (nearest_rotation takes it back)
     ang = [draw_int(-170_000, 170_000) for _ in range(3)]
     with mpmath.workdps(40):
@@ -91,8 +95,9 @@ def strategy():
 
     @st.composite
     def draw_case(draw):
-        src = draw(st.sampled_from(NAMES))
-        dst = draw(st.sampled_from(NAMES))
+        names = tuple(profiles())
+        src = draw(st.sampled_from(names))
+        dst = draw(st.sampled_from(names))
         rot = _rotation(profiles()[src], lambda a, b: draw(st.integers(a, b)))
         pos = [_dec(draw(st.integers(-2_000_000_000, 2_000_000_000)), 4) for _ in range(3)]
         return {"from": src, "to": dst, "rotation": rot, "position": pos}, ["random"]
@@ -104,6 +109,7 @@ def _fixed_rotation(p: dict, kind: str = "plain") -> list[str]:
     rep = p["representation"]
     if rep == "euler":
         unit = p["unit"]
+        cv = _cv()
         proper = cv.rotation.ALL[cv.convention_name(p)]["extraction"]["proper"]
         deg = {"plain": ("12.5", "-7.25", "131"), "gimbal": ("30", "90", "-20"), "kappa180": ("10", "5", "179.999999"),
                "kappa-180": ("10", "5", "-179.999999")}[kind]
@@ -126,6 +132,7 @@ def _fixed_rotation(p: dict, kind: str = "plain") -> list[str]:
 def named() -> list:
     out = []
     pos = ["1200.5", "-340.25", "812"]
+    NAMES = tuple(profiles())
     for src, dst in itertools.product(NAMES, NAMES):   # every ordered pair, the identity pairs included
         out.append(({"from": src, "to": dst, "rotation": _fixed_rotation(profiles()[src]), "position": pos}, ["pair"]))
     for src in NAMES:

@@ -50,11 +50,10 @@ COUNTS = {
     "dms": (10, 100, 1500), "direction": (10, 100, 1500), "plane": (10, 100, 800), "nadir": (10, 100, 1000),
     "tacheometer": (10, 100, 800), "rotation": (10, 100, 2000), "collinearity": (10, 100, 1200),
     "jacobian": (10, 100, 600), "resection": (10, 60, 400), "separate": (10, 40, 200),
-    "convert": (10, 300, 800),
 }
 #: keys whose string values are never numbers (ids, names, DMS text, modes)
 NON_NUMERIC = {"id", "text", "convention", "mode", "kind", "model", "angle_unit", "places", "unknowns",
-               "image_unit", "object_unit", "length_unit", "normalise", "from", "to"}
+               "image_unit", "object_unit", "length_unit", "normalise"}
 DIGITS = 50
 SENSITIVITY_DIGITS = 30
 PERTURBATIONS = 3
@@ -291,3 +290,7 @@ def _bar(iterable, total: int, family: str, progress: bool):
         return iterable
     from tqdm import tqdm
     return tqdm(iterable, total=total, desc=family, unit="case", leave=False)
+
+
+COUNTS["convert"] = (10, 300, 800)   # the convert family (reference/golden/convert_family.py)
+NON_NUMERIC |= {"from", "to"}
