@@ -10,7 +10,9 @@ Conventions
   matrices themselves come from ``eo_reference._generated.rotation`` (written by
   derivations/conventions.py); this module types no matrix.  Matrices are tuples of rows and act
   on column vectors.
-* Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π]; the
+* Angles are radians in, radians out.  Angles read back from a matrix lie in (−π, π] (a value
+  within 10^(−digits/2) of −π is reported as +π, so that both precisions of a certification
+  fall on the same side of the cut); the
   principal solution has its middle angle in [−π/2, π/2] (Tait–Bryan sequences) or [0, π]
   (proper Euler sequences); the second solution is (t1 + π, π − t2 or −t2, t3 + π).
 * Gimbal lock — the middle angle at a pole, |cos t2| (Tait–Bryan) or |sin t2| (proper) below
@@ -33,12 +35,14 @@ from ._generated import rotation as generated
 from .errors import EOError
 
 REGISTRY = generated.REGISTRY
+#: the registry and the conventions of the software/textbook profiles (reference/profiles)
+ALL = {**generated.REGISTRY, **generated.PROFILE_REGISTRY}
 Matrix = tuple[tuple[mpmath.mpf, ...], ...]
 
 
 def convention(name: str) -> dict:
     try:
-        return REGISTRY[name]
+        return ALL[name]
     except KeyError:
         raise EOError("unknown-convention", f"{name!r} is not a registry convention; see `eo-reference conventions`") from None
 
@@ -56,8 +60,8 @@ def _wrap(a: mpmath.mpf) -> mpmath.mpf:
     """Reduce to (−π, π]."""
     two_pi = 2 * mp.pi
     r = a - two_pi * mpmath.floor((a + mp.pi) / two_pi)
-    if r <= -mp.pi:
-        r += two_pi
+    if r <= -mp.pi + mpmath.mpf(10) ** (-(mp.dps // 2)):
+        r += two_pi   # −π, and what rounding puts next to it, is +π: one side of the cut at both precisions
     return r
 
 
@@ -94,6 +98,27 @@ def angles_from_matrix(name: str, M: Sequence[Sequence[mpmath.mpf]]) -> AngleSol
     k = e["lock_combination"][pole]
     a, _, c = conv["angles"]
     return AngleSolutions([(t1, t2, mpmath.mpf(0))], f"{a} {'+' if k > 0 else '−'} {c}")
+
+
+def angles_naive(name: str, M: Sequence[Sequence[mpmath.mpf]]) -> tuple[mpmath.mpf, mpmath.mpf, mpmath.mpf] | None:
+    """The per-element ("naive") angles of a matrix that need not be orthogonal: the middle angle
+    as asin (Tait–Bryan) or acos (proper Euler) of its one entry, the outer angles as atan2 of
+    their raw entries — what a textbook formula applied to a rounded matrix gives.  None when that
+    entry exceeds 1 in magnitude (the formula has no real answer)."""
+    conv = convention(name)
+    e = conv["extraction"]
+
+    def entry(spec):
+        r, k, s = spec
+        return s * mpmath.mpf(M[r][k])
+
+    m = entry(e["middle"])
+    if abs(m) > 1:
+        return None
+    t2 = mpmath.acos(m) if e["proper"] else mpmath.asin(m)
+    t1 = _wrap(mpmath.atan2(entry(e["first"][0]), entry(e["first"][1])))
+    t3 = _wrap(mpmath.atan2(entry(e["third"][0]), entry(e["third"][1])))
+    return (t1, t2, t3)
 
 
 def nearest_rotation(M: Sequence[Sequence[mpmath.mpf]], tolerance: mpmath.mpf) -> tuple[Matrix, mpmath.mpf]:
