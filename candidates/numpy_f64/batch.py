@@ -44,10 +44,12 @@ REG = ROT.REGISTRY
 
 START_TRIPLES = 4          # P3P on this many largest triangles
 START_POOL = 7             # ... chosen among the first this many points
-REFINED_STARTS = 2         # distinct starts refined per problem (to detect a second minimum)
+REFINED_STARTS = 2         # distinct starts refined per problem (to detect a second minimum) ...
+RIVAL_START = 100.0        # ... the second when its start cost is within this factor of the first's
 MAX_ITERATIONS = 40
 MAX_CONDITION = 1e12       # scaled condition number of N beyond which float64 cannot fix the pose
 STEP_FLOOR = 4e-15         # converged when every correction is below this × (1 + |parameter|)
+BUCKET = 4                 # problems are solved in arrays of point counts rounded up to a multiple of this
 AMBIGUOUS_COST = 1e-9      # two minima whose costs agree to this (relative) are not told apart
 
 #: refusal reason -> meaning
@@ -116,29 +118,28 @@ class _Group:
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
         self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
         self.n = mask.sum(axis=1)
+        self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
+        self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        self.w2 = np.concatenate([self.w, self.w], axis=1)
+        e = 4e-16 * (np.abs(obs) + f[:, None, None])
+        self.floor = np.einsum("bn,bn->b", self.w, np.sum(e * e, axis=-1))
 
-    # --- model, on any leading shape: p (..., 6), points (..., n, 3) ---------------------------
+    # --- model: p (B, 6) or (B, K, 6); residuals (…, 2n) as [x residuals | y residuals] ------------
+    def _lead(self, x, p):
+        return x if p.ndim == 2 else x[:, None]
+
     def _args(self, p, idx):
-        e = (slice(None),) * (p.ndim - 1) + (None,)
-        f, x0, y0 = self.f[idx], self.x0[idx], self.y0[idx]
-        while f.ndim < p.ndim:
-            f, x0, y0 = f[..., None], x0[..., None], y0[..., None]
-        return [p[..., k][e] for k in range(6)] + [f, x0, y0]
+        f, x0, y0 = (self._lead(v[idx][:, None], p) for v in (self.f, self.x0, self.y0))
+        return [p[..., k, None] for k in range(6)] + [f, x0, y0] + [self._lead(c[idx], p) for c in self.XYZ]
 
     def residuals(self, p, idx):
-        """(…, n, 2) observed − computed at p (…, 6) for problems idx (leading axis of p)."""
-        P = self.P[idx]
-        if p.ndim == 3:
-            P = P[:, None]
-        args = self._args(p, idx)
-        x, y = self.fwd(*args, P[..., 0], P[..., 1], P[..., 2])
-        obs = self.obs[idx] if p.ndim == 2 else self.obs[idx][:, None]
-        return obs - np.stack([x, y], axis=-1)
+        """(…, 2n) observed − computed at p (…, 6) for problems idx (leading axis of p)."""
+        x, y = self.fwd(*self._args(p, idx))
+        return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
 
     def cost(self, p, idx):
         v = self.residuals(p, idx)
-        w = self.w[idx] if p.ndim == 2 else self.w[idx][:, None]
-        return np.sum(w * np.sum(v * v, axis=-1), axis=-1)
+        return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
 
     def object_from_camera(self, p):
         """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
@@ -146,32 +147,29 @@ class _Group:
         M = np.moveaxis(M, (0, 1), (-2, -1))
         return np.swapaxes(M, -1, -2) if self.reg["transpose"] else M
 
-    def behind(self, p, idx):
-        R = self.object_from_camera(p)
+    def behind(self, p, idx, R=None):
+        R = self.object_from_camera(p) if R is None else R
         c = self.reg["camera"]
-        P = self.P[idx] if p.ndim == 2 else self.P[idx][:, None]
-        w = self.w[idx] if p.ndim == 2 else self.w[idx][:, None]
-        d = P - p[..., None, :3]
-        depth = np.einsum("...nk,...k->...n", d, R[..., :, c["depth"]])
-        return np.sum((c["depth_sign"] * depth <= 0) & (w > 0), axis=-1)
+        X, Y, Z = (self._lead(v[idx], p) for v in self.XYZ)
+        col = R[..., :, c["depth"]]
+        depth = ((X - p[..., 0, None]) * col[..., 0, None] + (Y - p[..., 1, None]) * col[..., 1, None]
+                 + (Z - p[..., 2, None]) * col[..., 2, None])
+        return np.sum((c["depth_sign"] * depth <= 0) & (self._lead(self.w[idx], p) > 0), axis=-1)
 
-    def normal(self, p, idx):
-        """N (B,6,6), g (B,6), cost (B,) at p (B,6), and the cost's float64 noise (B,): what rounding the
-        computed image coordinates (≈ 2 ulp of their magnitude plus f) can change in it."""
-        P = self.P[idx]
-        args = self._args(p, idx)
-        J = self.jac(*args, P[..., 0], P[..., 1], P[..., 2])
-        shape = P.shape[:2]
-        A = np.stack([np.stack([np.broadcast_to(J[r][k], shape) for k in range(6)], axis=-1) for r in range(2)],
-                     axis=-2)                                                        # (B,n,2,6)
-        v = self.residuals(p, idx)                                                   # (B,n,2)
-        w = self.w[idx][..., None, None]
-        Aw = A * w
-        N = np.einsum("bnri,bnrj->bij", Aw, A)
-        g = np.einsum("bnri,bnr->bi", Aw, v)
-        e = 4e-16 * (np.abs(self.obs[idx]) + self.f[idx][:, None, None])
-        noise = np.sum(w[..., 0] * e * e, axis=(1, 2))
-        return N, g, np.sum(w[..., 0] * v * v, axis=(1, 2)), noise
+    def normal(self, p, idx, v):
+        """N (B,6,6), g (B,6) at p (B,6) with residuals v (B,2n) there, and the rounding floor (B,):
+        Σ w·e², e ≈ 2 ulp of the image coordinates' magnitude plus f, the rounding in the computed
+        residuals, below which a step's δᵀNδ is no longer told from that rounding."""
+        J = self.jac(*self._args(p, idx))
+        B, n = len(idx), self.w.shape[1]
+        At = np.empty((B, 6, 2 * n))
+        for k in range(6):
+            At[:, k, :n] = J[0][k]
+            At[:, k, n:] = J[1][k]
+        Aw = At * self.w2[idx][:, None, :]
+        N = Aw @ np.swapaxes(At, 1, 2)
+        g = (Aw @ v[..., None])[..., 0]
+        return N, g, self.floor[idx]
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -182,21 +180,28 @@ class _Group:
         r[..., c["depth"]] = c["depth_sign"] * self.f[:, None]
         return _unit(r)
 
-    def starts(self):
-        """Candidate poses (B, K, 6), their validity (B, K)."""
+    def triples(self):
+        """The :data:`START_TRIPLES` largest triangles among the first :data:`START_POOL` points, per
+        problem: indices (B, T', 3) and whether each is a triangle at all (B, T')."""
         B, n = self.w.shape
-        pool = min(n, START_POOL)
-        triples = np.array(list(combinations(range(pool), 3)))                      # (T,3)
-        Pt = self.P[:, triples]                                                       # (B,T,3,3)
-        area = np.linalg.norm(np.cross(Pt[:, :, 1] - Pt[:, :, 0], Pt[:, :, 2] - Pt[:, :, 0]), axis=-1)
+        triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
+        X, Y, Z = (c[:, triples] for c in self.XYZ)                                  # (B,T,3) each
+        u = [c[..., 1] - c[..., 0] for c in (X, Y, Z)]
+        v = [c[..., 2] - c[..., 0] for c in (X, Y, Z)]
+        area = np.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
+                       + (u[0] * v[1] - u[1] * v[0]) ** 2)
         present = (self.w[:, triples] > 0).all(axis=-1)
         area = np.where(present, area, -1.0)
         order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]          # (B,T')
-        tsel = triples[order]                                                         # (B,T',3)
-        okt = np.take_along_axis(area, order, axis=1) > 0
-        bi = np.arange(B)[:, None, None]
-        Pq = self.P[bi, tsel]                                                         # (B,T',3,3)
-        j = self.rays()[bi, tsel]
+        return triples[order], np.take_along_axis(area, order, axis=1) > 0
+
+    def p3p(self, rows, tsel, okt):
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): poses (R, 4T, 6), validity (R, 4T) and
+        rotations object ← camera (R, 4T, 3, 3)."""
+        Rn, T = tsel.shape[:2]
+        bi = rows[:, None, None]
+        Pq = self.P[bi, tsel]                                                         # (R,T,3,3)
+        j = self._rays[bi, tsel]
         a2 = np.sum((Pq[..., 1, :] - Pq[..., 2, :]) ** 2, axis=-1)
         b2 = np.sum((Pq[..., 0, :] - Pq[..., 2, :]) ** 2, axis=-1)
         c2 = np.sum((Pq[..., 0, :] - Pq[..., 1, :]) ** 2, axis=-1)
@@ -204,7 +209,7 @@ class _Group:
         cb = np.sum(j[..., 0, :] * j[..., 2, :], axis=-1)
         cg = np.sum(j[..., 0, :] * j[..., 1, :], axis=-1)
         with np.errstate(all="ignore"):
-            co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (B,T',5), v⁴ … v⁰
+            co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (R,T,5), v⁴ … v⁰
             lead = co[..., 0]
             good = okt & (np.abs(lead) > 1e-13 * np.abs(co).max(axis=-1))
             monic = co[..., 1:] / np.where(good, lead, 1.0)[..., None]
@@ -212,7 +217,7 @@ class _Group:
             comp[..., 0, :] = -monic
             comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
             comp[~np.isfinite(comp)] = 0.0
-            roots = np.linalg.eigvals(comp)                                           # (B,T',4)
+            roots = np.linalg.eigvals(comp)                                           # (R,T,4)
             v = roots.real
             ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
             A = (a2, b2, c2, ca, cb, cg)
@@ -220,38 +225,78 @@ class _Group:
             den = 1 + u * u - 2 * u * cg[..., None]
             ok &= (u > 0) & (den > 0) & (np.abs(ca[..., None] * v - cg[..., None]) > 1e-12)
             s1 = np.sqrt(c2[..., None] / np.where(ok, den, 1.0))
-            s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (B,T',4,3)
-            Q = s[..., :, None] * j[:, :, None]                                       # (B,T',4,3 pts,3)
+            s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
+            Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
             R = _triad(np.broadcast_to(Pq[:, :, None], Q.shape)) @ np.swapaxes(_triad(Q), -1, -2)
             S = Pq[:, :, None, 0, :] - np.einsum("...ij,...j->...i", R, Q[..., 0, :])
             published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
             ang = angles_of_batch(self.name, published)
-            p = np.concatenate([S, ang], axis=-1).reshape(B, -1, 6)
-            ok = ok.reshape(B, -1) & np.isfinite(p).all(axis=-1)
-        return np.where(ok[..., None], p, 0.0), ok
+            p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
+            ok = ok.reshape(Rn, -1) & np.isfinite(p).all(axis=-1)
+        return np.where(ok[..., None], p, 0.0), ok, R.reshape(Rn, -1, 3, 3)
+
+    def starts(self, scorer: "_Group"):
+        """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
+        rotations object ← camera (B, K, 3, 3).
+
+        As the oracle: the largest triangle first; the other triangles only for problems where no pose of
+        the first is in front of every point and reprojects them to 1e-4 of the image extent."""
+        B = len(self.w)
+        self._rays = self.rays()
+        tsel, okt = self.triples()
+        rows = np.arange(B)
+        cand, ok, R = self.p3p(rows, tsel[:, :1], okt[:, :1])
+        cst, beh = scorer.score(cand, ok, rows, R)
+        extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
+        rms2 = cst / np.maximum(scorer.n, 1)[:, None]
+        fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
+        more = np.flatnonzero(~fits)
+        if len(more) and tsel.shape[1] > 1:
+            c2, o2, R2 = self.p3p(more, tsel[more, 1:], okt[more, 1:])
+            s2, b2 = scorer.score(c2, o2, more, R2)
+            K2 = c2.shape[1]
+            pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
+            cand, ok, cst, beh, R = pad(cand, 0.0), pad(ok, False), pad(cst, np.inf), pad(beh, 0), pad(R, 0.0)
+            cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
+        return cand, ok, cst, beh, R
+
+    def score(self, cand, ok, rows, R):
+        with np.errstate(all="ignore"):
+            cst = self.cost(cand, rows)
+            beh = self.behind(cand, rows, R)
+        return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
     def refine(self, p, idx):
-        """Levenberg–Marquardt from p (M,6) for problems idx (M,): (p, cost, iterations, converged).
+        """Levenberg–Marquardt from p (M,6) for problems idx (M,): (p, cost, iterations, converged, N).
 
-        A step is kept when the cost does not rise beyond float64's resolution of it (so Gauss–Newton
-        runs undamped to the end); converged when every correction is below :data:`STEP_FLOOR` × (1 +
-        |parameter|), or when δᵀNδ is below the rounding floor of the residuals (:meth:`normal`)."""
+        A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
+        near the solution without lowering the cost at every step when residuals are large); near the
+        solution the damping is dropped.  Converged on an undamped step with every correction below
+        :data:`STEP_FLOOR` × (1 + |parameter|), or with δᵀNδ below the rounding floor of the residuals
+        (:meth:`normal`), or when the contraction of the last two undamped steps leaves less than that
+        floor to go.  N is the normal matrix at the last linearisation."""
         M = len(idx)
         lam = np.zeros(M)
         with np.errstate(all="ignore"):
-            cost = self.cost(p, idx)
+            v = self.residuals(p, idx)
+        w = self.w2[idx]
+        cost = np.sum(w * v * v, axis=-1)
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
+        Nlast = np.full((M, 6, 6), np.nan)
+        prev = np.full(M, np.inf)
         active = np.flatnonzero(np.isfinite(cost))
+        eye = np.eye(6)
         for _ in range(MAX_ITERATIONS):
             if not len(active):
                 break
             a = active
             with np.errstate(all="ignore"):
-                N, g, c0, noise = self.normal(p[a], idx[a])
+                N, g, floor = self.normal(p[a], idx[a], v[a])
+                Nlast[a] = N
                 D = np.einsum("bii->bi", N)
-                Nd = N + (lam[a][:, None] * D)[:, :, None] * np.eye(6)
+                Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
                 ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
                 delta = np.zeros_like(g)
                 if ok.any():
@@ -264,44 +309,53 @@ class _Group:
                             except np.linalg.LinAlgError:
                                 ok[k] = False
                 trial = p[a] + delta
-                c1 = self.cost(trial, idx[a])
+                vt = self.residuals(trial, idx[a])
+                c1 = np.sum(w[a] * vt * vt, axis=-1)
             its[a] += 1
             step = (np.abs(delta) / (1 + np.abs(trial))).max(axis=1)
             gn = lam[a] == 0
-            # an undamped step near the solution is kept even when the cost does not fall: Gauss–Newton
-            # contracts there without lowering the cost at every step (large residuals)
-            better = ok & np.isfinite(c1) & ((c1 <= c0) | (gn & (step <= 1e-7)))
+            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
             ab = a[better]
-            p[ab] = trial[better]
-            cost[ab] = c1[better]
+            p[ab], v[ab], cost[ab] = trial[better], vt[better], c1[better]
             lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
             aw = a[~better]
             lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
             lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
-            # converged only on an undamped step (N⁻¹g itself small: a stationary point)
-            # or when the step's size in the metric of N (gᵀδ = δᵀNδ) is at the rounding floor of the residuals
-            pred = np.einsum("bi,bi->b", g, delta)
-            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= noise))
+            pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
+            # ... or when the contraction r seen over the last two undamped steps puts what is left
+            # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
+            with np.errstate(all="ignore"):
+                r2 = pred / prev[a]
+                left = pred * r2 / (1 - np.sqrt(r2)) ** 2
+            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= floor)))
+            prev[a] = np.where(better & gn, pred, np.inf)
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
             active = a[~fin & ~dead]
-        return p, cost, its, done
+        return p, cost, its, done, Nlast
 
-    def condition(self, p, idx):
-        N, _, _, _ = self.normal(p, idx)
-        d = 1 / np.sqrt(np.einsum("bii->bi", N))
-        S = N * d[:, :, None] * d[:, None, :]
-        ev = np.linalg.eigvalsh(S)
+    @staticmethod
+    def condition(N):
+        """Condition numbers of N (B,6,6) scaled to unit diagonal."""
         with np.errstate(all="ignore"):
+            d = 1 / np.sqrt(np.einsum("bii->bi", N))
+            ev = np.linalg.eigvalsh(N * d[:, :, None] * d[:, None, :])
             return ev[:, -1] / ev[:, 0]
 
 
-def _distinct(g: _Group, p, q, scale):
+def _floor(g: _Group):
+    """Costs below this are rounding (≈ 1e-24 of Σ w·|observation|², i.e. 1e-12 of the image scale, squared)."""
+    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, np.sum(g.obs ** 2, axis=-1)))
+
+
+def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
     """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
     (two angle triples of one rotation are the same pose)."""
     dpos = np.abs(p[..., :3] - q[..., :3]).max(axis=-1) > 1e-6 * scale
     with np.errstate(all="ignore"):
-        drot = np.abs(g.object_from_camera(p) - g.object_from_camera(q)).max(axis=(-2, -1)) > 1e-6
+        Rp = g.object_from_camera(p) if Rp is None else Rp
+        Rq = g.object_from_camera(q) if Rq is None else Rq
+        drot = np.abs(Rp - Rq).max(axis=(-2, -1)) > 1e-6
     return dpos | drot
 
 
@@ -317,6 +371,29 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     B, n = P.shape[:2]
     mask = np.ones((B, n), bool) if mask is None else np.asarray(mask, bool)
     f, x0, y0 = (np.broadcast_to(np.asarray(v, float), (B,)).copy() for v in (f, x0, y0))
+    count = mask.sum(axis=1)
+    edges = np.unique(np.minimum(np.ceil(count / BUCKET) * BUCKET, count.max()).astype(int))
+    # one array per bucket of point counts: points first, padded (weight 0) with a copy of the first point
+    out = BatchResult(np.full((B, 6), np.nan), np.full(B, np.nan), np.zeros(B, dtype=int), [None] * B)
+    order = np.argsort(~mask, axis=1, kind="stable")
+    obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
+    mask = np.take_along_axis(mask, order, 1)
+    obs = np.where(mask[..., None], obs, obs[:, :1])
+    P = np.where(mask[..., None], P, P[:, :1])
+    lo = -1
+    for m in edges:
+        ks = np.flatnonzero((count > lo) & (count <= m))
+        lo = m
+        if len(ks):
+            r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
+            out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
+            for k, why in zip(ks, r.refusal):
+                out.refusal[k] = why
+    return out
+
+
+def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+    B = len(P)
     refusal = [None] * B
     params = np.full((B, 6), np.nan)
     sigma0 = np.full(B, np.nan)
@@ -338,49 +415,44 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
         return BatchResult(params, sigma0, iterations, refusal)
     L = np.flatnonzero(live)
     g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
-    cand, ok = g.starts()                                                            # (b,K,6)
     ib = np.arange(len(L))
-    with np.errstate(all="ignore"):
-        cst = g.cost(cand, ib)
-        beh = g.behind(cand, ib)
-    cst = np.where(ok & np.isfinite(cst), cst, np.inf)
+    pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
+    gp = _Group(convention, f[L], x0[L], y0[L], obs[L, :pool], P[L, :pool], mask[L, :pool])
+    cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
     key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
-    order = np.argsort(key, axis=1, kind="stable")
-    # the best start, and the best start distinct from it
-    first = order[:, 0]
+    first = np.argmin(key, axis=1)
     p1 = cand[ib, first]
-    dist = _distinct(g, cand, p1[:, None], scale[L][:, None]) & np.isfinite(key)
-    key2 = np.where(dist, key, np.inf)
+    nostart = ~np.isfinite(key[ib, first]) | (beh[ib, first] == gp.n)
+    # the best start distinct from the first, refined too when it fits nearly as well (a rival minimum)
+    dist = (_distinct(g, cand, p1[:, None], scale[L][:, None], Rc, Rc[ib, first][:, None])
+            & np.isfinite(key) & (beh == 0))
+    key2 = np.where(dist, cst, np.inf)
     second = np.argmin(key2, axis=1)
-    has2 = np.isfinite(key2[ib, second])
-    nostart = ~np.isfinite(key[ib, first]) | (beh[ib, first] == g.n)
-    runs = [(p1, ib, np.ones(len(L), bool))]
-    if REFINED_STARTS > 1:
-        runs.append((cand[ib, second], ib, has2))
-    sols = []
-    for p0, idx, use in runs:
-        sel = np.flatnonzero(use & ~nostart)
-        p, cost, its, conv = g.refine(p0[sel].copy(), idx[sel])
-        sols.append((sel, p, cost, its, conv))
-    # decide
+    c1s = cst[ib, first]
+    rival = np.isfinite(key2[ib, second]) & (key2[ib, second] <= RIVAL_START * c1s + _floor(gp))
+    runs = [(p1, np.ones(len(L), bool)), (cand[ib, second], rival)][:REFINED_STARTS]
     best_p = np.full((len(L), 6), np.nan)
     best_c = np.full(len(L), np.inf)
+    best_N = np.full((len(L), 6, 6), np.nan)
     best_it = np.zeros(len(L), dtype=int)
-    sel, p, cost, its, conv = sols[0]
-    best_p[sel[conv]] = p[conv]
-    best_c[sel[conv]] = cost[conv]
-    best_it[sel] = its
     other_p = np.full((len(L), 6), np.nan)
     other_c = np.full(len(L), np.inf)
-    if len(sols) > 1:
-        sel, p, cost, its, conv = sols[1]
+    for k, (p0, use) in enumerate(runs):
+        sel = np.flatnonzero(use & ~nostart)
+        p, cost, its, conv, N = g.refine(p0[sel].copy(), sel)
         best_it[sel] += its
-        s, pp, cc = sel[conv], p[conv], cost[conv]
-        swap = (cc < best_c[s]) & _distinct(g, pp, best_p[s], scale[L][s])   # the same minimum: keep the first
-        other_p[s] = np.where(swap[:, None], best_p[s], pp)
-        other_c[s] = np.where(swap, best_c[s], cc)
-        best_p[s] = np.where(swap[:, None], pp, best_p[s])
-        best_c[s] = np.where(swap, cc, best_c[s])
+        s_, pp, cc, NN = sel[conv], p[conv], cost[conv], N[conv]
+        if k == 0:
+            best_p[s_], best_c[s_], best_N[s_] = pp, cc, NN
+            continue
+        # a second minimum; the same minimum reached twice keeps the first run's answer
+        other = _distinct(g, pp, best_p[s_], scale[L][s_]) | ~np.isfinite(best_c[s_])
+        swap = other & (cc < best_c[s_])
+        keep = other & ~swap
+        o, q = s_[keep], s_[swap]
+        other_p[o], other_c[o] = pp[keep], cc[keep]
+        other_p[q], other_c[q] = best_p[q], best_c[q]
+        best_p[q], best_c[q], best_N[q] = pp[swap], cc[swap], NN[swap]
     have = np.isfinite(best_c)
     # angles in the principal range of the convention (re-read from the matrix)
     R = g.object_from_camera(np.where(have[:, None], best_p, 0.0))
@@ -391,11 +463,9 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     cond = np.full(len(L), np.inf)
     if len(hv):
         behind[hv] = g.behind(best_p[hv], hv)
-        cond[hv] = g.condition(best_p[hv], hv)
-    # a second minimum: distinct, converged, and its cost not distinguishable from the best
-    floor = 1e-24 * (1 + np.einsum("bn,bn->b", g.w, np.sum(g.obs ** 2, axis=-1)))
-    twin = (np.isfinite(other_c) & _distinct(g, other_p, best_p, scale[L])
-            & (other_c - best_c <= AMBIGUOUS_COST * best_c + floor))
+        cond[hv] = g.condition(best_N[hv])
+    # a second minimum: distinct, in front, and its cost not distinguishable from the best
+    twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
     tw = np.flatnonzero(twin)
     if len(tw):   # a mirror pose (the points behind the camera) fits as well and is no rival
         twin[tw] = g.behind(other_p[tw], tw) == 0
