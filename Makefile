@@ -45,7 +45,7 @@ report: $(STAMP)
 	$(BIN)/eo-reference report
 
 bench: $(STAMP)
-	$(PIP) -e ".[speed,peers]"
+	$(PIP) -e ".[speed,peers,fast]"
 	$(BIN)/python -m benchmarks
 
 golden: $(STAMP)

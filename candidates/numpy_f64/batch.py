@@ -39,6 +39,7 @@ import numpy as np
 from .._generated import collinearity as COL
 from .._generated import resection as RES
 from .._generated import rotation as ROT
+from .kernels import kernels
 
 REG = ROT.REGISTRY
 
@@ -118,6 +119,7 @@ class _Group:
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
         self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
         self.n = mask.sum(axis=1)
+        self.kern = kernels(name)
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
         self.w2 = np.concatenate([self.w, self.w], axis=1)
@@ -138,8 +140,15 @@ class _Group:
         return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
 
     def cost(self, p, idx):
+        if self.kern is not None and p.ndim == 3:
+            out = np.empty(p.shape[:2])
+            self.kern[1](np.ascontiguousarray(p), *self._data(idx), out)
+            return out
         v = self.residuals(p, idx)
         return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
+
+    def _data(self, idx):
+        return (self.f[idx], self.x0[idx], self.y0[idx], *(c[idx] for c in self.XYZ), self.ox[idx], self.oy[idx], self.w[idx])
 
     def object_from_camera(self, p):
         """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
@@ -156,20 +165,28 @@ class _Group:
                  + (Z - p[..., 2, None]) * col[..., 2, None])
         return np.sum((c["depth_sign"] * depth <= 0) & (self._lead(self.w[idx], p) > 0), axis=-1)
 
-    def normal(self, p, idx, v):
-        """N (B,6,6), g (B,6) at p (B,6) with residuals v (B,2n) there, and the rounding floor (B,):
-        Σ w·e², e ≈ 2 ulp of the image coordinates' magnitude plus f, the rounding in the computed
-        residuals, below which a step's δᵀNδ is no longer told from that rounding."""
+    def lin(self, p, idx):
+        """N = AᵀPA (B,6,6), g = AᵀPv (B,6) and the cost vᵀPv (B,) at poses p (B,6).
+
+        One evaluation of the generated Jacobian per point gives both A and v: the collinearity equations
+        are x − x0 = f·(ratio), so x = x0 + f·∂x/∂f (and so for y), the f column of the same Jacobian.
+        Compiled (kernels.py) when numba is installed, else with numpy arrays."""
+        B = len(idx)
+        if self.kern is not None:
+            N, g, c = np.empty((B, 6, 6)), np.empty((B, 6)), np.empty(B)
+            self.kern[0](np.ascontiguousarray(p), *self._data(idx), N, g, c)
+            return N, g, c
         J = self.jac(*self._args(p, idx))
-        B, n = len(idx), self.w.shape[1]
+        n = self.w.shape[1]
         At = np.empty((B, 6, 2 * n))
         for k in range(6):
             At[:, k, :n] = J[0][k]
             At[:, k, n:] = J[1][k]
+        f = self.f[idx][:, None]
+        v = np.concatenate([self.ox[idx] - (self.x0[idx][:, None] + f * J[0][6]),
+                            self.oy[idx] - (self.y0[idx][:, None] + f * J[1][6])], axis=-1)
         Aw = At * self.w2[idx][:, None, :]
-        N = Aw @ np.swapaxes(At, 1, 2)
-        g = (Aw @ v[..., None])[..., 0]
-        return N, g, self.floor[idx]
+        return Aw @ np.swapaxes(At, 1, 2), (Aw @ v[..., None])[..., 0], np.sum(self.w2[idx] * v * v, axis=-1)
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -274,14 +291,13 @@ class _Group:
         near the solution without lowering the cost at every step when residuals are large); near the
         solution the damping is dropped.  Converged on an undamped step with every correction below
         :data:`STEP_FLOOR` × (1 + |parameter|), or with δᵀNδ below the rounding floor of the residuals
-        (:meth:`normal`), or when the contraction of the last two undamped steps leaves less than that
+        of the residuals, or when the contraction of the last two undamped steps leaves less than that
         floor to go.  N is the normal matrix at the last linearisation."""
         M = len(idx)
         lam = np.zeros(M)
         with np.errstate(all="ignore"):
-            v = self.residuals(p, idx)
-        w = self.w2[idx]
-        cost = np.sum(w * v * v, axis=-1)
+            Ns, gs, cost = self.lin(p, idx)
+        floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
         Nlast = np.full((M, 6, 6), np.nan)
@@ -293,7 +309,7 @@ class _Group:
                 break
             a = active
             with np.errstate(all="ignore"):
-                N, g, floor = self.normal(p[a], idx[a], v[a])
+                N, g = Ns[a], gs[a]
                 Nlast[a] = N
                 D = np.einsum("bii->bi", N)
                 Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
@@ -309,14 +325,13 @@ class _Group:
                             except np.linalg.LinAlgError:
                                 ok[k] = False
                 trial = p[a] + delta
-                vt = self.residuals(trial, idx[a])
-                c1 = np.sum(w[a] * vt * vt, axis=-1)
+                Nt, gt, c1 = self.lin(trial, idx[a])
             its[a] += 1
             step = (np.abs(delta) / (1 + np.abs(trial))).max(axis=1)
             gn = lam[a] == 0
             better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
             ab = a[better]
-            p[ab], v[ab], cost[ab] = trial[better], vt[better], c1[better]
+            p[ab], cost[ab], Ns[ab], gs[ab] = trial[better], c1[better], Nt[better], gt[better]
             lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
             aw = a[~better]
             lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
@@ -327,7 +342,8 @@ class _Group:
             with np.errstate(all="ignore"):
                 r2 = pred / prev[a]
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
-            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= floor)))
+            fl = floor[a]
+            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
             prev[a] = np.where(better & gn, pred, np.inf)
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
