@@ -31,7 +31,7 @@ from mpmath import mp
 
 from .errors import EOError
 from .numbers import parse_decimal
-from .precision import Certified, fraction_of, to_mpf
+from .precision import Certified, fraction_of, int_text, to_mpf
 
 UNITS = ("dms", "deg", "rad", "gon")
 
@@ -149,7 +149,7 @@ def format_dms(degrees: Fraction | mpmath.mpf, places: int = 3, normalise: bool 
     whole_seconds, frac = divmod(q, scale)
     d, rem = divmod(whole_seconds, 3600)
     m, s = divmod(rem, 60)
-    frac_text = str(frac).rjust(places, "0") if places > 0 else ""
+    frac_text = int_text(frac).rjust(places, "0") if places > 0 else ""
     if style == "seed":
         tail = f'{s:02d}"' + (f",{frac_text}" if places > 0 else "")
     else:

@@ -18,6 +18,7 @@ from fractions import Fraction
 from typing import Any
 
 from .errors import EOError
+from .precision import text_int
 
 _DECIMAL = re.compile(r"^\s*([+-]?)(\d+)(?:[.,](\d*))?(?:[eE]([+-]?\d+))?\s*$|^\s*([+-]?)[.,](\d+)(?:[eE]([+-]?\d+))?\s*$")
 
@@ -62,7 +63,7 @@ def parse_decimal(text: Any, field: str = "value") -> Fraction:
         sign, whole, frac, exp = m.group(1), m.group(2), m.group(3) or "", m.group(4)
     else:
         sign, whole, frac, exp = m.group(5), "0", m.group(6), m.group(7)
-    value = Fraction(int(whole + frac), 10 ** len(frac))
+    value = Fraction(text_int(whole + frac), 10 ** len(frac))
     if exp:
         e = int(exp)
         if abs(e) > 400:

@@ -110,9 +110,66 @@ def _round_half_even(num: int, den: int) -> int:
     return quotient
 
 
+#: the largest integer str() converts whatever the interpreter's int-string limit (Python ≥ 3.11: 4300 digits)
+_STR_CHUNK = 10**4000
+
+
+def int_text(n: int) -> str:
+    """Decimal text of an integer of any length (halves are converted separately, so that the
+    interpreter's int-to-string limit, 4300 digits, is never reached).
+
+    >>> int_text(-(10**9000 + 7))[-5:], len(int_text(10**9000))
+    ('00007', 9001)
+    """
+    if n < 0:
+        return "-" + int_text(-n)
+    if n < _STR_CHUNK:
+        return str(n)
+    k = decimal_digits(n) // 2
+    hi, lo = divmod(n, 10**k)
+    return int_text(hi) + int_text(lo).rjust(k, "0")
+
+
+def text_int(digits: str) -> int:
+    """The integer of a string of decimal digits of any length (halves are read separately, so that the
+    interpreter's string-to-int limit is never reached).
+
+    >>> text_int("1" + "0" * 9000) == 10**9000
+    True
+    """
+    if len(digits) <= 4000:
+        return int(digits)
+    h = len(digits) // 2
+    return text_int(digits[:h]) * 10 ** (len(digits) - h) + text_int(digits[h:])
+
+
+def decimal_digits(n: int) -> int:
+    """Number of decimal digits of a positive integer, without converting it to text.
+
+    >>> decimal_digits(1), decimal_digits(999), decimal_digits(10**5000)
+    (1, 3, 5001)
+    """
+    d = max(1, (n.bit_length() * 30103) // 100000)    # ≤ digits (log10 2 < 0.30103)
+    while 10**d <= n:
+        d += 1
+    while d > 1 and 10 ** (d - 1) > n:
+        d -= 1
+    return d
+
+
+def floor_log10_rational(q: Fraction) -> int:
+    """floor(log10 q) of a positive rational, exactly (no text conversion, any size)."""
+    e = decimal_digits(q.numerator) - decimal_digits(q.denominator)
+    while Fraction(10) ** e > q:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= q:
+        e += 1
+    return e
+
+
 def _place_point(n: int, q: int) -> str:
     sign = "-" if n < 0 else ""
-    digits = str(abs(n))
+    digits = int_text(abs(n))
     if q >= 0:
         return sign + digits + "0" * q if n else "0"
     width = -q
@@ -148,13 +205,7 @@ def _floor_log10(x: mpmath.mpf) -> int:
     ``abs`` rounds to the working precision, so 0.99999999999999999999995 was taken for 1 and
     given one significant digit too few (found by the enclosure property test).
     """
-    q = abs(fraction_of(x))
-    e = len(str(q.numerator)) - len(str(q.denominator))
-    while Fraction(10) ** e > q:
-        e -= 1
-    while Fraction(10) ** (e + 1) <= q:
-        e += 1
-    return e
+    return floor_log10_rational(abs(fraction_of(x)))
 
 
 @dataclass(frozen=True)

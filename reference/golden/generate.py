@@ -40,7 +40,7 @@ import mpmath
 from .. import __version__
 from ..errors import EOError
 from ..numbers import parse_decimal
-from ..precision import Certified, certify, fraction_of, working_precision
+from ..precision import Certified, certify, floor_log10_rational, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64
 from .families import FAMILIES, UNITS, compute, distance
@@ -121,12 +121,7 @@ def _round_up(q: Fraction) -> str:
     """A positive rational rounded up to 3 significant digits, as decimal text ``NNNeK``."""
     if q <= 0:
         return "0"
-    e = len(str(q.numerator)) - len(str(q.denominator))
-    while Fraction(10) ** e > q:
-        e -= 1
-    while Fraction(10) ** (e + 1) <= q:
-        e += 1
-    k = e - 2
+    k = floor_log10_rational(q) - 2
     n = -((-q) // (Fraction(10) ** k))      # ceiling
     if n >= 1000:
         n, k = -((-n) // 10), k + 1
