@@ -39,7 +39,7 @@ from ._generated import collinearity as gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
-from .precision import Info, to_mpf
+from .precision import Info, fraction_of, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
@@ -192,21 +192,40 @@ class _Problem:
         return out
 
     def normal(self, p):
+        """N = AᵀPA, g = AᵀPv and vᵀPv at p, summed point by point in the order of the points.
+
+        The arithmetic is that of the lecture's sums, operation for operation ((w·a_i)·a_j, summed in
+        point order), so that a solve's digits do not depend on how fast this runs: w·a_i is formed
+        once per row, the sums are kept in plain lists, and N is filled by symmetry where w = 1
+        (there a_i·a_j and a_j·a_i are the same rounded product)."""
         f, x0, y0 = self.interior(p)
-        N = mpmath.matrix(self.u, self.u)
-        g = mpmath.matrix(self.u, 1)
+        u = self.u
+        N = [[mpmath.mpf(0)] * u for _ in range(u)]
+        g = [mpmath.mpf(0)] * u
         vtpv = mpmath.mpf(0)
+        args = p[:6]
+        symmetric = all(w == 1 for w in self.w)
         for (x, y), P, w in zip(self.obs, self.P, self.w):
-            cx, cy = self.forward(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
-            J = self.jacobian(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
+            cx, cy = self.forward(*args, f, x0, y0, *P)
+            J = self.jacobian(*args, f, x0, y0, *P)
             for row, v in ((J[0], x - cx), (J[1], y - cy)):
-                a = row[: self.u]
-                for i in range(self.u):
-                    g[i] += w * a[i] * v
-                    for j in range(self.u):
-                        N[i, j] += w * a[i] * a[j]
+                a = row[:u]
+                for i in range(u):
+                    wa = w * a[i]
+                    g[i] += wa * v
+                    Ni = N[i]
+                    if symmetric:
+                        for j in range(i, u):
+                            Ni[j] += wa * a[j]
+                    else:
+                        for j in range(u):
+                            Ni[j] += wa * a[j]
                 vtpv += w * v * v
-        return N, g, vtpv
+        if symmetric:
+            for i in range(u):
+                for j in range(i):
+                    N[i][j] = N[j][i]
+        return mpmath.matrix(N), mpmath.matrix(g), vtpv
 
     # --- the start ------------------------------------------------------------------------
     def bearings(self):
@@ -375,12 +394,19 @@ def _same_pose(a, b, scale) -> bool:
             and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
 
 
-def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
-    """Resection at the working precision (certify the result). ``method``: gauss-newton | separate."""
+def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None) -> dict:
+    """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
+
+    ``warm``: a pose (exact rationals, e.g. the same case's solution at a lower precision) to start from
+    instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
+    Not used with three points (every P3P pose is followed there)."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
     prob = _Problem(case)
-    starts = prob.starts()
+    if warm is not None and not (len(prob.P) == 3 and not case.interior and case.initial_position is None):
+        starts = [[to_mpf(v) for v in warm]]
+    else:
+        starts = prob.starts()
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
         solutions = []
@@ -406,8 +432,16 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
                       "solution (the collinearity equations also fit the mirror image through S): give a start "
                       "that faces the points, or none")
     if method == "gauss-newton":
-        return _assemble(prob, p, it, hist, method)
-    return separate(prob, starts[0], p)
+        out = _assemble(prob, p, it, hist, method)
+    else:
+        out = separate(prob, starts[0], p)
+    out[POSE_KEY] = Info([fraction_of(v) for v in p])
+    return out
+
+
+#: the key under which :func:`solve` leaves its least-squares pose (exact rationals, an :class:`Info`
+#: leaf: not published) for a warm start at the next precision
+POSE_KEY = "_pose"
 
 
 def _assemble(prob, p, iterations, history, method) -> dict:
@@ -476,7 +510,16 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     from .output import render
     from .precision import MIN_CERTIFIED_DIGITS, certify
 
-    result = certify(lambda: solve(case, method), digits, minimum=1)
+    warm: list = []
+
+    def compute():   # the higher-precision run starts from the lower one's pose
+        out = solve(case, method, warm[-1] if warm else None)
+        pose = out.pop(POSE_KEY, None)
+        if pose is not None:
+            warm.append(pose.value)
+        return out
+
+    result = certify(compute, digits, minimum=1)
     fewest = _fewest_digits(result)
     warnings = []
     cond = result["condition_number"]
