@@ -227,6 +227,34 @@ class _Problem:
                     N[i][j] = N[j][i]
         return mpmath.matrix(N), mpmath.matrix(g), vtpv
 
+    def second_order(self, p):
+        """S = Σ w·v·∇²(x, y) (u×u), the second-order residual term of the Hessian of vᵀPv/2 = N − S.
+
+        By forward differences of the derived Jacobian, step h = 10^(−dps/2)·(1 + |p_j|): accurate to
+        about half the working digits, which is all a Newton step needs of it (the step's fixed point
+        does not depend on S)."""
+        f, x0, y0 = self.interior(p)
+        u = self.u
+        base = []
+        for (x, y), P in zip(self.obs, self.P):
+            cx, cy = self.forward(*p[:6], f, x0, y0, *P)
+            base.append((x - cx, y - cy, self.jacobian(*p[:6], f, x0, y0, *P)))
+        S = mpmath.matrix(u, u)
+        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        for j in range(u):
+            h = tiny * (1 + abs(p[j]))
+            q = list(p)
+            q[j] += h
+            fq, x0q, y0q = self.interior(q)
+            col = [mpmath.mpf(0)] * u
+            for (vx, vy, J), P, w in zip(base, self.P, self.w):
+                Jq = self.jacobian(*q[:6], fq, x0q, y0q, *P)
+                for i in range(u):
+                    col[i] += w * (vx * (Jq[0][i] - J[0][i]) + vy * (Jq[1][i] - J[1][i]))
+            for i in range(u):
+                S[i, j] = col[i] / h
+        return (S + S.T) / 2
+
     # --- the start ------------------------------------------------------------------------
     def bearings(self):
         out = []
@@ -329,11 +357,26 @@ class _Problem:
         return [[mpmath.mpf(v) for v in c] for c in ordered]
 
 
-def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
-    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged)."""
+#: step ratio above which Gauss–Newton is taken to converge only linearly (large residuals): there a
+#: warm-started run switches to Newton's step with the second-order residual term
+LINEAR_RATIO = mpmath.mpf(10) ** -12
+
+
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
+
+    ``newton``: where two successive corrections show linear convergence (ratio above
+    :data:`LINEAR_RATIO`: residuals large enough that the Gauss–Newton model is poor), the step becomes
+    Newton's, (N − S)·δ = g with S = Σ w·v·∇²(x, y) (:meth:`_Problem.second_order`, evaluated once, at the
+    switch, and kept: the convergence stays far faster than linear as long as the step is small against
+    the pose).  The fixed point is the same (∇(vᵀPv) = 0), so the result is too; used for the certification's
+    higher-precision run, which starts at the lower run's solution."""
     history = []
+    S = None
     for it in range(1, MAX_ITERATIONS + 1):
         N, g, _ = prob.normal(p)
+        if S is not None:
+            N = N - S
         try:
             delta = mpmath.lu_solve(N, g)
         except ZeroDivisionError:
@@ -343,6 +386,8 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf],
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
             return p, it, history, True
+        if newton and S is None and len(history) >= 2 and history[-2] and step > LINEAR_RATIO * history[-2]:
+            S = prob.second_order(p)
     return p, MAX_ITERATIONS, history, False
 
 
@@ -422,7 +467,7 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
         out["ambiguous"] = len(solutions) > 1
         out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
         return out
-    p, it, hist, ok = gauss_newton(prob, starts[0])
+    p, it, hist, ok = gauss_newton(prob, starts[0], newton=warm is not None)
     if not ok:
         raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
                       + ", ".join(mpmath.nstr(h, 3) for h in hist[-5:]))

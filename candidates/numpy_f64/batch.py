@@ -481,7 +481,8 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
         behind[hv] = g.behind(best_p[hv], hv)
         cond[hv] = g.condition(best_N[hv])
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
-    twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
+    with np.errstate(all="ignore"):
+        twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
     tw = np.flatnonzero(twin)
     if len(tw):   # a mirror pose (the points behind the camera) fits as well and is no rival
         twin[tw] = g.behind(other_p[tw], tw) == 0
