@@ -505,22 +505,28 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> d
     rays = prob.bearings()
     n = len(prob.P)
     pairs = list(itertools.combinations(range(n), 2))
+    cosines = [_dot(rays[a], rays[b]) for a, b in pairs]      # the image angles, once
     S = list(start[:3])
     history = []
     converged = False
     for it in range(1, MAX_ITERATIONS + 1):
-        N = mpmath.matrix(3, 3)
-        g = mpmath.matrix(3, 1)
-        for a, b in pairs:
-            cos_img = _dot(rays[a], rays[b])
+        # the sums in plain lists, in pair order, N by symmetry (grad_i·grad_j = grad_j·grad_i exactly)
+        N = [[mpmath.mpf(0)] * 3 for _ in range(3)]
+        g = [mpmath.mpf(0)] * 3
+        for (a, b), cos_img in zip(pairs, cosines):
             F, gx, gy, gz = closed.q9_residual(*S, *prob.P[a], *prob.P[b], cos_img)
-            grad = (gx, gy, gz)
-            for i in range(3):
-                g[i] -= grad[i] * F
-                for j in range(3):
-                    N[i, j] += grad[i] * grad[j]
+            g[0] -= gx * F
+            g[1] -= gy * F
+            g[2] -= gz * F
+            N[0][0] += gx * gx
+            N[0][1] += gx * gy
+            N[0][2] += gx * gz
+            N[1][1] += gy * gy
+            N[1][2] += gy * gz
+            N[2][2] += gz * gz
+        N[1][0], N[2][0], N[2][1] = N[0][1], N[0][2], N[1][2]
         try:
-            delta = mpmath.lu_solve(N, g)
+            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]
