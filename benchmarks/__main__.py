@@ -1,8 +1,19 @@
-"""``python -m benchmarks [--quick]``: time the oracle's main jobs; write benchmarks/results.json and RESULTS.md.
+"""``python -m benchmarks [--rounds N] [--quick]``: time the oracle's jobs, the float64 batch resection
+against OpenCV, the precision cost curve, golden verify and the conformance runner; write
+benchmarks/results.json and RESULTS.md (REPORT.md's performance section is rendered from the JSON).
 
-Each figure is the median of several runs (``--repeat``), in milliseconds, on the machine named
-in the output.  mpmath's backend (gmpy2 or pure Python) is switched by running the same
-measurement in a child process with ``MPMATH_NOGMPY=1``.
+Honesty rules (issue 13):
+
+* every figure is the median over ``--rounds`` (≥ 5) *paired* rounds: in each round every job of a
+  group runs once, in an order rotated from round to round, so that a load spike on this shared
+  machine hits all of them alike; the spread (min–max over the rounds) is given beside the median;
+* a ratio against a peer is the median of the per-round ratios, from the same rounds;
+* each label says what is timed, and what is not (set-up, compilation, the adapter's frame conversion);
+* a peer's refusals and wrong answers are counted beside its time, on the same problems;
+* the machine and its load (os.getloadavg at the start and the end) are recorded.
+
+mpmath's backend (gmpy2 or pure Python) is switched by running the oracle jobs in a child process
+with ``MPMATH_NOGMPY=1``.
 """
 
 from __future__ import annotations
@@ -12,14 +23,18 @@ import importlib.util
 import json
 import os
 import platform
+import shlex
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from fractions import Fraction
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+PY = sys.executable
 
 
 def machine() -> dict:
@@ -41,24 +56,55 @@ def machine() -> dict:
             "mpmath_backend": mpmath.libmp.BACKEND, "gmpy2": gmpy}
 
 
-def median_ms(fn, repeat: int) -> float:
-    fn()   # warm up
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - t) * 1000)
-    return round(statistics.median(times), 2)
+def load() -> list[float]:
+    return [round(x, 2) for x in os.getloadavg()]
 
 
-def synthetic_resection(n: int):
-    """n points around the worked example's pose (reference.examples), error-free images at 60 digits."""
+def paired(jobs: dict, rounds: int, warm: bool = True) -> dict:
+    """Run every job once per round (order rotated each round); per job: median, min, max seconds and
+    the per-round times.  ``warm``: one untimed run of each first (imports, caches, compilation)."""
+    names = list(jobs)
+    if warm:
+        for n in names:
+            jobs[n]()
+    times = {n: [] for n in names}
+    for r in range(rounds):
+        order = names[r % len(names):] + names[:r % len(names)]
+        for n in order:
+            t = time.perf_counter()
+            jobs[n]()
+            times[n].append(time.perf_counter() - t)
+    return {n: stats(ts) for n, ts in times.items()}
+
+
+def stats(ts: list[float]) -> dict:
+    return {"median_s": _r(statistics.median(ts)), "min_s": _r(min(ts)), "max_s": _r(max(ts)), "rounds": len(ts),
+            "per_round_s": [_r(t) for t in ts]}
+
+
+def ratio(a: dict, b: dict) -> dict:
+    """Median and spread of the per-round ratios b/a (≥ 1: a is faster)."""
+    rs = [y / x for x, y in zip(a["per_round_s"], b["per_round_s"]) if x > 0]
+    return {"median": round(statistics.median(rs), 3), "min": round(min(rs), 3), "max": round(max(rs), 3)}
+
+
+def _r(x: float) -> float:
+    return float(f"{x:.4g}")
+
+
+# --- the oracle (mpmath), run in a child per backend ------------------------------------------------------
+def synthetic_resection(n: int, noise: bool = False):
+    """n points around the worked example's pose (reference.examples); images at 60 digits, exact;
+    with ``noise``, a fixed pseudo-random image error of σ ≈ 0.003 image units added (exact decimals)."""
+    import random
+
     import mpmath
     from mpmath import mp
 
     from eo_reference import examples, resection
     from eo_reference.precision import fraction_of, working_precision
 
+    rng = random.Random(5)
     pts = []
     with working_precision(60):
         for k in range(n):
@@ -66,144 +112,313 @@ def synthetic_resection(n: int):
             Y = 2000 + 600 * mpmath.sin(2 * mp.pi * k / n) * (1 + (k % 2) / mpmath.mpf(4))
             Z = mpmath.mpf(20 * (k % 7))
             x, y = examples.image((X, Y, Z))
-            pts.append(resection.ControlPoint(str(k + 1), (fraction_of(x), fraction_of(y)),
-                                              (fraction_of(X), fraction_of(Y), fraction_of(Z))))
+            img = [fraction_of(x), fraction_of(y)]
+            if noise:
+                img = [v + Fraction(round(rng.gauss(0, 3000)), 10**6) for v in img]
+            pts.append(resection.ControlPoint(str(k + 1), tuple(img), (fraction_of(X), fraction_of(Y), fraction_of(Z))))
     return resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
 
 
-def measure(repeat: int) -> dict:
-    from eo_reference import paper, resection
+def oracle_jobs(big: bool) -> dict:
+    from eo_reference import paper, resection, tacheometer
     from eo_reference.precision import certify, working_precision
 
-    out = {"machine": machine(), "repeat": repeat, "ms": {}}
-    ms = out["ms"]
-    ms["paper 357, exact chain + replay, certified (60 and 120 digits)"] = median_ms(lambda: paper.compute(50), repeat)
-    for n in (6, 20):
-        case = synthetic_resection(n)
-        for d in (30, 50, 100):
-            def run(case=case, d=d):
-                with working_precision(d):
+    case357 = paper.case_357()
+    jobs = {
+        "solve tacheometer (case 357): the chain certified at 50 digits (runs at 60 and 120), as `eo-reference solve`":
+            lambda: certify(lambda: tacheometer.solve(case357), 50),
+        "example 357: exact chain + rigid model + printed-figure replay, each certified at 50 digits (`eo-reference example`)":
+            lambda: paper.compute(50),
+    }
+    sizes = [(6, False), (20, False), (6, True), (20, True), (100, True)] + ([(1000, True)] if big else [])
+    for n, noisy in sizes:
+        case = synthetic_resection(n, noisy)
+        kind = "noisy" if noisy else "error-free"
+        if n <= 20:
+            def one(case=case):
+                with working_precision(60):
                     resection.solve(case)
-            ms[f"resection {n} points, one solve at {d} digits"] = median_ms(run, repeat)
-        ms[f"resection {n} points, certified at 50 digits (60 and 120)"] = median_ms(
-            lambda case=case: certify(lambda: resection.solve(case), 50, minimum=1), repeat)
-    return out
+            jobs[f"resection, {n} {kind} points: one solve at 60 digits (closed-form start + Gauss–Newton)"] = one
+        jobs[f"resection, {n} {kind} points: certified at 50 digits (runs at 60 and 120; the 120 run warm-started)"] = (
+            lambda case=case: resection.resect_certified(case, "gauss-newton", 50))
+    return jobs
 
 
-def golden_timings(full: bool) -> dict:
-    """Seconds to generate and to verify each tier (2 worker processes), and the runner's overhead."""
-    import tempfile
-
-    from eo_reference import conform
-    from eo_reference.golden import generate, golden_dir, verify
+def iterations(big: bool) -> dict:
+    """Iterations of the two certification runs per resection job (counts, not timings)."""
+    from eo_reference import resection
+    from eo_reference.precision import working_precision
 
     out = {}
-    tiers = ("smoke", "ci", "full") if full else ("smoke", "ci")
-    with tempfile.TemporaryDirectory() as tmp:
-        for tier in tiers:
-            t = time.perf_counter()
-            generate.generate(None, tier, 2, Path(tmp) / tier, progress=False)
-            out[f"golden generate, tier {tier}, 2 jobs (s)"] = round(time.perf_counter() - t, 1)
-    for tier in ("smoke", "ci", "full"):
-        t = time.perf_counter()
-        verify.verify(None, tier, 2, golden_dir(), progress=False)
-        out[f"golden verify, tier {tier}, 2 jobs (s)"] = round(time.perf_counter() - t, 1)
-    # runner overhead: judging recorded answers (no candidate process), per 10,000 cases
-    total_cases, seconds = 0, 0.0
-    for family in ("rotation", "direction", "dms", "nadir", "collinearity"):
-        cases = conform.load_cases(family, "full")
-        answers = conform.run_candidate(f"{sys.executable} -m eo_reference.candidates.numpy_f64", cases, 600, HERE.parent)
-        t = time.perf_counter()
-        conform.judge(family, conform.load_cases(family, "full"), answers)
-        seconds += time.perf_counter() - t
-        total_cases += len(cases)
-    out["conformance runner overhead per 10,000 cases (s)"] = round(seconds / total_cases * 10_000, 2)
+    for n, noisy in [(6, False), (20, False), (6, True), (20, True), (100, True)] + ([(1000, True)] if big else []):
+        case = synthetic_resection(n, noisy)
+        with working_precision(60):
+            low = resection.solve(case)
+        with working_precision(120):
+            high = resection.solve(case, "gauss-newton", low[resection.POSE_KEY].value)
+            cold = resection.solve(case)
+        out[f"{n} {'noisy' if noisy else 'error-free'} points"] = {
+            "60-digit run": int(low["iterations"].value), "120-digit run, warm (Newton where linear)": int(high["iterations"].value),
+            "120-digit run, cold (before)": int(cold["iterations"].value)}
     return out
 
 
-def throughput() -> dict:
-    """numpy_f64 against the peers, side by side in one run."""
+def child(rounds: int, big: bool) -> dict:
+    return {"machine": machine(), "oracle": paired(oracle_jobs(big), rounds), "iterations": iterations(big)}
+
+
+# --- the precision cost curve ----------------------------------------------------------------------------
+def curve(rounds: int, digits: list[int]) -> list[dict]:
+    from eo_reference import paper, rotation, tacheometer
+    from eo_reference.angles import ExactAngle
+    from eo_reference.precision import certify
+
+    case357 = paper.case_357()
+    angles = [ExactAngle(Fraction(v), "deg") for v in (10, 20, 30)]
+    out = []
+    for d in digits:
+        jobs = {"solve tacheometer": lambda d=d: certify(lambda: tacheometer.solve(case357), d),
+                "rotation angles→matrix": lambda d=d: certify(
+                    lambda: rotation.matrix_from_angles("wolf-opk", [a.radians() for a in angles]), d)}
+        r = paired(jobs, rounds, warm=d <= 1000)
+        out.append({"digits": d, **{k: v for k, v in r.items()}})
+    return out
+
+
+# --- float64 resection: batch against OpenCV -------------------------------------------------------------
+def _reference_optimum(problems):
+    """Per problem the least-squares optimum by scipy's Levenberg–Marquardt from the true pose, with its
+    own projection and rotation parametrisation (an independent route: no generated code)."""
+    import numpy as np
+    from scipy.optimize import least_squares
+    from scipy.spatial.transform import Rotation
+
+    from eo_reference.candidates.numpy_f64.batch import _Group
+
+    out = []
+    for pr in problems:
+        name = pr["convention"]
+        g = _Group(name, np.array([pr["f"]]), np.zeros(1), np.zeros(1), pr["obs"][None], pr["P"][None],
+                   np.ones((1, len(pr["P"])), bool))
+        R0 = g.object_from_camera(pr["truth"][None])[0]
+        c = g.reg["camera"]
+
+        def project(z, R0=R0, pr=pr, c=c):
+            R = R0 @ Rotation.from_rotvec(z[3:]).as_matrix()
+            u = (pr["P"] - z[:3]) @ R
+            s = c["depth_sign"] * pr["f"] / u[:, c["depth"]]
+            return np.concatenate([u[:, c["xi"]] * s - pr["obs"][:, 0], u[:, c["eta"]] * s - pr["obs"][:, 1]])
+
+        z = least_squares(project, np.concatenate([pr["truth"][:3], np.zeros(3)]), method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+        out.append((z[:3], R0 @ Rotation.from_rotvec(z[3:]).as_matrix()))
+    return out
+
+
+def _judge_poses(poses, refs, scale):
+    """Counts: at the optimum, short of it (close but not at it), wrong (a different pose), refused."""
     import numpy as np
 
-    out = {}
-    rng = np.random.default_rng(1)
-    angles = rng.uniform(-np.pi, np.pi, size=(1_000_000, 3))
-    from eo_reference.candidates._generated import rotation as ROT
-    t = time.perf_counter()
-    M = np.array(ROT.matrix_rzyx(angles[:, 0], angles[:, 1], angles[:, 2]))
-    ours = time.perf_counter() - t
-    out["numpy_f64 rotation, 10^6 angle triples (s)"] = round(ours, 3)
-    try:
-        from scipy.spatial.transform import Rotation
-        t = time.perf_counter()
-        S = Rotation.from_euler("ZYX", angles).as_matrix()
-        theirs = time.perf_counter() - t
-        out["scipy Rotation.from_euler().as_matrix(), 10^6 triples (s)"] = round(theirs, 3)
-        out["numpy_f64 / scipy speed ratio (≥ 1 means numpy_f64 faster)"] = round(theirs / ours, 2)
-        assert np.allclose(np.moveaxis(M, 2, 0), S, atol=1e-14)
-    except ImportError:
-        out["scipy"] = "not installed"
-    # resection: numpy_f64 Gauss–Newton with P3P start against OpenCV solvePnP, on the golden cases
-    from eo_reference.candidates.numpy_f64.families import resection
-    from eo_reference.candidates.peers import opencv_pnp
-    from eo_reference.golden import cases
-    items = [c["inputs"] for c in cases("resection", "full") if c["expected_error"] is None]
-    reps = (10_000 + len(items) - 1) // len(items)
-    work = (items * reps)[:10_000]
-    t = time.perf_counter()
-    for inp in work:
-        resection(inp)
-    out["numpy_f64 resection, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
+    counts = {"at the least-squares optimum": 0, "short of the optimum (within 1e-3 of the scene, not 1e-7)": 0,
+              "wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)": 0, "refused": 0}
+    worst = 0.0
+    for pose, (S, R), sc in zip(poses, refs, scale):
+        if pose is None:
+            counts["refused"] += 1
+            continue
+        dS = np.abs(pose[0] - S).max() / sc
+        dR = np.abs(pose[1] - R).max()
+        d = max(dS, dR)
+        if d > 1e-3:
+            counts["wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)"] += 1
+        elif d > 1e-7:
+            counts["short of the optimum (within 1e-3 of the scene, not 1e-7)"] += 1
+            worst = max(worst, d)
+        else:
+            counts["at the least-squares optimum"] += 1
+            worst = max(worst, d)
+    counts["largest deviation from the optimum among non-wrong answers (relative)"] = float(f"{worst:.3g}")
+    return counts
+
+
+def float64_resection(rounds: int, count: int) -> dict:
+    import numpy as np
+
+    from eo_reference.candidates.numpy_f64 import batch, kernels
+
+    from . import problems as PR
+
+    probs = PR.make(count)
+    groups = PR.grouped(probs)
+    out = {"problems": f"{count} synthetic problems (benchmarks/problems.py: 6–20 points, three camera conventions, "
+                       "half error-free, half with σ = 0.003 image noise), the same for every solver"}
+
+    def run_batch():
+        res = [None] * count
+        for name, g in groups.items():
+            r = batch.resect_batch(name, g["f"], g["x0"], g["y0"], g["obs"], g["P"], g["mask"])
+            R = batch._Group(name, g["f"], g["x0"], g["y0"], g["obs"], g["P"], g["mask"]).object_from_camera(
+                np.nan_to_num(r.params))
+            for i, k in enumerate(g["index"]):
+                res[k] = None if r.refusal[i] is not None else (r.params[i, :3], R[i])
+        return res
+
+    jobs = {}
+    have_numba = kernels.numba is not None
+    label_np = "batch resection, numpy path (candidates/numpy_f64/batch.py), all problems in one call"
+    label_nb = "batch resection, compiled inner loops (numba, extra 'fast'; compilation not timed)"
+    results = {}
+
+    def numpy_path():
+        saved = batch.kernels
+        batch.kernels = lambda name: None
+        try:
+            results[label_np] = run_batch()
+        finally:
+            batch.kernels = saved
+    jobs[label_np] = numpy_path
+    if have_numba:
+        jobs[label_nb] = lambda: results.__setitem__(label_nb, run_batch())
     if importlib.util.find_spec("cv2") is not None:
-        for method in ("iterative", "sqpnp"):
-            t = time.perf_counter()
-            for inp in work:
-                try:
-                    opencv_pnp.solve(inp, method)
-                except Exception:
-                    pass
-            out[f"OpenCV solvePnP {method}, 10,000 cases (s)"] = round(time.perf_counter() - t, 2)
-    else:
-        out["opencv"] = "not installed"
+        import cv2
+
+        from eo_reference.candidates.peers.opencv_pnp import F
+
+        K = np.array([[PR.FOCAL, 0, 0], [0, PR.FOCAL, 0], [0, 0, 1.0]])
+        uvs = []
+        for p in probs:   # the adapter's frame conversion, done once, outside the timing
+            c = PR.REG[p["convention"]]["camera"]
+            rays = np.zeros((len(p["obs"]), 3))
+            rays[:, c["xi"]], rays[:, c["eta"]], rays[:, c["depth"]] = p["obs"][:, 0], p["obs"][:, 1], c["depth_sign"] * p["f"]
+            cv = rays @ F[p["convention"]].T
+            uvs.append(np.ascontiguousarray(cv[:, :2] / cv[:, 2:3] * p["f"]))
+
+        def cv_loop(flag, label):
+            def run():
+                res = []
+                for p, uv in zip(probs, uvs):
+                    try:
+                        ok, rvec, tvec = cv2.solvePnP(p["P"], uv, K, None, flags=flag)
+                    except cv2.error:
+                        ok = False
+                    if not ok:
+                        res.append(None)
+                        continue
+                    Rcv, _ = cv2.Rodrigues(rvec)
+                    res.append(((-Rcv.T @ tvec).ravel(), Rcv.T @ F[p["convention"]]))
+                results[label] = res
+            return run
+        for flag, nm in ((cv2.SOLVEPNP_SQPNP, "SQPnP"), (cv2.SOLVEPNP_ITERATIVE, "ITERATIVE")):
+            label = f"OpenCV solvePnP {nm}, a Python loop of cv2.solvePnP + cv2.Rodrigues (frame conversion not timed)"
+            jobs[label] = cv_loop(flag, label)
+    timing = paired(jobs, rounds)
+    refs = _reference_optimum(probs)
+    scale = [1 + np.abs(p["P"]).max() for p in probs]
+    out["solvers"] = {k: {**v, "per_problem_us": _r(v["median_s"] / count * 1e6),
+                          "answers": _judge_poses(results[k], refs, scale)} for k, v in timing.items()}
+    sq = next((k for k in timing if "SQPnP" in k), None)
+    if sq:
+        for k in (label_np, label_nb):
+            if k in timing:
+                out["solvers"][k]["speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"] = ratio(timing[k], timing[sq])
+    out["reference"] = ("the least-squares optimum per problem by scipy.optimize.least_squares (method lm) from the true "
+                        "pose, with its own projection and a rotation-vector parametrisation (no generated code)")
     return out
+
+
+# --- golden verify, conform -------------------------------------------------------------------------------
+def golden_verify(rounds: int, tiers: list[str]) -> dict:
+    from eo_reference.golden import golden_dir, verify
+
+    jobs = {f"golden verify, tier {t}, 2 jobs": (lambda t=t: verify.verify(None, t, 2, golden_dir(), progress=False)) for t in tiers}
+    return paired(jobs, rounds, warm=False)
+
+
+def conform_overhead(rounds: int) -> dict:
+    """`eo-reference conform --cmd` end to end over every family's full tier (10,000 cases), against the
+    candidate's own run on the same payloads (its process started on a file of the case lines)."""
+    from eo_reference import conform
+    from eo_reference.golden.families import UNITS
+
+    cmd = f"{PY} -m eo_reference.candidates.numpy_f64"
+    payloads = {}
+    tmp = Path(tempfile.mkdtemp(prefix="eo-bench-"))
+    n = 0
+    for fam in UNITS:
+        cases = conform.load_cases(fam, "full")
+        n += len(cases)
+        p = tmp / f"{fam}.jsonl"
+        p.write_text("".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
+                             for c in cases), encoding="utf-8")
+        payloads[fam] = p
+
+    def candidate_alone():
+        for fam, p in payloads.items():
+            with p.open("rb") as fh:
+                subprocess.run(shlex.split(cmd), stdin=fh, stdout=subprocess.DEVNULL, check=True, cwd=ROOT)
+
+    def end_to_end():
+        for fam in payloads:
+            subprocess.run([PY, "-m", "eo_reference", "conform", "--family", fam, "--tier", "full", "--cmd", cmd],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+    t = paired({"candidate alone (numpy_f64 on every family's payload, 10 process starts)": candidate_alone,
+                "eo-reference conform --cmd, every family, full tier, end to end (10 CLI runs)": end_to_end}, rounds)
+    a, b = t.values()
+    over = [y - x for x, y in zip(a["per_round_s"], b["per_round_s"])]
+    return {"cases": n, **t, "overhead per 10,000 cases (end to end − candidate alone), s": {
+        "median": _r(statistics.median(over) / n * 10_000), "min": _r(min(over) / n * 10_000), "max": _r(max(over) / n * 10_000)}}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks")
-    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--rounds", type=int, default=5, help="paired rounds per figure (≥ 5)")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--quick", action="store_true", help="skip the full-tier generation")
+    parser.add_argument("--big", action="store_true", help="add the 1,000-noisy-point oracle job (minutes per round)")
+    parser.add_argument("--quick", action="store_true", help="curve to 1,000 digits, golden verify of the smoke tier only")
+    parser.add_argument("--problems", type=int, default=10_000)
+    parser.add_argument("--only", action="append", choices=["oracle", "curve", "float64", "verify", "conform"],
+                        help="measure only this section (repeatable), keeping the others of results.json")
     args = parser.parse_args(argv)
+    if args.rounds < 5 and not args.child:
+        parser.error("--rounds must be at least 5 (figures are medians over paired rounds)")
     if args.child:
-        print(json.dumps(measure(args.repeat)))
+        print(json.dumps(child(args.rounds, args.big)))
         return 0
-    runs = {}
-    for label, env in (("gmpy2", {}), ("pure Python", {"MPMATH_NOGMPY": "1"})):
-        e = {k: v for k, v in os.environ.items() if k != "MPMATH_NOGMPY"}
-        e.update(env)
-        r = subprocess.run([sys.executable, "-m", "benchmarks", "--child", "--repeat", str(args.repeat)],
-                           capture_output=True, text=True, env=e, cwd=HERE.parent, check=True)
-        runs[label] = json.loads(r.stdout)
-    result = {"machine": runs["gmpy2"]["machine"], "backends": {k: v["machine"]["mpmath_backend"] for k, v in runs.items()},
-              "repeat": args.repeat, "ms": {k: v["ms"] for k, v in runs.items()},
-              "golden": golden_timings(not args.quick), "throughput": throughput(),
-              "targets": {"resection 6 points, one solve at 50 digits": "≤ 50 ms", "golden verify, tier full": "≤ 60 s",
-                          "conformance runner overhead per 10,000 cases": "≤ 2 s",
-                          "numpy_f64 rotation against scipy": "≥ 1.0×"}}
-    (HERE / "results.json").write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
-    lines = ["# Benchmark results", "", f"Machine: {result['machine']['cpu']}, {result['machine']['cores']} cores, "
-             f"Python {result['machine']['python']}, {result['machine']['platform']}.", "",
-             f"Median of {args.repeat} runs, milliseconds. Backends: " + ", ".join(f"{k} = {v}" for k, v in result["backends"].items()) + ".",
-             "", "| job | " + " | ".join(runs) + " |", "|---|" + "---|" * len(runs)]
-    for job in runs["gmpy2"]["ms"]:
-        lines.append(f"| {job} | " + " | ".join(str(runs[k]["ms"][job]) for k in runs) + " |")
-    lines += ["", "Golden data and the runner (seconds, one run each):", ""]
-    lines += [f"- {k}: {v}" for k, v in result["golden"].items()]
-    lines += ["", "Throughput, side by side in one run:", ""]
-    lines += [f"- {k}: {v}" for k, v in result["throughput"].items()]
-    lines += ["", "Targets: " + "; ".join(f"{k} {v}" for k, v in result["targets"].items()) + ".", ""]
-    (HERE / "RESULTS.md").write_text("\n".join(lines), encoding="utf-8")
-    print("\n".join(lines))
+    started = load()
+    path = HERE / "results.json"
+    result = json.loads(path.read_text(encoding="utf-8")) if args.only and path.is_file() else {}
+    sections = args.only or ["oracle", "curve", "float64", "verify", "conform"]
+    if "oracle" in sections:
+        runs = {}
+        for label, env in (("gmpy2", {}), ("pure Python", {"MPMATH_NOGMPY": "1"})):
+            e = {k: v for k, v in os.environ.items() if k != "MPMATH_NOGMPY"}
+            e.update(env)
+            r = subprocess.run([PY, "-m", "benchmarks", "--child", "--rounds", str(args.rounds)] + (["--big"] if args.big else []),
+                               capture_output=True, text=True, env=e, cwd=ROOT, check=True)
+            runs[label] = json.loads(r.stdout)
+        result.update({"backends": {k: v["machine"]["mpmath_backend"] for k, v in runs.items()},
+                       "oracle": {k: v["oracle"] for k, v in runs.items()}, "iterations": runs["gmpy2"]["iterations"]})
+    if "curve" in sections:
+        result["precision_curve"] = curve(args.rounds, [50, 100, 300, 1000] + ([] if args.quick else [3000, 10000]))
+    if "float64" in sections:
+        result["float64_resection"] = float64_resection(args.rounds, args.problems)
+    if "verify" in sections:
+        result["golden_verify"] = golden_verify(args.rounds, ["smoke"] if args.quick else ["smoke", "ci", "full"])
+    if "conform" in sections:
+        result["conform"] = conform_overhead(args.rounds)
+    result.update({
+        "machine": machine(), "rounds": args.rounds,
+        "load_average_1_5_15_min": {**result.get("load_average_1_5_15_min", {}), **{f"start ({', '.join(sections)})": started}},
+        "targets": {"batch resection per problem": "below OpenCV SQPnP's, 0 wrong poses",
+                    "resection 1,000 noisy points certified at 50 digits": "≤ 3 s",
+                    "resection 6 points certified at 50 digits": "≤ 20 ms",
+                    "conform --cmd overhead per 10,000 cases": "≤ 2 s", "golden verify, tier full": "≤ 14 s"},
+    })
+    result["load_average_1_5_15_min"][f"end ({', '.join(sections)})"] = load()
+    path.write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    from eo_reference.report import performance_markdown
+    text = "# Benchmark results\n\n" + performance_markdown(result) + "\n"
+    (HERE / "RESULTS.md").write_text(text, encoding="utf-8")
+    print(text)
     return 0
 
 

@@ -324,6 +324,74 @@ def conformance_section() -> str:
     ])
 
 
+def performance_section() -> str:
+    """REPORT.md's performance section, rendered from benchmarks/results.json (written by `make bench`)."""
+    import json
+
+    path = _checkout() / "benchmarks" / "results.json"
+    if not path.is_file():
+        raise EOError("report-needs-checkout", f"{path} is missing; run `make bench` first")
+    return "\n".join(["## 7. Performance", "", performance_markdown(json.loads(path.read_text(encoding="utf-8"))), ""])
+
+
+def _spread(v: dict, scale: float = 1.0, unit: str = "s") -> str:
+    f = lambda x: f"{x * scale:.4g}"  # noqa: E731
+    return f"{f(v['median_s'])} {unit} ({f(v['min_s'])}–{f(v['max_s'])})"
+
+
+def performance_markdown(r: dict) -> str:
+    """The benchmark results as Markdown (also benchmarks/RESULTS.md): medians over paired rounds, with
+    the spread (min–max over the rounds), the machine and its load."""
+    m = r.get("machine", {})
+    lines = [f"Machine: {m.get('cpu')}, {m.get('cores')} cores, Python {m.get('python')}, {m.get('platform')}; "
+             f"shared with other work: load averages (1, 5, 15 min) "
+             + "; ".join(f"{k}: {v}" for k, v in r.get("load_average_1_5_15_min", {}).items()) + ".",
+             "",
+             f"Every figure is the median over {r.get('rounds')} paired rounds (each round runs every job of its table "
+             "once, in an order rotated from round to round), with the spread (fastest–slowest round) in "
+             "brackets; ratios are medians of the per-round ratios. Written by `make bench` (benchmarks/), "
+             "rendered from benchmarks/results.json.", ""]
+    if "oracle" in r:
+        backends = list(r["oracle"])
+        jobs = list(r["oracle"][backends[0]])
+        lines += ["Oracle jobs (mpmath; " + ", ".join(f"{k}: backend {v}" for k, v in r.get("backends", {}).items()) + "):", "",
+                  _table(["job"] + backends, [[j] + [_spread(r["oracle"][b][j], 1000, "ms") for b in backends] for j in jobs]), ""]
+    if "iterations" in r:
+        it = r["iterations"]
+        heads = list(next(iter(it.values())))
+        lines += ["Iterations of the certification's two runs (the 120-digit run starts from the 60-digit pose and "
+                  "takes Newton's step where Gauss–Newton converges only linearly; 'cold' is the run as it was, from "
+                  "the closed-form start):", "", _table(["case"] + heads, [[k] + [str(v[h]) for h in heads] for k, v in it.items()]), ""]
+    if "precision_curve" in r:
+        rows = [[str(c["digits"])] + [_spread(c[k]) for k in c if k != "digits"] for c in r["precision_curve"]]
+        heads = [k for k in r["precision_curve"][0] if k != "digits"]
+        lines += ["Cost of precision (certified at the digits asked: runs at digits + 10 and twice that):", "",
+                  _table(["digits"] + [f"{h} (s)" for h in heads], rows), ""]
+    if "float64_resection" in r:
+        fr = r["float64_resection"]
+        kinds = list(next(iter(fr["solvers"].values()))["answers"])
+        rows = []
+        for k, v in fr["solvers"].items():
+            ratio = v.get("speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)")
+            rows.append([k, _spread(v), f"{v['per_problem_us']} µs",
+                         f"{ratio['median']} ({ratio['min']}–{ratio['max']})" if ratio else "—"]
+                        + [str(v["answers"][q]) for q in kinds])
+        lines += [f"Float64 resection, {fr['problems']}. Reference: {fr['reference']}.", "",
+                  _table(["solver", "time for all", "per problem", "SQPnP time / this"] + kinds, rows), ""]
+    if "golden_verify" in r:
+        lines += ["Golden verify:", "", _table(["job", "time"], [[k, _spread(v)] for k, v in r["golden_verify"].items()]), ""]
+    if "conform" in r:
+        c = r["conform"]
+        o = c["overhead per 10,000 cases (end to end − candidate alone), s"]
+        lines += [f"Conformance runner, {c['cases']} cases:", "",
+                  _table(["job", "time"], [[k, _spread(v)] for k, v in c.items() if isinstance(v, dict) and "median_s" in v]),
+                  "", f"Overhead per 10,000 cases (end to end − candidate alone, per round): {o['median']} s "
+                      f"({o['min']}–{o['max']}).", ""]
+    if "targets" in r:
+        lines += ["Targets: " + "; ".join(f"{k} {v}" for k, v in r["targets"].items()) + "."]
+    return "\n".join(lines).rstrip()
+
+
 def _conformance_note(r: dict) -> str:
     tags = ", ".join(f"{k} {v}" for k, v in list(r.get("failures_by_tag", {}).items())[:6])
     worst = ", ".join(f"{k} {v['worst_error']} {v['unit']}" for k, v in r["fields"].items() if v["failed"])
@@ -382,6 +450,7 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
         resection_section(digits),
         golden_section(),
         conformance_section(),
+        performance_section(),
     ]
     return "\n".join(parts).rstrip() + "\n"
 
