@@ -119,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     src.add_argument("--cmd", help="the candidate's command line (reads cases on stdin, writes outputs on stdout)")
     src.add_argument("--outputs", type=Path, help="a file of the candidate's output lines")
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default="ci")
-    p.add_argument("--timeout", type=float, default=600, help="seconds for the whole candidate run")
+    p.add_argument("--timeout", default="600", help="seconds for the candidate run and the judging together (finite, > 0)")
     p.add_argument("--report", type=Path, help="also write the summary as JSON here")
     p.add_argument("--dir", type=Path, default=None, help="golden folder")
     _common(p, digits=False)
@@ -350,7 +350,10 @@ class _Exit(Exception):
 
 def _conform(args) -> tuple[object, str]:
     from . import conform
+    from .output import check_output_path, write_atomic
 
+    if args.report:   # checked before anything runs: never onto an input, never into a missing folder
+        check_output_path(args.report, conform.report_inputs(args.family, args.outputs, args.dir))
     try:
         summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir)
     except conform.ConformError as exc:
@@ -360,8 +363,7 @@ def _conform(args) -> tuple[object, str]:
     else:
         text = conform.summary_text(summary)
     if args.report:
-        from .output import write_atomic
-        write_atomic(args.report, dumps(summary) + "\n", inputs=[args.outputs])
+        write_atomic(args.report, dumps(summary) + "\n", inputs=conform.report_inputs(args.family, args.outputs, args.dir))
     status = 0 if summary["failed"] == 0 and summary["cases"] > 0 else 1
     raise _Exit(status, summary, text)
 

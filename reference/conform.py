@@ -11,104 +11,339 @@ It fails — never passes — on: zero cases, a golden file that is unreadable o
 its manifest, a missing, duplicated or unknown id, a malformed line, a candidate crash or
 timeout, an error where a value was expected, a value where an error was expected, and a
 missing output field.  Exit status 0 all pass, 1 any failure, 2 misuse.
+
+Nothing the candidate writes can crash or hang the runner (docs/conform-hardening.md):
+
+* every output line is read under limits (:data:`MAX_LINE_CHARS`, JSON nesting, duplicate keys
+  refused) and every number under :data:`MAX_NUMBER_CHARS` and exponent bounds checked on the
+  text *before* any conversion; a number outside them, or malformed hex (``"0x"``, ``"0xp"``,
+  anything ``float.fromhex`` rejects), is *not a number* — a failure of that field, never 0;
+* ``--timeout`` covers the candidate run *and* the judging (one deadline);
+* the candidate runs in its own process group (session) and the whole group is killed when
+  the candidate exits or the deadline passes, so a child holding stdout open neither survives
+  nor makes the runner wait; its output is capped at :data:`MAX_OUTPUT_BYTES`;
+* ``--report`` is checked before anything runs (not onto an input, its folder exists) and
+  written atomically.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
+import math
+import os
+import re
+import selectors
 import shlex
+import signal
 import subprocess
+import time
 from fractions import Fraction
 from pathlib import Path
 
 from .errors import EOError
-from .golden import golden_dir, in_tier
-from .golden import binary64
+from .golden import binary64, in_tier
 from .golden.families import UNITS, distance
-from .numbers import loads_exact, parse_decimal
+from .golden.manifest import family_lines, read_manifest
+from .numbers import parse_decimal
+from .reading_local import read_json_text
+
+#: longest candidate output line read (characters); a longer line is malformed
+MAX_LINE_CHARS = 1 << 20
+#: longest number text judged: the exact decimal expansion of any binary64 value fits (≤ 767 digits)
+MAX_NUMBER_CHARS = 1100
+#: decimal exponents beyond ±400 and binary exponents beyond ±1100 are outside binary64 (and not read)
+MAX_DECIMAL_EXPONENT = 400
+MAX_BINARY_EXPONENT = 1100
+#: most bytes read from a candidate's stdout (and kept of its stderr)
+MAX_OUTPUT_BYTES = 256 << 20
+MAX_STDERR_BYTES = 64 << 10
+#: longest --timeout accepted (seconds): one week
+MAX_TIMEOUT = 7 * 24 * 3600.0
+#: after the candidate exits, how long its remaining output is drained (its group is killed first)
+DRAIN_SECONDS = 2.0
+
+_HEX = re.compile(r"([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?")
+_DEC = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE]([+-]?)([0-9]+))?")
 
 
 class ConformError(Exception):
     """The run itself failed (not a per-case failure): it is reported and the run fails."""
 
 
+# --- arguments ---------------------------------------------------------------------------------
+
+def check_timeout(value) -> float:
+    """A finite positive number of seconds, at most :data:`MAX_TIMEOUT`; ``usage`` otherwise."""
+    try:
+        t = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise EOError("usage", f"--timeout {value!r} is not a number of seconds") from None
+    if not math.isfinite(t) or t <= 0 or t > MAX_TIMEOUT:
+        raise EOError("usage", f"--timeout must be a finite number of seconds in (0, {MAX_TIMEOUT:.0f}], got {value!r}")
+    return t
+
+
+def command_words(cmd: str) -> list[str]:
+    """The candidate's command line split as a POSIX shell would (no shell runs); ``usage`` if empty or unbalanced."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError as exc:
+        raise EOError("usage", f"--cmd {cmd!r} cannot be split into words: {exc}") from None
+    if not words:
+        raise EOError("usage", "--cmd is empty: give the candidate's command line")
+    return words
+
+
+def read_outputs_file(path: Path) -> bytes:
+    """The bytes of an ``--outputs`` file; ``usage`` if it is missing, a folder or unreadable."""
+    path = Path(path)
+    if not path.exists():
+        raise EOError("usage", f"--outputs {path} does not exist")
+    if not path.is_file():
+        raise EOError("usage", f"--outputs {path} is not a regular file")
+    try:
+        with path.open("rb") as fh:
+            data = fh.read(MAX_OUTPUT_BYTES + 1)
+    except OSError as exc:
+        raise EOError("usage", f"--outputs {path} cannot be read: {exc.strerror or exc}") from None
+    if len(data) > MAX_OUTPUT_BYTES:
+        raise ConformError(f"--outputs {path} is larger than {MAX_OUTPUT_BYTES} bytes")
+    return data
+
+
+# --- golden cases ------------------------------------------------------------------------------
+
 def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]:
-    folder = folder or golden_dir()
+    """The golden cases of ``family`` up to ``tier``, after the manifest and sha256 checks.
+
+    A missing manifest or file is ``golden-missing`` (EOError); an altered or malformed one makes
+    the run fail (ConformError naming ``golden-altered``).
+    """
     if family not in UNITS:
         raise EOError("usage", f"unknown family {family!r}; families: {', '.join(UNITS)}")
-    if not (folder / "MANIFEST.json").is_file():
-        raise EOError("golden-missing", f"{folder / 'MANIFEST.json'} does not exist: no golden data there")
     try:
-        manifest = json.loads((folder / "MANIFEST.json").read_text(encoding="utf-8"))
-        info = manifest["files"][family]
-        data = (folder / info["path"]).read_bytes()
-    except (OSError, ValueError, KeyError) as exc:
-        raise ConformError(f"golden data for {family} unreadable: {exc}") from None
-    if hashlib.sha256(data).hexdigest() != info["sha256"]:
-        raise ConformError(f"{info['path']} differs from MANIFEST.json: the golden file was altered")
-    out = []
-    for line in data.decode("utf-8").splitlines():
-        case = json.loads(line)
-        if in_tier(case["tier"], tier):
-            out.append(case)
-    return out
+        manifest = read_manifest(folder)
+        return [c for _, c in family_lines(manifest, family) if in_tier(c["tier"], tier)]
+    except EOError as exc:
+        if exc.code == "golden-altered":
+            raise ConformError(f"golden data for {family} unreadable or altered: {exc.message}") from None
+        raise
 
+
+# --- reading the candidate's numbers -----------------------------------------------------------
 
 def _value(x) -> Fraction:
-    if isinstance(x, bool) or x is None:
+    """The exact value of one candidate output (a JSON number's text, decimal or hex string).
+
+    ValueError ("not a number") for anything else, for text longer than MAX_NUMBER_CHARS, and for
+    an exponent outside the bounds — all checked on the text before it is converted.
+    """
+    if not isinstance(x, str):          # JSON numbers arrive as their text (a str subclass)
         raise ValueError("not a number")
-    if isinstance(x, str) and x.lower().lstrip("-").startswith("0x"):
-        return _from_hex(x)
-    return parse_decimal(str(x))
+    if len(x) > MAX_NUMBER_CHARS:
+        raise ValueError("too long")
+    t = x.strip()
+    if t.lstrip("+-")[:2].lower() == "0x":
+        return _from_hex(t)
+    m = _DEC.fullmatch(t)
+    if not m:
+        raise ValueError("not a decimal")
+    if m.group(2) is not None and _exponent(m.group(1), m.group(2)) > MAX_DECIMAL_EXPONENT:
+        raise ValueError("exponent out of range")
+    try:
+        return parse_decimal(t)
+    except EOError:
+        raise ValueError("not a decimal") from None
+
+
+def _exponent(sign: str, digits: str) -> int:
+    """|exponent| from its text, bounded before int() (leading zeros dropped; more than 6 digits = huge)."""
+    digits = digits.lstrip("0") or "0"
+    return 10**7 if len(digits) > 6 else int(digits)
 
 
 def _from_hex(text: str) -> Fraction:
-    t = text.strip().lower()
-    sign = -1 if t.startswith("-") else 1
-    t = t.lstrip("-+")[2:]
-    mant, _, exp = t.partition("p")
-    whole, _, frac = mant.partition(".")
+    """Exact value of C99/``float.hex`` hex text; ValueError for what ``float.fromhex`` refuses."""
+    m = _HEX.fullmatch(text)
+    if not m:
+        raise ValueError("malformed hex")
+    sign, whole, frac, esign, exp = m.groups()
+    frac = frac or ""
+    if not whole and not frac:                        # "0x", "0x.", "0xp1": no digit at all
+        raise ValueError("malformed hex: no digits")
+    e = _exponent(esign or "", exp) if exp is not None else 0
+    if e > MAX_BINARY_EXPONENT:
+        raise ValueError("hex exponent out of range")
     value = Fraction(int(whole or "0", 16)) + (Fraction(int(frac, 16), 16 ** len(frac)) if frac else 0)
-    return sign * value * Fraction(2) ** int(exp or "0")
+    value *= Fraction(2) ** (-e if esign == "-" else e)
+    return -value if sign == "-" else value
 
 
-def run_candidate(cmd: str, cases: list[dict], timeout: float, cwd: Path | None = None) -> str:
-    payload = "".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
-                      for c in cases)
+# --- running the candidate ---------------------------------------------------------------------
+
+def _payload(cases: list[dict]) -> bytes:
+    import json
+    return "".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
+                   for c in cases).encode("utf-8")
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
     try:
-        proc = subprocess.run(shlex.split(cmd), input=payload, capture_output=True, text=True, timeout=timeout, cwd=cwd)
-    except subprocess.TimeoutExpired:
-        raise ConformError(f"the candidate did not finish within {timeout} s") from None
-    except OSError as exc:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def run_candidate(cmd: str, cases: list[dict], timeout: float, cwd: Path | None = None,
+                  deadline: float | None = None) -> str:
+    """Run the candidate on the cases; its stdout as text.  ConformError on a crash, a timeout,
+    output beyond MAX_OUTPUT_BYTES or output that is not UTF-8.
+
+    The candidate is a new session (its own process group); when it exits — or the deadline
+    passes — the whole group is killed, so nothing it started outlives the run.
+    """
+    words = command_words(cmd)
+    deadline = deadline if deadline is not None else time.monotonic() + check_timeout(timeout)
+    try:
+        proc = subprocess.Popen(words, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                cwd=cwd, start_new_session=True)
+    except (OSError, ValueError) as exc:
         raise ConformError(f"cannot start the candidate: {exc}") from None
+    try:
+        out, err, finished = _exchange(proc, _payload(cases), deadline)
+    finally:
+        _kill_group(proc)
+        for pipe in (proc.stdin, proc.stdout, proc.stderr):
+            try:
+                pipe.close()
+            except OSError:
+                pass
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait()
+    if finished == "timeout":
+        raise ConformError(f"the candidate did not finish within {timeout} s (its process group was killed)")
+    if finished == "too-much":
+        raise ConformError(f"the candidate wrote more than {MAX_OUTPUT_BYTES} bytes (its process group was killed)")
     if proc.returncode != 0:
-        tail = proc.stderr.strip().splitlines()[-1:] if proc.stderr.strip() else []
-        raise ConformError(f"the candidate exited with status {proc.returncode}" + (f": {tail[0]}" if tail else ""))
-    return proc.stdout
+        tail = err.decode("utf-8", "replace").strip().splitlines()[-1:]
+        raise ConformError(f"the candidate exited with status {proc.returncode}" + (f": {tail[0][:300]}" if tail else ""))
+    try:
+        return out.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConformError(f"the candidate's output is not UTF-8 (byte {exc.start})") from None
 
 
-def judge(family: str, cases: list[dict], output_text: str) -> dict:
+def _exchange(proc: subprocess.Popen, payload: bytes, deadline: float) -> tuple[bytes, bytes, str]:
+    """Feed stdin and read stdout/stderr without blocking, until EOF, the deadline or the output cap.
+
+    Returns (stdout, stderr, how): how is "done", "timeout" or "too-much".  Once the candidate
+    itself has exited, its group is killed and the pipes drained for at most DRAIN_SECONDS.
+    """
+    sel = selectors.DefaultSelector()
+    for pipe in (proc.stdin, proc.stdout, proc.stderr):
+        os.set_blocking(pipe.fileno(), False)
+    out, err = bytearray(), bytearray()
+    pending = memoryview(payload)
+    if pending:
+        sel.register(proc.stdin, selectors.EVENT_WRITE)
+    else:
+        proc.stdin.close()
+    sel.register(proc.stdout, selectors.EVENT_READ)
+    sel.register(proc.stderr, selectors.EVENT_READ)
+    exited_at = None
+    try:
+        while sel.get_map():
+            now = time.monotonic()
+            if exited_at is None and proc.poll() is not None:
+                exited_at = now
+                _kill_group(proc)          # the candidate is done: whatever it left behind goes too
+            if exited_at is not None and now - exited_at > DRAIN_SECONDS:
+                break
+            if now >= deadline:
+                return bytes(out), bytes(err), "timeout"
+            for key, _ in sel.select(timeout=min(0.05, deadline - now)):
+                if key.fileobj is proc.stdin:
+                    try:
+                        n = os.write(proc.stdin.fileno(), pending[:65536])
+                    except (BrokenPipeError, OSError):
+                        n = len(pending)   # the candidate stopped reading: judged on what it wrote
+                    pending = pending[n:]
+                    if not pending:
+                        sel.unregister(proc.stdin)
+                        proc.stdin.close()
+                    continue
+                try:
+                    chunk = os.read(key.fileobj.fileno(), 65536)
+                except BlockingIOError:
+                    continue
+                except OSError:
+                    chunk = b""
+                if not chunk:
+                    sel.unregister(key.fileobj)
+                elif key.fileobj is proc.stdout:
+                    out += chunk
+                    if len(out) > MAX_OUTPUT_BYTES:
+                        return bytes(out), bytes(err), "too-much"
+                elif len(err) < MAX_STDERR_BYTES:
+                    err += chunk[: MAX_STDERR_BYTES - len(err)]
+        remaining = max(0.0, deadline - time.monotonic())
+        try:
+            proc.wait(timeout=min(remaining, DRAIN_SECONDS) if exited_at is None else DRAIN_SECONDS)
+        except subprocess.TimeoutExpired:
+            return bytes(out), bytes(err), "timeout"
+        return bytes(out), bytes(err), "done"
+    finally:
+        sel.close()
+
+
+# --- judging -----------------------------------------------------------------------------------
+
+def _check_deadline(deadline: float | None) -> None:
+    if deadline is not None and time.monotonic() > deadline:
+        raise ConformError("judging did not finish within the timeout")
+
+
+def parse_answers(output_text: str, by_id: dict, deadline: float | None = None) -> dict[str, dict]:
+    """The candidate's answers by id; ConformError for a malformed, unknown or duplicated line."""
+    answers: dict[str, dict] = {}
+    for n, line in enumerate(output_text.splitlines(), 1):
+        _check_deadline(deadline)
+        if not line.strip():
+            continue
+        if len(line) > MAX_LINE_CHARS:
+            raise ConformError(f"output line {n} is longer than {MAX_LINE_CHARS} characters")
+        try:
+            obj = read_json_text(line, f"output line {n}")
+        except EOError as exc:
+            raise ConformError(f"output line {n} is not JSON: {exc.message}") from None
+        if not isinstance(obj, dict) or "id" not in obj or ("outputs" in obj) == ("error" in obj):
+            raise ConformError(f"output line {n} is malformed: it needs an id and exactly one of outputs, error")
+        cid = obj["id"]
+        if type(cid) is not str:          # a JSON number arrives as JsonNumber: not an id
+            raise ConformError(f"output line {n} is malformed: the id must be a string, got {_show(cid)}")
+        if "outputs" in obj and not isinstance(obj["outputs"], dict):
+            raise ConformError(f"output line {n} ({cid}) is malformed: outputs must be an object, got {_show(obj['outputs'])}")
+        if "error" in obj and type(obj["error"]) is not str:
+            raise ConformError(f"output line {n} ({cid}) is malformed: error must be a code string, got {_show(obj['error'])}")
+        if cid not in by_id:
+            raise ConformError(f"output line {n}: unknown id {_show(cid)}")
+        if cid in answers:
+            raise ConformError(f"output line {n}: duplicated id {cid}")
+        answers[cid] = obj
+    return answers
+
+
+def _show(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def judge(family: str, cases: list[dict], output_text: str, deadline: float | None = None) -> dict:
     """Compare candidate output lines with the golden cases; the summary (see module doc)."""
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     by_id = {c["id"]: c for c in cases}
-    answers: dict[str, dict] = {}
-    for n, line in enumerate(output_text.splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            obj = loads_exact(line)
-        except (ValueError, EOError):
-            raise ConformError(f"output line {n} is not JSON") from None
-        if not isinstance(obj, dict) or "id" not in obj or ("outputs" in obj) == ("error" in obj):
-            raise ConformError(f"output line {n} is malformed: it needs an id and exactly one of outputs, error")
-        cid = obj["id"]
-        if cid not in by_id:
-            raise ConformError(f"output line {n}: unknown id {cid!r}")
-        if cid in answers:
-            raise ConformError(f"output line {n}: duplicated id {cid}")
-        answers[cid] = obj
+    answers = parse_answers(output_text, by_id, deadline)
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
         raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
@@ -116,6 +351,7 @@ def judge(family: str, cases: list[dict], output_text: str) -> dict:
     failures = []
     passed = 0
     for cid, case in by_id.items():
+        _check_deadline(deadline)
         problems = case_problems(case, answers[cid], fields)
         if problems:
             failures.append({"id": cid, "problems": [{"field": f, "message": m} for f, m in problems]})
@@ -142,10 +378,10 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
         if "error" not in ans:
             problems.append(("(error)", f"expected error {case['expected_error']}, got a value"))
         elif ans["error"] != case["expected_error"]:
-            problems.append(("(error)", f"expected error {case['expected_error']}, got {ans['error']}"))
+            problems.append(("(error)", f"expected error {case['expected_error']}, got {_show(ans['error'])}"))
         return problems
     if "error" in ans:
-        return [("(error)", f"expected a value, got error {ans['error']}")]
+        return [("(error)", f"expected a value, got error {_show(ans['error'])}")]
     outputs = ans["outputs"]
     for field, expected in case["expected"].items():
         if field not in outputs:
@@ -153,13 +389,13 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
             continue
         got = outputs[field]
         if units[field] == "text":
-            if got != expected:
-                problems.append((field, f"got {got!r}, expected {expected!r}"))
+            if not isinstance(got, str) or got != expected:
+                problems.append((field, f"got {_show(got)}, expected {expected!r}"))
             continue
         try:
             g = _value(got)
-        except (ValueError, EOError, ZeroDivisionError):
-            problems.append((field, f"not a number: {got!r}"))
+        except (ValueError, EOError, ZeroDivisionError, OverflowError):
+            problems.append((field, f"not a number: {_show(got)}"))
             continue
         e = parse_decimal(expected)
         err = distance(units[field], g, e)
@@ -173,7 +409,7 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
                 stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
             stat["failed"] += err > tol
         if err > tol:
-            problems.append((field, f"got {got}, expected {expected}: error {_sci(err)} {units[field]} "
+            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(err)} {units[field]} "
                                     f"> tolerance {case['tolerance'][field]['abs']}"))
     return problems
 
@@ -200,12 +436,35 @@ def summary_text(s: dict) -> str:
     return "\n".join(lines)
 
 
+def report_inputs(family: str, outputs: Path | None, folder: Path | None) -> list[Path]:
+    """What a run reads (a report must never be written over one of them)."""
+    from .golden import golden_dir
+    g = folder or golden_dir()
+    return [p for p in (outputs, g / "MANIFEST.json", g / f"{family}.jsonl") if p is not None]
+
+
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
             timeout: float = 600, folder: Path | None = None, cwd: Path | None = None) -> dict:
+    """Judge a candidate (``cmd``) or its saved output (``outputs``); the summary of :func:`judge`.
+
+    Arguments are checked before anything runs (``usage``); ``timeout`` bounds the run and the
+    judging together.
+    """
+    if (cmd is None) == (outputs is None):
+        raise EOError("usage", "give exactly one of --cmd and --outputs")
+    timeout = check_timeout(timeout)
+    if cmd is not None:
+        command_words(cmd)
+    deadline = time.monotonic() + timeout
+    data = read_outputs_file(outputs) if outputs is not None else None
     cases = load_cases(family, tier, folder)
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
-    if (cmd is None) == (outputs is None):
-        raise EOError("usage", "give exactly one of --cmd and --outputs")
-    text = run_candidate(cmd, cases, timeout, cwd) if cmd else Path(outputs).read_text(encoding="utf-8")
-    return judge(family, cases, text)
+    if cmd is not None:
+        text = run_candidate(cmd, cases, timeout, cwd, deadline)
+    else:
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ConformError(f"--outputs {outputs} is not UTF-8 text (byte {exc.start})") from None
+    return judge(family, cases, text, deadline)

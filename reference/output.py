@@ -63,15 +63,11 @@ def write_atomic(path, text: str, inputs=()) -> None:
     from .errors import EOError
 
     path = Path(path)
-    if path.is_dir():
-        raise EOError("output-path", f"{path} is a folder")
-    if not path.parent.resolve().is_dir():
-        raise EOError("output-path", f"the folder of {path} does not exist")
-    target = path.resolve()
-    for other in inputs:
-        if other is not None and Path(other).resolve() == target:
-            raise EOError("output-path", f"{path} is also an input of this command: it is not overwritten")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    target = check_output_path(path, inputs)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    except OSError as exc:
+        raise EOError("output-path", f"{path} cannot be written: {exc.strerror or exc}") from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
@@ -80,3 +76,32 @@ def write_atomic(path, text: str, inputs=()) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def check_output_path(path, inputs=()):
+    """The resolved target of an output ``path``, or ``output-path`` if it is a folder, its folder is
+    missing, or it is one of ``inputs`` (the same file by any name: a link counts too)."""
+    import os
+    from pathlib import Path
+
+    from .errors import EOError
+
+    path = Path(path)
+    if path.is_dir():
+        raise EOError("output-path", f"{path} is a folder")
+    if not path.parent.resolve().is_dir():
+        raise EOError("output-path", f"the folder of {path} does not exist")
+    target = path.resolve()
+    for other in inputs:
+        if other is None:
+            continue
+        other = Path(other)
+        same = other.resolve() == target
+        if not same and path.exists() and other.exists():
+            try:
+                same = os.path.samefile(path, other)
+            except OSError:
+                same = False
+        if same:
+            raise EOError("output-path", f"{path} is also an input of this command: it is not overwritten")
+    return target

@@ -133,6 +133,47 @@ def _round_up(q: Fraction) -> str:
     return f"{n}e{k}"
 
 
+def perturbation_seed(cid: str) -> int:
+    return int(hashlib.sha256(cid.encode()).hexdigest()[:16], 16)
+
+
+def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fraction], prepare=None) -> dict[str, Fraction]:
+    """S per numeric field: the largest change from ``reference`` over the PERTURBATIONS seeded
+    ±1-ulp perturbations of every numeric input (at SENSITIVITY_DIGITS; a perturbation the oracle
+    refuses is skipped).  ``inputs`` must be in generation key order (the order decides which input
+    each random bit moves).  ``prepare`` may amend each perturbed input (verify adds a start)."""
+    units = UNITS[family]
+    sens = {k: Fraction(0) for k in reference}
+    rnd = random.Random(perturbation_seed(cid))
+    for _ in range(PERTURBATIONS):
+        moved_inputs = _perturbed(inputs, rnd)
+        if prepare is not None:
+            moved_inputs = prepare(moved_inputs)
+        try:
+            with working_precision(SENSITIVITY_DIGITS):
+                moved = compute(family, moved_inputs)
+        except EOError:
+            continue
+        for k, b in reference.items():
+            if k in moved and isinstance(moved[k], mpmath.mpf):
+                sens[k] = max(sens[k], distance(units[k], fraction_of(moved[k]), b))
+    return sens
+
+
+def tolerance_value(sens: Fraction, value: Fraction, scale: Fraction) -> Fraction:
+    """The exact tolerance before rounding: 128·S + 8·ulp(value) + 16·ulp(scale)."""
+    return (SENSITIVITY_FACTOR * sens + 8 * binary64.ulp(binary64.nearest(value))
+            + (16 * binary64.ulp(binary64.nearest(scale)) if scale else 0))
+
+
+def tolerance_entry(unit_name: str, tol: Fraction) -> dict:
+    return {"abs": _round_up(tol), "unit": unit_name, "norm": "circular" if unit_name == "angle" else "absolute"}
+
+
+def provenance(tags: list[str], strategy: str) -> dict:
+    return {"generator": "hypothesis" if "random" in tags else "named", "strategy": strategy, "reference": __version__}
+
+
 def build(task: tuple) -> dict:
     """One case line (runs in a worker process)."""
     family, inputs, tags, tier, strategy = task
@@ -147,34 +188,18 @@ def build(task: tuple) -> dict:
     else:
         units = UNITS[family]
         numeric = {k: v for k, v in expected.items() if isinstance(v, Certified)}
-        sens = {k: Fraction(0) for k in numeric}
-        rnd = random.Random(int(hashlib.sha256(cid.encode()).hexdigest()[:16], 16))
-        for _ in range(PERTURBATIONS):
-            try:
-                with working_precision(SENSITIVITY_DIGITS):
-                    moved = compute(family, _perturbed(inputs, rnd))
-            except EOError:
-                continue
-            for k in numeric:
-                if k in moved and isinstance(moved[k], mpmath.mpf):
-                    a, b = fraction_of(moved[k]), fraction_of(numeric[k].value)
-                    sens[k] = max(sens[k], distance(units[k], a, b))
+        sens = sensitivity(family, inputs, cid, {k: fraction_of(v.value) for k, v in numeric.items()})
         line["expected"] = {k: (v.text if isinstance(v, Certified) else v) for k, v in expected.items()}
         line["expected_binary64"] = {k: binary64.hex_of(binary64.nearest(parse_decimal(v.text))) for k, v in numeric.items()}
         line["expected_error"] = None
         line["tolerance"] = {}
         scales = _scales(inputs)
         for k, v in numeric.items():
-            q = parse_decimal(v.text)
-            scale = scales[units[k]]
-            tol = (SENSITIVITY_FACTOR * sens[k] + 8 * binary64.ulp(binary64.nearest(q))
-                   + (16 * binary64.ulp(binary64.nearest(scale)) if scale else 0))
-            line["tolerance"][k] = {"abs": _round_up(tol), "unit": units[k],
-                                    "norm": "circular" if units[k] == "angle" else "absolute"}
+            tol = tolerance_value(sens[k], parse_decimal(v.text), scales[units[k]])
+            line["tolerance"][k] = tolerance_entry(units[k], tol)
         line["certified_digits"] = {k: v.digits for k, v in numeric.items()}
     line["tags"] = tags
-    line["provenance"] = {"generator": "hypothesis" if "random" in tags else "named", "strategy": strategy,
-                          "reference": __version__}
+    line["provenance"] = provenance(tags, strategy)
     return line
 
 
@@ -197,56 +222,70 @@ def draw(family: str, n: int) -> list[tuple[dict, list[str]]]:
     return out
 
 
-def plan(family: str, tier: str) -> list[tuple]:
-    """The ordered tasks of a family up to ``tier``.
+def layout(family: str, n_named: int) -> dict[str, tuple[int, int]]:
+    """(named, drawn) cases of each tier, not cumulative, for a family with ``n_named`` named cases.
 
     smoke: half its quota from the named cases, the rest drawn; ci: the other named cases and
-    drawn ones up to the ci count; full: drawn ones up to the full count.
+    drawn ones up to the ci count (at least half of it drawn); full: drawn ones up to the full count.
     """
+    quota = dict(zip(TIERS, COUNTS[family]))
+    n_named_smoke = min(n_named, quota["smoke"] // 2)
+    n_drawn_smoke = quota["smoke"] - n_named_smoke
+    n_ci = max(quota["ci"] - n_named, quota["ci"] // 2) - n_drawn_smoke
+    n_full = max(quota["full"] - n_named, quota["full"] // 2) - n_drawn_smoke - n_ci
+    return {"smoke": (n_named_smoke, n_drawn_smoke), "ci": (n_named - n_named_smoke, n_ci), "full": (0, n_full)}
+
+
+def named_cases(family: str) -> list[tuple[dict, list[str]]]:
+    """The family's named cases in plan order, duplicates (same id) dropped."""
     from .strategies import STRATEGIES
 
-    quota = dict(zip(TIERS, COUNTS[family]))
     seen: set[str] = set()
+    out = []
+    for inputs, tags in STRATEGIES[family][1]():
+        cid = case_id(family, inputs)
+        if cid not in seen:
+            seen.add(cid)
+            out.append((inputs, tags))
+    return out
 
-    def fresh(items):
-        for inputs, tags in items:
-            cid = case_id(family, inputs)
-            if cid not in seen:
-                seen.add(cid)
-                yield inputs, tags
 
-    named = list(fresh(STRATEGIES[family][1]()))
-    n_named_smoke = min(len(named), quota["smoke"] // 2)
-    # at least half of every tier beyond smoke is drawn at random, however many named cases there are
-    need = max(quota[tier] - len(named), quota[tier] // 2) if tier != "smoke" else quota["smoke"] - n_named_smoke
+def plan(family: str, tier: str) -> list[tuple]:
+    """The ordered tasks of a family up to ``tier`` (the sizes of :func:`layout`)."""
+    named = named_cases(family)
+    seen = {case_id(family, i) for i, _ in named}
+    sizes = layout(family, len(named))
     # always draw the full tier's examples, so that every tier is a prefix of the same sequence
     # (Hypothesis draws a different sequence for a different max_examples)
-    full_need = max(quota["full"] - len(named), quota["full"] // 2)
-    drawn = list(fresh(draw(family, full_need * 2 + 20)))[: max(need, 0)]
-    tasks = [(family, i, t, "smoke", f"named.{family}") for i, t in named[:n_named_smoke]]
-    n_drawn_smoke = quota["smoke"] - n_named_smoke
-    tasks += [(family, i, t, "smoke", f"strategies.{family}") for i, t in drawn[:n_drawn_smoke]]
-    if tier == "smoke":
-        return tasks
-    tasks += [(family, i, t, "ci", f"named.{family}") for i, t in named[n_named_smoke:]]
-    rest = drawn[n_drawn_smoke:]
-    n_ci = max(quota["ci"] - len(named), quota["ci"] // 2) - n_drawn_smoke
-    tasks += [(family, i, t, "ci", f"strategies.{family}") for i, t in rest[:n_ci]]
-    if tier == "ci":
-        return tasks
-    tasks += [(family, i, t, "full", f"strategies.{family}") for i, t in rest[n_ci:]]
+    full_need = sum(d for _, d in sizes.values())
+    drawn = []
+    for inputs, tags in draw(family, full_need * 2 + 20):
+        cid = case_id(family, inputs)
+        if cid not in seen:
+            seen.add(cid)
+            drawn.append((inputs, tags))
+    tasks, used_named, used_drawn = [], 0, 0
+    for t in TIERS[: TIERS.index(tier) + 1]:
+        n_named, n_drawn = sizes[t]
+        tasks += [(family, i, g, t, f"named.{family}") for i, g in named[used_named:used_named + n_named]]
+        tasks += [(family, i, g, t, f"strategies.{family}") for i, g in drawn[used_drawn:used_drawn + n_drawn]]
+        used_named += n_named
+        used_drawn += n_drawn
     return tasks
 
 
-def write_family(family: str, lines: list[dict], folder: Path) -> dict:
+def family_text(lines: list[dict]) -> str:
     order = {t: i for i, t in enumerate(TIERS)}
     lines = sorted(lines, key=lambda l: order[l["tier"]])          # stable: generation order within a tier
-    text = "".join(canonical(l) + "\n" for l in lines)
-    path = folder / f"{family}.jsonl"
-    path.write_text(text, encoding="utf-8")
+    return "".join(canonical(l) + "\n" for l in lines)
+
+
+def family_entry(family: str, lines: list[dict], text: str, tier: str) -> dict:
+    order = {t: i for i, t in enumerate(TIERS)}
     counts = {t: sum(1 for l in lines if order[l["tier"]] <= order[t]) for t in TIERS}
-    return {"path": path.name, "sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(), "cases": counts,
-            "bytes": len(text.encode("utf-8"))}
+    data = text.encode("utf-8")
+    return {"path": f"{family}.jsonl", "sha256": hashlib.sha256(data).hexdigest(), "cases": counts,
+            "bytes": len(data), "tier": tier}
 
 
 def versions() -> dict:
@@ -257,16 +296,62 @@ def versions() -> dict:
             "sympy": sympy.__version__, "python": platform.python_version()}
 
 
+def _existing(folder: Path, families: list[str], tier: str) -> dict:
+    """The manifest already in ``folder`` (``{"files": {}}`` if none), after the no-truncation rule:
+    a family is never rewritten to a lower tier than the folder holds (``usage``: write the subset
+    to a new folder with --dir).  A folder whose manifest does not read is only overwritten whole
+    (every family, tier full)."""
+    from .manifest import MANIFEST, read_manifest
+
+    if not (folder / MANIFEST).exists():
+        stray = sorted(p.name for p in folder.glob("*.jsonl")) if folder.is_dir() else []
+        if stray and (sorted(families) != sorted(FAMILIES) or tier != "full"):
+            raise EOError("usage", f"{folder} holds golden files ({', '.join(stray[:3])}…) but no manifest: "
+                                   "only a complete full generation may write there; use a new folder (--dir)")
+        return {"files": {}}
+    try:
+        manifest = read_manifest(folder)
+    except EOError as exc:
+        if sorted(families) == sorted(FAMILIES) and tier == "full":
+            return {"files": {}}
+        raise EOError("usage", f"the golden data in {folder} does not read ({exc.code}: {exc.message}); only a "
+                               "complete full generation may replace it; use a new folder (--dir)") from None
+    for family in families:
+        held = manifest["files"].get(family)
+        if held and TIERS.index(held["tier"]) > TIERS.index(tier):
+            raise EOError("usage", f"{folder} holds {family} to tier {held['tier']} ({held['cases'][held['tier']]} cases); "
+                                   f"generating tier {tier} there would truncate it: use a new folder (--dir)")
+    return {"files": dict(manifest["files"]), "generator": manifest.get("generator")}
+
+
 def generate(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
              progress: bool = True) -> dict:
+    """Generate ``families`` up to ``tier`` into ``folder``, merging with what it holds.
+
+    Nothing is truncated (:func:`_existing`); every file is first written to a temporary folder
+    beside the data, then moved into place by rename, MANIFEST.json last (a run that stops half way
+    leaves the old manifest, which then names the changed files: verify fails, nothing passes).
+    """
+    import os
+    import shutil
+    import tempfile
+
+    from .manifest import MANIFEST, REQUIRED, set_digest
+    from .readme import write_readme
     from .schema import write_schemas
 
     folder = folder or golden_dir()
-    folder.mkdir(parents=True, exist_ok=True)
     families = families or list(FAMILIES)
-    manifest_path = folder / "MANIFEST.json"
-    manifest = json.loads(manifest_path.read_text(encoding="utf-8")) if manifest_path.exists() else {"files": {}}
-    write_schemas(folder / "schema")
+    unknown = [f for f in families if f not in FAMILIES]
+    if unknown:
+        raise EOError("usage", f"unknown families {unknown}; families: {', '.join(FAMILIES)}")
+    if folder.exists() and not folder.is_dir():
+        raise EOError("output-path", f"{folder} is not a folder")
+    if not folder.parent.resolve().is_dir():
+        raise EOError("output-path", f"the folder of {folder} does not exist")
+    existing = _existing(folder, families, tier)
+    texts: dict[str, str] = {}
+    files = dict(existing["files"])
     for family in families:
         tasks = plan(family, tier)
         if jobs > 1:
@@ -275,13 +360,28 @@ def generate(families: list[str] | None = None, tier: str = "full", jobs: int = 
                 lines = list(_bar(results, len(tasks), family, progress))
         else:
             lines = list(_bar(map(build, tasks), len(tasks), family, progress))
-        manifest["files"][family] = write_family(family, lines, folder)
-    manifest.update({"schema_version": SCHEMA_VERSION, "data_version": DATA_VERSION, "generator": versions(),
-                     "tier_generated": tier})
-    manifest["files"] = dict(sorted(manifest["files"].items()))
-    manifest_path.write_text(json.dumps(manifest, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
-    from .readme import write_readme
-    write_readme(folder, manifest)
+        texts[family] = family_text(lines)
+        files[family] = family_entry(family, lines, texts[family], tier)
+    files = dict(sorted(files.items()))
+    tiers = {info["tier"] for info in files.values()}
+    manifest = {"files": files, "families": list(REQUIRED), "digest": set_digest(files),
+                "schema_version": SCHEMA_VERSION, "data_version": DATA_VERSION, "generator": versions(),
+                "tier_generated": tiers.pop() if len(tiers) == 1 else "mixed"}
+    folder.mkdir(exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=".generate-", dir=folder))
+    try:
+        for family, text in texts.items():
+            (tmp / f"{family}.jsonl").write_text(text, encoding="utf-8")
+        write_schemas(tmp / "schema")
+        write_readme(tmp, manifest)
+        (tmp / MANIFEST).write_text(json.dumps(manifest, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+        (folder / "schema").mkdir(exist_ok=True)
+        for name in sorted(p.name for p in (tmp / "schema").iterdir()):
+            os.replace(tmp / "schema" / name, folder / "schema" / name)
+        for name in [f"{f}.jsonl" for f in texts] + ["README.md", MANIFEST]:      # the manifest last
+            os.replace(tmp / name, folder / name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return manifest
 
 

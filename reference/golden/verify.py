@@ -1,18 +1,29 @@
-"""``eo-reference golden verify``: any altered byte, case or digit fails, naming the case.
+"""``eo-reference golden verify``: any altered byte, case, digit or field fails, naming the case.
 
-Checks, in order: the manifest's sha256 and counts of every file; each line against the strict
-schema of its family; each id against the hash of its inputs; then the values themselves,
-recomputed by the oracle at 60 digits (one run: the published digits were certified against a
-120-digit run when generated; agreeing with a fresh 60-digit evaluation within one unit of the
-last published place — or 1e-52 of the field's scale where the published place lies deeper than
-a 60-digit run resolves — re-certifies them).  Resection cases are re-certified more
-cheaply: one Gauss–Newton solve at 60 digits started from the published pose must stay within
-one unit of its last places (no closed-form start is needed).
+Checks, in order (docs/golden-integrity.md):
+
+1. the manifest (golden.manifest): every shape, the required family list, the set digest, and —
+   without ``--family`` — that the set is complete; each file's sha256;
+2. each line: JSON object, strict schema of its family, id = hash of its inputs, no repeat, tiers
+   in order; the tier layout (named and drawn cases per tier, as generate.layout plans them) and
+   the manifest's counts; named cases equal to the named list (inputs, tags, tier);
+3. every derived field exactly: ``inputs_binary64`` re-rounded, ``expected_binary64`` re-rounded
+   from the published digits, ``certified_digits`` recounted, ``tags`` by the generator's rules
+   (golden.rules), ``provenance`` (generator, strategy, the manifest's eo-reference version),
+   tolerance ``unit``/``norm``, and the key sets of expected / binary64 / tolerance / digits;
+4. the values, recomputed by the oracle at 60 digits (the published digits were certified
+   against a 120-digit run when generated; the 60-digit run is that certification's low run, so
+   it lies within 0.6 of a unit of the last published place — or 1e-52 of the field's scale
+   where that place lies deeper than 60 digits resolve).  Resection cases are re-certified more
+   cheaply: one Gauss–Newton solve at 60 digits started from the published pose;
+5. every tolerance, re-derived by the generator's own rule: the same seeded ±1-ulp perturbations
+   (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
+   the distance between the 60-digit value and the 120-digit one the generator used, and the
+   published tolerance required to lie between the rule's results at the two ends.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 from concurrent.futures import ProcessPoolExecutor
 from fractions import Fraction
@@ -23,35 +34,51 @@ import jsonschema
 from ..errors import EOError
 from ..numbers import last_place, parse_decimal
 from ..precision import fraction_of, working_precision
-from . import case_id, golden_dir, in_tier
+from . import TIERS, case_id, in_tier
+from . import binary64
 from .families import UNITS, compute, distance
+from .manifest import MANIFEST, family_bytes, family_entry, parse_lines, read_manifest, require_complete
+from .rules import generation_order, random_tags_problem, significant_digits
 from .schema import line_schema
 
 VERIFY_DIGITS = 60
 #: what a 60-digit recomputation resolves: one unit of the last published place, or 1e-52 of the
 #: field's scale (8 guard digits below the working precision) where the place lies deeper
 RESOLUTION = Fraction(1, 10**52)
+#: how far the 60-digit value may lie from the published text, in units of its last place
+#: (half a unit of rounding + the tenth of a unit certification leaves between the two runs)
+PLACE_SHARE = Fraction(6, 10)
+#: a Gauss–Newton solve at 30 digits from another start agrees to about this share of its scale
+RESTART_SLACK = Fraction(1, 10**24)
 
 
-class VerifyError(Exception):
-    pass
+class VerifyError(EOError):
+    """A golden file, case or field that differs from the manifest, the schema, the rules or the oracle."""
+
+    def __init__(self, message: str):
+        super().__init__("golden-altered", message)
+
+
+def _with_start(case: dict):
+    """For resection: a function adding the published pose as the start (None for other families)."""
+    if case["family"] != "resection" or case["expected"] is None:
+        return None
+    from .. import rotation
+    names = rotation.convention(case["inputs"]["convention"])["angles"]      # the file's keys are sorted
+    start = {"position": [case["expected"][f"{k}_S"] for k in "XYZ"], "angles": [case["expected"][a] for a in names]}
+
+    def prepare(inputs: dict) -> dict:
+        return {**inputs, "initial": start, "angle_unit": "deg"}
+    return prepare
 
 
 def _recompute(family: str, case: dict) -> dict:
-    if family in ("resection", "separate") and case["expected"] is not None:
-        inputs = dict(case["inputs"])
-        from .. import rotation
-        names = rotation.convention(inputs["convention"])["angles"]      # the file's keys are sorted
-        if family == "resection":
-            inputs["initial"] = {"position": [case["expected"][f"{k}_S"] for k in "XYZ"],
-                                 "angles": [case["expected"][a] for a in names]}
-            inputs["angle_unit"] = "deg"
-        return compute(family, inputs)
-    return compute(family, case["inputs"])
+    prepare = _with_start(case)
+    return compute(family, prepare(case["inputs"]) if prepare else case["inputs"])
 
 
 def check_case(item: tuple[str, dict]) -> str | None:
-    """None if the case re-verifies, else the reason (runs in a worker)."""
+    """None if the case re-verifies (values and tolerances), else the reason (runs in a worker)."""
     family, case = item
     try:
         with working_precision(VERIFY_DIGITS):
@@ -63,6 +90,9 @@ def check_case(item: tuple[str, dict]) -> str | None:
     if case["expected_error"] is not None:
         return f"{case['id']}: the file expects {case['expected_error']}, the oracle now computes a value"
     units = UNITS[family]
+    if set(got) != set(case["expected"]):
+        return f"{case['id']}: the file's fields {sorted(case['expected'])} differ from the oracle's {sorted(got)}"
+    reference, slack = {}, {}
     for field, text in case["expected"].items():
         if units[field] == "text":
             if got.get(field) != text:
@@ -71,67 +101,177 @@ def check_case(item: tuple[str, dict]) -> str | None:
         value = fraction_of(got[field])
         published = parse_decimal(text)
         diff = distance(units[field], value, published)
-        allowance = max(last_place(text), RESOLUTION * (1 + abs(published)))
+        allowance = max(PLACE_SHARE * last_place(text), RESOLUTION * (1 + abs(published)))
         if diff > allowance:
-            return (f"{case['id']}: {field} = {text} differs from the recomputed value by more than one unit of its "
-                    "last place")
-        digits = case["certified_digits"][field]
-        if digits < 30 and last_place(text) > Fraction(1, 10**30):
-            return f"{case['id']}: {field} keeps only {digits} certified digits"
+            return (f"{case['id']}: {field} = {text} differs from the recomputed value by more than "
+                    f"{PLACE_SHARE} of a unit of its last place")
+        reference[field] = value
+        # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
+        slack[field] = last_place(text) / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family == "resection" else 0)
+    return tolerance_problem(family, case, reference, slack)
+
+
+def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
+    """Re-derive each tolerance by the generator's rule (generate.sensitivity); None if all agree."""
+    from .generate import _round_up, _scales, sensitivity, tolerance_value
+
+    inputs = generation_order(family, case["inputs"])
+    sens = sensitivity(family, inputs, case["id"], reference, _with_start(case))
+    scales = _scales(inputs)
+    for field, tol in case["tolerance"].items():
+        value = parse_decimal(case["expected"][field])
+        scale = scales[UNITS[family][field]]
+        low = Fraction(_round_up(tolerance_value(max(Fraction(0), sens[field] - slack[field]), value, scale)))
+        high = Fraction(_round_up(tolerance_value(sens[field] + slack[field], value, scale)))
+        if not low <= parse_decimal(tol["abs"]) <= high:
+            want = _round_up(tolerance_value(sens[field], value, scale))
+            return f"{case['id']}: tolerance of {field} is {tol['abs']}, the generator's rule gives {want}"
+    return None
+
+
+def fields_problem(family: str, case: dict, reference_version: str) -> str | None:
+    """Every field that needs no oracle run: binary64 twins, digits, tolerance units, provenance, key sets."""
+    from .generate import DIGITS, _hexes, provenance
+
+    cid = case["id"]
+    if case["inputs_binary64"] != _hexes(case["inputs"]):
+        return f"{cid}: inputs_binary64 is not the correctly rounded binary64 of the inputs"
+    units = UNITS[family]
+    nulls = [k for k in ("expected", "expected_binary64", "tolerance", "certified_digits") if case[k] is None]
+    if case["expected_error"] is not None:
+        if len(nulls) != 4:
+            return f"{cid}: a case expecting {case['expected_error']} must have null expected, binary64, tolerance, digits"
+    else:
+        if nulls:
+            return f"{cid}: {', '.join(nulls)} null in a case that expects a value"
+        numeric = {k for k in case["expected"] if units[k] != "text"}
+        for key in ("expected_binary64", "tolerance", "certified_digits"):
+            if set(case[key]) != numeric:
+                return f"{cid}: {key} covers {sorted(case[key])}, the numeric fields are {sorted(numeric)}"
+        for k in sorted(numeric):
+            text = case["expected"][k]
+            if case["expected_binary64"][k] != binary64.hex_of(binary64.nearest(parse_decimal(text))):
+                return f"{cid}: expected_binary64.{k} is not the correctly rounded binary64 of {text}"
+            digits = significant_digits(text, DIGITS)
+            if case["certified_digits"][k] != digits:
+                return f"{cid}: certified_digits.{k} is {case['certified_digits'][k]}, the published text has {digits}"
+            if digits > DIGITS or (digits < 30 and last_place(text) > Fraction(1, 10**30)):
+                return f"{cid}: {k} keeps {digits} certified digits (the rule: 30 to {DIGITS}, or a last place ≤ 1e-30)"
+            tol = case["tolerance"][k]
+            if tol["unit"] != units[k] or tol["norm"] != ("circular" if units[k] == "angle" else "absolute"):
+                return f"{cid}: tolerance.{k} has unit {tol['unit']}, norm {tol['norm']}; the field is {units[k]}"
+    strategy = case["provenance"].get("strategy")
+    want = provenance(case["tags"], strategy)
+    want["reference"] = reference_version
+    if case["provenance"] != want or strategy not in (f"named.{family}", f"strategies.{family}") or \
+            (strategy == f"named.{family}") != (want["generator"] == "named"):
+        return f"{cid}: provenance {case['provenance']} is not what the generator records"
+    if want["generator"] == "hypothesis":
+        return _prefixed(cid, random_tags_problem(family, case["inputs"], case["expected"], case["expected_error"], case["tags"]))
+    return None
+
+
+def _prefixed(cid: str, problem: str | None) -> str | None:
+    return f"{cid}: {problem}" if problem else None
+
+
+def _named(family: str):
+    """{id: (tags, tier)} of the named cases, or None when Hypothesis (the golden extra) is missing."""
+    try:
+        from .generate import layout, named_cases
+    except ImportError:
+        return None
+    named = named_cases(family)
+    sizes = layout(family, len(named))
+    out = {}
+    for i, (inputs, tags) in enumerate(named):
+        out[case_id(family, inputs)] = (tags, "smoke" if i < sizes["smoke"][0] else "ci")
+    return out, sizes
+
+
+def layout_problem(family: str, lines: list[tuple[int, dict]], info: dict) -> str | None:
+    """Tiers in order, manifest counts, and the named/drawn layout of every tier generated."""
+    order = [TIERS.index(c["tier"]) for _, c in lines]
+    if order != sorted(order):
+        return f"{family}.jsonl: the lines are not in tier order"
+    for t in TIERS:
+        n = sum(1 for _, c in lines if in_tier(c["tier"], t))
+        if n != info["cases"][t]:
+            return f"{family}.jsonl: {n} cases of tier {t}, the manifest says {info['cases'][t]}"
+    if any(TIERS.index(c["tier"]) > TIERS.index(info["tier"]) for _, c in lines):
+        return f"{family}.jsonl: cases beyond the tier {info['tier']} the manifest says it was generated to"
+    found = _named(family)
+    if found is None:
+        return None
+    named, sizes = found
+    for n, case in lines:
+        if case["provenance"].get("generator") == "named":
+            if case["id"] not in named:
+                return f"{family}.jsonl:{n} ({case['id']}): marked named, but no named case has these inputs"
+            tags, tier = named[case["id"]]
+            want = tags + (["expected-error"] if case["expected_error"] is not None and "expected-error" not in tags else [])
+            if case["tags"] != want or case["tier"] != tier:
+                return f"{family}.jsonl:{n} ({case['id']}): named case with tags {case['tags']}, tier {case['tier']}; " \
+                       f"the named list says {want}, {tier}"
+        elif case["id"] in named:
+            return f"{family}.jsonl:{n} ({case['id']}): a named case marked as drawn"
+    upto = TIERS[: TIERS.index(info["tier"]) + 1]
+    for t in upto:
+        n_named = sum(1 for _, c in lines if c["tier"] == t and c["provenance"].get("generator") == "named")
+        n_drawn = sum(1 for _, c in lines if c["tier"] == t and c["provenance"].get("generator") != "named")
+        if (n_named, n_drawn) != sizes[t]:
+            return (f"{family}.jsonl: tier {t} holds {n_named} named and {n_drawn} drawn cases; "
+                    f"the generator puts {sizes[t][0]} and {sizes[t][1]} there")
     return None
 
 
 def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
            progress: bool = True) -> dict:
-    """Raise VerifyError with the first failure; return counts per family."""
-    folder = folder or golden_dir()
-    manifest_path = folder / "MANIFEST.json"
-    if not manifest_path.is_file():
-        raise EOError("golden-missing", f"{manifest_path} does not exist: no golden data there")
-    try:
-        manifest = json.loads(manifest_path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise VerifyError(f"cannot read {manifest_path}: {exc}") from None
-    families = families or list(manifest["files"])
+    """Raise VerifyError (golden-altered) or EOError (golden-missing) with the first failure; counts per family."""
+    manifest = read_manifest(folder)
+    if not families:
+        require_complete(manifest)
+    families = families or sorted(manifest["files"])
+    version = (manifest.get("generator") or {}).get("eo-reference") if isinstance(manifest.get("generator"), dict) else None
+    if not isinstance(version, str):
+        raise VerifyError(f"{MANIFEST}: 'generator' does not record the eo-reference version")
     counts = {}
     for family in families:
-        if family not in manifest["files"]:
-            raise VerifyError(f"{family}: not in the manifest")
-        info = manifest["files"][family]
-        path = folder / info["path"]
-        if not path.is_file():
-            raise EOError("golden-missing", f"{path} is listed in MANIFEST.json but does not exist")
-        data = path.read_bytes()
-        if hashlib.sha256(data).hexdigest() != info["sha256"]:
-            raise VerifyError(f"{path.name}: sha256 differs from MANIFEST.json (the file was altered)")
-        validator = jsonschema.Draft202012Validator(line_schema(family))
-        selected, seen = [], set()
-        for n, raw in enumerate(data.decode("utf-8").splitlines(), 1):
-            try:
-                case = json.loads(raw)
-            except ValueError:
-                raise VerifyError(f"{path.name}:{n}: not JSON") from None
-            errors = list(validator.iter_errors(case))
-            if errors:
-                raise VerifyError(f"{path.name}:{n} ({case.get('id')}): schema: {jsonschema.exceptions.best_match(errors).message}")
-            if case["id"] != case_id(family, case["inputs"]) or case["id"] in seen:
-                raise VerifyError(f"{path.name}:{n}: id {case['id']} does not match its inputs, or repeats")
-            seen.add(case["id"])
-            if in_tier(case["tier"], tier):
-                selected.append((family, case))
-        want = info["cases"][tier] if tier in info["cases"] else None
-        if want is not None and want != len(selected):
-            raise VerifyError(f"{path.name}: {len(selected)} cases of tier {tier}, the manifest says {want}")
+        info = family_entry(manifest, family)
+        selected = _checked_lines(family, family_bytes(manifest, family), info, version, tier)
         if jobs > 1:
             with ProcessPoolExecutor(max_workers=jobs) as pool:
-                results = list(_bar(pool.map(check_case, selected, chunksize=8), len(selected), family, progress))
+                results = _bar(pool.map(check_case, selected, chunksize=8), len(selected), family, progress)
+                bad = next((r for r in results if r), None)
         else:
-            results = list(_bar(map(check_case, selected), len(selected), family, progress))
-        bad = [r for r in results if r]
+            bad = next((r for r in _bar(map(check_case, selected), len(selected), family, progress) if r), None)
         if bad:
-            raise VerifyError(bad[0] + (f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""))
+            raise VerifyError(bad)
         counts[family] = len(selected)
     return counts
+
+
+def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str) -> list[tuple[str, dict]]:
+    """Steps 2 and 3 for one family; the (family, case) items of ``tier`` for the oracle."""
+    lines = parse_lines(family, data)
+    validator = jsonschema.Draft202012Validator(line_schema(family))
+    selected, seen = [], set()
+    for n, case in lines:
+        errors = list(validator.iter_errors(case))
+        if errors:
+            raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: {jsonschema.exceptions.best_match(errors).message}")
+        if case["id"] != case_id(family, case["inputs"]) or case["id"] in seen:
+            raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
+        seen.add(case["id"])
+        problem = fields_problem(family, case, version)
+        if problem:
+            raise VerifyError(f"{family}.jsonl:{n}: {problem}")
+        if in_tier(case["tier"], tier):
+            selected.append((family, case))
+    problem = layout_problem(family, lines, info)
+    if problem:
+        raise VerifyError(problem)
+    return selected
 
 
 def toolchain_differences(folder: Path | None = None) -> list[str]:
