@@ -16,43 +16,45 @@ EMIN = -1022
 EMAX = 1023
 
 
+def _log2(num: int, den: int) -> int:
+    """floor(log2(num/den)) for positive integers, by bit lengths (no Fraction arithmetic)."""
+    e = num.bit_length() - den.bit_length()
+    if (num << -e if e < 0 else num) < (den << e if e > 0 else den):
+        e -= 1
+    return e
+
+
 def _split(q: Fraction) -> tuple[int, Fraction]:
     """q = 2**e · m with 1 <= m < 2 (q > 0)."""
-    e = q.numerator.bit_length() - q.denominator.bit_length()
-    m = q / (Fraction(2) ** e)
-    if m >= 2:
-        e, m = e + 1, m / 2
-    elif m < 1:
-        e, m = e - 1, m * 2
-    return e, m
+    e = _log2(q.numerator, q.denominator)
+    return e, (q / (1 << e) if e >= 0 else q * (1 << -e))
 
 
 def nearest(q: Fraction) -> Fraction:
     """The binary64 value nearest to q (ties to even); OverflowError beyond the largest finite value."""
     if q == 0:
         return Fraction(0)
-    sign = -1 if q < 0 else 1
-    q = abs(q)
-    e, _ = _split(q)
-    e = max(e, EMIN)                      # subnormals share the quantum of the smallest normal binade
-    quantum = Fraction(2) ** (e - MANT)
-    n, r = divmod(q, quantum)
-    n = int(n)
+    q = Fraction(q)
+    num, den = abs(q.numerator), q.denominator
+    s = max(_log2(num, den), EMIN) - MANT   # subnormals share the quantum of the smallest normal binade
+    big, small = (num, den << s) if s >= 0 else (num << -s, den)
+    n, r = divmod(big, small)               # q / 2**s = n + r/small
     twice = 2 * r
-    if twice > quantum or (twice == quantum and n % 2 == 1):
+    if twice > small or (twice == small and n % 2 == 1):
         n += 1
-    value = n * quantum
-    if value >= Fraction(2) ** (EMAX + 1):
+    if n.bit_length() + s > EMAX + 1:
         raise OverflowError("beyond binary64")
-    return sign * value
+    n = -n if q < 0 else n
+    return Fraction(n << s) if s >= 0 else Fraction(n, 1 << -s)
 
 
 def ulp(q: Fraction) -> Fraction:
     """Spacing of binary64 numbers at |q| (the quantum of its binade)."""
     if q == 0:
-        return Fraction(2) ** (EMIN - MANT)
-    e, _ = _split(abs(nearest(q)) or abs(q))
-    return Fraction(2) ** (max(e, EMIN) - MANT)
+        return Fraction(1, 1 << (MANT - EMIN))
+    x = abs(nearest(q)) or abs(Fraction(q))
+    s = max(_log2(x.numerator, x.denominator), EMIN) - MANT
+    return Fraction(1 << s) if s >= 0 else Fraction(1, 1 << -s)
 
 
 def hex_of(q: Fraction) -> str:
