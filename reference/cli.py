@@ -343,7 +343,7 @@ def _golden(args) -> tuple[object, str]:
     try:
         counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
     except verify.VerifyError as exc:
-        raise EOError("golden-altered", str(exc)) from None
+        raise EOError("golden-altered", exc.message) from None
     total = sum(counts.values())
     notes = verify.toolchain_differences(args.dir)
     text = "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + f"\n{total} cases verified"

@@ -43,15 +43,13 @@ from .errors import EOError
 from .golden import binary64, in_tier
 from .golden.families import UNITS, distance
 from .golden.manifest import family_lines, read_manifest
-from .numbers import parse_decimal
-from .reading_local import read_json_text
+from .reading import JsonNumber, decode, loads, parse_decimal, read_bytes
 
 #: longest candidate output line read (characters); a longer line is malformed
 MAX_LINE_CHARS = 1 << 20
-#: longest number text judged: the exact decimal expansion of any binary64 value fits (≤ 767 digits)
-MAX_NUMBER_CHARS = 1100
-#: decimal exponents beyond ±400 and binary exponents beyond ±1100 are outside binary64 (and not read)
-MAX_DECIMAL_EXPONENT = 400
+#: longest number text judged (the reading layer's limit: the exact decimal of any binary64 fits)
+from .reading import MAX_NUMBER_CHARS  # noqa: E402
+#: binary exponents beyond ±1100 are outside binary64 (and not read); decimal ones: reading.MAX_EXPONENT
 MAX_BINARY_EXPONENT = 1100
 #: most bytes read from a candidate's stdout (and kept of its stderr)
 MAX_OUTPUT_BYTES = 256 << 20
@@ -62,7 +60,6 @@ MAX_TIMEOUT = 7 * 24 * 3600.0
 DRAIN_SECONDS = 2.0
 
 _HEX = re.compile(r"([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?")
-_DEC = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE]([+-]?)([0-9]+))?")
 
 
 class ConformError(Exception):
@@ -95,19 +92,12 @@ def command_words(cmd: str) -> list[str]:
 
 def read_outputs_file(path: Path) -> bytes:
     """The bytes of an ``--outputs`` file; ``usage`` if it is missing, a folder or unreadable."""
-    path = Path(path)
-    if not path.exists():
-        raise EOError("usage", f"--outputs {path} does not exist")
-    if not path.is_file():
-        raise EOError("usage", f"--outputs {path} is not a regular file")
     try:
-        with path.open("rb") as fh:
-            data = fh.read(MAX_OUTPUT_BYTES + 1)
-    except OSError as exc:
-        raise EOError("usage", f"--outputs {path} cannot be read: {exc.strerror or exc}") from None
-    if len(data) > MAX_OUTPUT_BYTES:
-        raise ConformError(f"--outputs {path} is larger than {MAX_OUTPUT_BYTES} bytes")
-    return data
+        return read_bytes(path, MAX_OUTPUT_BYTES)
+    except EOError as exc:
+        if exc.code == "too-large":
+            raise ConformError(f"--outputs: {exc.message}") from None
+        raise EOError("usage", f"--outputs: {exc.message}") from None
 
 
 # --- golden cases ------------------------------------------------------------------------------
@@ -144,18 +134,13 @@ def _value(x) -> Fraction:
     t = x.strip()
     if t.lstrip("+-")[:2].lower() == "0x":
         return _from_hex(t)
-    m = _DEC.fullmatch(t)
-    if not m:
-        raise ValueError("not a decimal")
-    if m.group(2) is not None and _exponent(m.group(1), m.group(2)) > MAX_DECIMAL_EXPONENT:
-        raise ValueError("exponent out of range")
     try:
-        return parse_decimal(t)
+        return parse_decimal(t)       # ASCII digits, length and exponent checked before conversion
     except EOError:
         raise ValueError("not a decimal") from None
 
 
-def _exponent(sign: str, digits: str) -> int:
+def _exponent(digits: str) -> int:
     """|exponent| from its text, bounded before int() (leading zeros dropped; more than 6 digits = huge)."""
     digits = digits.lstrip("0") or "0"
     return 10**7 if len(digits) > 6 else int(digits)
@@ -170,7 +155,7 @@ def _from_hex(text: str) -> Fraction:
     frac = frac or ""
     if not whole and not frac:                        # "0x", "0x.", "0xp1": no digit at all
         raise ValueError("malformed hex: no digits")
-    e = _exponent(esign or "", exp) if exp is not None else 0
+    e = _exponent(exp) if exp is not None else 0
     if e > MAX_BINARY_EXPONENT:
         raise ValueError("hex exponent out of range")
     value = Fraction(int(whole or "0", 16)) + (Fraction(int(frac, 16), 16 ** len(frac)) if frac else 0)
@@ -227,10 +212,14 @@ def run_candidate(cmd: str, cases: list[dict], timeout: float, cwd: Path | None 
     if proc.returncode != 0:
         tail = err.decode("utf-8", "replace").strip().splitlines()[-1:]
         raise ConformError(f"the candidate exited with status {proc.returncode}" + (f": {tail[0][:300]}" if tail else ""))
+    return _text(out, "the candidate's output")
+
+
+def _text(data: bytes, what: str) -> str:
     try:
-        return out.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConformError(f"the candidate's output is not UTF-8 (byte {exc.start})") from None
+        return decode(data, what)
+    except EOError as exc:
+        raise ConformError(f"{what} is not UTF-8 text: {exc.message}") from None
 
 
 def _exchange(proc: subprocess.Popen, payload: bytes, deadline: float) -> tuple[bytes, bytes, str]:
@@ -313,17 +302,17 @@ def parse_answers(output_text: str, by_id: dict, deadline: float | None = None) 
         if len(line) > MAX_LINE_CHARS:
             raise ConformError(f"output line {n} is longer than {MAX_LINE_CHARS} characters")
         try:
-            obj = read_json_text(line, f"output line {n}")
+            obj = loads(line, "candidate output", first_line=n)
         except EOError as exc:
             raise ConformError(f"output line {n} is not JSON: {exc.message}") from None
         if not isinstance(obj, dict) or "id" not in obj or ("outputs" in obj) == ("error" in obj):
             raise ConformError(f"output line {n} is malformed: it needs an id and exactly one of outputs, error")
         cid = obj["id"]
-        if type(cid) is not str:          # a JSON number arrives as JsonNumber: not an id
+        if not isinstance(cid, str) or isinstance(cid, JsonNumber):       # a JSON number is no id
             raise ConformError(f"output line {n} is malformed: the id must be a string, got {_show(cid)}")
         if "outputs" in obj and not isinstance(obj["outputs"], dict):
             raise ConformError(f"output line {n} ({cid}) is malformed: outputs must be an object, got {_show(obj['outputs'])}")
-        if "error" in obj and type(obj["error"]) is not str:
+        if "error" in obj and (not isinstance(obj["error"], str) or isinstance(obj["error"], JsonNumber)):
             raise ConformError(f"output line {n} ({cid}) is malformed: error must be a code string, got {_show(obj['error'])}")
         if cid not in by_id:
             raise ConformError(f"output line {n}: unknown id {_show(cid)}")
@@ -463,8 +452,5 @@ def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path
     if cmd is not None:
         text = run_candidate(cmd, cases, timeout, cwd, deadline)
     else:
-        try:
-            text = data.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise ConformError(f"--outputs {outputs} is not UTF-8 text (byte {exc.start})") from None
+        text = _text(data, f"--outputs {outputs}")
     return judge(family, cases, text, deadline)

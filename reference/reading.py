@@ -39,7 +39,7 @@ MAX_FILE_BYTES = 16 * 2**20
 #: deepest nesting of JSON arrays and objects (case files need 4)
 MAX_NESTING = 64
 #: longest text of one number (digits, sign, point and exponent), in characters
-MAX_NUMBER_CHARS = 1000
+MAX_NUMBER_CHARS = 1100   # ≥ 1077: the exact decimal of every binary64, subnormals too (golden perturbations, candidate answers)
 #: largest magnitude of a decimal exponent (1e400 is read, 1e401 is ``too-large``)
 MAX_EXPONENT = 400
 #: largest ``--digits`` (the fewest is MIN_CERTIFIED_DIGITS, 30)

@@ -17,11 +17,12 @@ Conventions
 from __future__ import annotations
 
 import hashlib
+import json
 import re
 from pathlib import Path
 
+from .. import reading
 from ..errors import EOError
-from ..reading_local import decode_utf8, read_json_text
 from . import TIERS, canonical, golden_dir
 from .families import FAMILIES
 
@@ -48,13 +49,57 @@ def _read_bytes(path: Path, what: str) -> bytes:
     if not path.is_file():
         raise _altered(f"{path} is not a regular file (a folder?): {what}")
     try:
-        with path.open("rb") as fh:
-            data = fh.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise EOError("golden-missing", f"{path} cannot be read: {exc.strerror or exc}") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise _altered(f"{path} is larger than {MAX_FILE_BYTES} bytes")
-    return data
+        return reading.read_bytes(path, MAX_FILE_BYTES)
+    except EOError as exc:
+        raise EOError("golden-missing" if exc.code == "unreadable" else "golden-altered", exc.message) from None
+
+
+def _plain(obj):
+    """Reading-layer values as plain JSON types: objects, arrays, strings; a number an int when it is
+    one of at most 30 digits (the manifest's counts, a line's certified digits), else its text."""
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, reading.JsonNumber):
+        return int(obj) if re.fullmatch(r"-?[0-9]{1,30}", obj) else str(obj)
+    if isinstance(obj, str):
+        return str(obj)
+    return obj
+
+
+def _unique_keys(where: str):
+    def hook(pairs):
+        out = {}
+        for k, v in pairs:
+            if k in out:
+                raise EOError("duplicate-key", f"{where}: the key {k!r} appears twice")
+            out[k] = v
+        return out
+    return hook
+
+
+def _big_int(text: str):
+    if len(text) > 30:
+        raise EOError("too-large", f"an integer of {len(text)} digits")
+    return int(text)
+
+
+def _no_constant(name: str):
+    raise EOError("bad-json", f"{name} is not JSON")
+
+
+def read_line(raw: str, where: str):
+    """One golden line (already covered by the manifest's sha256): the reading layer's contract —
+    duplicate keys refused, nesting at most reading.MAX_NESTING, no NaN/Infinity, integers of at
+    most 30 digits — on the C JSON scanner, as reading.loads costs 7× more on 17 MB of golden data."""
+    if raw.count("[") + raw.count("{") > reading.MAX_NESTING:
+        return _plain(reading.loads(raw, where))      # the exact nesting count (and its refusal)
+    try:
+        return json.loads(raw, object_pairs_hook=_unique_keys(where), parse_int=_big_int,
+                          parse_float=reading.JsonNumber, parse_constant=_no_constant)
+    except (ValueError, RecursionError) as exc:
+        raise EOError("bad-json", f"{where}: {str(exc)[:120]}") from None
 
 
 def _check_entry(family: str, info) -> None:
@@ -86,7 +131,7 @@ def read_manifest(folder: Path | None = None) -> dict:
     path = folder / MANIFEST
     data = _read_bytes(path, "no golden data there")
     try:
-        manifest = read_json_text(decode_utf8(data, MANIFEST), MANIFEST, exact_numbers=False)
+        manifest = _plain(reading.loads(reading.decode(data, path), path))
     except EOError as exc:
         raise _altered(f"{path} is not readable JSON: {exc.message}") from None
     if not isinstance(manifest, dict):
@@ -138,12 +183,15 @@ def family_bytes(manifest: dict, family: str) -> bytes:
 def parse_lines(family: str, data: bytes) -> list[tuple[int, dict]]:
     """(line number, case object) for every line; ``golden-altered`` for a line that is no JSON object."""
     out = []
-    text = decode_utf8(data, f"{family}.jsonl", error_code="golden-altered")
+    try:
+        text = reading.decode(data, f"{family}.jsonl")
+    except EOError as exc:
+        raise _altered(exc.message) from None
     for n, raw in enumerate(text.split("\n"), 1):
         if raw == "" and n == text.count("\n") + 1:
             break
         try:
-            case = read_json_text(raw, f"{family}.jsonl:{n}", exact_numbers=False)
+            case = read_line(raw, f"{family}.jsonl line {n}")
         except EOError as exc:
             raise _altered(f"{family}.jsonl:{n}: not JSON: {exc.message}") from None
         if not isinstance(case, dict):

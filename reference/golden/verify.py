@@ -34,7 +34,7 @@ import jsonschema
 from ..errors import EOError
 from ..numbers import last_place, parse_decimal
 from ..precision import fraction_of, working_precision
-from . import TIERS, case_id, in_tier
+from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance
 from .manifest import MANIFEST, family_bytes, family_entry, parse_lines, read_manifest, require_complete
