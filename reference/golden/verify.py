@@ -101,14 +101,20 @@ def check_case(item: tuple[str, dict]) -> str | None:
         value = fraction_of(got[field])
         published = parse_decimal(text)
         diff = distance(units[field], value, published)
-        allowance = max(PLACE_SHARE * last_place(text), RESOLUTION * (1 + abs(published)))
+        place = _place(text)
+        allowance = max(PLACE_SHARE * place, RESOLUTION * (1 + abs(published)))
         if diff > allowance:
             return (f"{case['id']}: {field} = {text} differs from the recomputed value by more than "
                     f"{PLACE_SHARE} of a unit of its last place")
         reference[field] = value
         # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
-        slack[field] = last_place(text) / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family == "resection" else 0)
+        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family == "resection" else 0)
     return tolerance_problem(family, case, reference, slack)
+
+
+def _place(text: str) -> Fraction:
+    """The last published place; 0 for the text "0", which certify publishes only for an exact zero."""
+    return Fraction(0) if text.lstrip("-") == "0" else last_place(text)
 
 
 def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
