@@ -13,8 +13,9 @@ Checks, in order (docs/golden-integrity.md):
    tolerance ``unit``/``norm``, and the key sets of expected / binary64 / tolerance / digits;
 4. the values, recomputed by the oracle at 60 digits (the published digits were certified
    against a 120-digit run when generated; the 60-digit run is that certification's low run, so
-   it lies within 0.6 of a unit of the last published place — or 1e-52 of the field's scale
-   where that place lies deeper than 60 digits resolve).  Resection cases are re-certified more
+   the 120-digit value lies within a tenth of a unit of the last published place of it, so the
+   published text must be the correct rounding of a number that close to the 60-digit value —
+   widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection cases are re-certified more
    cheaply: one Gauss–Newton solve at 60 digits started from the published pose;
 5. every tolerance, re-derived by the generator's own rule: the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
@@ -45,9 +46,6 @@ VERIFY_DIGITS = 60
 #: what a 60-digit recomputation resolves: one unit of the last published place, or 1e-52 of the
 #: field's scale (8 guard digits below the working precision) where the place lies deeper
 RESOLUTION = Fraction(1, 10**52)
-#: how far the 60-digit value may lie from the published text, in units of its last place
-#: (half a unit of rounding + the tenth of a unit certification leaves between the two runs)
-PLACE_SHARE = Fraction(6, 10)
 #: a Gauss–Newton solve at 30 digits from another start agrees to about this share of its scale
 RESTART_SLACK = Fraction(1, 10**24)
 
@@ -100,16 +98,31 @@ def check_case(item: tuple[str, dict]) -> str | None:
             continue
         value = fraction_of(got[field])
         published = parse_decimal(text)
-        diff = distance(units[field], value, published)
+        if units[field] == "angle":            # the same turn as the published angle
+            value += 360 * round((published - value) / 360)
+        diff = abs(value - published)
         place = _place(text)
-        allowance = max(PLACE_SHARE * place, RESOLUTION * (1 + abs(published)))
-        if diff > allowance:
-            return (f"{case['id']}: {field} = {text} differs from the recomputed value by more than "
-                    f"{PLACE_SHARE} of a unit of its last place")
+        if not _rounds_to(text, value, place, RESOLUTION * (1 + abs(published))):
+            return (f"{case['id']}: {field} = {text} is not the correct rounding at its last place of the recomputed "
+                    "value (which the 120-digit value it was rounded from lies within a tenth of a unit of)")
         reference[field] = value
         # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
         slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family == "resection" else 0)
     return tolerance_problem(family, case, reference, slack)
+
+
+def _rounds_to(text: str, value: Fraction, place: Fraction, resolution: Fraction) -> bool:
+    """Whether ``text`` is the half-even rounding, at its own last place, of some number within a
+    tenth of a unit of that place (+ ``resolution``) of ``value``: certify publishes the rounding of
+    its 120-digit value, which lies within a tenth of a unit of the 60-digit one (precision.certify_leaf)."""
+    from ..precision import fraction_text
+    published = parse_decimal(text)
+    if place == 0:
+        return abs(value - published) <= resolution
+    q = -(len(str(place.denominator)) - 1) if place < 1 else len(str(place.numerator)) - 1
+    width = place / 10 + resolution
+    low, high = (parse_decimal(fraction_text(v, q)) for v in (value - width, value + width))
+    return low <= published <= high
 
 
 def _place(text: str) -> Fraction:
