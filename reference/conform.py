@@ -131,7 +131,7 @@ def _value(x) -> Fraction:
         raise ValueError("not a number")
     if len(x) > MAX_NUMBER_CHARS:
         raise ValueError("too long")
-    t = x.strip()
+    t = x.strip(" \t\r\n")
     if t.lstrip("+-")[:2].lower() == "0x":
         return _from_hex(t)
     try:
