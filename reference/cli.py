@@ -22,7 +22,10 @@ from .errors import EOError
 from .output import brief as _brief
 from .output import dumps, render
 from .output import short_dms as _short_dms
-from .precision import DEFAULT_DIGITS
+from .precision import DEFAULT_DIGITS, MIN_CERTIFIED_DIGITS
+from .reading import MAX_DIGITS, parse_count
+
+MIN_DIGITS = MIN_CERTIFIED_DIGITS
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,8 +37,13 @@ def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
     if digits:
-        p.add_argument("--digits", type=int, default=DEFAULT_DIGITS,
+        p.add_argument("--digits", type=_count("--digits", MIN_DIGITS, MAX_DIGITS), default=DEFAULT_DIGITS,
                        help=f"significant decimal digits sought (default {DEFAULT_DIGITS}); certified by a second, higher precision")
+
+
+def _count(option: str, low: int, high: int):
+    """argparse type for an integer option, read by the reading layer (ASCII digits, a stated range)."""
+    return lambda text: parse_count(text, option, low, high)
 
 
 _SEP = "\x1f"
@@ -108,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--family", action="append", help="a family (repeatable; default all)")
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=1, help="worker processes")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
     p.add_argument("--no-progress", action="store_true")
     _common(p, digits=False)
@@ -119,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     src.add_argument("--cmd", help="the candidate's command line (reads cases on stdin, writes outputs on stdout)")
     src.add_argument("--outputs", type=Path, help="a file of the candidate's output lines")
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default="ci")
-    p.add_argument("--timeout", type=float, default=600, help="seconds for the whole candidate run")
+    p.add_argument("--timeout", default="600", help="seconds for the candidate run and the judging together (finite, > 0)")
     p.add_argument("--report", type=Path, help="also write the summary as JSON here")
     p.add_argument("--dir", type=Path, default=None, help="golden folder")
     _common(p, digits=False)
@@ -335,7 +343,7 @@ def _golden(args) -> tuple[object, str]:
     try:
         counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
     except verify.VerifyError as exc:
-        raise EOError("golden-altered", str(exc)) from None
+        raise EOError("golden-altered", exc.message) from None
     total = sum(counts.values())
     notes = verify.toolchain_differences(args.dir)
     text = "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + f"\n{total} cases verified"
@@ -350,7 +358,10 @@ class _Exit(Exception):
 
 def _conform(args) -> tuple[object, str]:
     from . import conform
+    from .output import check_output_path, write_atomic
 
+    if args.report:   # checked before anything runs: never onto an input, never into a missing folder
+        check_output_path(args.report, conform.report_inputs(args.family, args.outputs, args.dir))
     try:
         summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir)
     except conform.ConformError as exc:
@@ -360,8 +371,7 @@ def _conform(args) -> tuple[object, str]:
     else:
         text = conform.summary_text(summary)
     if args.report:
-        from .output import write_atomic
-        write_atomic(args.report, dumps(summary) + "\n", inputs=[args.outputs])
+        write_atomic(args.report, dumps(summary) + "\n", inputs=conform.report_inputs(args.family, args.outputs, args.dir))
     status = 0 if summary["failed"] == 0 and summary["cases"] > 0 else 1
     raise _Exit(status, summary, text)
 

@@ -143,6 +143,18 @@ def text_int(digits: str) -> int:
     return text_int(digits[:h]) * 10 ** (len(digits) - h) + text_int(digits[h:])
 
 
+def decimal_fraction(text: str) -> Fraction:
+    """The exact value of decimal text this package wrote itself (``[-]digits[.digits]``, any length):
+    certified output re-read for display.  User input goes through eo_reference.reading instead.
+
+    >>> decimal_fraction("-12.50")
+    Fraction(-25, 2)
+    """
+    sign, t = (-1, text[1:]) if text.startswith("-") else (1, text)
+    whole, _, frac = t.partition(".")
+    return sign * Fraction(text_int(whole + frac), 10 ** len(frac))
+
+
 def decimal_digits(n: int) -> int:
     """Number of decimal digits of a positive integer, without converting it to text.
 
