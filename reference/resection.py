@@ -460,8 +460,11 @@ def _same_pose(a, b, scale) -> bool:
             and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
 
 
-def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None) -> dict:
+def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True) -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
+
+    ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
+    (what the golden families publish; the same digits).
 
     ``warm``: a pose (exact rationals, e.g. the same case's solution at a lower precision) to start from
     instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
@@ -489,7 +492,7 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
-    out = _assemble(prob, p, it, hist, method) if method == "gauss-newton" else separate(prob, start, p)
+    out = _assemble(prob, p, it, hist, method, full) if method == "gauss-newton" else separate(prob, start, p, full)
     out["start"] = Info(notes)
     out[POSE_KEY] = Info([fraction_of(v) for v in p])
     return out
@@ -666,16 +669,21 @@ def _rank_verdict(prob: _Problem, start) -> EOError:
                    f"{mpmath.nstr(cond, 3)}): raise --digits")
 
 
-def _assemble(prob, p, iterations, history, method) -> dict:
+def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
            "history": Info([mpmath.nstr(h, 3) for h in history])}
-    out.update(_statistics(prob, p))
+    if full:
+        out.update(_statistics(prob, p))
+    else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
+        _, _, vtpv = prob.normal(p)
+        r = 2 * len(prob.P) - prob.u
+        out.update(sigma0=mpmath.sqrt(vtpv / r) if r > 0 else None, redundancy=str(r))
     out["unknowns"] = _unknown_names(prob)
     return out
 
 
-def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> dict:
+def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
     """Lecture Q9: centre from (9.1) over all pairs, then the rotation by SVD (9.3), then the angles."""
     if prob.case.interior:
         raise EOError("usage", "the separate determination solves the exterior orientation only (no f, x0, y0)")
@@ -720,7 +728,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> d
           for k in range(3)] for i in range(3)]
     R = _svd_rotation(H)
     p = prob.pose_from_rotation(R, S)
-    out = _assemble(prob, p, it, history, "separate")
+    out = _assemble(prob, p, it, history, "separate", full)
     out["pairs"] = str(len(pairs))
     out["difference_from_gauss_newton"] = {
         "position": max(abs(a - b) for a, b in zip(p[:3], gn[:3])),

@@ -13,6 +13,9 @@ Conventions
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+
 from fractions import Fraction
 from typing import Callable
 
@@ -122,9 +125,23 @@ def jacobian(inp: dict) -> dict:
     return {f"d{'xy'[r]}_d{p}": mpmath.mpf(J[r][k]) for r in range(2) for k, p in enumerate(JACOBIAN_PARAMETERS)}
 
 
+_WARM: contextvars.ContextVar = contextvars.ContextVar("warm_start", default=None)
+
+
+@contextlib.contextmanager
+def warm_start(pose):
+    """Within the block, the resection families solve from ``pose`` (exact: X_S, Y_S, Z_S, then the
+    convention's angles in radians), not from the closed form (golden verify: the published pose)."""
+    token = _WARM.set(pose)
+    try:
+        yield
+    finally:
+        _WARM.reset(token)
+
+
 def _resection(inp: dict, method: str) -> dict:
     case = casefile.resection_case(inp)
-    r = res.solve(case, method)
+    r = res.solve(case, method, _WARM.get(), full=False)
     out = {f"{k}_S": r["position"][k] for k in "XYZ"}
     for k, a in r["angles"].items():
         out[k] = a["deg"]

@@ -4,7 +4,8 @@ Checks, in order (docs/golden-integrity.md):
 
 1. the manifest (golden.manifest): every shape, the required family list, the set digest, and —
    without ``--family`` — that the set is complete; each file's sha256;
-2. each line: JSON object, strict schema of its family, id = hash of its inputs, no repeat, tiers
+2. each line of the tier asked for: JSON object, strict schema of its family, id = hash of its
+   inputs (lines of other tiers: covered by the sha256, checked for layout and repeats only); tiers
    in order; the tier layout (named and drawn cases per tier, as generate.layout plans them) and
    the manifest's counts; named cases equal to the named list (inputs, tags, tier);
 3. every derived field exactly: ``inputs_binary64`` re-rounded, ``expected_binary64`` re-rounded
@@ -15,8 +16,9 @@ Checks, in order (docs/golden-integrity.md):
    against a 120-digit run when generated; the 60-digit run is that certification's low run, so
    the 120-digit value lies within a tenth of a unit of the last published place of it, so the
    published text must be the correct rounding of a number that close to the 60-digit value —
-   widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection cases are re-certified more
-   cheaply: one Gauss–Newton solve at 60 digits started from the published pose;
+   widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection and separate cases are
+   re-certified more cheaply: solved at 60 digits from the published pose (no closed-form start;
+   Newton's step where Gauss–Newton converges only linearly; the pose and σ0, no statistics);
 5. every tolerance, re-derived by the generator's own rule: the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
    the distance between the 60-digit value and the 120-digit one the generator used, and the
@@ -34,10 +36,10 @@ import jsonschema
 
 from ..errors import EOError
 from ..numbers import last_place, parse_decimal
-from ..precision import fraction_of, working_precision
+from ..precision import fraction_of, to_mpf, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
-from .families import UNITS, compute, distance
+from .families import UNITS, compute, distance, warm_start
 from .manifest import MANIFEST, family_bytes, family_entry, parse_lines, read_manifest, require_complete
 from .rules import generation_order, random_tags_problem, significant_digits
 from .schema import line_schema
@@ -57,22 +59,22 @@ class VerifyError(EOError):
         super().__init__("golden-altered", message)
 
 
-def _with_start(case: dict):
-    """For resection: a function adding the published pose as the start (None for other families)."""
-    if case["family"] != "resection" or case["expected"] is None:
+def _published_pose(case: dict) -> list | None:
+    """For resection and separate: the published pose (exact; angles in radians) to start from."""
+    if case["family"] not in ("resection", "separate") or case["expected"] is None:
         return None
+    import mpmath
+
     from .. import rotation
     names = rotation.convention(case["inputs"]["convention"])["angles"]      # the file's keys are sorted
-    start = {"position": [case["expected"][f"{k}_S"] for k in "XYZ"], "angles": [case["expected"][a] for a in names]}
-
-    def prepare(inputs: dict) -> dict:
-        return {**inputs, "initial": start, "angle_unit": "deg"}
-    return prepare
+    with working_precision(VERIFY_DIGITS + 20):
+        angles = [fraction_of(mpmath.radians(to_mpf(parse_decimal(case["expected"][a])))) for a in names]
+    return [parse_decimal(case["expected"][f"{k}_S"]) for k in "XYZ"] + angles
 
 
 def _recompute(family: str, case: dict) -> dict:
-    prepare = _with_start(case)
-    return compute(family, prepare(case["inputs"]) if prepare else case["inputs"])
+    with warm_start(_published_pose(case)):
+        return compute(family, case["inputs"])
 
 
 def check_case(item: tuple[str, dict]) -> str | None:
@@ -107,7 +109,7 @@ def check_case(item: tuple[str, dict]) -> str | None:
                     "value (which the 120-digit value it was rounded from lies within a tenth of a unit of)")
         reference[field] = value
         # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
-        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family == "resection" else 0)
+        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family in ("resection", "separate") else 0)
     return tolerance_problem(family, case, reference, slack)
 
 
@@ -135,7 +137,8 @@ def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], s
     from .generate import _round_up, _scales, sensitivity, tolerance_value
 
     inputs = generation_order(family, case["inputs"])
-    sens = sensitivity(family, inputs, case["id"], reference, _with_start(case))
+    with warm_start(_published_pose(case)):
+        sens = sensitivity(family, inputs, case["id"], reference)
     scales = _scales(inputs)
     for field, tol in case["tolerance"].items():
         value = parse_decimal(case["expected"][field])
@@ -276,6 +279,14 @@ def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str
     validator = jsonschema.Draft202012Validator(line_schema(family))
     selected, seen = [], set()
     for n, case in lines:
+        # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
+        # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
+        t = case.get("tier") if isinstance(case, dict) else None
+        if t in TIERS and not in_tier(t, tier):
+            if not isinstance(case.get("provenance"), dict) or case.get("id") in seen:
+                raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: no provenance object, or a repeated id")
+            seen.add(case.get("id"))
+            continue
         errors = list(validator.iter_errors(case))
         if errors:
             raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: {jsonschema.exceptions.best_match(errors).message}")
@@ -285,8 +296,7 @@ def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str
         problem = fields_problem(family, case, version)
         if problem:
             raise VerifyError(f"{family}.jsonl:{n}: {problem}")
-        if in_tier(case["tier"], tier):
-            selected.append((family, case))
+        selected.append((family, case))
     problem = layout_problem(family, lines, info)
     if problem:
         raise VerifyError(problem)
