@@ -136,6 +136,8 @@ def test_verify_catches_an_altered_digit_even_with_a_forged_manifest(tmp_path):
     p.write_text(body, encoding="utf-8")
     manifest = json.loads((g / "MANIFEST.json").read_text(encoding="utf-8"))
     manifest["files"]["direction"]["sha256"] = hashlib.sha256(body.encode("utf-8")).hexdigest()
+    from eo_reference.golden.manifest import set_digest
+    manifest["digest"] = set_digest(manifest["files"])        # a forger recomputes the set digest too
     (g / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
     with pytest.raises(verify.VerifyError, match=case["id"]):
         verify.verify(["direction"], "full", 1, g, progress=False)

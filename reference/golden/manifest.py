@@ -34,8 +34,16 @@ MAX_FILE_BYTES = 256 << 20
 _SHA = re.compile(r"[0-9a-f]{64}")
 
 
+class GoldenAltered(EOError):
+    """``golden-altered``: a golden file, case or field that differs from the manifest, the schema,
+    the generator's rules or the oracle (``verify.VerifyError`` is this class)."""
+
+    def __init__(self, message: str):
+        super().__init__("golden-altered", message)
+
+
 def _altered(message: str) -> EOError:
-    return EOError("golden-altered", message)
+    return GoldenAltered(message)
 
 
 def set_digest(files: dict) -> str:

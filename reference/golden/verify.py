@@ -38,7 +38,7 @@ from ..precision import fraction_of, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance
-from .manifest import MANIFEST, family_bytes, family_entry, parse_lines, read_manifest, require_complete
+from .manifest import MANIFEST, GoldenAltered, family_bytes, family_entry, parse_lines, read_manifest, require_complete
 from .rules import generation_order, random_tags_problem, significant_digits
 from .schema import line_schema
 
@@ -50,12 +50,7 @@ RESOLUTION = Fraction(1, 10**52)
 RESTART_SLACK = Fraction(1, 10**24)
 
 
-class VerifyError(EOError):
-    """A golden file, case or field that differs from the manifest, the schema, the rules or the oracle."""
-
-    def __init__(self, message: str):
-        super().__init__("golden-altered", message)
-
+VerifyError = GoldenAltered   # the historical name
 
 def _with_start(case: dict):
     """For resection: a function adding the published pose as the start (None for other families)."""
