@@ -43,7 +43,7 @@ MAX_NUMBER_CHARS = 1100   # ≥ 1077: the exact decimal of every binary64, subno
 #: largest magnitude of a decimal exponent (1e400 is read, 1e401 is ``too-large``)
 MAX_EXPONENT = 400
 #: largest ``--digits`` (the fewest is MIN_CERTIFIED_DIGITS, 30)
-MAX_DIGITS = 300
+MAX_DIGITS = 200
 
 _WS = " \t\n\r"
 _DECIMAL = re.compile(r"[ \t\r\n]*([+-]?)(?:([0-9]+)(?:[.,]([0-9]*))?|[.,]([0-9]+))(?:[eE]([+-]?[0-9]+))?[ \t\r\n]*\Z")
@@ -111,8 +111,8 @@ def read_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes:
             if size is not None and size > max_bytes:
                 raise EOError("too-large", f"{p}: {size} bytes; at most {max_bytes} are read (docs/limits.md)")
             data = fh.read(max_bytes + 1)
-    except OSError as exc:
-        raise EOError("unreadable", f"cannot read {p}: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:   # ValueError: a NUL byte in the path
+        raise EOError("unreadable", f"cannot read {p}: {getattr(exc, 'strerror', None) or exc}") from None
     if len(data) > max_bytes:
         raise EOError("too-large", f"{p}: more than {max_bytes} bytes; at most {max_bytes} are read (docs/limits.md)")
     return data
