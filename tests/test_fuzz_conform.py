@@ -171,10 +171,8 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
                 expected |= not right(case, field, spelt)
         elif op == "drop":
             lines[i] = None
-            expected = 1
         elif op == "dup":
             lines.append(lines[i])
-            expected |= lines[i] is not None
         elif op == "id":
             if obj is None or case is None:
                 continue
@@ -209,6 +207,9 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
                 continue
             lines[i] = (lines[i][:-1] + ', "id": ' + json.dumps(obj["id"]) + "}").encode()
             expected = 1
+    ids = collections.Counter(json.loads(l)["id"] for l in lines if isinstance(l, str) and isinstance(json.loads(l).get("id"), str))
+    if any(ids[c["id"]] != 1 for c in cases):
+        expected = 1                      # a case unanswered or answered twice (after drops and copies)
     out = b""
     for line in lines:
         if line is None:
