@@ -144,6 +144,7 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
     ans = answers(golden, family)
     lines: list = [json.dumps(a) for a in ans]
     expected = 0
+    touched: dict = {}        # (line, field) -> the last answer written there
     for op, k, arg in ops:
         i = k % len(lines)
         case = cases[i] if i < len(cases) else None
@@ -157,7 +158,7 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
             field = numeric[k % len(numeric)]
             if op == "value":
                 obj["outputs"][field] = arg
-                expected |= not right(case, field, arg)
+                touched[(i, field)] = arg
                 lines[i] = json.dumps(obj)
             else:
                 x = binary64.nearest(Fraction(case["expected"][field]))
@@ -168,7 +169,7 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
                 else:
                     obj["outputs"][field] = spelt
                     lines[i] = json.dumps(obj)
-                expected |= not right(case, field, spelt)
+                touched[(i, field)] = spelt
         elif op == "drop":
             lines[i] = None
         elif op == "dup":
@@ -207,6 +208,11 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
                 continue
             lines[i] = (lines[i][:-1] + ', "id": ' + json.dumps(obj["id"]) + "}").encode()
             expected = 1
+    for (i, field), v in touched.items():     # judged on the final lines: a later op may re-spell or replace
+        if isinstance(lines[i], str):
+            obj = json.loads(lines[i])
+            if isinstance(obj.get("outputs"), dict) and field in obj["outputs"]:
+                expected |= not right(cases[i], field, v)
     ids = collections.Counter(json.loads(l)["id"] for l in lines if isinstance(l, str) and isinstance(json.loads(l).get("id"), str))
     if any(ids[c["id"]] != 1 for c in cases):
         expected = 1                      # a case unanswered or answered twice (after drops and copies)

@@ -72,6 +72,13 @@ def _recompute(family: str, case: dict) -> dict:
 
 def check_case(item: tuple[str, dict]) -> str | None:
     """None if the case re-verifies (values and tolerances), else the reason (runs in a worker)."""
+    try:
+        return _check_case(item)
+    except EOError as exc:               # a published number the reading layer refuses
+        return f"{item[1]['id']}: {exc.code}: {exc.message}"
+
+
+def _check_case(item: tuple[str, dict]) -> str | None:
     family, case = item
     try:
         with working_precision(VERIFY_DIGITS):
@@ -277,7 +284,10 @@ def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str
         if case["id"] != case_id(family, case["inputs"]) or case["id"] in seen:
             raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
         seen.add(case["id"])
-        problem = fields_problem(family, case, version)
+        try:
+            problem = fields_problem(family, case, version)
+        except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
+            problem = f"{case['id']}: {exc.code}: {exc.message}"
         if problem:
             raise VerifyError(f"{family}.jsonl:{n}: {problem}")
         if in_tier(case["tier"], tier):
