@@ -107,9 +107,19 @@ def _field(path: Any) -> str:
     return text or "(case)"
 
 
+_VALIDATORS: dict[int, Any] = {}
+
+
+def _validator(key: int, schema: dict):
+    """One compiled validator per schema object (they are module constants)."""
+    if key not in _VALIDATORS or _VALIDATORS[key][0] is not schema:
+        _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(schema))
+    return _VALIDATORS[key][1]
+
+
 def validate(data: Any, schema: dict) -> None:
     """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``."""
-    validator = jsonschema.Draft202012Validator(schema)
+    validator = _validator(id(schema), schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
         err = jsonschema.exceptions.best_match(errors)
@@ -150,8 +160,13 @@ def resection_case(data: Any):
     )
 
 
-def tacheometer_case(data: Any) -> TacheometerCase:
-    """A validated tacheometer case (DESIGN.md) as exact values."""
+def tacheometer_case(data: Any, refuse_conflicts: bool = False) -> TacheometerCase:
+    """A validated tacheometer case (DESIGN.md) as exact values.
+
+    ``refuse_conflicts`` (what ``solve tacheometer`` reads with): ``bad-case`` when both
+    ``camera_centre`` and ``camera_offset`` are given, instead of the centre taking precedence.
+    (Off by default only because the golden tacheometer family's named cases still carry both.)
+    """
     validate(data, TACHEOMETER_SCHEMA)
     unit = data.get("angle_unit", "dms")
     points = []
@@ -165,6 +180,9 @@ def tacheometer_case(data: Any) -> TacheometerCase:
     centre = data.get("camera_centre")
     if offset is None and centre is None:
         raise EOError("bad-case", "camera_offset: give camera_offset (with station) or camera_centre")
+    if refuse_conflicts and offset is not None and centre is not None:
+        raise EOError("bad-case", f"{where(centre, 'camera_centre')}: camera_centre and camera_offset are both given and "
+                      "conflict (the offset would be ignored); give one, the other null or absent")
     cal = data["calibration"]
     return TacheometerCase(
         control_points=points,

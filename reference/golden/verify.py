@@ -40,7 +40,7 @@ from ..precision import fraction_of, to_mpf, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance, warm_start
-from .manifest import MANIFEST, family_bytes, family_entry, parse_lines, read_manifest, require_complete
+from .manifest import MANIFEST, GoldenAltered, family_bytes, family_entry, parse_lines, read_manifest, require_complete
 from .rules import generation_order, random_tags_problem, significant_digits
 from .schema import line_schema
 
@@ -52,12 +52,7 @@ RESOLUTION = Fraction(1, 10**52)
 RESTART_SLACK = Fraction(1, 10**24)
 
 
-class VerifyError(EOError):
-    """A golden file, case or field that differs from the manifest, the schema, the rules or the oracle."""
-
-    def __init__(self, message: str):
-        super().__init__("golden-altered", message)
-
+VerifyError = GoldenAltered   # the historical name
 
 def _published_pose(case: dict) -> list | None:
     """For resection and separate: the published pose (exact; angles in radians) to start from."""
@@ -79,6 +74,13 @@ def _recompute(family: str, case: dict) -> dict:
 
 def check_case(item: tuple[str, dict]) -> str | None:
     """None if the case re-verifies (values and tolerances), else the reason (runs in a worker)."""
+    try:
+        return _check_case(item)
+    except EOError as exc:               # a published number the reading layer refuses
+        return f"{item[1]['id']}: {exc.code}: {exc.message}"
+
+
+def _check_case(item: tuple[str, dict]) -> str | None:
     family, case = item
     try:
         with working_precision(VERIFY_DIGITS):
@@ -293,7 +295,10 @@ def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str
         if case["id"] != case_id(family, case["inputs"]) or case["id"] in seen:
             raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
         seen.add(case["id"])
-        problem = fields_problem(family, case, version)
+        try:
+            problem = fields_problem(family, case, version)
+        except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
+            problem = f"{case['id']}: {exc.code}: {exc.message}"
         if problem:
             raise VerifyError(f"{family}.jsonl:{n}: {problem}")
         selected.append((family, case))
