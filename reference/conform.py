@@ -348,8 +348,8 @@ def judge(family: str, cases: list[dict], output_text: str, deadline: float | No
             passed += 1
     return {
         "family": family, "cases": len(by_id), "passed": passed, "failed": len(failures),
-        "fields": {k: {**{a: b for a, b in v.items() if a != "worst_bound"}, "worst_error": _sci(v["worst_error"]),
-                       "worst_ulps": _sci(v["worst_ulps"])} for k, v in fields.items()},
+        "fields": {k: {**v, "worst_error": _sci(v["worst_error"]), "worst_ulps": _sci(v["worst_ulps"])}
+                   for k, v in fields.items()},
         "failures": failures,
     }
 
@@ -381,12 +381,6 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
             if not isinstance(got, str) or got != expected:
                 problems.append((field, f"got {_show(got)}, expected {expected!r}"))
             continue
-        stat = fields.get(field) if fields is not None else None
-        bound = _float_bound(got, expected, units[field])
-        if bound is not None and stat is not None and stat["worst_case"] is not None and \
-                bound < stat["worst_bound"] and bound < float(case["tolerance"][field]["abs"]) * (1 - 1e-12):
-            stat["cases"] += 1        # surely within the tolerance and below the worst error already seen
-            continue
         try:
             g = _value(got)
         except (ValueError, EOError, ZeroDivisionError, OverflowError):
@@ -397,39 +391,16 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
         tol = parse_decimal(case["tolerance"][field]["abs"])
         if fields is not None:
             stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
-                                             "worst_ulps": Fraction(0), "worst_case": None, "worst_bound": 0.0})
+                                             "worst_ulps": Fraction(0), "worst_case": None})
             stat["cases"] += 1
             if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
                 stat["worst_error"], stat["worst_case"] = err, case["id"]
                 stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
-                stat["worst_bound"] = float(err) * (1 - 1e-12)       # a bound below it proves a smaller error
             stat["failed"] += err > tol
         if err > tol:
             problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(err)} {units[field]} "
                                     f"> tolerance {case['tolerance'][field]['abs']}"))
     return problems
-
-
-def _float_bound(got, expected: str, unit: str) -> float | None:
-    """An upper bound of the error of a ``float.hex`` answer, by binary64 arithmetic (None when there is
-    no cheap one).  The expected decimal is within half an ulp of its float; the difference is exact
-    for close values and within an ulp of itself otherwise; the circle's reduction adds a few ulps of 360.
-    Only a bound below both the tolerance and the worst error already found (exactly) skips the exact
-    rational comparison, so no verdict and no reported figure depends on it."""
-    if not isinstance(got, str) or len(got) > 40 or not got.startswith(("0x", "-0x")):
-        return None
-    try:
-        g, e = float.fromhex(got), float(expected)
-    except (ValueError, OverflowError):
-        return None
-    if not (math.isfinite(g) and math.isfinite(e)):
-        return None
-    d = abs(g - e)            # exact when g and e are within a factor 2 (Sterbenz), else off by ≤ ½ ulp(d)
-    bound = d + 0.5 * math.ulp(max(abs(e), abs(g))) + math.ulp(d)
-    if unit == "angle" and d >= 180.0:
-        d = d % 360.0
-        bound = min(d, 360.0 - d) + 0.5 * math.ulp(max(abs(e), abs(g))) + 4 * math.ulp(360.0)
-    return bound
 
 
 def _sci(q: Fraction) -> str:
