@@ -35,19 +35,18 @@ def brief(text: str, digits: int = 4) -> str:
     """A certified decimal for a human: ``digits`` significant digits (via mpmath at 40 digits)."""
     from mpmath import nstr
 
-    from .numbers import parse_decimal
-    from .precision import to_mpf, working_precision
+    from .precision import decimal_fraction, to_mpf, working_precision
 
     with working_precision(40):
-        return nstr(to_mpf(parse_decimal(text)), digits)
+        return nstr(to_mpf(decimal_fraction(text)), digits)
 
 
 def short_dms(deg_text: str, places: int = 4) -> str:
     """A certified angle for a human: DMS with seconds to ``places`` decimals (exact rounding)."""
     from .angles import format_dms
-    from .numbers import parse_decimal
+    from .precision import decimal_fraction
 
-    return format_dms(parse_decimal(deg_text), places)
+    return format_dms(decimal_fraction(deg_text), places)
 
 
 def write_atomic(path, text: str, inputs=()) -> None:
@@ -63,15 +62,11 @@ def write_atomic(path, text: str, inputs=()) -> None:
     from .errors import EOError
 
     path = Path(path)
-    if path.is_dir():
-        raise EOError("output-path", f"{path} is a folder")
-    if not path.parent.resolve().is_dir():
-        raise EOError("output-path", f"the folder of {path} does not exist")
-    target = path.resolve()
-    for other in inputs:
-        if other is not None and Path(other).resolve() == target:
-            raise EOError("output-path", f"{path} is also an input of this command: it is not overwritten")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    target = check_output_path(path, inputs)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    except OSError as exc:
+        raise EOError("output-path", f"{path} cannot be written: {exc.strerror or exc}") from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
@@ -92,3 +87,32 @@ def _mode_for(target) -> int:
     umask = os.umask(0)
     os.umask(umask)
     return 0o666 & ~umask
+
+
+def check_output_path(path, inputs=()):
+    """The resolved target of an output ``path``, or ``output-path`` if it is a folder, its folder is
+    missing, or it is one of ``inputs`` (the same file by any name: a link counts too)."""
+    import os
+    from pathlib import Path
+
+    from .errors import EOError
+
+    path = Path(path)
+    if path.is_dir():
+        raise EOError("output-path", f"{path} is a folder")
+    if not path.parent.resolve().is_dir():
+        raise EOError("output-path", f"the folder of {path} does not exist")
+    target = path.resolve()
+    for other in inputs:
+        if other is None:
+            continue
+        other = Path(other)
+        same = other.resolve() == target
+        if not same and path.exists() and other.exists():
+            try:
+                same = os.path.samefile(path, other)
+            except OSError:
+                same = False
+        if same:
+            raise EOError("output-path", f"{path} is also an input of this command: it is not overwritten")
+    return target

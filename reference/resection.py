@@ -42,7 +42,7 @@ from ._generated import collinearity as gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
-from .precision import Info, to_mpf
+from .precision import Info, fraction_of, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
@@ -209,21 +209,68 @@ class _Problem:
         return out
 
     def normal(self, p):
+        """N = AᵀPA, g = AᵀPv and vᵀPv at p, summed point by point in the order of the points.
+
+        The arithmetic is that of the lecture's sums, operation for operation ((w·a_i)·a_j, summed in
+        point order), so that a solve's digits do not depend on how fast this runs: w·a_i is formed
+        once per row, the sums are kept in plain lists, and N is filled by symmetry where w = 1
+        (there a_i·a_j and a_j·a_i are the same rounded product)."""
         f, x0, y0 = self.interior(p)
-        N = mpmath.matrix(self.u, self.u)
-        g = mpmath.matrix(self.u, 1)
+        u = self.u
+        N = [[mpmath.mpf(0)] * u for _ in range(u)]
+        g = [mpmath.mpf(0)] * u
         vtpv = mpmath.mpf(0)
+        args = p[:6]
+        symmetric = all(w == 1 for w in self.w)
         for (x, y), P, w in zip(self.obs, self.P, self.w):
-            cx, cy = self.forward(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
-            J = self.jacobian(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
+            cx, cy = self.forward(*args, f, x0, y0, *P)
+            J = self.jacobian(*args, f, x0, y0, *P)
             for row, v in ((J[0], x - cx), (J[1], y - cy)):
-                a = row[: self.u]
-                for i in range(self.u):
-                    g[i] += w * a[i] * v
-                    for j in range(self.u):
-                        N[i, j] += w * a[i] * a[j]
+                a = row[:u]
+                for i in range(u):
+                    wa = w * a[i]
+                    g[i] += wa * v
+                    Ni = N[i]
+                    if symmetric:
+                        for j in range(i, u):
+                            Ni[j] += wa * a[j]
+                    else:
+                        for j in range(u):
+                            Ni[j] += wa * a[j]
                 vtpv += w * v * v
-        return N, g, vtpv
+        if symmetric:
+            for i in range(u):
+                for j in range(i):
+                    N[i][j] = N[j][i]
+        return mpmath.matrix(N), mpmath.matrix(g), vtpv
+
+    def second_order(self, p):
+        """S = Σ w·v·∇²(x, y) (u×u), the second-order residual term of the Hessian of vᵀPv/2 = N − S.
+
+        By forward differences of the derived Jacobian, step h = 10^(−dps/2)·(1 + |p_j|): accurate to
+        about half the working digits, which is all a Newton step needs of it (the step's fixed point
+        does not depend on S)."""
+        f, x0, y0 = self.interior(p)
+        u = self.u
+        base = []
+        for (x, y), P in zip(self.obs, self.P):
+            cx, cy = self.forward(*p[:6], f, x0, y0, *P)
+            base.append((x - cx, y - cy, self.jacobian(*p[:6], f, x0, y0, *P)))
+        S = mpmath.matrix(u, u)
+        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        for j in range(u):
+            h = tiny * (1 + abs(p[j]))
+            q = list(p)
+            q[j] += h
+            fq, x0q, y0q = self.interior(q)
+            col = [mpmath.mpf(0)] * u
+            for (vx, vy, J), P, w in zip(base, self.P, self.w):
+                Jq = self.jacobian(*q[:6], fq, x0q, y0q, *P)
+                for i in range(u):
+                    col[i] += w * (vx * (Jq[0][i] - J[0][i]) + vy * (Jq[1][i] - J[1][i]))
+            for i in range(u):
+                S[i, j] = col[i] / h
+        return (S + S.T) / 2
 
     # --- the start ------------------------------------------------------------------------
     def bearings(self):
@@ -335,11 +382,26 @@ class _Problem:
         return [[mpmath.mpf(v) for v in c] for c in ordered]
 
 
-def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
-    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged)."""
+#: step ratio above which Gauss–Newton is taken to converge only linearly (large residuals): there a
+#: warm-started run switches to Newton's step with the second-order residual term
+LINEAR_RATIO = mpmath.mpf(10) ** -12
+
+
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
+
+    ``newton``: where two successive corrections show linear convergence (ratio above
+    :data:`LINEAR_RATIO`: residuals large enough that the Gauss–Newton model is poor), the step becomes
+    Newton's, (N − S)·δ = g with S = Σ w·v·∇²(x, y) (:meth:`_Problem.second_order`, evaluated once, at the
+    switch, and kept: the convergence stays far faster than linear as long as the step is small against
+    the pose).  The fixed point is the same (∇(vᵀPv) = 0), so the result is too; used for the certification's
+    higher-precision run, which starts at the lower run's solution."""
     history = []
+    S = None
     for it in range(1, MAX_ITERATIONS + 1):
         N, g, _ = prob.normal(p)
+        if S is not None:
+            N = N - S
         try:
             delta = mpmath.lu_solve(N, g)
         except ZeroDivisionError:
@@ -349,6 +411,8 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf]) -> tuple[list[mpmath.mpf],
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
             return p, it, history, True
+        if newton and S is None and len(history) >= 2 and history[-2] and step > LINEAR_RATIO * history[-2]:
+            S = prob.second_order(p)
     return p, MAX_ITERATIONS, history, False
 
 
@@ -400,8 +464,15 @@ def _same_pose(a, b, scale) -> bool:
             and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
 
 
-def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
-    """Resection at the working precision (certify the result). ``method``: gauss-newton | separate."""
+def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True) -> dict:
+    """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
+
+    ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
+    (what the golden families publish; the same digits).
+
+    ``warm``: a pose (exact rationals, e.g. the same case's solution at a lower precision) to start from
+    instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
+    Not used with three points (every P3P pose is followed there)."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
     validate_case(case, method)
@@ -422,10 +493,31 @@ def solve(case: ResectionCase, method: str = "gauss-newton") -> dict:
         out["ambiguous"] = len(solutions) > 1
         out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
         return out
-    start, p, it, hist, notes = _refine(prob)
-    out = _assemble(prob, p, it, hist, method) if method == "gauss-newton" else separate(prob, start, p)
+    start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
+    if start is None:
+        start, p, it, hist, notes = _refine(prob)
+    out = _assemble(prob, p, it, hist, method, full) if method == "gauss-newton" else separate(prob, start, p, full)
     out["start"] = Info(notes)
+    out[POSE_KEY] = Info([fraction_of(v) for v in p])
     return out
+
+
+#: the key under which :func:`solve` leaves its least-squares pose (exact rationals, an :class:`Info`
+#: leaf: not published) for a warm start at the next precision
+POSE_KEY = "_pose"
+
+
+def _warm(prob: _Problem, warm: list):
+    """Gauss–Newton (Newton's step where it converges only linearly) from a lower precision's solution;
+    (None, …) when that does not end at a pose facing every point (then the cold route is taken)."""
+    start = [to_mpf(v) for v in warm]
+    try:
+        p, it, hist, ok = gauss_newton(prob, start, newton=True)
+    except EOError:
+        return (None,) * 5
+    if not ok or not all(prob.in_front(p)):
+        return (None,) * 5
+    return start, p, it, hist, []
 
 
 def max_points(method: str, digits: int = BUDGET_DIGITS) -> int:
@@ -594,38 +686,49 @@ def _rank_verdict(prob: _Problem, start) -> EOError:
                    f"{mpmath.nstr(cond, 3)}): raise --digits")
 
 
-def _assemble(prob, p, iterations, history, method) -> dict:
+def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
            "history": Info([mpmath.nstr(h, 3) for h in history])}
-    out.update(_statistics(prob, p))
+    if full:
+        out.update(_statistics(prob, p))
+    else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
+        _, _, vtpv = prob.normal(p)
+        r = 2 * len(prob.P) - prob.u
+        out.update(sigma0=mpmath.sqrt(vtpv / r) if r > 0 else None, redundancy=str(r))
     out["unknowns"] = _unknown_names(prob)
     return out
 
 
-def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> dict:
+def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
     """Lecture Q9: centre from (9.1) over all pairs, then the rotation by SVD (9.3), then the angles."""
     if prob.case.interior:
         raise EOError("usage", "the separate determination solves the exterior orientation only (no f, x0, y0)")
     rays = prob.bearings()
     n = len(prob.P)
     pairs = list(itertools.combinations(range(n), 2))
+    cosines = [_dot(rays[a], rays[b]) for a, b in pairs]      # the image angles, once
     S = list(start[:3])
     history = []
     converged = False
     for it in range(1, MAX_ITERATIONS + 1):
-        N = mpmath.matrix(3, 3)
-        g = mpmath.matrix(3, 1)
-        for a, b in pairs:
-            cos_img = _dot(rays[a], rays[b])
+        # the sums in plain lists, in pair order, N by symmetry (grad_i·grad_j = grad_j·grad_i exactly)
+        N = [[mpmath.mpf(0)] * 3 for _ in range(3)]
+        g = [mpmath.mpf(0)] * 3
+        for (a, b), cos_img in zip(pairs, cosines):
             F, gx, gy, gz = closed.q9_residual(*S, *prob.P[a], *prob.P[b], cos_img)
-            grad = (gx, gy, gz)
-            for i in range(3):
-                g[i] -= grad[i] * F
-                for j in range(3):
-                    N[i, j] += grad[i] * grad[j]
+            g[0] -= gx * F
+            g[1] -= gy * F
+            g[2] -= gz * F
+            N[0][0] += gx * gx
+            N[0][1] += gx * gy
+            N[0][2] += gx * gz
+            N[1][1] += gy * gy
+            N[1][2] += gy * gz
+            N[2][2] += gz * gz
+        N[1][0], N[2][0], N[2][1] = N[0][1], N[0][2], N[1][2]
         try:
-            delta = mpmath.lu_solve(N, g)
+            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]
@@ -642,7 +745,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf]) -> d
           for k in range(3)] for i in range(3)]
     R = _svd_rotation(H)
     p = prob.pose_from_rotation(R, S)
-    out = _assemble(prob, p, it, history, "separate")
+    out = _assemble(prob, p, it, history, "separate", full)
     out["pairs"] = str(len(pairs))
     out["difference_from_gauss_newton"] = {
         "position": max(abs(a - b) for a, b in zip(p[:3], gn[:3])),
@@ -661,7 +764,16 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     from .precision import MIN_CERTIFIED_DIGITS, certify
 
     validate_case(case, method, digits)
-    result = certify(lambda: solve(case, method), digits, minimum=1)
+    warm: list = []
+
+    def compute():   # the higher-precision run starts from the lower one's pose
+        out = solve(case, method, warm[-1] if warm else None)
+        pose = out.pop(POSE_KEY, None)
+        if pose is not None:
+            warm.append(pose.value)
+        return out
+
+    result = certify(compute, digits, minimum=1)
     fewest = _fewest_digits(result)
     warnings = []
     cond = result["condition_number"]

@@ -1,0 +1,548 @@
+"""Batch float64 space resection: many problems at once, vectorised over problems.
+
+A library call (:func:`resect_batch` on arrays, :func:`resect_inputs` on golden-style input
+dicts) and the numpy candidate's fast path for the ``resection`` family.  Imports nothing from
+reference/; the collinearity, its Jacobian, the rotation matrices and Grunert's quartic are the
+numpy twins of the generated code (candidates/_generated), evaluated on arrays of shape
+(problems, points).
+
+Method, per problem (all problems of one convention in one array, padded to the largest point
+count with zero weights):
+
+1. Geometry: refuse fewer than three points (``too-few-points``), coincident or collinear
+   points (``degenerate-geometry``).
+2. Closed-form start: Grunert's P3P on the :data:`START_TRIPLES` largest triangles among the
+   first seven points (the roots of all quartics at once, as eigenvalues of their companion
+   matrices), each pose by triad alignment; every pose scored by (points behind the camera,
+   reprojection cost).
+3. Refinement: Levenberg–Marquardt (a Gauss–Newton step, damped only when it fails to lower
+   the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
+   until the step is at the float64 floor.
+4. Decision: the lowest-cost converged minimum is the answer.  A problem is refused, never
+   guessed, when no start converges (``not-converged``), when the answer has a point behind the
+   camera or a normal matrix too ill-conditioned for float64 to fix the pose (scaled condition
+   number above :data:`MAX_CONDITION`; ``degenerate-geometry``), or when a second, distinct
+   minimum fits as well as the first to float64's resolution of the cost (``ambiguous``, sent
+   as ``degenerate-geometry`` on the conformance protocol: the points do not determine a
+   unique pose).
+
+:data:`REASONS` names every refusal; the protocol code of each is in :data:`PROTOCOL_CODE`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+from .._generated import collinearity as COL
+from .._generated import resection as RES
+from .._generated import rotation as ROT
+from .kernels import kernels
+
+REG = ROT.REGISTRY
+
+START_TRIPLES = 4          # P3P on this many largest triangles
+START_POOL = 7             # ... chosen among the first this many points
+REFINED_STARTS = 2         # distinct starts refined per problem (to detect a second minimum) ...
+RIVAL_START = 100.0        # ... the second when its start cost is within this factor of the first's
+MAX_ITERATIONS = 40
+MAX_CONDITION = 1e12       # scaled condition number of N beyond which float64 cannot fix the pose
+STEP_FLOOR = 4e-15         # converged when every correction is below this × (1 + |parameter|)
+BUCKET = 4                 # problems are solved in arrays of point counts rounded up to a multiple of this
+AMBIGUOUS_COST = 1e-9      # two minima whose costs agree to this (relative) are not told apart
+
+#: refusal reason -> meaning
+REASONS = {
+    "too-few-points": "fewer than three points",
+    "degenerate-geometry": "coincident or collinear points, or no start in front of the camera",
+    "behind": "a point lies behind the camera at the least-squares pose",
+    "ill-conditioned": f"scaled condition number of the normal matrix above {MAX_CONDITION:g}",
+    "not-converged": f"no start converged within {MAX_ITERATIONS} iterations",
+    "ambiguous": "two distinct minima fit equally well to float64 resolution",
+}
+#: the conformance protocol's code for each reason (the oracle's codes)
+PROTOCOL_CODE = {"too-few-points": "too-few-points", "degenerate-geometry": "degenerate-geometry",
+                 "behind": "degenerate-geometry", "ill-conditioned": "degenerate-geometry",
+                 "not-converged": "not-converged", "ambiguous": "degenerate-geometry"}
+
+
+@dataclass
+class BatchResult:
+    """Per problem: ``params`` (X_S, Y_S, Z_S, angle1..3 in radians, the convention's principal
+    solution), ``sigma0``, ``iterations`` and ``refusal`` (None for an answer, else a key of
+    :data:`REASONS`)."""
+
+    params: np.ndarray
+    sigma0: np.ndarray
+    iterations: np.ndarray
+    refusal: list
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _triad(A):
+    """Orthonormal frames (columns e1, e2, e3) of triangles A[..., 3 vertices, 3]."""
+    e1 = _unit(A[..., 1, :] - A[..., 0, :])
+    e3 = _unit(np.cross(A[..., 1, :] - A[..., 0, :], A[..., 2, :] - A[..., 0, :]))
+    return np.stack([e1, np.cross(e3, e1), e3], axis=-1)
+
+
+def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
+    """The registry's principal angles (radians, last axis) of published matrices M[..., 3, 3]."""
+    e = REG[name]["extraction"]
+
+    def entry(spec):
+        r, k, s = spec
+        return s * M[..., r, k]
+
+    m = entry(e["middle"])
+    s1, c1 = entry(e["first"][0]), entry(e["first"][1])
+    s3, c3 = entry(e["third"][0]), entry(e["third"][1])
+    g = np.hypot(s1, c1)
+    t2 = np.arctan2(g, m) if e["proper"] else np.arctan2(m, g)
+    return np.stack([np.arctan2(s1, c1), t2, np.arctan2(s3, c3)], axis=-1)
+
+
+class _Group:
+    """Problems of one convention, padded to the same point count."""
+
+    def __init__(self, name, f, x0, y0, obs, P, mask):
+        self.name, self.reg = name, REG[name]
+        n_ = name.replace("-", "_")
+        self.fwd = getattr(COL, f"image_from_object_{n_}")
+        self.jac = getattr(COL, f"image_D_params_{n_}")
+        self.mat = getattr(ROT, self.reg["matrix_function"])
+        self.f, self.x0, self.y0 = f, x0, y0          # (B,)
+        self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
+        self.n = mask.sum(axis=1)
+        self.kern = kernels(name)
+        self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
+        self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        self.w2 = np.concatenate([self.w, self.w], axis=1)
+        e = 4e-16 * (np.abs(obs) + f[:, None, None])
+        self.floor = np.einsum("bn,bn->b", self.w, np.sum(e * e, axis=-1))
+
+    # --- model: p (B, 6) or (B, K, 6); residuals (…, 2n) as [x residuals | y residuals] ------------
+    def _lead(self, x, p):
+        return x if p.ndim == 2 else x[:, None]
+
+    def _args(self, p, idx):
+        f, x0, y0 = (self._lead(v[idx][:, None], p) for v in (self.f, self.x0, self.y0))
+        return [p[..., k, None] for k in range(6)] + [f, x0, y0] + [self._lead(c[idx], p) for c in self.XYZ]
+
+    def residuals(self, p, idx):
+        """(…, 2n) observed − computed at p (…, 6) for problems idx (leading axis of p)."""
+        x, y = self.fwd(*self._args(p, idx))
+        return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
+
+    def cost(self, p, idx):
+        if self.kern is not None and p.ndim == 3:
+            out = np.empty(p.shape[:2])
+            self.kern[1](np.ascontiguousarray(p), *self._data(idx), out)
+            return out
+        v = self.residuals(p, idx)
+        return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
+
+    def _data(self, idx):
+        return (self.f[idx], self.x0[idx], self.y0[idx], *(c[idx] for c in self.XYZ), self.ox[idx], self.oy[idx], self.w[idx])
+
+    def object_from_camera(self, p):
+        """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
+        M = np.array(self.mat(p[..., 3], p[..., 4], p[..., 5]), dtype=float)   # (3, 3, …)
+        M = np.moveaxis(M, (0, 1), (-2, -1))
+        return np.swapaxes(M, -1, -2) if self.reg["transpose"] else M
+
+    def behind(self, p, idx, R=None):
+        R = self.object_from_camera(p) if R is None else R
+        c = self.reg["camera"]
+        X, Y, Z = (self._lead(v[idx], p) for v in self.XYZ)
+        col = R[..., :, c["depth"]]
+        depth = ((X - p[..., 0, None]) * col[..., 0, None] + (Y - p[..., 1, None]) * col[..., 1, None]
+                 + (Z - p[..., 2, None]) * col[..., 2, None])
+        return np.sum((c["depth_sign"] * depth <= 0) & (self._lead(self.w[idx], p) > 0), axis=-1)
+
+    def lin(self, p, idx):
+        """N = AᵀPA (B,6,6), g = AᵀPv (B,6) and the cost vᵀPv (B,) at poses p (B,6).
+
+        One evaluation of the generated Jacobian per point gives both A and v: the collinearity equations
+        are x − x0 = f·(ratio), so x = x0 + f·∂x/∂f (and so for y), the f column of the same Jacobian.
+        Compiled (kernels.py) when numba is installed, else with numpy arrays."""
+        B = len(idx)
+        if self.kern is not None:
+            N, g, c = np.empty((B, 6, 6)), np.empty((B, 6)), np.empty(B)
+            self.kern[0](np.ascontiguousarray(p), *self._data(idx), N, g, c)
+            return N, g, c
+        J = self.jac(*self._args(p, idx))
+        n = self.w.shape[1]
+        At = np.empty((B, 6, 2 * n))
+        for k in range(6):
+            At[:, k, :n] = J[0][k]
+            At[:, k, n:] = J[1][k]
+        f = self.f[idx][:, None]
+        v = np.concatenate([self.ox[idx] - (self.x0[idx][:, None] + f * J[0][6]),
+                            self.oy[idx] - (self.y0[idx][:, None] + f * J[1][6])], axis=-1)
+        Aw = At * self.w2[idx][:, None, :]
+        return Aw @ np.swapaxes(At, 1, 2), (Aw @ v[..., None])[..., 0], np.sum(self.w2[idx] * v * v, axis=-1)
+
+    # --- the closed-form start, for all problems at once ---------------------------------------
+    def rays(self):
+        c = self.reg["camera"]
+        r = np.zeros(self.P.shape)
+        r[..., c["xi"]] = self.obs[..., 0] - self.x0[:, None]
+        r[..., c["eta"]] = self.obs[..., 1] - self.y0[:, None]
+        r[..., c["depth"]] = c["depth_sign"] * self.f[:, None]
+        return _unit(r)
+
+    def triples(self):
+        """The :data:`START_TRIPLES` largest triangles among the first :data:`START_POOL` points, per
+        problem: indices (B, T', 3) and whether each is a triangle at all (B, T')."""
+        B, n = self.w.shape
+        triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
+        X, Y, Z = (c[:, triples] for c in self.XYZ)                                  # (B,T,3) each
+        u = [c[..., 1] - c[..., 0] for c in (X, Y, Z)]
+        v = [c[..., 2] - c[..., 0] for c in (X, Y, Z)]
+        area = np.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
+                       + (u[0] * v[1] - u[1] * v[0]) ** 2)
+        present = (self.w[:, triples] > 0).all(axis=-1)
+        area = np.where(present, area, -1.0)
+        order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]          # (B,T')
+        return triples[order], np.take_along_axis(area, order, axis=1) > 0
+
+    def p3p(self, rows, tsel, okt):
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): poses (R, 4T, 6), validity (R, 4T) and
+        rotations object ← camera (R, 4T, 3, 3)."""
+        Rn, T = tsel.shape[:2]
+        bi = rows[:, None, None]
+        Pq = self.P[bi, tsel]                                                         # (R,T,3,3)
+        j = self._rays[bi, tsel]
+        a2 = np.sum((Pq[..., 1, :] - Pq[..., 2, :]) ** 2, axis=-1)
+        b2 = np.sum((Pq[..., 0, :] - Pq[..., 2, :]) ** 2, axis=-1)
+        c2 = np.sum((Pq[..., 0, :] - Pq[..., 1, :]) ** 2, axis=-1)
+        ca = np.sum(j[..., 1, :] * j[..., 2, :], axis=-1)
+        cb = np.sum(j[..., 0, :] * j[..., 2, :], axis=-1)
+        cg = np.sum(j[..., 0, :] * j[..., 1, :], axis=-1)
+        with np.errstate(all="ignore"):
+            co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (R,T,5), v⁴ … v⁰
+            lead = co[..., 0]
+            good = okt & (np.abs(lead) > 1e-13 * np.abs(co).max(axis=-1))
+            monic = co[..., 1:] / np.where(good, lead, 1.0)[..., None]
+            comp = np.zeros(monic.shape[:-1] + (4, 4))
+            comp[..., 0, :] = -monic
+            comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
+            comp[~np.isfinite(comp)] = 0.0
+            roots = np.linalg.eigvals(comp)                                           # (R,T,4)
+            v = roots.real
+            ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
+            A = (a2, b2, c2, ca, cb, cg)
+            u = RES.p3p_u(*(x[..., None] for x in A), v)[0]
+            den = 1 + u * u - 2 * u * cg[..., None]
+            ok &= (u > 0) & (den > 0) & (np.abs(ca[..., None] * v - cg[..., None]) > 1e-12)
+            s1 = np.sqrt(c2[..., None] / np.where(ok, den, 1.0))
+            s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
+            Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
+            R = _triad(np.broadcast_to(Pq[:, :, None], Q.shape)) @ np.swapaxes(_triad(Q), -1, -2)
+            S = Pq[:, :, None, 0, :] - np.einsum("...ij,...j->...i", R, Q[..., 0, :])
+            published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
+            ang = angles_of_batch(self.name, published)
+            p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
+            ok = ok.reshape(Rn, -1) & np.isfinite(p).all(axis=-1)
+        return np.where(ok[..., None], p, 0.0), ok, R.reshape(Rn, -1, 3, 3)
+
+    def starts(self, scorer: "_Group"):
+        """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
+        rotations object ← camera (B, K, 3, 3).
+
+        As the oracle: the largest triangle first; the other triangles only for problems where no pose of
+        the first is in front of every point and reprojects them to 1e-4 of the image extent."""
+        B = len(self.w)
+        self._rays = self.rays()
+        tsel, okt = self.triples()
+        rows = np.arange(B)
+        cand, ok, R = self.p3p(rows, tsel[:, :1], okt[:, :1])
+        cst, beh = scorer.score(cand, ok, rows, R)
+        extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
+        rms2 = cst / np.maximum(scorer.n, 1)[:, None]
+        fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
+        more = np.flatnonzero(~fits)
+        if len(more) and tsel.shape[1] > 1:
+            c2, o2, R2 = self.p3p(more, tsel[more, 1:], okt[more, 1:])
+            s2, b2 = scorer.score(c2, o2, more, R2)
+            K2 = c2.shape[1]
+            pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
+            cand, ok, cst, beh, R = pad(cand, 0.0), pad(ok, False), pad(cst, np.inf), pad(beh, 0), pad(R, 0.0)
+            cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
+        return cand, ok, cst, beh, R
+
+    def score(self, cand, ok, rows, R):
+        with np.errstate(all="ignore"):
+            cst = self.cost(cand, rows)
+            beh = self.behind(cand, rows, R)
+        return np.where(ok & np.isfinite(cst), cst, np.inf), beh
+
+    # --- refinement --------------------------------------------------------------------------
+    def refine(self, p, idx):
+        """Levenberg–Marquardt from p (M,6) for problems idx (M,): (p, cost, iterations, converged, N).
+
+        A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
+        near the solution without lowering the cost at every step when residuals are large); near the
+        solution the damping is dropped.  Converged on an undamped step with every correction below
+        :data:`STEP_FLOOR` × (1 + |parameter|), or with δᵀNδ below the rounding floor of the residuals
+        of the residuals, or when the contraction of the last two undamped steps leaves less than that
+        floor to go.  N is the normal matrix at the last linearisation."""
+        M = len(idx)
+        lam = np.zeros(M)
+        with np.errstate(all="ignore"):
+            Ns, gs, cost = self.lin(p, idx)
+        floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+        its = np.zeros(M, dtype=int)
+        done = np.zeros(M, dtype=bool)
+        Nlast = np.full((M, 6, 6), np.nan)
+        prev = np.full(M, np.inf)
+        active = np.flatnonzero(np.isfinite(cost))
+        eye = np.eye(6)
+        for _ in range(MAX_ITERATIONS):
+            if not len(active):
+                break
+            a = active
+            with np.errstate(all="ignore"):
+                N, g = Ns[a], gs[a]
+                Nlast[a] = N
+                D = np.einsum("bii->bi", N)
+                Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
+                ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
+                delta = np.zeros_like(g)
+                if ok.any():
+                    try:
+                        delta[ok] = np.linalg.solve(Nd[ok], g[ok][..., None])[..., 0]
+                    except np.linalg.LinAlgError:
+                        for k in np.flatnonzero(ok):
+                            try:
+                                delta[k] = np.linalg.solve(Nd[k], g[k])
+                            except np.linalg.LinAlgError:
+                                ok[k] = False
+                trial = p[a] + delta
+                Nt, gt, c1 = self.lin(trial, idx[a])
+            its[a] += 1
+            step = (np.abs(delta) / (1 + np.abs(trial))).max(axis=1)
+            gn = lam[a] == 0
+            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
+            ab = a[better]
+            p[ab], cost[ab], Ns[ab], gs[ab] = trial[better], c1[better], Nt[better], gt[better]
+            lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
+            aw = a[~better]
+            lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
+            lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
+            pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
+            # ... or when the contraction r seen over the last two undamped steps puts what is left
+            # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
+            with np.errstate(all="ignore"):
+                r2 = pred / prev[a]
+                left = pred * r2 / (1 - np.sqrt(r2)) ** 2
+            fl = floor[a]
+            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
+            prev[a] = np.where(better & gn, pred, np.inf)
+            done[a[fin]] = True
+            dead = ~ok | (lam[a] > 1e12)
+            active = a[~fin & ~dead]
+        return p, cost, its, done, Nlast
+
+    @staticmethod
+    def condition(N):
+        """Condition numbers of N (B,6,6) scaled to unit diagonal."""
+        with np.errstate(all="ignore"):
+            d = 1 / np.sqrt(np.einsum("bii->bi", N))
+            ev = np.linalg.eigvalsh(N * d[:, :, None] * d[:, None, :])
+            return ev[:, -1] / ev[:, 0]
+
+
+def _floor(g: _Group):
+    """Costs below this are rounding (≈ 1e-24 of Σ w·|observation|², i.e. 1e-12 of the image scale, squared)."""
+    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, np.sum(g.obs ** 2, axis=-1)))
+
+
+def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
+    """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
+    (two angle triples of one rotation are the same pose)."""
+    dpos = np.abs(p[..., :3] - q[..., :3]).max(axis=-1) > 1e-6 * scale
+    with np.errstate(all="ignore"):
+        Rp = g.object_from_camera(p) if Rp is None else Rp
+        Rq = g.object_from_camera(q) if Rq is None else Rq
+        drot = np.abs(Rp - Rq).max(axis=(-2, -1)) > 1e-6
+    return dpos | drot
+
+
+def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
+    """Resect B problems of one camera convention at once.
+
+    ``f, x0, y0``: (B,); ``obs``: (B, n, 2) image coordinates; ``P``: (B, n, 3) object points;
+    ``mask``: (B, n) bool, False for padding (default: all points present).
+    """
+    if convention not in REG or REG[convention]["camera"] is None:
+        raise ValueError(f"not a camera convention: {convention!r}")
+    obs, P = np.asarray(obs, float), np.asarray(P, float)
+    B, n = P.shape[:2]
+    mask = np.ones((B, n), bool) if mask is None else np.asarray(mask, bool)
+    f, x0, y0 = (np.broadcast_to(np.asarray(v, float), (B,)).copy() for v in (f, x0, y0))
+    count = mask.sum(axis=1)
+    edges = np.unique(np.minimum(np.ceil(count / BUCKET) * BUCKET, count.max()).astype(int))
+    # one array per bucket of point counts: points first, padded (weight 0) with a copy of the first point
+    out = BatchResult(np.full((B, 6), np.nan), np.full(B, np.nan), np.zeros(B, dtype=int), [None] * B)
+    order = np.argsort(~mask, axis=1, kind="stable")
+    obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
+    mask = np.take_along_axis(mask, order, 1)
+    obs = np.where(mask[..., None], obs, obs[:, :1])
+    P = np.where(mask[..., None], P, P[:, :1])
+    lo = -1
+    for m in edges:
+        ks = np.flatnonzero((count > lo) & (count <= m))
+        lo = m
+        if len(ks):
+            r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
+            out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
+            for k, why in zip(ks, r.refusal):
+                out.refusal[k] = why
+    return out
+
+
+def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+    B = len(P)
+    refusal = [None] * B
+    params = np.full((B, 6), np.nan)
+    sigma0 = np.full(B, np.nan)
+    iterations = np.zeros(B, dtype=int)
+    count = mask.sum(axis=1)
+    # geometry
+    w = mask.astype(float)
+    c = np.sum(P * w[..., None], axis=1) / np.maximum(count, 1)[:, None]
+    d = (P - c[:, None]) * w[..., None]
+    sv = np.sqrt(np.maximum(np.linalg.eigvalsh(np.einsum("bni,bnj->bij", d, d)), 0))[:, ::-1]
+    scale = 1 + np.abs(P * w[..., None]).max(axis=(1, 2))
+    bad_geom = (sv[:, 0] <= 1e-12 * scale) | (sv[:, 1] <= 1e-12 * sv[:, 0])
+    live = np.ones(B, bool)
+    for b in np.flatnonzero(count < 3):
+        refusal[b], live[b] = "too-few-points", False
+    for b in np.flatnonzero(bad_geom & live):
+        refusal[b], live[b] = "degenerate-geometry", False
+    if not live.any():
+        return BatchResult(params, sigma0, iterations, refusal)
+    L = np.flatnonzero(live)
+    g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
+    ib = np.arange(len(L))
+    pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
+    gp = _Group(convention, f[L], x0[L], y0[L], obs[L, :pool], P[L, :pool], mask[L, :pool])
+    cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
+    key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
+    first = np.argmin(key, axis=1)
+    p1 = cand[ib, first]
+    nostart = ~np.isfinite(key[ib, first]) | (beh[ib, first] == gp.n)
+    # the best start distinct from the first, refined too when it fits nearly as well (a rival minimum)
+    dist = (_distinct(g, cand, p1[:, None], scale[L][:, None], Rc, Rc[ib, first][:, None])
+            & np.isfinite(key) & (beh == 0))
+    key2 = np.where(dist, cst, np.inf)
+    second = np.argmin(key2, axis=1)
+    c1s = cst[ib, first]
+    rival = np.isfinite(key2[ib, second]) & (key2[ib, second] <= RIVAL_START * c1s + _floor(gp))
+    runs = [(p1, np.ones(len(L), bool)), (cand[ib, second], rival)][:REFINED_STARTS]
+    best_p = np.full((len(L), 6), np.nan)
+    best_c = np.full(len(L), np.inf)
+    best_N = np.full((len(L), 6, 6), np.nan)
+    best_it = np.zeros(len(L), dtype=int)
+    other_p = np.full((len(L), 6), np.nan)
+    other_c = np.full(len(L), np.inf)
+    for k, (p0, use) in enumerate(runs):
+        sel = np.flatnonzero(use & ~nostart)
+        p, cost, its, conv, N = g.refine(p0[sel].copy(), sel)
+        best_it[sel] += its
+        s_, pp, cc, NN = sel[conv], p[conv], cost[conv], N[conv]
+        if k == 0:
+            best_p[s_], best_c[s_], best_N[s_] = pp, cc, NN
+            continue
+        # a second minimum; the same minimum reached twice keeps the first run's answer
+        other = _distinct(g, pp, best_p[s_], scale[L][s_]) | ~np.isfinite(best_c[s_])
+        swap = other & (cc < best_c[s_])
+        keep = other & ~swap
+        o, q = s_[keep], s_[swap]
+        other_p[o], other_c[o] = pp[keep], cc[keep]
+        other_p[q], other_c[q] = best_p[q], best_c[q]
+        best_p[q], best_c[q], best_N[q] = pp[swap], cc[swap], NN[swap]
+    have = np.isfinite(best_c)
+    # angles in the principal range of the convention (re-read from the matrix)
+    R = g.object_from_camera(np.where(have[:, None], best_p, 0.0))
+    published = np.swapaxes(R, -1, -2) if g.reg["transpose"] else R
+    best_p[:, 3:] = np.where(have[:, None], angles_of_batch(convention, published), np.nan)
+    hv = np.flatnonzero(have)
+    behind = np.zeros(len(L), dtype=int)
+    cond = np.full(len(L), np.inf)
+    if len(hv):
+        behind[hv] = g.behind(best_p[hv], hv)
+        cond[hv] = g.condition(best_N[hv])
+    # a second minimum: distinct, in front, and its cost not distinguishable from the best
+    with np.errstate(all="ignore"):
+        twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
+    tw = np.flatnonzero(twin)
+    if len(tw):   # a mirror pose (the points behind the camera) fits as well and is no rival
+        twin[tw] = g.behind(other_p[tw], tw) == 0
+    r = np.maximum(2 * g.n - 6, 0)
+    for k, b in enumerate(L):
+        iterations[b] = best_it[k]
+        if nostart[k]:
+            refusal[b] = "degenerate-geometry"
+        elif not have[k]:
+            refusal[b] = "not-converged"
+        elif behind[k]:
+            refusal[b] = "behind"
+        elif not (cond[k] <= MAX_CONDITION):
+            refusal[b] = "ill-conditioned"
+        elif twin[k]:
+            refusal[b] = "ambiguous"
+        else:
+            params[b] = best_p[k]
+            sigma0[b] = np.sqrt(best_c[k] / r[k]) if r[k] > 0 else 0.0
+    return BatchResult(params, sigma0, iterations, refusal)
+
+
+def resect_inputs(inputs: list[dict]) -> list:
+    """Golden-style resection inputs -> per input a dict of outputs (as the candidate's
+    ``resection`` family answers) or a :class:`~eo_reference.candidates.protocol.Refusal`."""
+    from ..protocol import Refusal
+
+    out: list = [None] * len(inputs)
+    groups: dict[str, list[int]] = {}
+    for k, inp in enumerate(inputs):
+        name = inp.get("convention")
+        if name not in REG:
+            out[k] = Refusal("unknown-convention")
+        elif REG[name]["camera"] is None:
+            out[k] = Refusal("bad-case")
+        else:
+            groups.setdefault(name, []).append(k)
+    for name, ks in groups.items():
+        n = max(len(inputs[k]["points"]) for k in ks)
+        B = len(ks)
+        obs, P, mask = np.zeros((B, n, 2)), np.zeros((B, n, 3)), np.zeros((B, n), bool)
+        f, x0, y0 = np.zeros(B), np.zeros(B), np.zeros(B)
+        for i, k in enumerate(ks):
+            inp = inputs[k]
+            cam = inp["camera"]
+            f[i], x0[i], y0[i] = float(cam["f"]), float(cam.get("x0", "0")), float(cam.get("y0", "0"))
+            pts = inp["points"]
+            m = len(pts)
+            if m:
+                obs[i, :m] = [[float(v) for v in p["image"]] for p in pts]
+                P[i, :m] = [[float(v) for v in p["object"]] for p in pts]
+                mask[i, :m] = True
+        res = resect_batch(name, f, x0, y0, obs, P, mask)
+        angles = REG[name]["angles"]
+        for i, k in enumerate(ks):
+            if res.refusal[i] is not None:
+                out[k] = Refusal(PROTOCOL_CODE[res.refusal[i]])
+                continue
+            p = res.params[i]
+            o = {"X_S": p[0], "Y_S": p[1], "Z_S": p[2], "sigma0": res.sigma0[i]}
+            o.update({a: np.degrees(t) for a, t in zip(angles, p[3:])})
+            out[k] = o
+    return out
