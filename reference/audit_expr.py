@@ -113,7 +113,7 @@ def search(M, syms, names, proof: bool = True) -> list[dict]:
     from .derivations.rotations import trig_zero
 
     rng = random.Random(20240611)
-    points = [[mpmath.mpf(rng.uniform(-1.3, 1.3)) for _ in syms] for _ in range(2)]
+    points = [[mpmath.mpf(rng.randint(-13000, 13000)) / 10000 for _ in syms] for _ in range(2)]   # in (−1.3, 1.3), exact
     values = [_numeric(M, syms, p) for p in points]
     hits = []
     with mpmath.workdps(40):
