@@ -438,6 +438,40 @@ def certification_section(digits: int) -> str:
     ])
 
 
+def hardening_section() -> str:
+    """The slow fuzz tiers' figures (tests/test_fuzz_*.py -m slow write docs/fuzz-results*.json)."""
+    import json
+
+    rows = []
+    for name in ("fuzz-results.json", "fuzz-results-conform.json"):
+        path = _checkout() / "docs" / name
+        if not path.is_file():
+            continue
+        for entry, v in json.loads(path.read_text(encoding="utf-8")).items():
+            counted = {k: n for k, n in v.items() if not k.startswith("code:") and k != "seconds"}
+            codes = sorted(((n, k[5:]) for k, n in v.items() if k.startswith("code:")), reverse=True)
+            rows.append([entry, str(sum(counted.values()))] +
+                        [str(counted.pop(k, 0)) for k in ("refusal", "success", "internal", "hang")] +
+                        [", ".join(f"{k} {n}" for k, n in counted.items()) or "—",
+                         ", ".join(f"{c} {n}" for n, c in codes[:4])])
+    if not rows:
+        raise EOError("report-needs-checkout", "docs/fuzz-results.json is missing: run the slow fuzz tier first")
+    return "\n".join([
+        "## Hostile and careless input",
+        "",
+        "Every entry point reads its input through one reading layer (UTF-8, JSON without duplicate keys and "
+        "with a nesting limit, ASCII decimals with length and exponent limits; docs/limits.md). The slow fuzz "
+        "tier (`pytest -m slow tests/test_fuzz_inputs.py tests/test_fuzz_conform.py`) feeds each entry point "
+        "Hypothesis-drawn malformed inputs and counts the outcomes: a clean refusal (exit 2 with a known code), "
+        "a success (exit 0, or for the runner a judged verdict), `internal` (exit 3) and hangs. Figures of the "
+        "last run (docs/fuzz-results*.json):",
+        "",
+        _table(["entry point", "inputs", "clean refusals", "successes", "internal", "hangs", "other outcomes",
+                "most frequent codes"], rows),
+        "",
+    ])
+
+
 def build_report(digits: int = DEFAULT_DIGITS) -> str:
     parts = [
         "# eo-reference — verification report",
@@ -450,6 +484,7 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
         audit_section(),
         certification_section(digits),
         resection_section(digits),
+        hardening_section(),
         golden_section(),
         conformance_section(),
         performance_section(),
