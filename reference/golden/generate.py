@@ -2,9 +2,9 @@
 
 Conventions
 -----------
-* Cases are drawn by the Hypothesis strategies of eo_reference.golden.strategies, derandomised
-  (the same cases for the same Hypothesis, Python and strategy code; the versions are recorded
-  in the manifest), plus the named categories; duplicates (same id) are dropped.
+* Cases are drawn by the strategies of eo_reference.golden.strategies (case k of a family a pure
+  function of (family, k): the same cases in any process), plus the named categories;
+  duplicates (same id) are dropped.
 * Expected values are certified (reference.precision.certify at 50 digits: computed at 60 and
   120) and published with every certified digit, with the correctly rounded binary64 value in
   hex beside each.  Inputs are echoed as binary64 hex too (``inputs_binary64``).
@@ -19,9 +19,7 @@ Conventions
   of exactly coplanar points is 0 whatever the inputs, but float64 computes it from numbers of
   that size); 8 ulp covers the final rounding.
 * The same inputs give the same bytes: generation is deterministic and parallel only over
-  cases, whose order is fixed before the pool starts.  Run it as a command (a fresh process):
-  inside a long-lived process that has already run other Hypothesis tests, Hypothesis' draws
-  were seen to differ.
+  cases, whose order is fixed before the pool starts.
 """
 
 from __future__ import annotations
@@ -42,7 +40,7 @@ from ..errors import EOError
 from ..numbers import parse_decimal
 from ..precision import Certified, certify, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
-from . import binary64
+from . import binary64, distribution
 from .families import FAMILIES, UNITS, compute, distance
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
@@ -143,8 +141,14 @@ def build(task: tuple) -> dict:
     except EOError as exc:
         line.update(expected=None, expected_binary64=None, expected_error=exc.code, tolerance=None, certified_digits=None)
         if "expected-error" not in tags:
-            tags = tags + ["expected-error"]
+            if strategy.startswith("named."):
+                raise RuntimeError(f"{cid}: a named case not tagged expected-error raised {exc.code}: {exc.message}")
+            tags = [t for t in tags if t != "generic"] + ["expected-error", f"error:{exc.code}"]
+        elif f"error:{exc.code}" not in tags:
+            raise RuntimeError(f"{cid}: tagged {[t for t in tags if t.startswith('error:')]}, the oracle raised {exc.code}")
     else:
+        if "expected-error" in tags:
+            raise RuntimeError(f"{cid}: tagged expected-error, but the oracle computes a value")
         units = UNITS[family]
         numeric = {k: v for k, v in expected.items() if isinstance(v, Certified)}
         sens = {k: Fraction(0) for k in numeric}
@@ -173,28 +177,17 @@ def build(task: tuple) -> dict:
                                     "norm": "circular" if units[k] == "angle" else "absolute"}
         line["certified_digits"] = {k: v.digits for k, v in numeric.items()}
     line["tags"] = tags
-    line["provenance"] = {"generator": "hypothesis" if "random" in tags else "named", "strategy": strategy,
+    line["provenance"] = {"generator": "drawn" if strategy.startswith("strategies.") else "named", "strategy": strategy,
                           "reference": __version__}
     return line
 
 
 def draw(family: str, n: int) -> list[tuple[dict, list[str]]]:
-    """n examples of the family's strategy, derandomised (deterministic)."""
-    from hypothesis import HealthCheck, Phase, given, settings
+    """The first n drawn cases of the family: case k is a pure function of (family, k)
+    (eo_reference.golden.strategies.Draw), whatever the process has imported or run before."""
+    from .strategies import drawn
 
-    from .strategies import STRATEGIES
-
-    strategy, _ = STRATEGIES[family]
-    out: list = []
-
-    @settings(max_examples=n, derandomize=True, database=None, phases=[Phase.generate], deadline=None,
-              suppress_health_check=list(HealthCheck))
-    @given(strategy)
-    def collect(x):
-        out.append(x)
-
-    collect()
-    return out
+    return [drawn(family, k) for k in range(n)]
 
 
 def plan(family: str, tier: str) -> list[tuple]:
@@ -203,7 +196,7 @@ def plan(family: str, tier: str) -> list[tuple]:
     smoke: half its quota from the named cases, the rest drawn; ci: the other named cases and
     drawn ones up to the ci count; full: drawn ones up to the full count.
     """
-    from .strategies import STRATEGIES
+    from .strategies import named as named_cases
 
     quota = dict(zip(TIERS, COUNTS[family]))
     seen: set[str] = set()
@@ -215,14 +208,11 @@ def plan(family: str, tier: str) -> list[tuple]:
                 seen.add(cid)
                 yield inputs, tags
 
-    named = list(fresh(STRATEGIES[family][1]()))
+    named = list(fresh((i, t) for i, t, _ in named_cases(family)))
     n_named_smoke = min(len(named), quota["smoke"] // 2)
     # at least half of every tier beyond smoke is drawn at random, however many named cases there are
     need = max(quota[tier] - len(named), quota[tier] // 2) if tier != "smoke" else quota["smoke"] - n_named_smoke
-    # always draw the full tier's examples, so that every tier is a prefix of the same sequence
-    # (Hypothesis draws a different sequence for a different max_examples)
-    full_need = max(quota["full"] - len(named), quota["full"] // 2)
-    drawn = list(fresh(draw(family, full_need * 2 + 20)))[: max(need, 0)]
+    drawn = list(fresh(draw(family, max(need, 0) + 20)))[: max(need, 0)]
     tasks = [(family, i, t, "smoke", f"named.{family}") for i, t in named[:n_named_smoke]]
     n_drawn_smoke = quota["smoke"] - n_named_smoke
     tasks += [(family, i, t, "smoke", f"strategies.{family}") for i, t in drawn[:n_drawn_smoke]]
@@ -250,10 +240,9 @@ def write_family(family: str, lines: list[dict], folder: Path) -> dict:
 
 
 def versions() -> dict:
-    import hypothesis
     import sympy
 
-    return {"eo-reference": __version__, "hypothesis": hypothesis.__version__, "mpmath": mpmath.__version__,
+    return {"eo-reference": __version__, "mpmath": mpmath.__version__,
             "sympy": sympy.__version__, "python": platform.python_version()}
 
 
@@ -276,6 +265,7 @@ def generate(families: list[str] | None = None, tier: str = "full", jobs: int = 
         else:
             lines = list(_bar(map(build, tasks), len(tasks), family, progress))
         manifest["files"][family] = write_family(family, lines, folder)
+        manifest["files"][family]["distribution"] = distribution.summary(lines)
     manifest.update({"schema_version": SCHEMA_VERSION, "data_version": DATA_VERSION, "generator": versions(),
                      "tier_generated": tier})
     manifest["files"] = dict(sorted(manifest["files"].items()))

@@ -31,6 +31,109 @@ INPUT_TEXT = {
 }
 
 
+#: every choice that decides a published digit, per family: a reader who implements these (and the
+#: registry's matrices) reproduces every digit (tests/test_golden_choices.py does, from this text)
+CHOICES = {
+    "dms": [
+        "Parsing: degrees, minutes, seconds; minutes and seconds must be below 60 (else `dms-syntax`); only the last "
+        "component written may carry a decimal fraction (`.` or `,`); a leading `-` negates the whole angle.",
+        "`deg` = sign·(d + m/60 + s/3600) exactly, **not reduced**: `normalise` never changes `deg` (−10°00'00\" with "
+        "normalise gives deg −10 and dms `350°00'00\"`; 725°30' gives deg 725.5).",
+        "`dms`: the exact angle in units of 10^−places seconds, rounded **half-even** (0.0005\" at places 3 → "
+        "`0°00'00.000\"`, 0.0015\" → `0°00'00.002\"`), *then* carried into minutes and degrees (59.9995\" → "
+        "`0°01'00.000\"`), *then*, if `normalise`, reduced modulo 360° into [0°, 360°) (359°59'59.9996\" → "
+        "`0°00'00.000\"`).",
+        "Text form: `-` for a negative angle, degrees without padding, `°`, minutes 2 digits, `'`, seconds 2 digits, "
+        "`.` and exactly `places` decimals (none and no point when places is 0), `\"` (ASCII ' and \").",
+    ],
+    "direction": [
+        "rhumb r = atan(|dY| / |dX|) in degrees, in [0°, 90°]; quarter by the signs (geodetic rule, paper (4)): "
+        "I dX>0, dY>0, direction r; II dX<0, dY>0, 180°−r; III dX<0, dY<0, 180°+r; IV dX>0, dY<0, 360°−r.",
+        "**On an axis the direction belongs to the quarter that starts there**: dY = 0, dX > 0 → I, rhumb 0, direction "
+        "0, axis `+X`; dX = 0, dY > 0 → II, rhumb 90, direction 90, `+Y`; dY = 0, dX < 0 → III, rhumb 0, direction "
+        "180, `-X`; dX = 0, dY < 0 → IV, rhumb 90, direction 270, `-Y`.  `axis` is empty off the axes.",
+        "|dX| = |dY| gives rhumb exactly 45° (quarter by the signs).  Both increments 0: `undefined-direction`.",
+        "`direction` lies in [0°, 360°) and is compared on the circle.",
+    ],
+    "plane": [
+        "Orthogonal (total) least squares: the unit normal is the eigenvector of the smallest eigenvalue of the scatter "
+        "matrix Σ (P − c)(P − c)ᵀ about the centroid c; D = −n·c.",
+        "Orientation: (A, B, C, D) is negated if needed so that A·x + B·y + C·z + D > 0 at `towards`.",
+        "`max_abs_residual` = max over the points of |A·x + B·y + C·z + D| (orthogonal distances).",
+        "Fewer than 3 points: `too-few-points`; scatter eigenvalues at the rounding level (coincident points: largest "
+        "≤ 10^−P/2·max|coordinate|²; collinear: middle ≤ 10^−P/2·largest, P the working digits): `degenerate-plane`.",
+    ],
+    "nadir": [
+        "The plane is first divided by |(A, B, C)| with its sign kept (no reorientation); `distance` l = n·P + d is signed "
+        "(positive on the side the normal points to); the foot is N = P − l·n (paper (2), (3)).",
+        "(A, B, C) = 0: `degenerate-plane`.",
+    ],
+    "tacheometer": [
+        "ν = Mz − θ (paper (7)) with **0° < θ < 180°** strictly (θ = 0° or 180°: `out-of-range`).",
+        "S = `camera_centre` if given, else station + the camera offset turned by γ and ν (the telescope derivation, "
+        "paper Table 3).",
+        "The façade plane is the orthogonal fit of the `plane` family, oriented so that S is on its positive side; "
+        "l = signed distance of S.  l ≤ 10^−P/2·(largest |coordinate|, at least 1): `camera-on-plane`.",
+        "N = S − l·n; the direction S → N by the `direction` family's rule (its quarter rule included); a horizontal "
+        "component ≤ 10^−P/2·l: `undefined-direction` (a horizontal façade).",
+        "γ_(Y−V) = (γ − γ_Y) reduced to [0°, 360°) (paper (5)); additive model: α = (γ_(Y−V) + Δα) reduced to "
+        "[0°, 360°) (6), ω = ν − Δω (8), κ = Δκ (Table 7); ν, ω, κ and the rhumb are not reduced.",
+        "Angles are read in `angle_unit` (deg: decimal degrees; dms: the `dms` family's parser).",
+    ],
+    "rotation": [
+        "angles-to-matrix: the registry's matrix of the convention (`eo-reference conventions`), angles converted with "
+        "π/180; nine entries by rows m11 … m33.",
+        "matrix-to-angles: (1) refuse with `not-rotation` if max|MᵀM − I| > 1e−9 or det M ≤ 0; (2) **replace M by its "
+        "polar factor** R = U·Vᵀ (M = U·Σ·Vᵀ, the nearest rotation in the Frobenius norm) — the 40-digit input entries "
+        "are not orthogonal to 40 digits, and atan2 of the raw entries differs beyond the last published place; "
+        "(3) read the angles off R by the registry's extraction recipe.",
+        "Principal solution: g = √(s1² + c1²) of the recipe's first-angle entries; middle = atan2(g, m) (proper Euler, "
+        "in [0°, 180°]) or atan2(m, g) (Tait–Bryan, in [−90°, 90°]); first = atan2(s1, c1), third = atan2(s3, c3), "
+        "both wrapped to (−180°, 180°].",
+        "**Gimbal lock** when g ≤ 10^−P/2 (P the working digits: 1e−30 at 60 digits): third = 0, the middle angle at "
+        "its pole, the first from the recipe's lock entries, and `gimbal` names the determined combination "
+        "(e.g. `ai − ak`); else `gimbal` is empty.  In the published data every gimbal case has g below 1e−38 and "
+        "every other case g above 1e−6, so a float64 threshold anywhere in [1e−12, 1e−7] reproduces the branch.",
+    ],
+    "collinearity": [
+        "The registry's camera model of the convention (collinearity equations from derivations/); angles in degrees "
+        "converted with π/180; image-to-object intersects the ray with the plane `<axis> = plane`.",
+    ],
+    "jacobian": [
+        "∂x/∂p and ∂y/∂p of the object-to-image collinearity equations, in the order X_S, Y_S, Z_S, angle1, angle2, "
+        "angle3, f, x0, y0, X, Y, Z. **Angle derivatives are per radian** although the angles are given in degrees "
+        "(image unit per radian; divide by 180/π for per degree); lengths per object unit; f, x0, y0 per image unit.",
+    ],
+    "resection": [
+        "Gauss–Newton on the unweighted collinearity residuals v = observed − computed of all points (x and y), "
+        "unknowns X_S, Y_S, Z_S and the three angles; the published pose is the least-squares minimiser facing the "
+        "points (a minimiser with points behind the camera is `degenerate-geometry`).",
+        "Angles are the principal solution of the convention (read off the final matrix as in `rotation`).",
+        "σ0 = √(vᵀv / (2n − 6)) in image units at the minimiser.  In noise-free cases (tag `noise-free`) σ0 lies at "
+        "the rounding floor of the 15-digit image coordinates; generic cases are noisy (0.5–5 µm), where σ0's "
+        "tolerance is small against its own size.",
+    ],
+    "separate": [
+        "Lecture Q9, literally as follows.  The centre S minimises Σ F_ab² over **all** pairs a < b, **unweighted**, "
+        "with the (9.1) residual F_ab = cos∠(image rays a, b) − cos∠(P_a − S, P_b − S); the image ray is the camera "
+        "vector (x − x0, y − y0, ±f) of the convention, normalised.  (Not the literal (9.3) reading with k = l/L: "
+        "that gives answers up to 2.9e8 × the tolerance away on noisy cases.)",
+        "The rotation object ← camera is the **equal-weight** orthogonal fit (Kabsch) of the unit object rays "
+        "(P − S)/|P − S| to the unit image rays: H = Σ p·qᵀ, R = U·diag(1, 1, det(U·W))·W for H = U·Σ·W; the "
+        "published matrix is R, or Rᵀ where the convention publishes the transpose; angles as in `rotation`.",
+        "σ0 = √(vᵀv / (2n − 6)) of the collinearity residuals at that pose (not minimised at it).",
+    ],
+}
+
+COMMON_CHOICES = [
+    "Inputs are exact decimals; outputs are the exact result rounded **half-even** at the last certified place "
+    "(computed at 60 and 120 digits, at most 50 significant digits published, only digits on which both agree).",
+    "Angles are published in degrees; `angle` fields are compared on the circle (mod 360°), `deg` fields are not.",
+    "P (the working precision in the thresholds below) is 60 and 120 digits; a discrete answer (a quarter, a gimbal "
+    "branch, an error) must be the same at both, or the case is not published.",
+]
+
+
 def write_readme(folder: Path, manifest: dict) -> None:
     lines = [
         "# Golden data of eo-reference", "",
@@ -57,14 +160,33 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "found by cancellation) + 8 ulp of the value; `norm` circular for angles.",
         "- `tags` — categories: random, boundary (axis, quarter-edge, azimuth-wrap, dms-carry, gimbal-lock, "
         "kappa-near-180, omega-near-90, …), near-degenerate, seed-example, expected-error.",
-        "- `provenance` — generator (hypothesis or named), strategy, reference version.",
+        "- `provenance` — generator (drawn or named), strategy, reference version.",
+        "",
+        "## The mix",
+        "",
+        "Case k of a family is drawn from `random.Random` seeded with sha256(\"eo-reference golden <family> <k>\") "
+        "(reference/golden/strategies.py): the same cases in any process.  Drawn cases are **generic** (tag `generic`): "
+        "every angle, increment, coordinate and noise value from a continuous range with 9–12 decimals, no exact "
+        "special value.  Boundaries (axes, quarter edges, equal increments, integer degrees, carries, gimbal lock, "
+        "noise-free data, …) are named cases under their own tags.  MANIFEST.json records, per family and tier, the "
+        "generic share, the count of every tag and of every expected error code; at least 70 % of every family's full "
+        "tier is generic.",
+        "",
+        "## Choices that decide published digits",
+        "",
+    ] + [f"- {c}" for c in COMMON_CHOICES] + [
         "",
         "## Families", "",
     ]
     for family, units in UNITS.items():
         info = manifest["files"].get(family)
         counts = ", ".join(f"{t} {info['cases'][t]}" for t in TIERS) if info else "not generated"
-        lines += [f"### {family}", "", f"Inputs: {INPUT_TEXT[family]}.", "", f"Cases: {counts}.", "",
+        mix = info.get("distribution", {}).get("full") if info else None
+        share = (f" Generic share (full tier): {mix['generic_share']}; tags: "
+                 + ", ".join(f"{k} {v}" for k, v in mix["tags"].items()) + "; expected errors: "
+                 + (", ".join(f"{k} {v}" for k, v in mix["expected_errors"].items()) or "none") + ".") if mix else ""
+        lines += [f"### {family}", "", f"Inputs: {INPUT_TEXT[family]}.", "", f"Cases: {counts}.{share}", "",
+                  "Choices:", ""] + [f"- {c}" for c in CHOICES[family]] + ["",
                   "| field | unit |", "|---|---|"] + [f"| {k} | {UNIT_TEXT[u]} |" for k, u in units.items()] + [""]
     g = manifest.get("generator", {})
     lines += ["## Made by", "", ", ".join(f"{k} {v}" for k, v in g.items()) + ".", ""]

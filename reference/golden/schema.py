@@ -76,7 +76,7 @@ def line_schema(family: str) -> dict:
                                             "properties": {k: {"type": "integer", "minimum": 0} for k in numeric}},
                                            {"type": "null"}]},
             "tags": {"type": "array", "items": {"type": "string"}, "minItems": 1},
-            "provenance": _obj({"generator": {"enum": ["hypothesis", "named"]}, "strategy": ANY_TEXT, "reference": ANY_TEXT}),
+            "provenance": _obj({"generator": {"enum": ["drawn", "named"]}, "strategy": ANY_TEXT, "reference": ANY_TEXT}),
         },
     }
 

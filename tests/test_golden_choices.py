@@ -1,0 +1,399 @@
+"""golden/README.md's choices, implemented from the README alone, reproduce the published digits.
+
+Each checker below is a small, independent mpmath implementation of one family's documented
+choices (README "Choices"): it imports nothing of the oracle's algorithms — only the rotation
+registry's published matrices and extraction recipe (the convention's definition, documented by
+``eo-reference conventions``) and the generated collinearity equations (the camera model) — and
+it rounds with Python's ``decimal`` (half-even), not with the oracle's rounding.  A published
+value matches when the independent value, rounded half-even at the published last place, gives
+the same text.
+"""
+
+from __future__ import annotations
+
+import re
+from decimal import ROUND_HALF_EVEN, Decimal, localcontext
+from fractions import Fraction
+from itertools import combinations
+
+import mpmath
+import pytest
+
+from eo_reference import rotation
+from eo_reference._generated import collinearity as COL
+from eo_reference.golden import cases
+from eo_reference.golden.readme import CHOICES
+
+DPS = 70
+
+
+def _same(mine, text: str) -> bool:
+    """``mine`` (mpf or Fraction) rounded half-even at the last place of ``text`` gives ``text``'s value."""
+    with localcontext() as ctx:
+        ctx.prec = 120
+        return _same_at(mine, text)
+
+
+def _same_at(mine, text: str) -> bool:
+    pub = Decimal(text)
+    if isinstance(mine, Fraction):
+        exact = Decimal(mine.numerator) / Decimal(mine.denominator)
+    else:
+        exact = Decimal(mpmath.nstr(mine, DPS - 5, min_fixed=-(10**6), max_fixed=10**6, strip_zeros=False))
+    if pub == 0:          # zero at the published place (an exact zero: below any place this test resolves)
+        return abs(exact) < Decimal("1e-40")
+    return exact.quantize(pub, rounding=ROUND_HALF_EVEN) == pub
+
+
+def _near(mine, text: str) -> bool:
+    """Within 100 units of the published last place (for a value derived here from other published values,
+    whose own last places may lie two decades higher)."""
+    places = len(text.split(".")[1]) if "." in text else 0
+    return abs(mine - mpmath.mpf(text)) <= 100 * mpmath.mpf(10) ** -places
+
+
+def _deg(x):
+    return x * 180 / mpmath.pi
+
+
+def _rad(text: str):
+    return mpmath.mpf(text) * mpmath.pi / 180
+
+
+def _valued(family: str, tier: str = "full"):
+    return [c for c in cases(family, tier) if c["expected"] is not None]
+
+
+# --- dms ---------------------------------------------------------------------------------------
+def _dms_parse(text: str) -> Fraction:
+    sign = -1 if text.startswith("-") else 1
+    parts = [Fraction(p.replace(",", ".")) for p in re.findall(r"\d+(?:[.,]\d+)?", text.replace("\",", "."))]
+    parts += [Fraction(0)] * (3 - len(parts))
+    return sign * (parts[0] + parts[1] / 60 + parts[2] / 3600)
+
+
+def _dms_text(deg: Fraction, places: int, normalise: bool) -> str:
+    units = Decimal(deg.numerator) * 3600 * 10**places / Decimal(deg.denominator)
+    q = int(units.quantize(Decimal(1), rounding=ROUND_HALF_EVEN))
+    if normalise:
+        q %= 360 * 3600 * 10**places
+    sign, q = ("-" if q < 0 else ""), abs(q)
+    s_whole, frac = divmod(q, 10**places)
+    d, rest = divmod(s_whole, 3600)
+    m, s = divmod(rest, 60)
+    return f"{sign}{d}°{m:02d}'{s:02d}" + (f".{str(frac).rjust(places, '0')}" if places else "") + '"'
+
+
+def check_dms(items) -> list[str]:
+    bad = []
+    with localcontext() as ctx:
+        ctx.prec = 80
+        for c in items:
+            deg = _dms_parse(c["inputs"]["text"])
+            if not _same(deg, c["expected"]["deg"]):
+                bad.append(f"{c['id']} deg")
+            if _dms_text(deg, int(c["inputs"]["places"]), c["inputs"]["normalise"]) != c["expected"]["dms"]:
+                bad.append(f"{c['id']} dms")
+    return bad
+
+
+# --- direction ---------------------------------------------------------------------------------
+def check_direction(items) -> list[str]:
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            dX, dY = Fraction(c["inputs"]["dX"]), Fraction(c["inputs"]["dY"])
+            axis = ""
+            if dY == 0:
+                r, q, d, axis = mpmath.mpf(0), ("I" if dX > 0 else "III"), mpmath.mpf(0 if dX > 0 else 180), ("+X" if dX > 0 else "-X")
+            elif dX == 0:
+                r, q, d, axis = mpmath.mpf(90), ("II" if dY > 0 else "IV"), mpmath.mpf(90 if dY > 0 else 270), ("+Y" if dY > 0 else "-Y")
+            else:
+                ratio = abs(dY) / abs(dX)
+                r = _deg(mpmath.atan(mpmath.mpf(ratio.numerator) / ratio.denominator))
+                q, d = {(True, True): ("I", r), (False, True): ("II", 180 - r), (False, False): ("III", 180 + r),
+                        (True, False): ("IV", 360 - r)}[(dX > 0, dY > 0)]
+            e = c["expected"]
+            if not (_same(r, e["rhumb"]) and _same(d, e["direction"]) and q == e["quarter"] and axis == e["axis"]):
+                bad.append(c["id"])
+    return bad
+
+
+# --- nadir, plane ------------------------------------------------------------------------------
+def check_nadir(items) -> list[str]:
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            A, B, C, D = (mpmath.mpf(v) for v in c["inputs"]["plane"])
+            P = [mpmath.mpf(v) for v in c["inputs"]["point"]]
+            k = mpmath.sqrt(A * A + B * B + C * C)
+            n = [A / k, B / k, C / k]
+            l = sum(a * b for a, b in zip(n, P)) + D / k
+            N = [P[i] - l * n[i] for i in range(3)]
+            e = c["expected"]
+            if not (_same(l, e["distance"]) and all(_same(N[i], e["XYZ"[i]]) for i in range(3))):
+                bad.append(c["id"])
+    return bad
+
+
+def check_plane(items) -> list[str]:
+    """Smallest eigenvector of the scatter matrix, by inverse iteration from the smallest root of its cubic."""
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            P = [[mpmath.mpf(v) for v in p] for p in c["inputs"]["points"]]
+            cen = [sum(p[i] for p in P) / len(P) for i in range(3)]
+            S = mpmath.matrix(3, 3)
+            for p in P:
+                for i in range(3):
+                    for j in range(3):
+                        S[i, j] += (p[i] - cen[i]) * (p[j] - cen[j])
+            # characteristic polynomial λ³ − tr λ² + m λ − det
+            tr = S[0, 0] + S[1, 1] + S[2, 2]
+            m = (S[0, 0] * S[1, 1] - S[0, 1] ** 2) + (S[0, 0] * S[2, 2] - S[0, 2] ** 2) + (S[1, 1] * S[2, 2] - S[1, 2] ** 2)
+            lam = min(mpmath.re(r) for r in mpmath.polyroots([1, -tr, m, -mpmath.det(S)], maxsteps=200, extraprec=200))
+            v = mpmath.matrix([1, 1, 1])
+            shift = S - (lam - tr * mpmath.mpf(10) ** -30) * mpmath.eye(3)
+            for _ in range(6):
+                v = mpmath.lu_solve(shift, v)
+                v = v / mpmath.norm(v)
+            n = [v[i] for i in range(3)]
+            D = -sum(a * b for a, b in zip(n, cen))
+            T = [mpmath.mpf(x) for x in c["inputs"]["towards"]]
+            if sum(a * b for a, b in zip(n, T)) + D < 0:
+                n, D = [-x for x in n], -D
+            res = max(abs(sum(a * b for a, b in zip(n, p)) + D) for p in P)
+            e = c["expected"]
+            if not (all(_same(n[i], e["ABC"[i]]) for i in range(3)) and _same(D, e["D"]) and _same(res, e["max_abs_residual"])):
+                bad.append(c["id"])
+    return bad
+
+
+# --- rotation ----------------------------------------------------------------------------------
+def _polar(M):
+    """The polar factor by Newton's iteration X ← (X + X⁻ᵀ)/2 (no SVD)."""
+    X = mpmath.matrix(M)
+    for _ in range(60):
+        Y = (X + mpmath.inverse(X).T) / 2
+        if mpmath.mnorm(Y - X, 1) < mpmath.mpf(10) ** (5 - mpmath.mp.dps):
+            return Y
+        X = Y
+    return X
+
+
+def _wrap(a):
+    """Degrees into (−180°, 180°]."""
+    a = a - 360 * mpmath.floor(a / 360)
+    return a - 360 if a > 180 else a
+
+
+def _angles(name: str, R, threshold):
+    """The registry recipe (README, rotation): principal solution, or the gimbal branch; also g."""
+    e = rotation.REGISTRY[name]["extraction"]
+
+    def entry(spec):
+        r, k, s = spec
+        return s * R[r, k]
+
+    m = entry(e["middle"])
+    s1, c1 = (entry(x) for x in e["first"])
+    s3, c3 = (entry(x) for x in e["third"])
+    g = mpmath.sqrt(s1 * s1 + c1 * c1)
+    if g > threshold:
+        mid = mpmath.atan2(g, m) if e["proper"] else mpmath.atan2(m, g)
+        return (_wrap(_deg(mpmath.atan2(s1, c1))), _deg(mid), _wrap(_deg(mpmath.atan2(s3, c3)))), "", g
+    pole = 0 if m > 0 else 1
+    mid = (0 if pole == 0 else 180) if e["proper"] else (90 if pole == 0 else -90)
+    ls, lc = e["lock_first"][pole]
+    a, _, cc = rotation.REGISTRY[name]["angles"]
+    label = f"{a} {'+' if e['lock_combination'][pole] > 0 else '−'} {cc}"
+    return (_wrap(_deg(mpmath.atan2(entry(ls), entry(lc)))), mpmath.mpf(mid), mpmath.mpf(0)), label, g
+
+
+def check_rotation(items) -> list[str]:
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            inp, e = c["inputs"], c["expected"]
+            name = inp["convention"]
+            if inp["mode"] == "angles-to-matrix":
+                M = rotation.matrix_from_angles(name, [_rad(a) for a in inp["angles"]])   # the registry's matrix
+                ok = all(_same(M[i][j], e[f"m{i + 1}{j + 1}"]) for i in range(3) for j in range(3))
+            else:
+                R = _polar([[mpmath.mpf(v) for v in row] for row in inp["matrix"]])
+                # the README's threshold statement: gimbal cases g < 1e−38, others g > 1e−6
+                (a1, a2, a3), label, g = _angles(name, R, mpmath.mpf(10) ** -30)
+                ok = (label == e["gimbal"] and _same(a1, e["angle1"]) and _same(a2, e["angle2"]) and _same(a3, e["angle3"])
+                      and (g < mpmath.mpf(10) ** -38 if label else g > mpmath.mpf(10) ** -6))
+            if not ok:
+                bad.append(c["id"])
+    return bad
+
+
+# --- jacobian ----------------------------------------------------------------------------------
+def check_jacobian(items) -> list[str]:
+    """Derivatives of the collinearity equations by mpmath.diff, angles per radian."""
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            inp, e = c["inputs"], c["expected"]
+            fn = getattr(COL, f"image_from_object_{inp['convention'].replace('-', '_')}")
+            cam = inp["camera"]
+            args = ([mpmath.mpf(v) for v in inp["position"]] + [_rad(a) for a in inp["angles"]]
+                    + [mpmath.mpf(cam[k]) for k in ("f", "x0", "y0")] + [mpmath.mpf(v) for v in inp["object"]])
+            for k, p in enumerate(COL.PARAMETERS):
+                for r in (0, 1):
+                    def along(t, k=k, r=r):
+                        a = list(args)
+                        a[k] = t
+                        return fn(*a)[r]
+                    d = mpmath.diff(along, args[k])
+                    if not _same(d, e[f"d{'xy'[r]}_d{p}"]):
+                        bad.append(f"{c['id']} d{'xy'[r]}_d{p}")
+    return bad
+
+
+# --- tacheometer -------------------------------------------------------------------------------
+def check_tacheometer(items) -> list[str]:
+    """The chain's documented angle rules: ν = Mz − θ, γ_(Y−V), α reduced, ω, κ; quarter of S → N."""
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            inp, e = c["inputs"], c["expected"]
+            if inp.get("angle_unit") != "deg" or inp.get("model", "additive") != "additive":
+                continue
+            theta, mz = mpmath.mpf(inp["zenith_distance"]), mpmath.mpf(inp["zenith_place"])
+            nu = mz - theta
+            cal = {k: mpmath.mpf(v) for k, v in inp["calibration"].items()}
+            gy = mpmath.mpf(e["gamma_Y"])            # the direction S → N, checked against the foot below
+            dX, dY = mpmath.mpf(e["X_N"]) - mpmath.mpf(e["X_S"]), mpmath.mpf(e["Y_N"]) - mpmath.mpf(e["Y_S"])
+            r = _deg(mpmath.atan(abs(dY) / abs(dX)))
+            quarter = {(True, True): "I", (False, True): "II", (False, False): "III", (True, False): "IV"}[(dX > 0, dY > 0)]
+            gyv = (mpmath.mpf(inp["horizontal_angle"]) - gy) % 360
+            alpha = (gyv + cal["d_alpha"]) % 360
+            ok = (0 < theta < 180 and _same(nu, e["nu"]) and _same(nu - cal["d_omega"], e["omega"])
+                  and _same(cal["d_kappa"], e["kappa"]) and _near(gyv, e["gamma_YV"]) and _near(alpha, e["alpha"])
+                  and quarter == e["quarter"] and abs(r - mpmath.mpf(e["rhumb"])) < mpmath.mpf(10) ** -25)
+            if not ok:
+                bad.append(c["id"])
+    return bad
+
+
+# --- resection, separate -----------------------------------------------------------------------
+def _collinearity_sigma0(inp, S, angles_rad):
+    fn = getattr(COL, f"image_from_object_{inp['convention'].replace('-', '_')}")
+    cam = inp["camera"]
+    v = []
+    for p in inp["points"]:
+        x, y = fn(*S, *angles_rad, *(mpmath.mpf(cam[k]) for k in ("f", "x0", "y0")), *(mpmath.mpf(t) for t in p["object"]))
+        v += [mpmath.mpf(p["image"][0]) - x, mpmath.mpf(p["image"][1]) - y]
+    return mpmath.sqrt(sum(t * t for t in v) / (len(v) - 6)), v
+
+
+def check_resection_sigma0(items) -> list[str]:
+    """σ0 = √(vᵀv/(2n − 6)) at the published pose (the published pose is the minimiser, so σ0 is too)."""
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            names = rotation.REGISTRY[c["inputs"]["convention"]]["angles"]
+            S = [mpmath.mpf(c["expected"][f"{k}_S"]) for k in "XYZ"]
+            s0, _ = _collinearity_sigma0(c["inputs"], S, [_rad(c["expected"][a]) for a in names])
+            if abs(s0 - mpmath.mpf(c["expected"]["sigma0"])) > Fraction(1, 10**25) * (1 + abs(s0)):
+                bad.append(c["id"])
+    return bad
+
+
+def _camera_ray(conv, x, y, f):
+    cam = conv["camera"]
+    r = [mpmath.mpf(0)] * 3
+    r[cam["xi"]], r[cam["eta"]], r[cam["depth"]] = x, y, cam["depth_sign"] * f
+    n = mpmath.sqrt(sum(t * t for t in r))
+    return [t / n for t in r]
+
+
+def check_separate(items) -> list[str]:
+    """Q9 as documented: S by Gauss–Newton on the unweighted (9.1) residuals of all pairs (numerical
+    gradient), the equal-weight rotation fit by the polar factor of H, angles by the recipe, σ0."""
+    bad = []
+    with mpmath.workdps(DPS):
+        for c in items:
+            inp, e = c["inputs"], c["expected"]
+            conv = rotation.REGISTRY[inp["convention"]]
+            cam = {k: mpmath.mpf(inp["camera"][k]) for k in ("f", "x0", "y0")}
+            P = [[mpmath.mpf(t) for t in p["object"]] for p in inp["points"]]
+            q = [_camera_ray(conv, mpmath.mpf(p["image"][0]) - cam["x0"], mpmath.mpf(p["image"][1]) - cam["y0"], cam["f"])
+                 for p in inp["points"]]
+            pairs = list(combinations(range(len(P)), 2))
+
+            def F(S, a, b):
+                u = [P[a][i] - S[i] for i in range(3)]
+                w = [P[b][i] - S[i] for i in range(3)]
+                cos_obj = sum(x * y for x, y in zip(u, w)) / mpmath.sqrt(sum(x * x for x in u) * sum(x * x for x in w))
+                return sum(x * y for x, y in zip(q[a], q[b])) - cos_obj
+
+            S = [mpmath.mpf(e[f"{k}_S"]) + 1 for k in "XYZ"]          # start 1 unit away from the published centre
+            for _ in range(30):
+                J = mpmath.matrix(len(pairs), 3)
+                r = mpmath.matrix(len(pairs), 1)
+                for i, (a, b) in enumerate(pairs):
+                    r[i] = F(S, a, b)
+                    for k in range(3):
+                        J[i, k] = mpmath.diff(lambda t, k=k: F([t if j == k else S[j] for j in range(3)], a, b), S[k])
+                step = mpmath.lu_solve(J.T * J, -(J.T * r))
+                S = [S[k] + step[k] for k in range(3)]
+                if max(abs(step[k]) for k in range(3)) < mpmath.mpf(10) ** (10 - DPS):
+                    break
+            H = mpmath.matrix(3, 3)
+            for p, qq in zip(P, q):
+                u = [p[i] - S[i] for i in range(3)]
+                n = mpmath.sqrt(sum(x * x for x in u))
+                for i in range(3):
+                    for k in range(3):
+                        H[i, k] += u[i] / n * qq[k]
+            R = _polar(H)                                              # object ← camera (det > 0 here)
+            published = R.T if conv["transpose"] else R
+            (a1, a2, a3), label, _ = _angles(inp["convention"], published, mpmath.mpf(10) ** -30)
+            names = conv["angles"]
+            s0, _ = _collinearity_sigma0(inp, S, [_rad(mpmath.nstr(a, DPS - 5)) for a in (a1, a2, a3)])
+            ok = (all(_same(S[i], e[f"{'XYZ'[i]}_S"]) for i in range(3)) and not label
+                  and all(_same(v, e[k]) for v, k in zip((a1, a2, a3), names))
+                  and abs(s0 - mpmath.mpf(e["sigma0"])) <= mpmath.mpf(10) ** -25 * (1 + s0))
+            if not ok:
+                bad.append(c["id"])
+    return bad
+
+
+CHECKS = {"dms": (check_dms, "full"), "direction": (check_direction, "full"), "nadir": (check_nadir, "full"),
+          "plane": (check_plane, "ci"), "rotation": (check_rotation, "ci"), "jacobian": (check_jacobian, "smoke"),
+          "tacheometer": (check_tacheometer, "full"), "resection": (check_resection_sigma0, "ci"),
+          "separate": (check_separate, "smoke")}
+
+
+def test_every_family_documents_its_choices():
+    from eo_reference.golden.families import UNITS
+    assert set(CHOICES) == set(UNITS) and all(CHOICES[f] for f in UNITS)
+    text = " ".join(" ".join(v) for v in CHOICES.values())
+    for phrase in ("polar factor", "half-even", "not reduced", "quarter that starts there", "per radian",
+                   "0° < θ < 180°", "Gimbal lock", "unweighted", "equal-weight"):
+        assert phrase in text, phrase
+
+
+@pytest.mark.parametrize("family", list(CHECKS))
+def test_readme_choices_reproduce_the_published_digits(family):
+    check, tier = CHECKS[family]
+    items = _valued(family, tier)
+    assert items, family
+    bad = check(items)
+    assert not bad, f"{len(bad)} of {len(items)} {family} cases differ, e.g. {bad[:5]}"
+
+
+def test_the_polar_factor_decides_digits():
+    """Without the polar factor (atan2 of the raw entries) most inverse angles differ at the published place."""
+    items = [c for c in _valued("rotation", "ci") if c["inputs"]["mode"] == "matrix-to-angles" and "generic" in c["tags"]]
+    differ = 0
+    with mpmath.workdps(DPS):
+        for c in items:
+            raw = mpmath.matrix([[mpmath.mpf(v) for v in row] for row in c["inputs"]["matrix"]])
+            (a1, _, _), _, _ = _angles(c["inputs"]["convention"], raw, mpmath.mpf(10) ** -30)
+            differ += not _same(a1, c["expected"]["angle1"])
+    assert differ > len(items) // 2, (differ, len(items))
