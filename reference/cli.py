@@ -109,6 +109,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--engine", choices=["mpmath", "arb"], default="mpmath",
+                   help="verify: recompute with mpmath (default) or certify with Arb balls (python-flint)")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default golden/ of the source tree)")
     p.add_argument("--no-progress", action="store_true")
     _common(p, digits=False)
@@ -121,6 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default="ci")
     p.add_argument("--timeout", type=float, default=600, help="seconds for the whole candidate run")
     p.add_argument("--report", type=Path, help="also write the summary as JSON here")
+    p.add_argument("--score", action="store_true", help="also score accuracy per field in ulps (median, p99, max, worst cases)")
     p.add_argument("--dir", type=Path, default=None, help="golden folder")
     _common(p, digits=False)
 
@@ -333,7 +336,7 @@ def _golden(args) -> tuple[object, str]:
         text = "\n".join(f"{k}: {v['cases']} ({v['bytes']} bytes)" for k, v in manifest["files"].items())
         return manifest, text
     try:
-        counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
+        counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress, args.engine)
     except verify.VerifyError as exc:
         raise EOError("golden-altered", str(exc)) from None
     total = sum(counts.values())
@@ -352,13 +355,16 @@ def _conform(args) -> tuple[object, str]:
     from . import conform
 
     try:
-        summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir)
+        summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir, score=args.score)
     except conform.ConformError as exc:
         summary = {"family": args.family, "cases": 0, "passed": 0, "failed": 1, "fields": {}, "failures": [],
                    "run_error": str(exc)}
         text = f"conformance, family {args.family}: FAILED: {exc}\n0 passed, 1 failed"
     else:
         text = conform.summary_text(summary)
+        if "score" in summary:
+            from .score import score_text
+            text += "\n\n" + score_text(summary["score"])
     if args.report:
         from .output import write_atomic
         write_atomic(args.report, dumps(summary) + "\n", inputs=[args.outputs])

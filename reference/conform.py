@@ -201,11 +201,15 @@ def summary_text(s: dict) -> str:
 
 
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
-            timeout: float = 600, folder: Path | None = None, cwd: Path | None = None) -> dict:
+            timeout: float = 600, folder: Path | None = None, cwd: Path | None = None, score: bool = False) -> dict:
     cases = load_cases(family, tier, folder)
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     if (cmd is None) == (outputs is None):
         raise EOError("usage", "give exactly one of --cmd and --outputs")
     text = run_candidate(cmd, cases, timeout, cwd) if cmd else Path(outputs).read_text(encoding="utf-8")
-    return judge(family, cases, text)
+    summary = judge(family, cases, text)
+    if score:
+        from .score import score as accuracy
+        summary["score"] = accuracy(family, cases, text)
+    return summary

@@ -139,7 +139,8 @@ def build(task: tuple) -> dict:
     try:
         expected = certify(lambda: compute(family, inputs), DIGITS)
     except EOError as exc:
-        line.update(expected=None, expected_binary64=None, expected_error=exc.code, tolerance=None, certified_digits=None)
+        line.update(expected=None, expected_binary64=None, expected_error=exc.code, tolerance=None, certified_digits=None,
+                    certificates=None)
         if "expected-error" not in tags:
             if strategy.startswith("named."):
                 raise RuntimeError(f"{cid}: a named case not tagged expected-error raised {exc.code}: {exc.message}")
@@ -176,10 +177,22 @@ def build(task: tuple) -> dict:
             line["tolerance"][k] = {"abs": _round_up(tol), "unit": units[k],
                                     "norm": "circular" if units[k] == "angle" else "absolute"}
         line["certified_digits"] = {k: v.digits for k, v in numeric.items()}
+        line["certificates"] = certificates(family, inputs, line["expected"])
     line["tags"] = tags
     line["provenance"] = {"generator": "drawn" if strategy.startswith("strategies.") else "named", "strategy": strategy,
                           "reference": __version__}
     return line
+
+
+def certificates(family: str, inputs: dict, expected: dict) -> dict:
+    """The certificate of each numeric field: ``ball`` where an Arb ball evaluation (eo_reference.golden.arb)
+    lies inside the published value's last-place interval, else ``two-precision`` (60 and 120 digits agree)."""
+    from . import arb
+
+    methods = {k: "two-precision" for k, u in UNITS[family].items() if u != "text" and k in expected}
+    if family in arb.BALL_FAMILIES:
+        methods.update(arb.ball_certified(family, inputs, expected))
+    return methods
 
 
 def draw(family: str, n: int) -> list[tuple[dict, list[str]]]:
@@ -240,9 +253,10 @@ def write_family(family: str, lines: list[dict], folder: Path) -> dict:
 
 
 def versions() -> dict:
+    import flint
     import sympy
 
-    return {"eo-reference": __version__, "mpmath": mpmath.__version__,
+    return {"eo-reference": __version__, "mpmath": mpmath.__version__, "python-flint": flint.__version__,
             "sympy": sympy.__version__, "python": platform.python_version()}
 
 

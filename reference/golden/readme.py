@@ -158,8 +158,15 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "change of the field over three ±1-ulp perturbations of all numeric inputs (the case's own conditioning, "
         "measured by the oracle) + 16 ulp of the largest input of the field's kind (the rounding floor of results "
         "found by cancellation) + 8 ulp of the value; `norm` circular for angles.",
-        "- `tags` — categories: random, boundary (axis, quarter-edge, azimuth-wrap, dms-carry, gimbal-lock, "
-        "kappa-near-180, omega-near-90, …), near-degenerate, seed-example, expected-error.",
+        "- `certificates` — per numeric field, how its digits are certified: `two-precision` (the 60- and 120-digit "
+        "evaluations agree on every published digit; every field has this), `ball` (in addition, an independent Arb "
+        "ball evaluation — python-flint, reference/golden/arb.py — lies inside the last-place interval d ± u/2, so "
+        "the exact value provably rounds to the published text), `krawczyk` (reserved: an interval-Newton "
+        "enclosure of a least-squares optimum inside that interval). `eo-reference golden verify --engine arb` "
+        "re-checks the ball fields.",
+        "- `tags` — categories: `generic` (drawn, see The mix), boundary (axis, quarter-edge, azimuth-wrap, dms-carry, "
+        "half-even, gimbal-lock, kappa-near-180, omega-near-90, noise-free, camera-near-plane, …), near-degenerate, "
+        "seed-example, expected-error with `error:<code>`.",
         "- `provenance` — generator (drawn or named), strategy, reference version.",
         "",
         "## The mix",

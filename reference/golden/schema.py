@@ -43,6 +43,10 @@ INPUTS = {
     "resection": casefile.RESECTION_SCHEMA,
     "separate": casefile.RESECTION_SCHEMA,
 }
+#: how a field's published digits are certified (golden/README.md): the two-precision agreement always;
+#: ``ball`` an Arb ball evaluation inside the last-place interval as well; ``krawczyk`` an interval-Newton
+#: enclosure of the least-squares optimum inside it as well
+CERTIFICATES = ("two-precision", "ball", "krawczyk")
 HEX = {"type": "string", "pattern": r"^-?0x[01]\.[0-9a-f]{13}p[-+][0-9]+$|^0x0\.0p\+0$"}
 
 
@@ -59,7 +63,7 @@ def line_schema(family: str) -> dict:
         "title": f"eo-reference golden case, family {family}",
         "type": "object", "additionalProperties": False,
         "required": ["id", "family", "tier", "inputs", "inputs_binary64", "expected", "expected_binary64",
-                     "expected_error", "tolerance", "certified_digits", "tags", "provenance"],
+                     "expected_error", "tolerance", "certified_digits", "certificates", "tags", "provenance"],
         "properties": {
             "id": {"type": "string", "pattern": f"^{family}-[0-9a-f]{{16}}$"},
             "family": {"const": family},
@@ -75,6 +79,9 @@ def line_schema(family: str) -> dict:
             "certified_digits": {"oneOf": [{"type": "object", "additionalProperties": False,
                                             "properties": {k: {"type": "integer", "minimum": 0} for k in numeric}},
                                            {"type": "null"}]},
+            "certificates": {"oneOf": [{"type": "object", "additionalProperties": False,
+                                        "properties": {k: {"enum": list(CERTIFICATES)} for k in numeric}},
+                                       {"type": "null"}]},
             "tags": {"type": "array", "items": {"type": "string"}, "minItems": 1},
             "provenance": _obj({"generator": {"enum": ["drawn", "named"]}, "strategy": ANY_TEXT, "reference": ANY_TEXT}),
         },

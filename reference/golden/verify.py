@@ -82,7 +82,7 @@ def check_case(item: tuple[str, dict]) -> str | None:
 
 
 def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
-           progress: bool = True) -> dict:
+           progress: bool = True, engine: str = "mpmath") -> dict:
     """Raise VerifyError with the first failure; return counts per family."""
     folder = folder or golden_dir()
     manifest_path = folder / "MANIFEST.json"
@@ -122,11 +122,14 @@ def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1,
         want = info["cases"][tier] if tier in info["cases"] else None
         if want is not None and want != len(selected):
             raise VerifyError(f"{path.name}: {len(selected)} cases of tier {tier}, the manifest says {want}")
+        checker = check_case
+        if engine == "arb":                     # the second, independent certifier (eo_reference.golden.arb)
+            from .arb import check_item as checker
         if jobs > 1:
             with ProcessPoolExecutor(max_workers=jobs) as pool:
-                results = list(_bar(pool.map(check_case, selected, chunksize=8), len(selected), family, progress))
+                results = list(_bar(pool.map(checker, selected, chunksize=8), len(selected), family, progress))
         else:
-            results = list(_bar(map(check_case, selected), len(selected), family, progress))
+            results = list(_bar(map(checker, selected), len(selected), family, progress))
         bad = [r for r in results if r]
         if bad:
             raise VerifyError(bad[0] + (f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""))
