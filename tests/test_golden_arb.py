@@ -42,8 +42,33 @@ def test_rotation_angles_to_matrix_is_ball_certified():
             assert set(c["certificates"].values()) == {"ball"}, c["id"]
 
 
+def test_rotation_inverse_outside_gimbal_lock_is_krawczyk_certified():
+    for c in cases("rotation", "ci"):
+        if c["expected"] is not None and c["inputs"]["mode"] == "matrix-to-angles" and not c["expected"]["gimbal"]:
+            assert set(c["certificates"].values()) == {"krawczyk"}, c["id"]
+
+
+@pytest.mark.parametrize("family", ["plane", "resection", "separate"])
+def test_least_squares_optima_are_enclosed(family):
+    """The Krawczyk test proves the optimum for the generic cases (named near-degenerate ones may keep two-precision)."""
+    generic = [c for c in cases(family, "ci") if "generic" in c["tags"]]
+    assert generic
+    for c in generic:
+        assert set(c["certificates"].values()) == {"krawczyk"}, (c["id"], c["certificates"])
+
+
+def test_krawczyk_refuses_a_pose_that_is_not_the_optimum():
+    """Move the published centre of a resection by 1e-6 m: the enclosure (around the true optimum) no longer
+    lies in the published intervals, so nothing of the position is certified."""
+    from eo_reference.golden import krawczyk
+    c = next(c for c in cases("resection", "smoke") if "generic" in c["tags"])
+    expected = dict(c["expected"], X_S=str(float(c["expected"]["X_S"]) + 1e-6))
+    proved = krawczyk.krawczyk_certified("resection", c["inputs"], expected)
+    assert "X_S" not in proved
+
+
 def test_arb_engine_verifies_the_ci_tier():
-    counts = verify.verify(list(arb.BALL_FAMILIES), "ci", 1, progress=False, engine="arb")
+    counts = verify.verify(None, "ci", 1, progress=False, engine="arb")
     assert all(n > 0 for n in counts.values())
 
 
@@ -67,7 +92,8 @@ def _away_by_one_unit(text: str, exact: mpmath.mpf) -> str:
     return f"{moved.quantize(unit):f}"
 
 
-@pytest.mark.parametrize("family,field", [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1")])
+@pytest.mark.parametrize("family,field", [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"),
+                                          ("plane", "A"), ("resection", "X_S")])
 def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
     g = tmp_path / "golden"
     shutil.copytree(golden_dir(), g)

@@ -171,19 +171,34 @@ def check_item(item: tuple[str, dict]) -> str | None:
     return check_case(*item)
 
 
+def certificates(family: str, inputs: dict, expected: dict) -> dict:
+    """The certificate of each numeric field (recorded in the case): ``ball`` or ``krawczyk`` where this engine
+    proves the published digits, else ``two-precision``."""
+    from .krawczyk import SOLVERS, krawczyk_certified
+
+    methods = {k: "two-precision" for k, u in UNITS[family].items() if u != "text" and k in expected}
+    if family in BALL_FAMILIES:
+        methods.update(ball_certified(family, inputs, expected))
+    if family in SOLVERS:
+        methods.update(krawczyk_certified(family, inputs, expected))
+    return methods
+
+
 def check_case(family: str, case: dict) -> str | None:
-    """None if every field the file certifies by ``ball`` is accepted by a fresh ball evaluation (and every
-    field the engine can evaluate is inside its interval); else the reason."""
-    if case["expected"] is None or family not in BALL_FAMILIES:
+    """None if every field the file records as ``ball`` or ``krawczyk`` is proved again by a fresh Arb
+    evaluation, and every field a ball evaluates lies inside its last-place interval; else the reason."""
+    if case["expected"] is None:
         return None
-    balls = EVALUATE[family](case["inputs"])
     units = UNITS[family]
-    for k, b in balls.items():
-        if not _inside(b, case["expected"][k], units[k]):
-            return (f"{case['id']}: {k} = {case['expected'][k]}: the Arb ball {b.str(20)} does not lie within half "
-                    "a unit of the last published place")
-    claimed = {k for k, m in (case.get("certificates") or {}).items() if m == "ball"}
-    missing = claimed - set(balls)
-    if missing:
-        return f"{case['id']}: {sorted(missing)} are recorded as ball-certified, but no ball evaluates them"
+    if family in BALL_FAMILIES:
+        for k, b in EVALUATE[family](case["inputs"]).items():
+            if not _inside(b, case["expected"][k], units[k]):
+                return (f"{case['id']}: {k} = {case['expected'][k]}: the Arb ball {b.str(20)} does not lie within half "
+                        "a unit of the last published place")
+    claimed = {k: m for k, m in (case.get("certificates") or {}).items() if m != "two-precision"}
+    proved = certificates(family, case["inputs"], case["expected"])
+    for k, m in claimed.items():
+        if proved.get(k) != m:
+            return (f"{case['id']}: {k} = {case['expected'][k]} is recorded as {m}-certified, but the Arb engine does not "
+                    "prove it (the exact value does not round to the published digits)")
     return None

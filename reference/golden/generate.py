@@ -185,14 +185,11 @@ def build(task: tuple) -> dict:
 
 
 def certificates(family: str, inputs: dict, expected: dict) -> dict:
-    """The certificate of each numeric field: ``ball`` where an Arb ball evaluation (eo_reference.golden.arb)
-    lies inside the published value's last-place interval, else ``two-precision`` (60 and 120 digits agree)."""
+    """The certificate of each numeric field: ``ball`` (an Arb ball inside the published last-place interval),
+    ``krawczyk`` (an Arb enclosure of the optimum inside it), else ``two-precision`` (eo_reference.golden.arb)."""
     from . import arb
 
-    methods = {k: "two-precision" for k, u in UNITS[family].items() if u != "text" and k in expected}
-    if family in arb.BALL_FAMILIES:
-        methods.update(arb.ball_certified(family, inputs, expected))
-    return methods
+    return arb.certificates(family, inputs, expected)
 
 
 def draw(family: str, n: int) -> list[tuple[dict, list[str]]]:

@@ -161,9 +161,13 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "- `certificates` — per numeric field, how its digits are certified: `two-precision` (the 60- and 120-digit "
         "evaluations agree on every published digit; every field has this), `ball` (in addition, an independent Arb "
         "ball evaluation — python-flint, reference/golden/arb.py — lies inside the last-place interval d ± u/2, so "
-        "the exact value provably rounds to the published text), `krawczyk` (reserved: an interval-Newton "
-        "enclosure of a least-squares optimum inside that interval). `eo-reference golden verify --engine arb` "
-        "re-checks the ball fields.",
+        "the exact value provably rounds to the published text), `krawczyk` (in addition, an Arb Krawczyk "
+        "test — reference/golden/krawczyk.py — encloses the optimum of the family's normal equations (plane: the "
+        "smallest eigenpair of the scatter matrix; resection: the gradient of ½‖v‖²; separate: the (9.1) normal "
+        "equations, then the equal-weight rotation fit as a maximiser; rotation matrix-to-angles: the nearest "
+        "rotation as the maximiser of Σ R(θ)ᵢⱼ·Mᵢⱼ) in a box of relative width 1e−90 that lies inside the "
+        "last-place interval). `eo-reference golden verify --engine arb` proves every recorded ball and krawczyk "
+        "field again.",
         "- `tags` — categories: `generic` (drawn, see The mix), boundary (axis, quarter-edge, azimuth-wrap, dms-carry, "
         "half-even, gimbal-lock, kappa-near-180, omega-near-90, noise-free, camera-near-plane, …), near-degenerate, "
         "seed-example, expected-error with `error:<code>`.",

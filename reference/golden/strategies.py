@@ -139,7 +139,8 @@ direction = _generic(_direction_once, lambda i: i["dX"].lstrip("-") != i["dY"].l
 
 
 def named_direction():
-    out = []
+    # the error case first: the smoke tier holds it (tests judge a value given for an expected error)
+    out = [({"dX": "0", "dY": "0"}, ["expected-error", "error:undefined-direction"], "both coordinate increments are zero")]
     for dx, dy, tag in (("1", "0", "axis"), ("0", "1", "axis"), ("-1", "0", "axis"), ("0", "-1", "axis"),
                         ("-2.5", "0", "axis"), ("0", "-0.125", "axis"),
                         ("1", "1", "quarter-edge"), ("-1", "1", "quarter-edge"), ("-1", "-1", "quarter-edge"),
@@ -148,7 +149,6 @@ def named_direction():
                         ("3", "4", "float32-exact"), ("-0.75", "0.25", "float32-exact")):
         out.append(({"dX": dx, "dY": dy}, ["boundary", tag]))
     out.append(({"dX": "-5.141788", "dY": "-26.47739"}, ["seed-example", "paper"]))
-    out.append(({"dX": "0", "dY": "0"}, ["expected-error", "error:undefined-direction"], "both coordinate increments are zero"))
     return out
 
 
