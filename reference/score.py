@@ -100,3 +100,13 @@ def score_text(s: dict) -> str:
         extra = f"  (+{v['zero_cases']} zero-valued, max abs error {v['zero_max_abs_error']})" if v["zero_cases"] else ""
         lines.append(f"{k:22s} {v['scored']:6d} {med:>8s} {p99:>10s} {mx:>12s}  {', '.join(v['worst'])}{extra}")
     return "\n".join(lines)
+
+
+def score_markdown(results: list[tuple[str, dict]]) -> str:
+    """A Markdown table of (candidate, score) pairs for REPORT.md: one row per candidate, family and field."""
+    rows = ["| candidate | family | field | scored | median ulps | p99 ulps | max ulps | worst case |", "|---|---|---|---|---|---|---|---|"]
+    for candidate, s in results:
+        for field, v in s["fields"].items():
+            rows.append(f"| {candidate} | {s['family']} | {field} | {v['scored']} | {v['median_ulps'] or '—'} | "
+                        f"{v['p99_ulps'] or '—'} | {v['max_ulps'] or '—'} | {(v['worst'] or ['—'])[0]} |")
+    return "\n".join(rows)

@@ -45,11 +45,15 @@ def _same_at(mine, text: str) -> bool:
     return exact.quantize(pub, rounding=ROUND_HALF_EVEN) == pub
 
 
-def _near(mine, text: str) -> bool:
-    """Within 100 units of the published last place (for a value derived here from other published values,
-    whose own last places may lie two decades higher)."""
-    places = len(text.split(".")[1]) if "." in text else 0
-    return abs(mine - mpmath.mpf(text)) <= 100 * mpmath.mpf(10) ** -places
+def _places(text: str) -> int:
+    return len(text.split(".")[1]) if "." in text else 0
+
+
+def _near(mine, text: str, *sources: str) -> bool:
+    """Within one unit of the coarsest last place among ``text`` and the published ``sources`` it was derived
+    from here (a value computed from other published values inherits their rounding)."""
+    places = min(_places(x) for x in (text,) + sources)
+    return abs(mine - mpmath.mpf(text)) <= mpmath.mpf(10) ** -places
 
 
 def _deg(x):
@@ -272,7 +276,7 @@ def check_tacheometer(items) -> list[str]:
             gyv = (mpmath.mpf(inp["horizontal_angle"]) - gy) % 360
             alpha = (gyv + cal["d_alpha"]) % 360
             ok = (0 < theta < 180 and _same(nu, e["nu"]) and _same(nu - cal["d_omega"], e["omega"])
-                  and _same(cal["d_kappa"], e["kappa"]) and _near(gyv, e["gamma_YV"]) and _near(alpha, e["alpha"])
+                  and _same(cal["d_kappa"], e["kappa"]) and _near(gyv, e["gamma_YV"], e["gamma_Y"]) and _near(alpha, e["alpha"], e["gamma_Y"])
                   and quarter == e["quarter"] and abs(r - mpmath.mpf(e["rhumb"])) < mpmath.mpf(10) ** -25)
             if not ok:
                 bad.append(c["id"])
