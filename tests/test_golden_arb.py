@@ -58,13 +58,17 @@ def test_least_squares_optima_are_enclosed(family):
 
 
 def test_krawczyk_refuses_a_pose_that_is_not_the_optimum():
-    """Move the published centre of a resection by 1e-6 m: the enclosure (around the true optimum) no longer
-    lies in the published intervals, so nothing of the position is certified."""
+    """Move the published X_S of a resection by two units of its last place: the enclosure of the true
+    optimum (still proved) lies outside that digit string's interval, so X_S alone loses its certificate."""
     from eo_reference.golden import krawczyk
     c = next(c for c in cases("resection", "smoke") if "generic" in c["tags"])
-    expected = dict(c["expected"], X_S=str(float(c["expected"]["X_S"]) + 1e-6))
-    proved = krawczyk.krawczyk_certified("resection", c["inputs"], expected)
-    assert "X_S" not in proved
+    text = c["expected"]["X_S"]
+    with localcontext() as ctx:
+        ctx.prec = 100
+        d = Decimal(text)
+        moved = f"{(d + 2 * Decimal(1).scaleb(d.as_tuple().exponent)):f}"
+    proved = krawczyk.krawczyk_certified("resection", c["inputs"], dict(c["expected"], X_S=moved))
+    assert "X_S" not in proved and proved.get("Y_S") == "krawczyk" and proved.get("Z_S") == "krawczyk"
 
 
 def test_arb_engine_verifies_the_ci_tier():
