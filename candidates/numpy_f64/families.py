@@ -155,7 +155,13 @@ def _angle_deg(text, unit):
     return v * 0.9 if unit == "gon" else v
 
 
+def _unique_ids(points):
+    if len({p["id"] for p in points}) != len(points):
+        raise Refusal("bad-case")          # a case file with a repeated point id is malformed
+
+
 def tacheometer(inp):
+    _unique_ids(inp["control_points"])
     unit = inp.get("angle_unit", "dms")
     P = np.array([[_f(v) for v in p["xyz"]] for p in inp["control_points"]])
     gamma = np.radians(_angle_deg(inp["horizontal_angle"], unit))
@@ -283,6 +289,7 @@ class Resection:
         self.reg = REG[name]
         if self.reg["camera"] is None:
             raise Refusal("bad-case")
+        _unique_ids(inp["points"])
         self.name, self.n = name, name.replace("-", "_")
         cam = inp["camera"]
         self.f, self.x0, self.y0 = _f(cam["f"]), _f(cam.get("x0", "0")), _f(cam.get("y0", "0"))
