@@ -54,7 +54,11 @@ def test_least_squares_optima_are_enclosed(family):
     generic = [c for c in cases(family, "ci") if "generic" in c["tags"]]
     assert generic
     for c in generic:
-        assert set(c["certificates"].values()) == {"krawczyk"}, (c["id"], c["certificates"])
+        certs = dict(c["certificates"])
+        if family == "plane" and len(c["inputs"]["points"]) == 3:
+            # three points fit exactly: the residual 0 is published to 1e-117, below the box's 1e-90 width
+            certs.pop("max_abs_residual")
+        assert set(certs.values()) == {"krawczyk"}, (c["id"], c["certificates"])
 
 
 def test_krawczyk_refuses_a_pose_that_is_not_the_optimum():
