@@ -435,7 +435,7 @@ def report_inputs(family: str, outputs: Path | None, folder: Path | None) -> lis
 
 
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
-            timeout: float = 600, folder: Path | None = None, cwd: Path | None = None) -> dict:
+            timeout: float = 600, folder: Path | None = None, cwd: Path | None = None, score: bool = False) -> dict:
     """Judge a candidate (``cmd``) or its saved output (``outputs``); the summary of :func:`judge`.
 
     Arguments are checked before anything runs (``usage``); ``timeout`` bounds the run and the
@@ -455,4 +455,8 @@ def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path
         text = run_candidate(cmd, cases, timeout, cwd, deadline)
     else:
         text = _text(data, f"--outputs {outputs}")
-    return judge(family, cases, text, deadline)
+    summary = judge(family, cases, text, deadline)
+    if score:
+        from .score import score as accuracy
+        summary["score"] = accuracy(family, cases, text)
+    return summary

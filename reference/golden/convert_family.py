@@ -89,20 +89,14 @@ def _rotation(p: dict, draw_int) -> list[str]:
         return [mpmath.nstr(v, 15, min_fixed=-20, max_fixed=20) for row in R for v in row]
 
 
-def strategy():
-    """The Hypothesis strategy of drawn cases (hypothesis is imported only here: the golden extra)."""
-    from hypothesis import strategies as st
-
-    @st.composite
-    def draw_case(draw):
-        names = tuple(profiles())
-        src = draw(st.sampled_from(names))
-        dst = draw(st.sampled_from(names))
-        rot = _rotation(profiles()[src], lambda a, b: draw(st.integers(a, b)))
-        pos = [_dec(draw(st.integers(-2_000_000_000, 2_000_000_000)), 4) for _ in range(3)]
-        return {"from": src, "to": dst, "rotation": rot, "position": pos}, ["random"]
-
-    return draw_case()
+def draw_case(d) -> tuple[dict, list[str]]:
+    """Drawn case k (``d`` is eo_reference.golden.strategies.Draw: a pure function of (family, k))."""
+    names = tuple(profiles())
+    src = d.choice(names)
+    dst = d.choice(names)
+    rot = _rotation(profiles()[src], d.integer)
+    pos = [_dec(d.integer(-2_000_000_000, 2_000_000_000), 4) for _ in range(3)]
+    return {"from": src, "to": dst, "rotation": rot, "position": pos}, ["random", "generic"]
 
 
 def _fixed_rotation(p: dict, kind: str = "plain") -> list[str]:
@@ -152,7 +146,10 @@ def named() -> list:
                             ["boundary", "quaternion-sign", "half-turn"]))
     for dst in NAMES:   # a gimbal-locked target (wolf-opk's φ = 90°) in every other profile
         out.append(({"from": "wolf-opk", "to": dst, "rotation": ["20", "90", "35"], "position": pos}, ["boundary", "gimbal-lock"]))
-    out.append(({"from": "colmap", "to": "wolf-opk", "rotation": ["1", "1", "0", "0"], "position": pos}, ["expected-error"]))
-    out.append(({"from": "nosuch", "to": "wolf-opk", "rotation": ["1", "2", "3"], "position": pos}, ["expected-error"]))
-    out.append(({"from": "wolf-opk", "to": "colmap", "rotation": ["1", "2"], "position": pos}, ["expected-error"]))
+    out.append(({"from": "colmap", "to": "wolf-opk", "rotation": ["1", "1", "0", "0"], "position": pos},
+                ["expected-error", "error:not-rotation"], "not a unit quaternion"))
+    out.append(({"from": "nosuch", "to": "wolf-opk", "rotation": ["1", "2", "3"], "position": pos},
+                ["expected-error", "error:unknown-convention"], "is not a profile"))
+    out.append(({"from": "wolf-opk", "to": "colmap", "rotation": ["1", "2"], "position": pos},
+                ["expected-error", "error:usage"], "takes 3 rotation numbers"))
     return out

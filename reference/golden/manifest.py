@@ -128,7 +128,7 @@ def _check_entry(family: str, info) -> None:
         raise _altered(f"{MANIFEST}: the tier counts of {family} do not nest (smoke ≤ ci ≤ full)")
     if type(info["bytes"]) is not int or info["tier"] not in TIERS:
         raise _altered(f"{MANIFEST}: the bytes or tier of {family} is malformed")
-    extra = set(info) - {"path", "sha256", "cases", "bytes", "tier"}
+    extra = set(info) - {"path", "sha256", "cases", "bytes", "tier", "distribution"}
     if extra:
         raise _altered(f"{MANIFEST}: the entry of {family} has unknown keys {sorted(extra)}")
 

@@ -250,7 +250,7 @@ def layout_problem(family: str, lines: list[tuple[int, dict]], info: dict) -> st
 
 
 def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
-           progress: bool = True) -> dict:
+           progress: bool = True, engine: str = "mpmath") -> dict:
     """Raise VerifyError (golden-altered) or EOError (golden-missing) with the first failure; counts per family."""
     manifest = read_manifest(folder)
     if not families:
@@ -262,13 +262,22 @@ def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1,
     counts = {}
     for family in families:
         info = family_entry(manifest, family)
-        selected = _checked_lines(family, family_bytes(manifest, family), info, version, tier)
+        data = family_bytes(manifest, family)
+        selected = _checked_lines(family, data, info, version, tier)
+        if "distribution" in info:   # the stated mix (generic share, tags, errors, certificates) is recomputed too
+            from . import distribution
+            from .manifest import parse_lines
+            if distribution.summary([case for _, case in parse_lines(family, data)]) != info["distribution"]:
+                raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
+        checker = check_case
+        if engine == "arb":                     # the second, independent certifier (eo_reference.golden.arb)
+            from .arb import check_item as checker
         if jobs > 1:
             with ProcessPoolExecutor(max_workers=jobs) as pool:
-                results = _bar(pool.map(check_case, selected, chunksize=8), len(selected), family, progress)
+                results = _bar(pool.map(checker, selected, chunksize=8), len(selected), family, progress)
                 bad = next((r for r in results if r), None)
         else:
-            bad = next((r for r in _bar(map(check_case, selected), len(selected), family, progress) if r), None)
+            bad = next((r for r in _bar(map(checker, selected), len(selected), family, progress) if r), None)
         if bad:
             raise VerifyError(bad)
         counts[family] = len(selected)
