@@ -208,20 +208,49 @@ def mutated_outputs(golden: Path, family: str, ops) -> tuple[bytes, int]:
                 continue
             lines[i] = (lines[i][:-1] + ', "id": ' + json.dumps(obj["id"]) + "}").encode()
             expected = 1
-    for (i, field), v in touched.items():     # judged on the final lines: a later op may re-spell or replace
-        if isinstance(lines[i], str):
-            obj = json.loads(lines[i])
-            if isinstance(obj.get("outputs"), dict) and field in obj["outputs"]:
-                expected |= not right(cases[i], field, v)
-    ids = collections.Counter(json.loads(l)["id"] for l in lines if isinstance(l, str) and isinstance(json.loads(l).get("id"), str))
-    if any(ids[c["id"]] != 1 for c in cases):
-        expected = 1                      # a case unanswered or answered twice (after drops and copies)
+    return _render(lines), _final_status(cases, lines)
+
+
+def _final_status(cases: list[dict], lines: list) -> int:
+    """The status a correct runner gives the final lines: 0 iff every case is answered once, right."""
+    by_id = {c["id"]: c for c in cases}
+    seen = collections.Counter()
+    for line in lines:
+        if line is None:
+            continue
+        if isinstance(line, bytes):
+            return 1                                  # garbage, non-UTF-8, deep nesting, a duplicate key
+        obj = json.loads(line, parse_float=str, parse_int=str)   # numbers as their text, as the runner reads them
+        cid = obj.get("id")
+        case = by_id.get(cid) if isinstance(cid, str) else None
+        if case is None:
+            return 1
+        seen[cid] += 1
+        if case["expected_error"] is not None:
+            if obj.get("error") != case["expected_error"] or "outputs" in obj:
+                return 1
+            continue
+        outputs = obj.get("outputs")
+        if "error" in obj or not isinstance(outputs, dict):
+            return 1
+        for field, text in case["expected"].items():
+            if field not in outputs:
+                return 1
+            if UNITS[case["family"]][field] == "text":
+                if outputs[field] != text:
+                    return 1
+            elif not right(case, field, outputs[field]):
+                return 1
+    return int(any(seen[c["id"]] != 1 for c in cases))
+
+
+def _render(lines: list) -> bytes:
     out = b""
     for line in lines:
         if line is None:
             continue
         out += (line if isinstance(line, bytes) else line.encode("utf-8")) + b"\n"
-    return out, int(expected)
+    return out
 
 
 def check_outputs(golden: Path, tmp: Path, family: str, ops, with_report: bool) -> None:
