@@ -59,7 +59,7 @@ MAX_STDERR_BYTES = 64 << 10
 #: longest --timeout accepted (seconds): one week
 MAX_TIMEOUT = 7 * 24 * 3600.0
 #: after the candidate exits, how long its remaining output is drained (its group is killed first)
-DRAIN_SECONDS = 2.0
+DRAIN_SECONDS = 2
 
 _HEX = re.compile(r"([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?")
 

@@ -228,54 +228,10 @@ def degrees_text(a) -> str:
 
 
 def golden_section() -> str:
-    import json
+    """Generated from MANIFEST.json (families, generic share, error cases, certificates by method)."""
+    from .golden.summary import golden_section as from_manifest
 
-    from .golden import TIERS, golden_dir
-
-    folder = golden_dir()
-    try:
-        manifest = json.loads((folder / "MANIFEST.json").read_text(encoding="utf-8"))
-    except OSError:
-        return "## 5. Golden data\n\nNo golden data has been generated (`eo-reference golden generate`).\n"
-    rows, fewest = [], {}
-    tags_total: dict[str, int] = {}
-    for family, info in manifest["files"].items():
-        errors = 0
-        low = None
-        for line in (folder / info["path"]).read_text(encoding="utf-8").splitlines():
-            c = json.loads(line)
-            if c["expected_error"]:
-                errors += 1
-            for t in c["tags"]:
-                tags_total[t] = tags_total.get(t, 0) + 1
-            for k, dgt in (c["certified_digits"] or {}).items():
-                text = c["expected"][k]
-                if text != "0" and not text.lstrip("-").startswith("0.000000000000000000000000000000"):
-                    low = dgt if low is None else min(low, dgt)
-        fewest[family] = low
-        rows.append([family] + [str(info["cases"][t]) for t in TIERS] + [str(errors), str(low), f"{info['bytes'] / 2**20:.1f}"])
-    total = sum(v["cases"]["full"] for v in manifest["files"].values())
-    size = sum(v["bytes"] for v in manifest["files"].values()) / 2**20
-    g = manifest["generator"]
-    return "\n".join([
-        "## 5. Golden data",
-        "",
-        f"`golden/` holds {total} cases in ten families ({size:.1f} MB), for implementations in any language. "
-        "Every case has a stable id (a hash of its inputs), inputs as decimal strings and as binary64 hex, expected "
-        "values with only certified digits and their correctly rounded binary64, a tolerance per field derived "
-        "from the case's own conditioning (see `golden/README.md`), tags, and provenance. Expected errors are "
-        "cases of their own. Cases are drawn by Hypothesis (derandomised: the same bytes every run) plus named "
-        "categories.",
-        "",
-        _table(["family"] + list(TIERS) + ["expected errors", "fewest certified digits", "MB"], rows),
-        "",
-        "Tags over all cases: " + ", ".join(f"{k} {v}" for k, v in sorted(tags_total.items(), key=lambda kv: -kv[1])) + ".",
-        "",
-        f"Made by {', '.join(f'{k} {v}' for k, v in g.items())}. `eo-reference golden verify` checks the manifest's "
-        "sha256, the strict schemas, each id against its inputs, and recomputes every expected value "
-        "(resections by one Gauss–Newton solve from the published pose).",
-        "",
-    ])
+    return from_manifest()
 
 
 def _checkout() -> Path:

@@ -518,6 +518,8 @@ def resect_inputs(inputs: list[dict]) -> list:
             out[k] = Refusal("unknown-convention")
         elif REG[name]["camera"] is None:
             out[k] = Refusal("bad-case")
+        elif len({p["id"] for p in inp["points"]}) != len(inp["points"]):
+            out[k] = Refusal("bad-case")          # a repeated point id: a malformed case file
         else:
             groups.setdefault(name, []).append(k)
     for name, ks in groups.items():

@@ -397,7 +397,7 @@ def _bar(iterable, total: int, family: str, progress: bool):
     return tqdm(iterable, total=total, desc=family, unit="case", leave=False)
 
 
-COUNTS["convert"] = (10, 300, 800)   # the convert family (reference/golden/convert_family.py)
+COUNTS["convert"] = (10, 300, 1200)  # the convert family (reference/golden/convert_family.py)
 NON_NUMERIC |= {"from", "to"}
 
 
