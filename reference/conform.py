@@ -57,7 +57,7 @@ MAX_BINARY_EXPONENT = 1100
 MAX_OUTPUT_BYTES = 256 << 20
 MAX_STDERR_BYTES = 64 << 10
 #: longest --timeout accepted (seconds): one week
-MAX_TIMEOUT = 7 * 24 * 3600.0
+MAX_TIMEOUT = 7 * 24 * 3600
 #: after the candidate exits, how long its remaining output is drained (its group is killed first)
 DRAIN_SECONDS = 2
 
@@ -70,14 +70,15 @@ class ConformError(Exception):
 
 # --- arguments ---------------------------------------------------------------------------------
 
-def check_timeout(value) -> float:
-    """A finite positive number of seconds, at most :data:`MAX_TIMEOUT`; ``usage`` otherwise."""
+def check_timeout(value) -> Fraction:
+    """A positive number of seconds (decimal text, read exactly), at most :data:`MAX_TIMEOUT`; ``usage`` otherwise
+    (``inf``, ``nan``, ``1e400`` and negatives included)."""
     try:
-        t = float(value)
-    except (TypeError, ValueError, OverflowError):
+        t = Fraction(value) if isinstance(value, int) else parse_decimal(str(value), "--timeout")
+    except EOError:
         raise EOError("usage", f"--timeout {value!r} is not a number of seconds") from None
-    if not math.isfinite(t) or t <= 0 or t > MAX_TIMEOUT:
-        raise EOError("usage", f"--timeout must be a finite number of seconds in (0, {MAX_TIMEOUT:.0f}], got {value!r}")
+    if t <= 0 or t > MAX_TIMEOUT:
+        raise EOError("usage", f"--timeout must be a number of seconds in (0, {MAX_TIMEOUT}], got {value!r}")
     return t
 
 
@@ -252,7 +253,7 @@ def _exchange(proc: subprocess.Popen, payload: bytes, deadline: float) -> tuple[
                 break
             if now >= deadline:
                 return bytes(out), bytes(err), "timeout"
-            for key, _ in sel.select(timeout=min(0.05, deadline - now)):
+            for key, _ in sel.select(timeout=min(Fraction(1, 20), deadline - now)):
                 if key.fileobj is proc.stdin:
                     try:
                         n = os.write(proc.stdin.fileno(), pending[:65536])
@@ -277,7 +278,7 @@ def _exchange(proc: subprocess.Popen, payload: bytes, deadline: float) -> tuple[
                         return bytes(out), bytes(err), "too-much"
                 elif len(err) < MAX_STDERR_BYTES:
                     err += chunk[: MAX_STDERR_BYTES - len(err)]
-        remaining = max(0.0, deadline - time.monotonic())
+        remaining = max(0, deadline - time.monotonic())
         try:
             proc.wait(timeout=min(remaining, DRAIN_SECONDS) if exited_at is None else DRAIN_SECONDS)
         except subprocess.TimeoutExpired:

@@ -291,7 +291,7 @@ def performance_section() -> str:
     return "\n".join(["## 7. Performance", "", performance_markdown(json.loads(path.read_text(encoding="utf-8"))), ""])
 
 
-def _spread(v: dict, scale: float = 1.0, unit: str = "s") -> str:
+def _spread(v: dict, scale=1, unit: str = "s") -> str:
     f = lambda x: f"{x * scale:.4g}"  # noqa: E731
     return f"{f(v['median_s'])} {unit} ({f(v['min_s'])}–{f(v['max_s'])})"
 

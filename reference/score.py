@@ -41,8 +41,17 @@ def _text(q: Fraction) -> str:
     if q == 0:
         return "0"
     if q >= 1000 or q.denominator == 1:
-        return str(round(q)) if q < 10**15 else f"{float(q):.3g}"
-    return f"{float(q):.3g}"
+        return str(round(q)) if q < 10**15 else _sig3(q)
+    return _sig3(q)
+
+
+def _sig3(q: Fraction) -> str:
+    """Three significant digits, in exponent form where %.3g would use it (exact: through mpmath)."""
+    import mpmath
+
+    from .precision import to_mpf, working_precision
+    with working_precision(20):
+        return mpmath.nstr(to_mpf(q), 3, min_fixed=-4, max_fixed=3)
 
 
 def score(family: str, cases: list[dict], output_text: str) -> dict:

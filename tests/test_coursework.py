@@ -77,7 +77,7 @@ def test_steps_json_keeps_the_certified_values(capsys):
 
 def test_display_rounding_does_not_lower_certified_digits(capsys):
     status, _, err = cli(capsys, "solve", "tacheometer", "--input", EXAMPLE_357, "--steps", "--places", "3", "--digits", "10")
-    assert status == 2 and "out-of-range" in err
+    assert status == 2 and "--digits" in err and "30.." in err   # display places never lower the certified digits
     status, _, err = cli(capsys, "solve", "tacheometer", "--input", EXAMPLE_357, "--round", "paper")
     assert status == 2 and "usage" in err
 

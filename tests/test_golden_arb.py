@@ -121,6 +121,9 @@ def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
     p.write_text(body, encoding="utf-8")
     manifest = json.loads((g / "MANIFEST.json").read_text(encoding="utf-8"))
     manifest["files"][family]["sha256"] = hashlib.sha256(body.encode("utf-8")).hexdigest()   # a forged manifest
+    manifest["files"][family]["bytes"] = len(body.encode("utf-8"))
+    from eo_reference.golden.manifest import set_digest
+    manifest["digest"] = set_digest(manifest["files"])                                      # and set digest
     (g / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
     for engine in ("mpmath", "arb"):
         with pytest.raises(verify.VerifyError, match=case["id"]):

@@ -35,7 +35,7 @@ def _ctx():
         import flint
     except ImportError:
         from ..errors import EOError
-        raise EOError("usage", "the Arb engine needs python-flint: pip install 'eo-reference[arb]'") from None
+        raise EOError("missing-extra", "the Arb engine needs python-flint: pip install 'eo-reference[arb]'") from None
     flint.ctx.prec = PREC_BITS
     return flint
 

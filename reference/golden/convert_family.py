@@ -72,7 +72,7 @@ def _unit_quaternion(v):
 def _rotation(p: dict, draw_int) -> list[str]:
     kind = p["representation"]
     if kind == "euler":
-        scale = {"deg": 1, "gon": 400 / 360, "rad": 3.141592653589793 / 180}[p["unit"]]
+        scale = {"deg": 1, "gon": Fraction(400, 360), "rad": Fraction(3141592653589793, 10**15 * 180)}[p["unit"]]
         lim = (179_000_000, 89_000_000, 179_000_000)
         return [_dec(int(draw_int(-m, m) * scale), 6) for m in lim]
     if kind == "rotation-vector":
@@ -96,7 +96,7 @@ def draw_case(d) -> tuple[dict, list[str]]:
     dst = d.choice(names)
     rot = _rotation(profiles()[src], d.integer)
     pos = [_dec(d.integer(-2_000_000_000, 2_000_000_000), 4) for _ in range(3)]
-    return {"from": src, "to": dst, "rotation": rot, "position": pos}, ["random", "generic"]
+    return {"from": src, "position": pos, "rotation": rot, "to": dst}, ["random", "generic"]   # keys in line order
 
 
 def _fixed_rotation(p: dict, kind: str = "plain") -> list[str]:

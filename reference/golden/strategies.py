@@ -32,6 +32,7 @@ import random
 from typing import Callable
 
 import mpmath
+from fractions import Fraction
 
 from .. import paper, rotation
 from .._generated import collinearity as gen
@@ -59,6 +60,7 @@ class Draw:
     def real(self, lo, hi, places: int) -> str:
         """Decimal text of a value uniform on [lo, hi] with ``places`` decimals (its last digit nonzero)."""
         scale = 10**places
+        lo, hi = (Fraction(b) if isinstance(b, str) else b for b in (lo, hi))   # decimal text ("0.01") read exactly
         while True:
             n = self._rnd.randint(int(lo * scale), int(hi * scale))
             if n % 10:
@@ -172,7 +174,7 @@ def plane(d: Draw):
         for i in range(d.integer(3, 8)):
             a, b = (_m(v) for v in anchors[i]) if i < 3 else (_m(d.real(-25, 25, 6)), _m(d.real(-25, 25, 6)))
             a, b = a + _m(d.real(-1, 1, 6)), b + _m(d.real(-1, 1, 6))
-            rough = _m(d.real(-0.01, 0.01, 6))
+            rough = _m(d.real("-0.01", "0.01", 6))
             pts.append([fixed(c[k] + a * u[k] + b * w[k] + rough * n[k], 9) for k in range(3)])
         towards = [fixed(c[k] + 30 * n[k], 9) for k in range(3)]
     return {"points": pts, "towards": towards}, ["random", "generic"]
@@ -220,13 +222,13 @@ def tacheometer(d: Draw):
         pts = []
         for i in range(d.integer(3, 7)):
             along = _m(d.real(-20, 20, 6)) if i > 2 else _m(("-15", "15", "0")[i]) + _m(d.real(-1, 1, 6))
-            up = _m(d.real(0, 12, 6)) if i > 2 else _m(("1", "2", "9")[i]) + _m(d.real(-0.5, 0.5, 6))
-            rough = _m(d.real(-0.008, 0.008, 6))
+            up = _m(d.real(0, 12, 6)) if i > 2 else _m(("1", "2", "9")[i]) + _m(d.real("-0.5", "0.5", 6))
+            rough = _m(d.real("-0.008", "0.008", 6))
             pts.append({"id": str(100 + i), "xyz": [fixed((dist + rough) * c - along * s, 9),
                                                     fixed((dist + rough) * s + along * c, 9), fixed(up, 9)]})
     inputs = {
-        "kind": "tacheometer", "control_points": pts, "station": [d.real(-0.01, 0.01, 9) for _ in range(3)],
-        "camera_offset": [d.real(0, 0.1, 9), d.real(-0.05, 0.05, 9), d.real(0, 0.1, 9)],
+        "kind": "tacheometer", "control_points": pts, "station": [d.real("-0.01", "0.01", 9) for _ in range(3)],
+        "camera_offset": [d.real("0", "0.1", 9), d.real("-0.05", "0.05", 9), d.real("0", "0.1", 9)],
         "camera_centre": None, "angle_unit": "deg",
         "horizontal_angle": d.real(0, 360, 9), "zenith_distance": d.real(60, 120, 9), "zenith_place": "90",
         "calibration": {k: d.real(-1, 1, 9) for k in ("d_alpha", "d_omega", "d_kappa")},
@@ -328,11 +330,11 @@ def pose(d: Draw, name):
     if name == "photo-theodolite":
         ang = [d.real(0, 360, 9), d.real(-60, 60, 9), d.real(-10, 10, 9)]
         pos = [d.real(-5, 5, 9) for _ in range(2)] + [d.real(0, 3, 9)]
-        cam = {"f": d.real(20, 22, 6), "x0": d.real(-0.1, 0.1, 6), "y0": d.real(-0.1, 0.1, 6)}
+        cam = {"f": d.real(20, 22, 6), "x0": d.real("-0.1", "0.1", 6), "y0": d.real("-0.1", "0.1", 6)}
     else:
         ang = [d.real(-6, 6, 9), d.real(-6, 6, 9), d.real(-180, 180, 9)]
         pos = [d.real(-1000, 1000, 6) for _ in range(2)] + [d.real(1000, 3000, 6)]
-        cam = {"f": d.real(150, 155, 6), "x0": d.real(-0.05, 0.05, 6), "y0": d.real(-0.05, 0.05, 6)}
+        cam = {"f": d.real(150, 155, 6), "x0": d.real("-0.05", "0.05", 6), "y0": d.real("-0.05", "0.05", 6)}
     return pos, ang, cam
 
 
@@ -418,7 +420,7 @@ def _resection_draw(d: Draw, noisy: bool):
         else:
             a, b = _image_offset(d, cam, 65), _image_offset(d, cam, 65)
         pts.append({"id": str(i + 1), "object": _object_in_front(name, pos, ang, cam, a, b, _depth(d, name))})
-    amp = mpmath.mpf(d.real(0.0005, 0.005, 7)) if noisy else 0     # mm on the image
+    amp = mpmath.mpf(d.real("0.0005", "0.005", 7)) if noisy else 0     # mm on the image
     for p in pts:
         p["noise"] = (d.real(-amp, amp, 9), d.real(-amp, amp, 9)) if noisy else ("0", "0")
     return _resection_inputs(name, pos, ang, cam, pts)
@@ -456,7 +458,7 @@ def named_resection():
     coll = dict(example, points=[dict(p, object=[str(100 * i), str(100 * i), "0"]) for i, p in enumerate(example["points"])])
     same = dict(example, points=[dict(p, object=["100", "200", "0"]) for p in example["points"]])
     twice = dict(example, points=[example["points"][0]] + example["points"])
-    out += [(dict(example, points=example["points"][:2]), ["expected-error", "error:too-few-points"], "need at least"),
+    out += [(dict(example, points=example["points"][:2]), ["expected-error", "error:too-few-points"], "at least"),
             (coll, ["expected-error", "error:degenerate-geometry"], "collinear"),
             (same, ["expected-error", "error:degenerate-geometry"], "coincide"),
             (twice, ["expected-error", "error:bad-case"], "duplicate id"),
