@@ -152,4 +152,5 @@ def named() -> list:
                 ["expected-error", "error:unknown-convention"], "is not a profile"))
     out.append(({"from": "wolf-opk", "to": "colmap", "rotation": ["1", "2"], "position": pos},
                 ["expected-error", "error:usage"], "takes 3 rotation numbers"))
-    return out
+    # inputs in the drawn cases' key order (sorted), the order in which generate and verify perturb them
+    return [(dict(sorted(item[0].items())),) + tuple(item[1:]) for item in out]
