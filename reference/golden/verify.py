@@ -41,7 +41,7 @@ from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance, warm_start
 from .manifest import MANIFEST, GoldenAltered, family_bytes, family_entry, parse_lines, read_manifest, require_complete
-from .rules import generation_order, random_tags_problem, significant_digits
+from .rules import generation_order, significant_digits
 from .schema import line_schema
 
 VERIFY_DIGITS = 60
@@ -190,9 +190,35 @@ def fields_problem(family: str, case: dict, reference_version: str) -> str | Non
     if case["provenance"] != want or strategy not in (f"named.{family}", f"strategies.{family}") or \
             (strategy == f"named.{family}") != (want["generator"] == "named"):
         return f"{cid}: provenance {case['provenance']} is not what the generator records"
-    if want["generator"] == "hypothesis":
-        return _prefixed(cid, random_tags_problem(family, case["inputs"], case["expected"], case["expected_error"], case["tags"]))
+    if want["generator"] == "drawn":
+        return _prefixed(cid, drawn_tags_problem(family, case))
     return None
+
+
+#: draws made so far per family: (next k, {id: tags of the draw})
+_DRAWS: dict[str, tuple[int, dict]] = {}
+#: the furthest draw index searched for a case's id (the full tiers use at most a few thousand)
+MAX_DRAW_INDEX = 20_000
+
+
+def drawn_tags_problem(family: str, case: dict) -> str | None:
+    """A drawn case must be a draw of its family's strategy (case k is a pure function of (family, k)),
+    with the draw's own tags, and for an expected error the generator's error tags in place of
+    ``generic``; None if so, else what is wrong."""
+    from .strategies import drawn
+
+    k, seen = _DRAWS.get(family, (0, {}))
+    while case["id"] not in seen and k < MAX_DRAW_INDEX:
+        inputs, tags = drawn(family, k)
+        seen.setdefault(case_id(family, inputs), tags)
+        k += 1
+    _DRAWS[family] = (k, seen)
+    if case["id"] not in seen:
+        return f"its inputs are not among the first {MAX_DRAW_INDEX} draws of the {family} strategy"
+    want = list(seen[case["id"]])
+    if case["expected_error"] is not None:
+        want = [t for t in want if t != "generic"] + ["expected-error", f"error:{case['expected_error']}"]
+    return None if case["tags"] == want else f"tags {case['tags']} are not the draw's {want}"
 
 
 def _prefixed(cid: str, problem: str | None) -> str | None:
