@@ -71,6 +71,8 @@ def check(case: dict, outputs: dict | None = None, error: str | None = None) -> 
 
     if (outputs is None) == (error is None):
         raise TypeError("give exactly one of outputs and error")
+    if outputs is not None:   # a Python float is a binary64: judged exactly, through its hex form
+        outputs = {k: (v.hex() if isinstance(v, float) else v) for k, v in outputs.items()}
     answer = {"error": error} if error is not None else {"outputs": outputs}
     problems = case_problems(case, answer)
     if problems:

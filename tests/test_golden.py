@@ -265,3 +265,15 @@ def test_planted_bug_is_caught_with_its_field(tmp_path, label, family, old, new,
 @parametrize("nadir", tier="smoke")
 def test_parametrize_helper_yields_cases(case):
     assert case["family"] == "nadir" and case["id"].startswith("nadir-")
+
+
+def test_plugin_judges_python_floats_exactly(tmp_path):
+    """An implementer's float answers are binary64 values: the plugin judges them through their hex form."""
+    from eo_reference.pytest_plugin import check
+
+    case = next(c for c in cases("direction", "smoke") if c["expected_error"] is None and c["expected"]["axis"] == "")
+    good = {k: (float(v) if UNITS["direction"][k] != "text" else v) for k, v in case["expected"].items()}
+    check(case, good)
+    bad = dict(good, rhumb=good["rhumb"] + 1e-6)
+    with pytest.raises(AssertionError, match="rhumb"):
+        check(case, bad)
