@@ -387,6 +387,19 @@ class _Problem:
 LINEAR_RATIO = mpmath.mpf(10) ** -12
 
 
+def linearised_step(prob: "_Problem", p: list, S=None) -> tuple:
+    """Lecture Q8, one correction: the normal equations N·δ = g at the pose p (N − S·… with the
+    second-order term S when given), solved; returns (N, g, vᵀPv, δ, p + δ)."""
+    N, g, vtpv = prob.normal(p)
+    if S is not None:
+        N = N - S
+    try:
+        delta = mpmath.lu_solve(N, g)
+    except ZeroDivisionError:
+        raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose") from None
+    return N, g, vtpv, delta, [a + delta[i] for i, a in enumerate(p)]
+
+
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
@@ -399,14 +412,7 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = False) -> t
     history = []
     S = None
     for it in range(1, MAX_ITERATIONS + 1):
-        N, g, _ = prob.normal(p)
-        if S is not None:
-            N = N - S
-        try:
-            delta = mpmath.lu_solve(N, g)
-        except ZeroDivisionError:
-            raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose") from None
-        p = [a + delta[i] for i, a in enumerate(p)]
+        _, _, _, delta, p = linearised_step(prob, p, S)
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):

@@ -82,16 +82,13 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
             it += 1
             if it > resection.MAX_ITERATIONS:
                 raise EOError("not-converged", "the shown iterations did not converge")
-            N, g, vtpv = prob.normal(p)
             if it == 1:
                 records.append(_design(cat, prob, p, shown))
+            N, g, vtpv, delta, p_next = resection.linearised_step(prob, p)
+            if it == 1:
                 records.append(_rec(cat, "normal", matrix=_matrix_text(cat, N, shown), rhs=_vector_text(cat, g, shown),
                                     vtpv=cat.sig(vtpv, 6)))
-            try:
-                delta = mpmath.lu_solve(N, g)
-            except ZeroDivisionError:
-                raise EOError("degenerate-geometry", "the normal matrix is singular") from None
-            p = [a + delta[i] for i, a in enumerate(p)]
+            p = p_next
             big = max(abs(delta[i]) for i in range(prob.u))
             scale = 1 + max(abs(a) for a in p)
             records.append(_rec(cat, "iteration", k=it, corrections=_corrections(cat, shown, delta, angle_idx),
