@@ -26,7 +26,7 @@ demo: $(STAMP)
 	$(BIN)/eo-reference example 357
 
 test: $(TESTSTAMP)
-	$(BIN)/python -m pytest -m "not slow"
+	$(BIN)/python -m pytest -m "not slow" -n 2 --dist loadfile
 
 test-all: $(TESTSTAMP)
 	$(BIN)/python -m pytest

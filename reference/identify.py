@@ -111,6 +111,15 @@ def describe(conv: str, order, signs, unit, flip, transposed, target_label="matr
     return text if target_label == "matrix" else text + f" [{target_label}]"
 
 
+def _magnitudes_differ(V, T, tol) -> bool:
+    """Whether some entry of V and T differ in magnitude by more than tol (stops at the first)."""
+    for Vi, Ti in zip(V, T):
+        for v, t in zip(Vi, Ti):
+            if abs(abs(v) - abs(t)) > tol:
+                return True
+    return False
+
+
 def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given_unit):
     """Compositions of one convention explaining every pair (at the current precision)."""
     out = []
@@ -127,7 +136,7 @@ def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given
                     for t_index, (label, T) in enumerate(tgts):
                         for transposed in (False, True):
                             V = rep.transpose(R) if transposed else R
-                            if max(abs(abs(V[i][j]) - abs(T[i][j])) for i in range(3) for j in range(3)) > tol:
+                            if _magnitudes_differ(V, T, tol):
                                 continue   # no flip can help: the magnitudes differ
                             for flip in flips:
                                 key = (t_index, transposed, flip)
