@@ -20,7 +20,7 @@ import jsonschema
 from .angles import parse_angle
 from .errors import EOError
 from .reading import locate, parse_decimal, read_json, where
-from .tacheometer import MODELS, TacheometerCase
+from .tacheometer import MAX_CONTROL_POINTS, MODELS, TacheometerCase
 
 _NUMBER = {"type": "string"}
 _TRIPLE = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
@@ -130,14 +130,23 @@ def validate(data: Any, schema: dict) -> None:
 __all__ = ["read_json", "validate", "resection_case", "tacheometer_case"]   # read_json: eo_reference.reading
 
 
+def refuse_too_many(data: Any, key: str, limit: int, what: str) -> None:
+    """``too-large`` when ``data[key]`` is a list longer than ``limit``: checked before the schema,
+    so that a huge file is refused at once rather than after validating every item."""
+    items = data.get(key) if isinstance(data, dict) else None
+    if isinstance(items, list) and len(items) > limit:
+        raise EOError("too-large", f"{key}: {len(items)} {what}; at most {limit} are read (docs/limits.md)")
+
+
 def _triple(values: list[str], field: str):
     return tuple(parse_decimal(v, f"{field}[{i}]") for i, v in enumerate(values))
 
 
 def resection_case(data: Any):
     """A validated resection case (DESIGN.md) as exact values."""
-    from .resection import ControlPoint, ResectionCase
+    from .resection import ControlPoint, ResectionCase, max_points
 
+    refuse_too_many(data, "points", max(max_points(m) for m in ("gauss-newton", "separate")), "control points")
     validate(data, RESECTION_SCHEMA)
     unit = data.get("angle_unit", "deg")
     cam = data["camera"]
@@ -167,6 +176,7 @@ def tacheometer_case(data: Any, refuse_conflicts: bool = False) -> TacheometerCa
     ``camera_centre`` and ``camera_offset`` are given, instead of the centre taking precedence.
     (Off by default only because the golden tacheometer family's named cases still carry both.)
     """
+    refuse_too_many(data, "control_points", MAX_CONTROL_POINTS, "points")
     validate(data, TACHEOMETER_SCHEMA)
     unit = data.get("angle_unit", "dms")
     points = []

@@ -180,13 +180,12 @@ def identify_file(path, digits: int = 30) -> dict:
     from .numbers import parse_decimal
 
     data = casefile.read_json(path)
+    casefile.refuse_too_many(data, "pairs", rotation.MAX_PAIRS, "pairs")
     casefile.validate(data, SCHEMA)
     tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
     if tol <= 0:
         raise EOError("out-of-range", "the tolerance must be positive")
     rotation.check_tolerance(tol)
-    if len(data["pairs"]) > rotation.MAX_PAIRS:
-        raise EOError("too-large", f"pairs: {len(data['pairs'])} pairs; at most {rotation.MAX_PAIRS} (docs/limits.md)")
     out = identify(data["pairs"], tol, data.get("unit", "deg"), digits=max(30, min(digits, 60)))
     # the registry entries that match exactly as published (or transposed), in the given unit and order
     out["matches"] = [{"convention": e["convention"], "variant": "transposed" if e["transposed"] else "as published"}
