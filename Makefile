@@ -45,7 +45,7 @@ report: $(STAMP)
 	$(BIN)/eo-reference report
 
 bench: $(STAMP)
-	$(PIP) -e ".[speed,peers,fast]"
+	$(PIP) -e ".[speed,peers]"
 	$(BIN)/python -m benchmarks
 
 golden: $(STAMP)

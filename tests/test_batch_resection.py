@@ -14,7 +14,7 @@ import pytest
 
 from eo_reference import conform
 from eo_reference.candidates._generated import collinearity as COL
-from eo_reference.candidates.numpy_f64 import batch, kernels
+from eo_reference.candidates.numpy_f64 import batch
 from eo_reference.candidates.protocol import Refusal, _reply
 from eo_reference._generated import collinearity as MPCOL
 
@@ -41,21 +41,9 @@ def test_batch_passes_the_golden_full_tier():
     assert summary["failed"] == 0, conform.summary_text(summary)
 
 
-def test_numpy_and_compiled_paths_agree(monkeypatch):
-    if kernels.numba is None:
-        pytest.skip("numba not installed (extra 'fast')")
-    cases = [c for c in conform.load_cases("resection", "ci") if c["expected_error"] is None]
-    fast = batch.resect_inputs([c["inputs"] for c in cases])
-    monkeypatch.setattr(batch, "kernels", lambda name: None)
-    slow = batch.resect_inputs([c["inputs"] for c in cases])
-    for a, b in zip(fast, slow):
-        for k in a:
-            assert abs(a[k] - b[k]) <= 1e-9 * (1 + abs(b[k])), k
-
-
 @pytest.mark.parametrize("name", CAMERAS)
 def test_image_from_the_f_column_of_the_jacobian(name):
-    """batch.py and kernels.py read x = x0 + f·∂x/∂f off the derived Jacobian; the forward form agrees."""
+    """batch.py reads x = x0 + f·∂x/∂f off the derived Jacobian; the forward form agrees."""
     n = name.replace("-", "_")
     rng = np.random.default_rng(3)
     for _ in range(20):

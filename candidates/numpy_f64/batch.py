@@ -39,7 +39,6 @@ import numpy as np
 from .._generated import collinearity as COL
 from .._generated import resection as RES
 from .._generated import rotation as ROT
-from .kernels import kernels
 
 REG = ROT.REGISTRY
 
@@ -51,6 +50,8 @@ MAX_ITERATIONS = 40
 MAX_CONDITION = 1e12       # scaled condition number of N beyond which float64 cannot fix the pose
 STEP_FLOOR = 4e-15         # converged when every correction is below this × (1 + |parameter|)
 BUCKET = 4                 # problems are solved in arrays of point counts rounded up to a multiple of this
+LIN_POINTS = 4096          # the normal equations are formed in slices of about this many points (cache)
+CHUNK_POINTS = 1000000        # ... and in chunks of about this many points (temporaries stay in cache, off mmap)
 AMBIGUOUS_COST = 1e-9      # two minima whose costs agree to this (relative) are not told apart
 
 #: refusal reason -> meaning
@@ -81,14 +82,74 @@ class BatchResult:
 
 
 def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+
+
+def _cross(a, b):
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 def _triad(A):
     """Orthonormal frames (columns e1, e2, e3) of triangles A[..., 3 vertices, 3]."""
     e1 = _unit(A[..., 1, :] - A[..., 0, :])
-    e3 = _unit(np.cross(A[..., 1, :] - A[..., 0, :], A[..., 2, :] - A[..., 0, :]))
-    return np.stack([e1, np.cross(e3, e1), e3], axis=-1)
+    e3 = _unit(_cross(A[..., 1, :] - A[..., 0, :], A[..., 2, :] - A[..., 0, :]))
+    return np.stack([e1, _cross(e3, e1), e3], axis=-1)
+
+
+def _horner(c, z):
+    """Value and derivative of the polynomials with coefficients c[..., 0..4] (x⁴ … x⁰) at z[..., k]."""
+    v, d = c[..., :1] * np.ones_like(z), np.zeros_like(z)
+    for k in range(1, c.shape[-1]):
+        d = d * z + v
+        v = v * z + c[..., k:k + 1]
+    return v, d
+
+
+def quartic_roots(monic):
+    """The four complex roots (…, 4) of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (monic[..., 4]), all at once.
+
+    Ferrari's closed form (through Cardano's resolvent cubic, the resolvent root of largest modulus),
+    then two Newton corrections of every root.  A quartic whose polished roots do not reproduce it to
+    1e-9 of its scale (near a degenerate resolvent) is solved as its companion matrix's eigenvalues
+    instead, as before; so the closed form only ever speeds the eigenvalue route up."""
+    b, c, d, e = (monic[..., k].astype(complex) for k in range(4))
+    p = c - 3 * b * b / 8
+    q = d - b * c / 2 + b ** 3 / 8
+    r = e - b * d / 4 + b * b * c / 16 - 3 * b ** 4 / 256
+    # resolvent m³ + p m² + (p²/4 − r) m − q²/8 = 0, depressed by m = t − p/3: t³ + P t + Q = 0
+    P = -p * p / 12 - r
+    Q = -p ** 3 / 108 + p * r / 3 - q * q / 8
+    sq = np.sqrt(Q * Q / 4 + P ** 3 / 27)
+    u1, u2 = -Q / 2 + sq, -Q / 2 - sq
+    C = np.where(np.abs(u1) >= np.abs(u2), u1, u2) ** (1 / 3)
+    omega = np.exp(2j * np.pi / 3 * np.arange(3))
+    Ck = C[..., None] * omega
+    with np.errstate(all="ignore"):
+        t = np.where(Ck != 0, Ck - P[..., None] / (3 * np.where(Ck != 0, Ck, 1)), 0)
+    m = t - p[..., None] / 3
+    m = np.take_along_axis(m, np.argmax(np.abs(m), axis=-1)[..., None], -1)[..., 0]
+    w = np.sqrt(2 * m)
+    with np.errstate(all="ignore"):
+        h = 2 * q / np.where(w != 0, w, 1)
+        s1, s2 = np.sqrt(-(2 * p + 2 * m + h)), np.sqrt(-(2 * p + 2 * m - h))
+    y = np.stack([(w + s1) / 2, (w - s1) / 2, (-w + s2) / 2, (-w - s2) / 2], axis=-1)
+    z = y - b[..., None] / 4
+    coef = np.concatenate([np.ones(monic.shape[:-1] + (1,)), monic], axis=-1)
+    with np.errstate(all="ignore"):
+        for _ in range(2):
+            v, dv = _horner(coef, z)
+            z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1), z)
+        v, _ = _horner(coef, z)
+        size = _horner(np.abs(coef), np.abs(z))[0]
+    bad = ~(np.abs(v) <= 1e-9 * size).all(axis=-1) | (w == 0)
+    if bad.any():
+        comp = np.zeros(monic[bad].shape[:-1] + (4, 4))
+        comp[..., 0, :] = -monic[bad]
+        comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
+        comp[~np.isfinite(comp)] = 0.0
+        z[bad] = np.linalg.eigvals(comp)
+    return z
 
 
 def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
@@ -119,7 +180,6 @@ class _Group:
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
         self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
         self.n = mask.sum(axis=1)
-        self.kern = kernels(name)
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
         self.w2 = np.concatenate([self.w, self.w], axis=1)
@@ -140,15 +200,8 @@ class _Group:
         return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
 
     def cost(self, p, idx):
-        if self.kern is not None and p.ndim == 3:
-            out = np.empty(p.shape[:2])
-            self.kern[1](np.ascontiguousarray(p), *self._data(idx), out)
-            return out
         v = self.residuals(p, idx)
         return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
-
-    def _data(self, idx):
-        return (self.f[idx], self.x0[idx], self.y0[idx], *(c[idx] for c in self.XYZ), self.ox[idx], self.oy[idx], self.w[idx])
 
     def object_from_camera(self, p):
         """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
@@ -169,24 +222,24 @@ class _Group:
         """N = AᵀPA (B,6,6), g = AᵀPv (B,6) and the cost vᵀPv (B,) at poses p (B,6).
 
         One evaluation of the generated Jacobian per point gives both A and v: the collinearity equations
-        are x − x0 = f·(ratio), so x = x0 + f·∂x/∂f (and so for y), the f column of the same Jacobian.
-        Compiled (kernels.py) when numba is installed, else with numpy arrays."""
-        B = len(idx)
-        if self.kern is not None:
-            N, g, c = np.empty((B, 6, 6)), np.empty((B, 6)), np.empty(B)
-            self.kern[0](np.ascontiguousarray(p), *self._data(idx), N, g, c)
-            return N, g, c
-        J = self.jac(*self._args(p, idx))
-        n = self.w.shape[1]
-        At = np.empty((B, 6, 2 * n))
-        for k in range(6):
-            At[:, k, :n] = J[0][k]
-            At[:, k, n:] = J[1][k]
-        f = self.f[idx][:, None]
-        v = np.concatenate([self.ox[idx] - (self.x0[idx][:, None] + f * J[0][6]),
-                            self.oy[idx] - (self.y0[idx][:, None] + f * J[1][6])], axis=-1)
-        Aw = At * self.w2[idx][:, None, :]
-        return Aw @ np.swapaxes(At, 1, 2), (Aw @ v[..., None])[..., 0], np.sum(self.w2[idx] * v * v, axis=-1)
+        are x − x0 = f·(ratio), so x = x0 + f·∂x/∂f (and so for y), the f column of the same Jacobian."""
+        B, n = len(idx), self.w.shape[1]
+        N, g, c = np.empty((B, 6, 6)), np.empty((B, 6)), np.empty(B)
+        step = max(LIN_POINTS // n, 1)
+        for s in range(0, B, step):
+            sl = slice(s, s + step)
+            ii = idx[sl]
+            J = self.jac(*self._args(p[sl], ii))
+            At = np.empty((len(ii), 7, 2 * n))     # rows: the six columns of A, then v
+            for k in range(6):
+                At[:, k, :n] = J[0][k]
+                At[:, k, n:] = J[1][k]
+            f = self.f[ii][:, None]
+            np.subtract(self.ox[ii], self.x0[ii][:, None] + f * J[0][6], out=At[:, 6, :n])
+            np.subtract(self.oy[ii], self.y0[ii][:, None] + f * J[1][6], out=At[:, 6, n:])
+            M = (At * self.w2[ii][:, None, :]) @ np.swapaxes(At, 1, 2)      # [[N, g], [gᵀ, vᵀPv]]
+            N[sl], g[sl], c[sl] = M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
+        return N, g, c
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -230,11 +283,8 @@ class _Group:
             lead = co[..., 0]
             good = okt & (np.abs(lead) > 1e-13 * np.abs(co).max(axis=-1))
             monic = co[..., 1:] / np.where(good, lead, 1.0)[..., None]
-            comp = np.zeros(monic.shape[:-1] + (4, 4))
-            comp[..., 0, :] = -monic
-            comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
-            comp[~np.isfinite(comp)] = 0.0
-            roots = np.linalg.eigvals(comp)                                           # (R,T,4)
+            monic[~np.isfinite(monic)] = 0.0
+            roots = quartic_roots(monic)                                              # (R,T,4)
             v = roots.real
             ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
             A = (a2, b2, c2, ca, cb, cg)
@@ -244,8 +294,9 @@ class _Group:
             s1 = np.sqrt(c2[..., None] / np.where(ok, den, 1.0))
             s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
             Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
-            R = _triad(np.broadcast_to(Pq[:, :, None], Q.shape)) @ np.swapaxes(_triad(Q), -1, -2)
-            S = Pq[:, :, None, 0, :] - np.einsum("...ij,...j->...i", R, Q[..., 0, :])
+            T1, T2 = _triad(Pq)[:, :, None], _triad(Q)
+            R = np.sum(T1[..., :, None, :] * T2[..., None, :, :], axis=-1)            # T1 T2ᵀ
+            S = Pq[:, :, None, 0, :] - np.sum(R * Q[..., 0, None, :], axis=-1)
             published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
             ang = angles_of_batch(self.name, published)
             p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
@@ -325,17 +376,9 @@ class _Group:
                             except np.linalg.LinAlgError:
                                 ok[k] = False
                 trial = p[a] + delta
-                Nt, gt, c1 = self.lin(trial, idx[a])
             its[a] += 1
             step = (np.abs(delta) / (1 + np.abs(trial))).max(axis=1)
             gn = lam[a] == 0
-            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
-            ab = a[better]
-            p[ab], cost[ab], Ns[ab], gs[ab] = trial[better], c1[better], Nt[better], gt[better]
-            lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
-            aw = a[~better]
-            lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
-            lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
             pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
             # ... or when the contraction r seen over the last two undamped steps puts what is left
             # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
@@ -343,7 +386,25 @@ class _Group:
                 r2 = pred / prev[a]
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
             fl = floor[a]
-            fin = better & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
+            final = ok & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
+            # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
+            full = ~final
+            c1, Nt, gt = np.empty(len(a)), np.empty((len(a), 6, 6)), np.empty((len(a), 6))
+            with np.errstate(all="ignore"):
+                if final.any():
+                    c1[final] = self.cost(trial[final], idx[a[final]])
+                if full.any():
+                    Nt[full], gt[full], c1[full] = self.lin(trial[full], idx[a[full]])
+            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
+            ab = a[better]
+            p[ab], cost[ab] = trial[better], c1[better]
+            bf = better & full
+            Ns[a[bf]], gs[a[bf]] = Nt[bf], gt[bf]
+            lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
+            aw = a[~better]
+            lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
+            lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
+            fin = better & final
             prev[a] = np.where(better & gn, pred, np.inf)
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
@@ -398,13 +459,15 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     P = np.where(mask[..., None], P, P[:, :1])
     lo = -1
     for m in edges:
-        ks = np.flatnonzero((count > lo) & (count <= m))
+        sel = np.flatnonzero((count > lo) & (count <= m))
         lo = m
-        if len(ks):
+        step = max(CHUNK_POINTS // max(m, 1), 1)
+        for ks in (sel[s:s + step] for s in range(0, len(sel), step)):
             r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
             out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
             for k, why in zip(ks, r.refusal):
-                out.refusal[k] = why
+                if why is not None:
+                    out.refusal[k] = why
     return out
 
 
@@ -487,21 +550,17 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     if len(tw):   # a mirror pose (the points behind the camera) fits as well and is no rival
         twin[tw] = g.behind(other_p[tw], tw) == 0
     r = np.maximum(2 * g.n - 6, 0)
-    for k, b in enumerate(L):
-        iterations[b] = best_it[k]
-        if nostart[k]:
-            refusal[b] = "degenerate-geometry"
-        elif not have[k]:
-            refusal[b] = "not-converged"
-        elif behind[k]:
-            refusal[b] = "behind"
-        elif not (cond[k] <= MAX_CONDITION):
-            refusal[b] = "ill-conditioned"
-        elif twin[k]:
-            refusal[b] = "ambiguous"
-        else:
-            params[b] = best_p[k]
-            sigma0[b] = np.sqrt(best_c[k] / r[k]) if r[k] > 0 else 0.0
+    iterations[L] = best_it
+    # the first reason that applies, in this order (np.select takes the first true condition)
+    why = np.select([nostart, ~have, behind > 0, ~(cond <= MAX_CONDITION), twin],
+                    ["degenerate-geometry", "not-converged", "behind", "ill-conditioned", "ambiguous"], "")
+    answer = why == ""
+    A = L[answer]
+    params[A] = best_p[answer]
+    with np.errstate(all="ignore"):
+        sigma0[A] = np.where(r[answer] > 0, np.sqrt(best_c[answer] / np.maximum(r[answer], 1)), 0.0)
+    for k in np.flatnonzero(~answer):
+        refusal[L[k]] = str(why[k])
     return BatchResult(params, sigma0, iterations, refusal)
 
 
