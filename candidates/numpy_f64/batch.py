@@ -50,8 +50,6 @@ MAX_ITERATIONS = 40
 MAX_CONDITION = 1e12       # scaled condition number of N beyond which float64 cannot fix the pose
 STEP_FLOOR = 4e-15         # converged when every correction is below this × (1 + |parameter|)
 BUCKET = 4                 # problems are solved in arrays of point counts rounded up to a multiple of this
-LIN_POINTS = 4096          # the normal equations are formed in slices of about this many points (cache)
-CHUNK_POINTS = 1000000        # ... and in chunks of about this many points (temporaries stay in cache, off mmap)
 AMBIGUOUS_COST = 1e-9      # two minima whose costs agree to this (relative) are not told apart
 
 #: refusal reason -> meaning
@@ -82,7 +80,12 @@ class BatchResult:
 
 
 def _unit(v):
-    return v / np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+    return v / np.sqrt(_dot3(v, v))[..., None]
+
+
+def _dot3(a, b):
+    """Σ a·b over a last axis of length 3 (added out: numpy's reductions over a short axis are slow)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
 def _cross(a, b):
@@ -183,6 +186,7 @@ class _Group:
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
         self.w2 = np.concatenate([self.w, self.w], axis=1)
+        self.padded = not mask.all()
         e = 4e-16 * (np.abs(obs) + f[:, None, None])
         self.floor = np.einsum("bn,bn->b", self.w, np.sum(e * e, axis=-1))
 
@@ -223,23 +227,19 @@ class _Group:
 
         One evaluation of the generated Jacobian per point gives both A and v: the collinearity equations
         are x − x0 = f·(ratio), so x = x0 + f·∂x/∂f (and so for y), the f column of the same Jacobian."""
-        B, n = len(idx), self.w.shape[1]
-        N, g, c = np.empty((B, 6, 6)), np.empty((B, 6)), np.empty(B)
-        step = max(LIN_POINTS // n, 1)
-        for s in range(0, B, step):
-            sl = slice(s, s + step)
-            ii = idx[sl]
-            J = self.jac(*self._args(p[sl], ii))
-            At = np.empty((len(ii), 7, 2 * n))     # rows: the six columns of A, then v
-            for k in range(6):
-                At[:, k, :n] = J[0][k]
-                At[:, k, n:] = J[1][k]
-            f = self.f[ii][:, None]
-            np.subtract(self.ox[ii], self.x0[ii][:, None] + f * J[0][6], out=At[:, 6, :n])
-            np.subtract(self.oy[ii], self.y0[ii][:, None] + f * J[1][6], out=At[:, 6, n:])
-            M = (At * self.w2[ii][:, None, :]) @ np.swapaxes(At, 1, 2)      # [[N, g], [gᵀ, vᵀPv]]
-            N[sl], g[sl], c[sl] = M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
-        return N, g, c
+        n = self.w.shape[1]
+        J = self.jac(*self._args(p, idx))
+        At = np.empty((len(idx), 7, 2 * n))     # rows: the six columns of A, then v
+        for k in range(6):
+            At[:, k, :n] = J[0][k]
+            At[:, k, n:] = J[1][k]
+        f = self.f[idx][:, None]
+        np.subtract(self.ox[idx], self.x0[idx][:, None] + f * J[0][6], out=At[:, 6, :n])
+        np.subtract(self.oy[idx], self.y0[idx][:, None] + f * J[1][6], out=At[:, 6, n:])
+        if self.padded:
+            At *= self.w2[idx][:, None, :]           # weights 0 or 1: w·w = w
+        M = At @ np.swapaxes(At, 1, 2)                # [[N, g], [gᵀ, vᵀPv]]
+        return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -272,12 +272,9 @@ class _Group:
         bi = rows[:, None, None]
         Pq = self.P[bi, tsel]                                                         # (R,T,3,3)
         j = self._rays[bi, tsel]
-        a2 = np.sum((Pq[..., 1, :] - Pq[..., 2, :]) ** 2, axis=-1)
-        b2 = np.sum((Pq[..., 0, :] - Pq[..., 2, :]) ** 2, axis=-1)
-        c2 = np.sum((Pq[..., 0, :] - Pq[..., 1, :]) ** 2, axis=-1)
-        ca = np.sum(j[..., 1, :] * j[..., 2, :], axis=-1)
-        cb = np.sum(j[..., 0, :] * j[..., 2, :], axis=-1)
-        cg = np.sum(j[..., 0, :] * j[..., 1, :], axis=-1)
+        e12, e02, e01 = Pq[..., 1, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 1, :]
+        a2, b2, c2 = _dot3(e12, e12), _dot3(e02, e02), _dot3(e01, e01)
+        ca, cb, cg = _dot3(j[..., 1, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 1, :])
         with np.errstate(all="ignore"):
             co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (R,T,5), v⁴ … v⁰
             lead = co[..., 0]
@@ -295,8 +292,8 @@ class _Group:
             s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
             Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
             T1, T2 = _triad(Pq)[:, :, None], _triad(Q)
-            R = np.sum(T1[..., :, None, :] * T2[..., None, :, :], axis=-1)            # T1 T2ᵀ
-            S = Pq[:, :, None, 0, :] - np.sum(R * Q[..., 0, None, :], axis=-1)
+            R = _dot3(T1[..., :, None, :], T2[..., None, :, :])                       # T1 T2ᵀ
+            S = Pq[:, :, None, 0, :] - _dot3(R, Q[..., 0, None, :])
             published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
             ang = angles_of_batch(self.name, published)
             p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
@@ -452,17 +449,19 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     edges = np.unique(np.minimum(np.ceil(count / BUCKET) * BUCKET, count.max()).astype(int))
     # one array per bucket of point counts: points first, padded (weight 0) with a copy of the first point
     out = BatchResult(np.full((B, 6), np.nan), np.full(B, np.nan), np.zeros(B, dtype=int), [None] * B)
-    order = np.argsort(~mask, axis=1, kind="stable")
-    obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
-    mask = np.take_along_axis(mask, order, 1)
-    obs = np.where(mask[..., None], obs, obs[:, :1])
-    P = np.where(mask[..., None], P, P[:, :1])
+    if (mask[:, 1:] & ~mask[:, :-1]).any():
+        order = np.argsort(~mask, axis=1, kind="stable")
+        obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
+        mask = np.take_along_axis(mask, order, 1)
+    if not mask.all():
+        obs = np.where(mask[..., None], obs, obs[:, :1])
+        P = np.where(mask[..., None], P, P[:, :1])
     lo = -1
     for m in edges:
         sel = np.flatnonzero((count > lo) & (count <= m))
         lo = m
-        step = max(CHUNK_POINTS // max(m, 1), 1)
-        for ks in (sel[s:s + step] for s in range(0, len(sel), step)):
+        ks = sel
+        if len(ks):
             r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
             out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
             for k, why in zip(ks, r.refusal):
@@ -482,9 +481,19 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     w = mask.astype(float)
     c = np.sum(P * w[..., None], axis=1) / np.maximum(count, 1)[:, None]
     d = (P - c[:, None]) * w[..., None]
-    sv = np.sqrt(np.maximum(np.linalg.eigvalsh(np.einsum("bni,bnj->bij", d, d)), 0))[:, ::-1]
+    S = np.einsum("bni,bnj->bij", d, d)
     scale = 1 + np.abs(P * w[..., None]).max(axis=(1, 2))
-    bad_geom = (sv[:, 0] <= 1e-12 * scale) | (sv[:, 1] <= 1e-12 * sv[:, 0])
+    # coincident: σ₀ ≤ 1e-12·scale; collinear: σ₁ ≤ 1e-12·σ₀ (σ² the eigenvalues λ of the scatter S).
+    # λ₀ ≥ tr/3 and λ₁ ≥ c₂/(3λ₀) ≥ c₂/(3·tr) (c₂ the sum of S's principal 2×2 minors): where these
+    # bounds clear the thresholds by far more than float64 rounding, the eigenvalues are not needed
+    tr = np.einsum("bii->b", S)
+    c2 = (S[:, 0, 0] * S[:, 1, 1] - S[:, 0, 1] ** 2 + S[:, 0, 0] * S[:, 2, 2] - S[:, 0, 2] ** 2
+          + S[:, 1, 1] * S[:, 2, 2] - S[:, 1, 2] ** 2)
+    bad_geom = np.zeros(B, bool)
+    doubt = np.flatnonzero(~((tr > 3e-20 * scale * scale) & (c2 > 1e-12 * tr * tr)))
+    if len(doubt):
+        sv = np.sqrt(np.maximum(np.linalg.eigvalsh(S[doubt]), 0))[:, ::-1]
+        bad_geom[doubt] = (sv[:, 0] <= 1e-12 * scale[doubt]) | (sv[:, 1] <= 1e-12 * sv[:, 0])
     live = np.ones(B, bool)
     for b in np.flatnonzero(count < 3):
         refusal[b], live[b] = "too-few-points", False
