@@ -46,7 +46,7 @@ report: $(STAMP)
 
 bench: $(STAMP)
 	$(PIP) -e ".[speed,peers]"
-	$(BIN)/python -m benchmarks
+	$(BIN)/python -m benchmarks $(BENCH_ARGS)
 
 golden: $(STAMP)
 	$(BIN)/eo-reference golden generate --jobs 2

@@ -240,10 +240,20 @@ def _judge_poses(poses, refs, scale):
     return counts
 
 
+LABEL_BATCH = ("batch resection: numpy_f64.batch.resect_batch, one call per camera convention on all the problems "
+               "(timed: the calls alone; packing the arrays and reading centres and rotations off the answers not timed)")
+
+
 def float64_resection(rounds: int, count: int) -> dict:
+    """The batch resection against OpenCV solvePnP on the same ``count`` problems, in the same paired rounds.
+
+    Each timed job is the solver's own work only: ours the resect_batch calls on arrays packed before the
+    rounds; OpenCV's a loop of cv2.solvePnP on image coordinates converted to OpenCV's camera frame before
+    the rounds.  Answers (ok, rvec, tvec / params) are kept and converted to (centre, rotation) after the
+    timing; a cv2.error or ok=False is a refusal, counted (never dropped), an exception separately too."""
     import numpy as np
 
-    from eo_reference.candidates.numpy_f64 import batch, kernels
+    from eo_reference.candidates.numpy_f64 import batch
 
     from . import problems as PR
 
@@ -251,33 +261,25 @@ def float64_resection(rounds: int, count: int) -> dict:
     groups = PR.grouped(probs)
     out = {"problems": f"{count} synthetic problems (benchmarks/problems.py: 6–20 points, three camera conventions, "
                        "half error-free, half with σ = 0.003 image noise), the same for every solver"}
+    raw: dict = {}
+    raised: dict = {}
 
     def run_batch():
+        raw[LABEL_BATCH] = {name: batch.resect_batch(name, g["f"], g["x0"], g["y0"], g["obs"], g["P"], g["mask"])
+                            for name, g in groups.items()}
+
+    def batch_poses():
         res = [None] * count
         for name, g in groups.items():
-            r = batch.resect_batch(name, g["f"], g["x0"], g["y0"], g["obs"], g["P"], g["mask"])
+            r = raw[LABEL_BATCH][name]
             R = batch._Group(name, g["f"], g["x0"], g["y0"], g["obs"], g["P"], g["mask"]).object_from_camera(
                 np.nan_to_num(r.params))
             for i, k in enumerate(g["index"]):
                 res[k] = None if r.refusal[i] is not None else (r.params[i, :3], R[i])
         return res
 
-    jobs = {}
-    have_numba = kernels.numba is not None
-    label_np = "batch resection, numpy path (candidates/numpy_f64/batch.py), all problems in one call"
-    label_nb = "batch resection, compiled inner loops (numba, extra 'fast'; compilation not timed)"
-    results = {}
-
-    def numpy_path():
-        saved = batch.kernels
-        batch.kernels = lambda name: None
-        try:
-            results[label_np] = run_batch()
-        finally:
-            batch.kernels = saved
-    jobs[label_np] = numpy_path
-    if have_numba:
-        jobs[label_nb] = lambda: results.__setitem__(label_nb, run_batch())
+    jobs = {LABEL_BATCH: run_batch}
+    convert = {LABEL_BATCH: batch_poses}
     if importlib.util.find_spec("cv2") is not None:
         import cv2
 
@@ -291,35 +293,52 @@ def float64_resection(rounds: int, count: int) -> dict:
             rays[:, c["xi"]], rays[:, c["eta"]], rays[:, c["depth"]] = p["obs"][:, 0], p["obs"][:, 1], c["depth_sign"] * p["f"]
             cv = rays @ F[p["convention"]].T
             uvs.append(np.ascontiguousarray(cv[:, :2] / cv[:, 2:3] * p["f"]))
+        pts = [np.ascontiguousarray(p["P"]) for p in probs]
 
         def cv_loop(flag, label):
+            solve = cv2.solvePnP
+
             def run():
                 res = []
-                for p, uv in zip(probs, uvs):
+                errors = 0
+                for P, uv in zip(pts, uvs):
                     try:
-                        ok, rvec, tvec = cv2.solvePnP(p["P"], uv, K, None, flags=flag)
+                        res.append(solve(P, uv, K, None, flags=flag))
                     except cv2.error:
-                        ok = False
-                    if not ok:
+                        res.append(None)
+                        errors += 1
+                raw[label], raised[label] = res, errors
+            return run
+
+        def cv_poses(label):
+            def poses():
+                res = []
+                for p, r in zip(probs, raw[label]):
+                    if r is None or not r[0]:
                         res.append(None)
                         continue
-                    Rcv, _ = cv2.Rodrigues(rvec)
-                    res.append(((-Rcv.T @ tvec).ravel(), Rcv.T @ F[p["convention"]]))
-                results[label] = res
-            return run
+                    Rcv, _ = cv2.Rodrigues(r[1])
+                    res.append(((-Rcv.T @ r[2]).ravel(), Rcv.T @ F[p["convention"]]))
+                return res
+            return poses
         for flag, nm in ((cv2.SOLVEPNP_SQPNP, "SQPnP"), (cv2.SOLVEPNP_ITERATIVE, "ITERATIVE")):
-            label = f"OpenCV solvePnP {nm}, a Python loop of cv2.solvePnP + cv2.Rodrigues (frame conversion not timed)"
+            label = (f"OpenCV solvePnP {nm}: a Python loop of cv2.solvePnP over the same problems (timed: the calls alone; "
+                     "the frame conversion of the inputs, cv2.Rodrigues and the conversion of the answers not timed)")
             jobs[label] = cv_loop(flag, label)
+            convert[label] = cv_poses(label)
     timing = paired(jobs, rounds)
     refs = _reference_optimum(probs)
     scale = [1 + np.abs(p["P"]).max() for p in probs]
-    out["solvers"] = {k: {**v, "per_problem_us": _r(v["median_s"] / count * 1e6),
-                          "answers": _judge_poses(results[k], refs, scale)} for k, v in timing.items()}
+    out["solvers"] = {}
+    for k, v in timing.items():
+        answers = _judge_poses(convert[k](), refs, scale)
+        answers["of the refused: raised an exception"] = raised.get(k, 0)
+        out["solvers"][k] = {**v, "per_problem_us": _r(v["median_s"] / count * 1e6),
+                             "per_problem_us_min_max": [_r(v["min_s"] / count * 1e6), _r(v["max_s"] / count * 1e6)],
+                             "answers": answers}
     sq = next((k for k in timing if "SQPnP" in k), None)
     if sq:
-        for k in (label_np, label_nb):
-            if k in timing:
-                out["solvers"][k]["speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"] = ratio(timing[k], timing[sq])
+        out["solvers"][LABEL_BATCH]["speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"] = ratio(timing[LABEL_BATCH], timing[sq])
     out["reference"] = ("the least-squares optimum per problem by scipy.optimize.least_squares (method lm) from the true "
                         "pose, with its own projection and a rotation-vector parametrisation (no generated code)")
     return out

@@ -330,7 +330,8 @@ def performance_markdown(r: dict) -> str:
         rows = []
         for k, v in fr["solvers"].items():
             ratio = v.get("speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)")
-            rows.append([k, _spread(v), f"{v['per_problem_us']} µs",
+            pp = v.get("per_problem_us_min_max")
+            rows.append([k, _spread(v), f"{v['per_problem_us']} µs" + (f" ({pp[0]}–{pp[1]})" if pp else ""),
                          f"{ratio['median']} ({ratio['min']}–{ratio['max']})" if ratio else "—"]
                         + [str(v["answers"][q]) for q in kinds])
         lines += [f"Float64 resection, {fr['problems']}. Reference: {fr['reference']}.", "",

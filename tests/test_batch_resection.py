@@ -96,3 +96,104 @@ def test_every_refusal_reason_is_sent_as_an_oracle_code():
 
     assert set(batch.PROTOCOL_CODE) == set(batch.REASONS)
     assert set(batch.PROTOCOL_CODE.values()) <= set(CODES)
+
+
+def test_quartic_roots_are_the_companion_eigenvalues():
+    """The closed-form quartic (Ferrari + Newton, eigenvalue fallback) finds every root the companion
+    matrix's eigenvalues give: distinct, double, complex pairs, and x⁴ (the fallback)."""
+    rng = np.random.default_rng(11)
+    roots = []
+    for k in range(600):
+        r = list(rng.uniform(-3, 3, 4))
+        if k % 3 == 1:
+            r[1] = r[0]                                   # a double root
+        if k % 3 == 2:
+            z = complex(rng.uniform(-2, 2), rng.uniform(0.1, 2))
+            r[2], r[3] = z, z.conjugate()                 # a complex pair
+        roots.append(r)
+    monic = np.array([np.poly(r)[1:].real for r in roots] + [[0.0, 0.0, 0.0, 0.0]])
+    got = batch.quartic_roots(monic)
+    comp = np.zeros((len(monic), 4, 4))
+    comp[:, 0, :] = -monic
+    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+    want = np.linalg.eigvals(comp)
+    for g, w in zip(got, want):
+        for z in w:   # a double root is found to √ε, as by the eigenvalues
+            assert np.abs(g - z).min() <= 1e-6 * (1 + abs(z)), (g, w)
+    assert np.abs(got[-1]).max() == 0.0
+
+
+def _random_problems(k, seed, most=14):
+    """k problems (conventions in turn), 6–``most`` points in front of the camera, every other one with σ = 0.003
+    image noise; per problem (name, obs, P, truth)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(k):
+        name = CAMERAS[i % 3]
+        n = int(rng.integers(6, most + 1))
+        truth, obs, P = _scene(name, n, seed=int(rng.integers(1 << 30)))
+        if i % 2:
+            obs = obs + rng.normal(scale=0.003, size=obs.shape)
+        out.append((name, obs, P, truth))
+    return out
+
+
+def _pose(name, p):
+    g = batch._Group(name, np.array([150.0]), np.zeros(1), np.zeros(1), np.zeros((1, 1, 2)), np.zeros((1, 1, 3)), np.ones((1, 1), bool))
+    return p[:3], g.object_from_camera(np.asarray(p, float)[None])[0]
+
+
+def _optimum_check(probs):
+    """Every answer is the least-squares optimum found by Gauss–Newton from the true pose (a start that
+    owes nothing to P3P; the numpy candidate's one-by-one solver), to 1e-7 of the scene and 1e-9 in the
+    rotation, and its cost is not above that optimum's."""
+    from eo_reference.candidates.numpy_f64.families import Resection
+
+    for name in CAMERAS:
+        mine = [p for p in probs if p[0] == name]
+        n = max(len(p[2]) for p in mine)
+        obs, P, mask = np.zeros((len(mine), n, 2)), np.zeros((len(mine), n, 3)), np.zeros((len(mine), n), bool)
+        for i, (_, o, Q, _) in enumerate(mine):
+            obs[i, :len(Q)], P[i, :len(Q)], mask[i, :len(Q)] = o, Q, True
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs, P, mask)
+        assert r.refusal == [None] * len(mine)
+        for i, (_, o, Q, truth) in enumerate(mine):
+            ref = Resection({"convention": name, "camera": {"f": "150"},
+                             "points": [{"id": str(k), "image": [repr(float(v)) for v in o[k]], "object": [repr(float(v)) for v in Q[k]]}
+                                        for k in range(len(Q))]})
+            q = ref.gauss_newton(truth.copy())
+            S, R = _pose(name, r.params[i])
+            S0, R0 = _pose(name, q)
+            scale = 1 + np.abs(Q).max()
+            assert np.abs(S - S0).max() <= 1e-7 * scale and np.abs(R - R0).max() <= 1e-9
+            c, c0 = np.sum(ref.residuals(r.params[i]) ** 2), np.sum(ref.residuals(q) ** 2)
+            assert c <= c0 * (1 + 1e-9) + 1e-20
+
+
+def test_random_problems_answered_at_the_optimum_never_a_wrong_pose():
+    _optimum_check(_random_problems(18, 5, most=10))
+
+
+@pytest.mark.slow
+def test_many_random_problems_answered_at_the_optimum_never_a_wrong_pose():
+    _optimum_check(_random_problems(600, 6, most=20))
+
+
+def test_batch_agrees_with_the_oracle_at_30_digits():
+    """A few noisy random problems: the oracle (mpmath, 30 digits, its own start and Gauss–Newton) and the
+    batch agree on the pose to float64's accuracy."""
+    from fractions import Fraction
+
+    from eo_reference import resection
+    from eo_reference.precision import working_precision
+
+    for name, obs, P, _ in _random_problems(4, 9, most=6)[1::2]:        # two noisy ones
+        case = resection.ResectionCase(name, Fraction(150), Fraction(0), Fraction(0), [
+            resection.ControlPoint(str(k), tuple(Fraction(v) for v in obs[k]), tuple(Fraction(v) for v in P[k]))
+            for k in range(len(P))])
+        with working_precision(30):
+            pose = [float(v) for v in resection.solve(case, full=False)[resection.POSE_KEY].value]
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs[None], P[None])
+        S, R = _pose(name, r.params[0])
+        S0, R0 = _pose(name, pose)
+        assert np.abs(S - S0).max() <= 1e-9 * (1 + np.abs(P).max()) and np.abs(R - R0).max() <= 1e-11
