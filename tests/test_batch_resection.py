@@ -197,3 +197,21 @@ def test_batch_agrees_with_the_oracle_at_30_digits():
         S, R = _pose(name, r.params[0])
         S0, R0 = _pose(name, pose)
         assert np.abs(S - S0).max() <= 1e-9 * (1 + np.abs(P).max()) and np.abs(R - R0).max() <= 1e-11
+
+
+def test_condition_bounds_decide_as_the_eigenvalues():
+    """well_conditioned (trace-of-inverse bounds, eigenvalues in between) decides as the scaled
+    eigenvalue ratio does, on normal matrices with condition numbers from 1 to 1e16."""
+    rng = np.random.default_rng(4)
+    Ns = []
+    for c in 10.0 ** rng.uniform(0, 16, 400):
+        Q = np.linalg.qr(rng.normal(size=(6, 6)))[0]
+        D = rng.uniform(0.1, 10, 6)
+        Ns.append(D[:, None] * (Q @ np.diag(np.geomspace(1, 1 / c, 6)) @ Q.T) * D[None, :])
+    Ns = np.array(Ns)
+    got = batch._Group.well_conditioned(Ns)
+    d = 1 / np.sqrt(np.einsum("bii->bi", Ns))
+    ev = np.linalg.eigvalsh(Ns * d[:, :, None] * d[:, None, :])
+    want = ev[:, -1] / ev[:, 0] <= batch.MAX_CONDITION
+    assert 0 < want.sum() < len(want)
+    assert (got == want).all()

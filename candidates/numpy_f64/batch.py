@@ -409,12 +409,27 @@ class _Group:
         return p, cost, its, done, Nlast
 
     @staticmethod
-    def condition(N):
-        """Condition numbers of N (B,6,6) scaled to unit diagonal."""
+    def well_conditioned(N, limit=MAX_CONDITION):
+        """Whether the condition number of N (B,6,6) scaled to unit diagonal (Nₛ) is at most ``limit``.
+
+        Bounds first: Nₛ's largest eigenvalue lies in [1, 6] (unit diagonal), the inverse of its smallest
+        in [tr(Nₛ⁻¹)/6, tr(Nₛ⁻¹)], so the condition number lies in [tr/6, 6·tr]; the eigenvalues are
+        computed only where ``limit`` is inside that interval (widened by 2) or the inverse is not to be had."""
+        out = np.zeros(len(N), bool)
         with np.errstate(all="ignore"):
             d = 1 / np.sqrt(np.einsum("bii->bi", N))
-            ev = np.linalg.eigvalsh(N * d[:, :, None] * d[:, None, :])
-            return ev[:, -1] / ev[:, 0]
+            Ns = N * d[:, :, None] * d[:, None, :]
+            fin = np.isfinite(Ns).all(axis=(1, 2))
+            try:
+                tr = np.einsum("bii->b", np.linalg.inv(np.where(fin[:, None, None], Ns, np.eye(6))))
+            except np.linalg.LinAlgError:
+                tr = np.full(len(N), np.nan)
+            out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
+            exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
+            if len(exact):
+                ev = np.linalg.eigvalsh(Ns[exact])
+                out[exact] = ev[:, -1] / ev[:, 0] <= limit
+        return out
 
 
 def _floor(g: _Group):
@@ -548,10 +563,10 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     best_p[:, 3:] = np.where(have[:, None], angles_of_batch(convention, published), np.nan)
     hv = np.flatnonzero(have)
     behind = np.zeros(len(L), dtype=int)
-    cond = np.full(len(L), np.inf)
+    conditioned = np.zeros(len(L), bool)
     if len(hv):
         behind[hv] = g.behind(best_p[hv], hv)
-        cond[hv] = g.condition(best_N[hv])
+        conditioned[hv] = g.well_conditioned(best_N[hv])
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
     with np.errstate(all="ignore"):
         twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
@@ -561,7 +576,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     r = np.maximum(2 * g.n - 6, 0)
     iterations[L] = best_it
     # the first reason that applies, in this order (np.select takes the first true condition)
-    why = np.select([nostart, ~have, behind > 0, ~(cond <= MAX_CONDITION), twin],
+    why = np.select([nostart, ~have, behind > 0, ~conditioned, twin],
                     ["degenerate-geometry", "not-converged", "behind", "ill-conditioned", "ambiguous"], "")
     answer = why == ""
     A = L[answer]
