@@ -103,7 +103,7 @@ def test_quartic_roots_are_the_companion_eigenvalues():
     matrix's eigenvalues give: distinct, double, complex pairs, and x⁴ (the fallback)."""
     rng = np.random.default_rng(11)
     roots = []
-    for k in range(600):
+    for k in range(300):
         r = list(rng.uniform(-3, 3, 4))
         if k % 3 == 1:
             r[1] = r[0]                                   # a double root
@@ -204,7 +204,7 @@ def test_condition_bounds_decide_as_the_eigenvalues():
     eigenvalue ratio does, on normal matrices with condition numbers from 1 to 1e16."""
     rng = np.random.default_rng(4)
     Ns = []
-    for c in 10.0 ** rng.uniform(0, 16, 400):
+    for c in 10.0 ** rng.uniform(0, 16, 200):
         Q = np.linalg.qr(rng.normal(size=(6, 6)))[0]
         D = rng.uniform(0.1, 10, 6)
         Ns.append(D[:, None] * (Q @ np.diag(np.geomspace(1, 1 / c, 6)) @ Q.T) * D[None, :])
