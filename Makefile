@@ -45,8 +45,8 @@ report: $(STAMP)
 	$(BIN)/eo-reference report
 
 bench: $(STAMP)
-	$(PIP) -e ".[speed,peers,fast]"
-	$(BIN)/python -m benchmarks
+	$(PIP) -e ".[speed,peers]"
+	$(BIN)/python -m benchmarks $(BENCH_ARGS)
 
 golden: $(STAMP)
 	$(BIN)/eo-reference golden generate --jobs 2
