@@ -12,6 +12,9 @@ Conventions
   SymPy elimination, nothing typed.
 * Q9 (lecture (9.1)): for image rays r_a, r_b and object points A, B the residual
   F = cos∠(r_a, r_b) − cos∠(A − S, B − S) and its gradient with respect to S = (X_S, Y_S, Z_S).
+* Q9 per point: the unit vector u_A = (A − S)/|A − S| and its derivative J_A = ∂u_A/∂S (3×3,
+  symmetric).  F = cos_image − u_A·u_B, so ∇F = −(J_A·u_B + J_B·u_A) (proved below): the sums of
+  the normal equations over all pairs are sums over points (reference/resection.py, ``separate``).
 """
 
 from __future__ import annotations
@@ -52,6 +55,25 @@ def q9() -> tuple[sp.Expr, sp.Matrix]:
     return F, grad
 
 
+def q9_point() -> tuple[sp.Matrix, sp.Matrix]:
+    """u_A = (A − S)/|A − S| and J_A = ∂u_A/∂S (rows: components of u, columns: X_S, Y_S, Z_S)."""
+    dA = sp.Matrix([XA - XS, YA - YS, ZA - ZS])
+    uA = dA / sp.sqrt((dA.T * dA)[0])
+    return uA, uA.jacobian(sp.Matrix([XS, YS, ZS]))
+
+
+def q9_per_point_facts() -> dict[str, bool]:
+    """The pair gradient is −(J_A·u_B + J_B·u_A); J_A is symmetric and J_A·u_A = 0 (so a pair (A, A) adds nothing)."""
+    _, grad = q9()
+    uA, JA = q9_point()
+    swap = {XA: XB, YA: YB, ZA: ZB}
+    uB, JB = uA.xreplace(swap), JA.xreplace(swap)
+    split = grad.T + (JA * uB + JB * uA)
+    return {"Q9: grad F = -(J_A u_B + J_B u_A), J_A = d u_A / dS": all(sp.simplify(e) == 0 for e in split),
+            "Q9: J_A is symmetric": all(sp.simplify(JA[i, j] - JA[j, i]) == 0 for i in range(3) for j in range(3)),
+            "Q9: J_A u_A = 0": all(sp.simplify(e) == 0 for e in JA * uA)}
+
+
 def all_facts() -> dict[str, bool]:
     """The quartic has degree 4 and vanishes at the v of a constructed configuration (exact check)."""
     q = quartic()
@@ -66,7 +88,8 @@ def all_facts() -> dict[str, bool]:
     u_val = u_linear().subs({**sub, v: sp.Rational(s3, s1)})
     return {"P3P: resultant is a quartic in v": len(q) == 5,
             "P3P: the quartic vanishes at v = s3/s1 of an exact configuration": sp.simplify(value) == 0,
-            "P3P: the linear combination returns u = s2/s1": sp.simplify(u_val - sp.Rational(s2, s1)) == 0}
+            "P3P: the linear combination returns u = s2/s1": sp.simplify(u_val - sp.Rational(s2, s1)) == 0,
+            **q9_per_point_facts()}
 
 
 def functions(backend: str) -> list[str]:
@@ -81,6 +104,8 @@ def functions(backend: str) -> list[str]:
         function_source("q9_residual", [XS, YS, ZS, XA, YA, ZA, XB, YB, ZB, cos_image], [F] + list(grad),
                         "lecture (9.1): cos∠(image rays) − cos∠(A − S, B − S), and its gradient in (X_S, Y_S, Z_S).",
                         backend),
+        function_source("q9_point", [XS, YS, ZS, XA, YA, ZA], list(q9_point()[0]) + list(q9_point()[1]),
+                        "(9.1) per point: u = (A − S)/|A − S| (3), then J = ∂u/∂S row by row (9; symmetric).", backend),
     ]
 
 

@@ -22,7 +22,8 @@ Conventions
   refines to an exact fit is returned and the answer is flagged ambiguous.
 * Separate determination (lecture Q9): the centre from the equal-angle equations (9.1) over all
   n(n−1)/2 pairs (image rays taken from the principal point, the audit's correction of (9.1)),
-  solved by Gauss–Newton; then the rotation as the orthogonal best fit of the unit rays
+  solved by Gauss–Newton, whose normal equations over the pairs are summed per point
+  (:func:`q9_normal`: O(n), the same estimator); then the rotation as the orthogonal best fit of the unit rays
   (9.3) by SVD; then the angles by the registry's formulas (for lecture-first-system these are
   the lecture's α = atan2(a3, c3), ω = asin(−b3), κ = atan2(b1, b2)).
 """
@@ -50,8 +51,7 @@ START_DIGITS = 25            # the closed-form start is computed at this precisi
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 # --- stated limits and thresholds (docs/limits.md) ------------------------------------------
-MAX_POINTS = 200             # Gauss–Newton at <= 50 digits: O(n) per iteration, at two precisions (~40 s)
-MAX_PAIRS_SEPARATE = 780     # separate determination at <= 50 digits: all n(n−1)/2 pairs per iteration (n <= 40)
+MAX_POINTS = 200             # Gauss–Newton and separate at <= 50 digits: O(n) per iteration, at two precisions (~40 s)
 BUDGET_DIGITS = 50           # above this, the limits shrink as (BUDGET_DIGITS/digits)² (work grows ~ digits²)
 MIN_POINTS_SEPARATE = 4      # with 3 points the P3P poses are ambiguous: the equal-angle equations have several roots
 FOCAL_RATIO = Fraction(10) ** 6      # image coordinates may reach at most 10^6·f from the principal point, …
@@ -529,12 +529,8 @@ def _warm(prob: _Problem, warm: list):
 def max_points(method: str, digits: int = BUDGET_DIGITS) -> int:
     """The most control points solved by ``method`` at ``digits`` (docs/limits.md)."""
     shrink = Fraction(BUDGET_DIGITS, max(digits, BUDGET_DIGITS)) ** 2
-    if method == "separate":
-        pairs = int(MAX_PAIRS_SEPARATE * shrink)
-        n = 1
-        while (n + 1) * n // 2 <= pairs:
-            n += 1
-        return max(n, MIN_POINTS_SEPARATE)
+    # the same for both methods: separate runs Gauss–Newton first (its difference from it is published),
+    # then the (9.1) iteration, whose sums over all pairs are sums over points (q9_normal): O(n) too
     return max(int(MAX_POINTS * shrink), 6)
 
 
@@ -706,33 +702,64 @@ def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
     return out
 
 
+def q9_normal(P, rays, S) -> tuple[list, list]:
+    """The Gauss–Newton normal equations (N, g) of the (9.1) residuals over all n(n−1)/2 pairs, in O(n).
+
+    With u_a = (P_a − S)/|P_a − S|, J_a = ∂u_a/∂S (symmetric, J_a·u_a = 0) and F_ab = r_a·r_b − u_a·u_b,
+    the pair gradient is ∇F_ab = −(J_a·u_b + J_b·u_a) (derivations/resection.py proves it), and the
+    pair (a, a) contributes nothing, so with U = Σ u_b·u_bᵀ, M = Σ u_b·r_bᵀ, T_ijl = Σ (J_a)_ij·(u_a)_l:
+
+        N = Σ_(a<b) ∇F_ab·∇F_abᵀ = Σ_a J_a·U·J_a + X,   X_ik = Σ_jl T_ijl·T_klj
+        g = −Σ_(a<b) F_ab·∇F_ab = Σ_a J_a·(M·r_a − U·u_a)
+
+    — the same estimator as the literal pair loop (tests/test_separate_linear.py compares them),
+    at O(n) cost instead of O(n²)."""
+    R3 = range(3)
+    zero = mpmath.mpf(0)
+    U = [[zero] * 3 for _ in R3]
+    M = [[zero] * 3 for _ in R3]
+    T = [[[zero] * 3 for _ in R3] for _ in R3]
+    per_point = []
+    for A, r in zip(P, rays):
+        q = closed.q9_point(*S, *A)
+        u, J = q[:3], (q[3:6], q[6:9], q[9:12])
+        for i in R3:
+            ui, Ui, Mi, Ti, Ji = u[i], U[i], M[i], T[i], J[i]
+            for j in R3:
+                Ui[j] += ui * u[j]
+                Mi[j] += ui * r[j]
+                Jij, Tij = Ji[j], Ti[j]
+                for l in R3:
+                    Tij[l] += Jij * u[l]
+        per_point.append((u, J, r))
+    N = [[zero] * 3 for _ in R3]
+    g = [zero] * 3
+    for u, J, r in per_point:
+        w = [_dot(M[i], r) - _dot(U[i], u) for i in R3]
+        JU = [[_dot(J[i], [U[k][j] for k in R3]) for j in R3] for i in R3]
+        for i in R3:
+            g[i] += _dot(J[i], w)
+            for k in range(i, 3):
+                N[i][k] += _dot(JU[i], J[k])          # (J·U·J)_ik, J symmetric: column k of J is row k
+    for i in R3:
+        for k in range(i, 3):
+            N[i][k] += mpmath.fsum(T[i][j][l] * T[k][l][j] for j in R3 for l in R3)
+            N[k][i] = N[i][k]
+    return N, g
+
+
 def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
-    """Lecture Q9: centre from (9.1) over all pairs, then the rotation by SVD (9.3), then the angles."""
+    """Lecture Q9: centre from (9.1) over all pairs (summed per point, :func:`q9_normal`), then the
+    rotation by SVD (9.3), then the angles."""
     if prob.case.interior:
         raise EOError("usage", "the separate determination solves the exterior orientation only (no f, x0, y0)")
     rays = prob.bearings()
     n = len(prob.P)
-    pairs = list(itertools.combinations(range(n), 2))
-    cosines = [_dot(rays[a], rays[b]) for a, b in pairs]      # the image angles, once
     S = list(start[:3])
     history = []
     converged = False
     for it in range(1, MAX_ITERATIONS + 1):
-        # the sums in plain lists, in pair order, N by symmetry (grad_i·grad_j = grad_j·grad_i exactly)
-        N = [[mpmath.mpf(0)] * 3 for _ in range(3)]
-        g = [mpmath.mpf(0)] * 3
-        for (a, b), cos_img in zip(pairs, cosines):
-            F, gx, gy, gz = closed.q9_residual(*S, *prob.P[a], *prob.P[b], cos_img)
-            g[0] -= gx * F
-            g[1] -= gy * F
-            g[2] -= gz * F
-            N[0][0] += gx * gx
-            N[0][1] += gx * gy
-            N[0][2] += gx * gz
-            N[1][1] += gy * gy
-            N[1][2] += gy * gz
-            N[2][2] += gz * gz
-        N[1][0], N[2][0], N[2][1] = N[0][1], N[0][2], N[1][2]
+        N, g = q9_normal(prob.P, rays, S)
         try:
             delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
         except ZeroDivisionError:
@@ -752,7 +779,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
     R = _svd_rotation(H)
     p = prob.pose_from_rotation(R, S)
     out = _assemble(prob, p, it, history, "separate", full)
-    out["pairs"] = str(len(pairs))
+    out["pairs"] = str(n * (n - 1) // 2)
     out["difference_from_gauss_newton"] = {
         "position": max(abs(a - b) for a, b in zip(p[:3], gn[:3])),
         "angles": max(abs(mpmath.sin((a - b) / 2)) * 2 for a, b in zip(p[3:6], gn[3:6])),

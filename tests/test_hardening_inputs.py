@@ -308,7 +308,7 @@ def test_limits_doc_states_the_limits_in_force():
         f"**{reading.MAX_FILE_BYTES // 2**20} MiB**": True, f"**{reading.MAX_NESTING}**": True,
         f"**{reading.MAX_NUMBER_CHARS:,} characters**": True, f"**{reading.MAX_EXPONENT}**": True,
         f"**{reading.MAX_DIGITS}**": True, f"**{resection.MAX_POINTS}**": True,
-        f"**{resection.MAX_PAIRS_SEPARATE}**": True, f"**{resection.max_points('separate')}** points": True,
+        f"**{resection.max_points('separate')}** points": True,
         f"**{tacheometer.MAX_CONTROL_POINTS:,}**": True, f"**{rotation.MAX_PAIRS}**": True,
         f"**{angles.MAX_TURNS:,} turns**": True,
     }

@@ -57,3 +57,22 @@ def q9_residual(XS, YS, ZS, XA, YA, ZA, XB, YB, ZB, cos_image):
     _x15 = _x13*_x9/_x10**(3/2)
     _x16 = _x11*_x9/_x12**(3/2)
     return (-_x14*_x9 + cos_image, -_x1*_x15 - _x14*(-XA - XB + 2*XS) - _x16*_x2, -_x14*(-YA - YB + 2*YS) - _x15*_x4 - _x16*_x5, -_x14*(-ZA - ZB + 2*ZS) - _x15*_x7 - _x16*_x8)
+
+
+def q9_point(XS, YS, ZS, XA, YA, ZA):
+    """(9.1) per point: u = (A − S)/|A − S| (3), then J = ∂u/∂S row by row (9; symmetric)."""
+    _x0 = XA - XS
+    _x1 = _x0**2
+    _x2 = YA - YS
+    _x3 = _x2**2
+    _x4 = ZA - ZS
+    _x5 = _x4**2
+    _x6 = _x1 + _x3 + _x5
+    _x7 = 1/numpy.sqrt(_x6)
+    _x8 = -_x7
+    _x9 = _x6**(-3/2)
+    _x10 = _x0*_x9
+    _x11 = _x10*_x2
+    _x12 = _x10*_x4
+    _x13 = _x2*_x4*_x9
+    return (_x0*_x7, _x2*_x7, _x4*_x7, _x1*_x9 + _x8, _x11, _x12, _x11, _x3*_x9 + _x8, _x13, _x12, _x13, _x5*_x9 + _x8)
