@@ -18,6 +18,11 @@ Conventions
   360° for angles, 1 for direction cosines) — covers results found by cancellation (a residual
   of exactly coplanar points is 0 whatever the inputs, but float64 computes it from numbers of
   that size); 8 ulp covers the final rounding.
+* Statistics of noise-free cases (:data:`STATISTICS`: σ0 of resection and separate, where
+  σ0 ≤ rules.NOISE_FREE_SIGMA0): the tolerance is also at most σ0/:data:`STATISTIC_RATIO`,
+  relative to its own size, so that an answer σ0 = 0 fails (:func:`statistic_cap`).  A case
+  where the rule above gives more than that (σ0 within what binary64 inputs resolve) is not
+  published: the generator raises, and the case must publish its images to fewer digits.
 * The same inputs give the same bytes: generation is deterministic and parallel only over
   cases, whose order is fixed before the pool starts.
 """
@@ -58,6 +63,9 @@ DIGITS = 50
 SENSITIVITY_DIGITS = 30
 PERTURBATIONS = 3
 SENSITIVITY_FACTOR = 128     # tol = 128·S + 16·ulp(scale of the field) + 8·ulp(value)
+#: fields that are statistics of the fit, per family: their tolerance in a noise-free case is relative
+STATISTICS = {"resection": ("sigma0",), "separate": ("sigma0",)}
+STATISTIC_RATIO = 4          # a noise-free case's statistic: tol ≤ value / 4 (σ0 = 0, or 25 % off, fails)
 #: input keys holding lengths in the object unit (the scale of a length field's rounding)
 LENGTH_KEYS = {"points", "point", "towards", "xyz", "station", "camera_offset", "camera_centre", "position", "object", "plane"}
 IMAGE_KEYS = {"image", "f", "x0", "y0"}
@@ -161,6 +169,22 @@ def tolerance_value(sens: Fraction, value: Fraction, scale: Fraction) -> Fractio
             + (16 * binary64.ulp(binary64.nearest(scale)) if scale else 0))
 
 
+def statistic_cap(family: str, field: str, expected: dict[str, Fraction]) -> Fraction | None:
+    """The relative bound value/STATISTIC_RATIO on the tolerance of a statistic of a noise-free case
+    (σ0 ≤ rules.NOISE_FREE_SIGMA0), or None where the field has none."""
+    from .rules import NOISE_FREE_SIGMA0
+
+    if field not in STATISTICS.get(family, ()) or not 0 < expected["sigma0"] <= NOISE_FREE_SIGMA0:
+        return None
+    return abs(expected[field]) / STATISTIC_RATIO
+
+
+def capped_tolerance(family: str, field: str, expected: dict[str, Fraction], tol: Fraction) -> Fraction:
+    """``tol`` (:func:`tolerance_value`) under :func:`statistic_cap`, before rounding."""
+    cap = statistic_cap(family, field, expected)
+    return tol if cap is None else min(tol, cap)
+
+
 def tolerance_entry(unit_name: str, tol: Fraction) -> dict:
     return {"abs": _round_up(tol), "unit": unit_name, "norm": "circular" if unit_name == "angle" else "absolute"}
 
@@ -197,9 +221,15 @@ def build(task: tuple) -> dict:
         line["expected_error"] = None
         line["tolerance"] = {}
         scales = _scales(inputs)
+        published = {k: parse_decimal(v.text) for k, v in numeric.items()}
         for k, v in numeric.items():
-            tol = tolerance_value(sens[k], parse_decimal(v.text), scales[units[k]])
-            line["tolerance"][k] = tolerance_entry(units[k], tol)
+            tol = tolerance_value(sens[k], published[k], scales[units[k]])
+            cap = statistic_cap(family, k, published)
+            if cap is not None and tol > cap:
+                raise RuntimeError(f"{cid}: noise-free {k} = {v.text} lies within what binary64 inputs resolve "
+                                   f"(the rule's tolerance {_round_up(tol)} exceeds {k}/{STATISTIC_RATIO}): "
+                                   "publish the case's images to fewer digits")
+            line["tolerance"][k] = tolerance_entry(units[k], capped_tolerance(family, k, published, tol))
         line["certified_digits"] = {k: v.digits for k, v in numeric.items()}
         line["certificates"] = certificates(family, inputs, line["expected"])
     line["tags"] = tags

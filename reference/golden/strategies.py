@@ -354,8 +354,8 @@ def _object_in_front(name, pos, ang, cam, a, b, depth):
                 for i, p in enumerate(pos)]
 
 
-def _image_offset(d: Draw, cam, half: int) -> str:
-    return d.real(-half * mpmath.mpf(cam["f"]) / 150, half * mpmath.mpf(cam["f"]) / 150, 6)
+def _image_offset(d: Draw, cam, half: int, places: int = 6) -> str:
+    return d.real(-half * mpmath.mpf(cam["f"]) / 150, half * mpmath.mpf(cam["f"]) / 150, places)
 
 
 def _depth(d: Draw, name) -> str:
@@ -413,24 +413,26 @@ def _resection_draw(d: Draw, noisy: bool):
     n = d.integer(4, 9)
     corners = [(-60, -60), (60, -50), (0, 65)]
     f = mpmath.mpf(cam["f"]) / 150
+    places = 6 if noisy else NOISE_FREE_SPOT_PLACES
     pts = []
     for i in range(n):
         if i < 3:
-            a, b = (fixed((mpmath.mpf(v) + mpmath.mpf(d.real(-2, 2, 6))) * f, 6) for v in corners[i])
+            a, b = (fixed((mpmath.mpf(v) + mpmath.mpf(d.real(-2, 2, places))) * f, places) for v in corners[i])
         else:
-            a, b = _image_offset(d, cam, 65), _image_offset(d, cam, 65)
+            a, b = _image_offset(d, cam, 65, places), _image_offset(d, cam, 65, places)
         pts.append({"id": str(i + 1), "object": _object_in_front(name, pos, ang, cam, a, b, _depth(d, name))})
     amp = mpmath.mpf(d.real("0.0005", "0.005", 7)) if noisy else 0     # mm on the image
     for p in pts:
         p["noise"] = (d.real(-amp, amp, 9), d.real(-amp, amp, 9)) if noisy else ("0", "0")
-    return _resection_inputs(name, pos, ang, cam, pts)
+    return _resection_inputs(name, pos, ang, cam, pts, None if noisy else NOISE_FREE_PLACES)
 
 
 def resection(d: Draw):
     return _resection_draw(d, True), ["random", "generic", "noisy"]
 
 
-def _resection_inputs(name, pos, ang, cam, pts):
+def _resection_inputs(name, pos, ang, cam, pts, places: int | None = None):
+    """The case's inputs: images to 15 significant digits, or to ``places`` decimals (noise-free cases)."""
     from ..precision import working_precision
     n = name.replace("-", "_")
     with working_precision(50):
@@ -441,12 +443,20 @@ def _resection_inputs(name, pos, ang, cam, pts):
                 mpmath.mpf(cam["f"]), mpmath.mpf(cam["x0"]), mpmath.mpf(cam["y0"]), *(mpmath.mpf(v) for v in p["object"]))
             x += mpmath.mpf(p["noise"][0])
             y += mpmath.mpf(p["noise"][1])
-            out.append({"id": p["id"], "image": [mpmath.nstr(x, 15, min_fixed=-5, max_fixed=5), mpmath.nstr(y, 15, min_fixed=-5, max_fixed=5)],
+            text = (lambda v: mpmath.nstr(v, 15, min_fixed=-5, max_fixed=5)) if places is None else (lambda v: fixed(v, places))
+            out.append({"id": p["id"], "image": [text(x), text(y)],
                         "object": p["object"]})
     return {"kind": "resection", "convention": name, "camera": cam, "points": out, "initial": None}
 
 
-NOISE_FREE = 4     # named noise-free cases (σ0 at the rounding floor of the 15-digit image coordinates)
+NOISE_FREE = 4     # named noise-free cases: no noise added; σ0 is the rounding of the images to NOISE_FREE_PLACES
+#: a noise-free case's image spots are drawn to 12 decimals and its images published to 9 (mm), as in the
+#: lecture's data: σ0 ≈ 1e-10 mm, far below any noise (≥ 1e-4 mm) and far above what binary64 inputs resolve
+#: (≈ 1e-14 mm at 60 mm), so that σ0's tolerance is relative to its own size (generate.statistic_cap) and an
+#: answer σ0 = 0 fails.  (With images at 15 digits of 6-decimal spots σ0 sat at the binary64 floor, ~2e-14 mm:
+#: numpy_f64's σ0 was off by 8–196 % of itself there, so no tolerance below σ0 was honest.)
+NOISE_FREE_SPOT_PLACES = 12
+NOISE_FREE_PLACES = 9
 
 
 def named_resection():

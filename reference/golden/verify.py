@@ -19,7 +19,8 @@ Checks, in order (docs/golden-integrity.md):
    widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection and separate cases are
    re-certified more cheaply: solved at 60 digits from the published pose (no closed-form start;
    Newton's step where Gauss–Newton converges only linearly; the pose and σ0, no statistics);
-5. every tolerance, re-derived by the generator's own rule: the same seeded ±1-ulp perturbations
+5. every tolerance, re-derived by the generator's own rule (with its relative cap on the statistics of
+   noise-free cases, generate.statistic_cap): the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
    the distance between the 60-digit value and the 120-digit one the generator used, and the
    published tolerance required to lie between the rule's results at the two ends.
@@ -136,19 +137,22 @@ def _place(text: str) -> Fraction:
 
 def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
     """Re-derive each tolerance by the generator's rule (generate.sensitivity); None if all agree."""
-    from .generate import _round_up, _scales, sensitivity, tolerance_value
+    from .generate import _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
 
     inputs = generation_order(family, case["inputs"])
     with warm_start(_published_pose(case)):
         sens = sensitivity(family, inputs, case["id"], reference)
     scales = _scales(inputs)
+    published = {k: parse_decimal(case["expected"][k]) for k in case["tolerance"]}
     for field, tol in case["tolerance"].items():
-        value = parse_decimal(case["expected"][field])
+        value = published[field]
         scale = scales[UNITS[family][field]]
-        low = Fraction(_round_up(tolerance_value(max(Fraction(0), sens[field] - slack[field]), value, scale)))
-        high = Fraction(_round_up(tolerance_value(sens[field] + slack[field], value, scale)))
-        if not low <= parse_decimal(tol["abs"]) <= high:
-            want = _round_up(tolerance_value(sens[field], value, scale))
+
+        def rule(s: Fraction) -> str:        # the generator's rule, with its cap on statistics
+            return _round_up(capped_tolerance(family, field, published, tolerance_value(s, value, scale)))
+        low, high = rule(max(Fraction(0), sens[field] - slack[field])), rule(sens[field] + slack[field])
+        if not Fraction(low) <= parse_decimal(tol["abs"]) <= Fraction(high):
+            want = rule(sens[field])
             return f"{case['id']}: tolerance of {field} is {tol['abs']}, the generator's rule gives {want}"
     return None
 
