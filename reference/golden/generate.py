@@ -50,12 +50,10 @@ from .families import FAMILIES, UNITS, compute, distance
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
 COUNTS = {
-    "dms": (10, 100, 1660), "direction": (10, 100, 1500), "plane": (10, 100, 800), "nadir": (10, 100, 1000),
+    "dms": (10, 100, 1500), "direction": (10, 100, 1500), "plane": (10, 100, 800), "nadir": (10, 100, 1000),
     "tacheometer": (10, 100, 800), "rotation": (10, 100, 2000), "collinearity": (10, 100, 1200),
-    "jacobian": (10, 100, 600), "resection": (10, 60, 400), "separate": (10, 40, 40),
+    "jacobian": (10, 100, 600), "resection": (10, 60, 400), "separate": (10, 40, 200),
 }
-# (separate: its full tier is its ci tier for now — 200 cases of it take about an hour of a shared core;
-# dms carries the 160 cases more, so that the golden data still holds 10,000 cases)
 #: keys whose string values are never numbers (ids, names, DMS text, modes)
 NON_NUMERIC = {"id", "text", "convention", "mode", "kind", "model", "angle_unit", "places", "unknowns",
                "image_unit", "object_unit", "length_unit", "normalise"}

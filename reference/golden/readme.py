@@ -35,6 +35,11 @@ INPUT_TEXT["convert"] = _CONVERT_TEXT
 
 #: every choice that decides a published digit, per family: a reader who implements these (and the
 #: registry's matrices) reproduces every digit (tests/test_golden_choices.py does, from this text)
+NOISE_FREE_RULE = (
+    "σ0's tolerance: the rule of `tolerance` below, and in a noise-free case (σ0 ≤ 1e-6 image units) at most "
+    "σ0/4, relative to its own size — an answer σ0 = 0, or one 25 % off, fails.  The generator publishes no "
+    "noise-free case whose σ0 lies within what binary64 inputs resolve (where the rule gives more than σ0/4).")
+
 CHOICES = {
     "dms": [
         "Parsing: degrees, minutes, seconds; minutes and seconds must be below 60 (else `dms-syntax`); only the last "
@@ -111,9 +116,10 @@ CHOICES = {
         "unknowns X_S, Y_S, Z_S and the three angles; the published pose is the least-squares minimiser facing the "
         "points (a minimiser with points behind the camera is `degenerate-geometry`).",
         "Angles are the principal solution of the convention (read off the final matrix as in `rotation`).",
-        "σ0 = √(vᵀv / (2n − 6)) in image units at the minimiser.  In noise-free cases (tag `noise-free`) σ0 lies at "
-        "the rounding floor of the 15-digit image coordinates; generic cases are noisy (0.5–5 µm), where σ0's "
-        "tolerance is small against its own size.",
+        "σ0 = √(vᵀv / (2n − 6)) in image units at the minimiser.  Noise-free cases (tag `noise-free`) add no noise: "
+        "their images are the exact projections rounded to 9 decimals (mm), so σ0 ≈ 1e-10 mm, far above what binary64 "
+        "inputs resolve; generic cases are noisy (0.5–5 µm).",
+        NOISE_FREE_RULE,
     ],
     "separate": [
         "Lecture Q9, literally as follows.  The centre S minimises Σ F_ab² over **all** pairs a < b, **unweighted**, "
@@ -124,6 +130,11 @@ CHOICES = {
         "(P − S)/|P − S| to the unit image rays: H = Σ p·qᵀ, R = U·diag(1, 1, det(U·W))·W for H = U·Σ·W; the "
         "published matrix is R, or Rᵀ where the convention publishes the transpose; angles as in `rotation`.",
         "σ0 = √(vᵀv / (2n − 6)) of the collinearity residuals at that pose (not minimised at it).",
+        "The sums over the n(n−1)/2 pairs need not be formed pair by pair: with u_a = (P_a − S)/|P_a − S|, "
+        "J_a = ∂u_a/∂S and F_ab = r_a·r_b − u_a·u_b, the Gauss–Newton normal equations are "
+        "N = Σ_a J_a·U·J_a + X with U = Σ u·uᵀ, X_ik = Σ_jl T_ijl·T_klj, T_ijl = Σ_a (J_a)_ij·(u_a)_l, and "
+        "g = Σ_a J_a·(M·r_a − U·u_a) with M = Σ u·rᵀ — the same estimator at O(n) cost (the oracle computes it so).",
+        NOISE_FREE_RULE,
     ],
     "convert": [
         "The pose passes through one hub: R_c (object → photogrammetric camera, x right, y up, z backwards) and the "
@@ -174,7 +185,8 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "- `tolerance` — per numeric field `{abs, unit, norm}` for float64 implementations: 128 × the largest "
         "change of the field over three ±1-ulp perturbations of all numeric inputs (the case's own conditioning, "
         "measured by the oracle) + 16 ulp of the largest input of the field's kind (the rounding floor of results "
-        "found by cancellation) + 8 ulp of the value; `norm` circular for angles.",
+        "found by cancellation) + 8 ulp of the value; `norm` circular for angles.  A statistic of a noise-free case "
+        "(σ0 of resection and separate, where σ0 ≤ 1e-6) has at most a quarter of its own size as tolerance.",
         "- `certificates` — per numeric field, how its digits are certified: `two-precision` (the 60- and 120-digit "
         "evaluations agree on every published digit; every field has this), `ball` (in addition, an independent Arb "
         "ball evaluation — python-flint, reference/golden/arb.py — lies inside the last-place interval d ± u/2, so "
