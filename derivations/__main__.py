@@ -21,7 +21,7 @@ import pprint
 import sys
 from pathlib import Path
 
-from . import audit, collinearity, conventions, resection, small_angle, telescope
+from . import audit, collinearity, conventions, newton, resection, small_angle, telescope
 from .codegen import module_source, write_folder
 
 MODULES = {
@@ -37,6 +37,8 @@ MODULES = {
               "The audit of every seed formula against the derivation, as data (see derivations/audit.py)."),
     "collinearity": (collinearity, "derivations/collinearity.py",
                      "Collinearity (object ↔ image), its Jacobians and the horizontal-image transformation, per camera convention."),
+    "newton": (newton, "derivations/newton.py",
+               "The camera rotation M = Rᵀ, its first and second angle derivatives and angular rates (normal equations, Newton's step)."),
 }
 
 

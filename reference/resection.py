@@ -30,15 +30,18 @@ Conventions
 from __future__ import annotations
 
 import itertools
+import operator
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Sequence
 
 import mpmath
 from mpmath import mp
+from mpmath.libmp import from_man_exp
 
 from . import rotation
 from ._generated import collinearity as gen
+from ._generated import newton as newton_gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
@@ -97,6 +100,95 @@ def _sub(a, b):
 
 def _dot(a, b):
     return mpmath.fsum(x * y for x, y in zip(a, b))
+
+
+class _Fixed:
+    """A column of numbers as integers m_i with value m_i·2^e, for the sums of the normal equations.
+
+    :meth:`of` keeps ``bits`` bits of the column's largest entry (smaller entries keep their bits above
+    2^e); with ``bits`` = prec + 64 + 2·log2(rows) the truncation, summed over every row, is below
+    2^−(prec+40)·max|a|·max|b| for Σ a_i·b_i (max|w·a|·max|b| ≤ 2^20·√(N_ii·N_jj) within the weight ratio
+    10^12): far below the rounding of the sum at the working precision;
+    :meth:`times`, :meth:`pairs` and the sums are exact integer arithmetic; :meth:`dot` and :meth:`total`
+    round once, to the working precision, so that no digit depends on the order of the points."""
+
+    __slots__ = ("m", "e")
+
+    def __init__(self, m: list, e: int):
+        self.m, self.e = m, e
+
+    @staticmethod
+    def of(col, bits: int) -> "_Fixed":
+        raw = [x._mpf_ if hasattr(x, "_mpf_") else mpmath.mpf(x)._mpf_ for x in col]
+        tops = [e + bc for _, man, e, bc in raw if man]
+        if not tops:
+            return _Fixed([0] * len(raw), 0)
+        e0 = max(tops) - bits
+        out = []
+        for sign, man, e, _ in raw:
+            k = e - e0
+            m = man << k if k >= 0 else man >> -k
+            out.append(-m if sign else m)
+        return _Fixed(out, e0)
+
+    def times(self, other: "_Fixed") -> "_Fixed":
+        return _Fixed([a * b for a, b in zip(self.m, other.m)], self.e + other.e)
+
+    def pairs(self, other: "_Fixed") -> "_Fixed":
+        """Σ over each pair of rows (x and y of a point) of the products: one entry per point."""
+        a, b = self.m, other.m
+        return _Fixed([a[i] * b[i] + a[i + 1] * b[i + 1] for i in range(0, len(a), 2)], self.e + other.e)
+
+    def dot(self, other: "_Fixed") -> mpmath.mpf:
+        return _exact(sum(map(operator.mul, self.m, other.m)), self.e + other.e)
+
+    def total(self) -> mpmath.mpf:
+        return _exact(sum(self.m), self.e)
+
+
+def _exact(man: int, exp: int) -> mpmath.mpf:
+    """man·2^exp rounded once to the working precision."""
+    prec, rnd = mp._prec_rounding
+    return mp.make_mpf(from_man_exp(man, exp, prec, rnd))
+
+
+#: the order of the second angle derivatives in the generated camera_rotation_D_* (k ≤ l)
+PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+
+
+class _Rotation:
+    """M = Rᵀ (camera ← object) at one pose, ∂M/∂t_k, ∂²M/∂t_k∂t_l (in :data:`PAIRS` order) and the
+    angular rates a_k with Mᵀ·∂M/∂t_k = [a_k]× (eo_reference._generated.newton, derivations/newton.py)."""
+
+    def __init__(self, D, rates):
+        mats = [[list(row[3 * i:3 * i + 3]) for i in range(3)] for row in D]
+        self.M, self.dM, self.d2M = mats[0], mats[1:4], mats[4:10]
+        self.rates = [list(r) for r in rates]
+
+
+def _congruence(W, X):
+    """T·X·Tᵀ, T the identity but for its angle block (rows and columns 3–5), whose rows are W = (a_1, a_2,
+    a_3): sums over reduced design rows → the normal matrix of the unknowns; exactly symmetric."""
+    u = len(X)
+    Y = [list(r) for r in X]
+    for k in range(3):
+        Y[3 + k] = [W[k][0] * X[3][j] + W[k][1] * X[4][j] + W[k][2] * X[5][j] for j in range(u)]
+    for i in range(u):
+        Yi = list(Y[i])
+        for k in range(3):
+            Y[i][3 + k] = Yi[3] * W[k][0] + Yi[4] * W[k][1] + Yi[5] * W[k][2]
+    for i in range(u):
+        for j in range(i):
+            Y[i][j] = Y[j][i]
+    return Y
+
+
+def _apply(W, r):
+    """T·r for T of :func:`_congruence`."""
+    out = list(r)
+    for k in range(3):
+        out[3 + k] = W[k][0] * r[3] + W[k][1] * r[4] + W[k][2] * r[5]
+    return out
 
 
 def _norm(a):
@@ -174,6 +266,13 @@ class _Problem:
             validate_case(case)
         self.case = case
         self.conv, self.forward, self.jacobian = _fns(case.convention)
+        n_ = case.convention.replace("-", "_")
+        self.rotation_D = getattr(newton_gen, f"camera_rotation_D_{n_}")
+        self.rates = getattr(newton_gen, f"angular_rates_{n_}")
+        cam = self.conv["camera"]
+        self.layout = (cam["xi"], cam["eta"], cam["depth"])
+        self.depth_sign = cam["depth_sign"]
+        self._one, self._zero = mpmath.mpf(1), mpmath.mpf(0)
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
         self.P = [[to_mpf(v) for v in p.object] for p in case.points]
@@ -190,96 +289,181 @@ class _Problem:
     def interior(self, p):
         return (p[6], p[7], p[8]) if self.case.interior else (self.f, self.x0, self.y0)
 
-    def residuals(self, p):
+    def camera_rotation(self, p):
+        """M = Rᵀ (camera ← object) at p, from the convention's generated matrix."""
+        R = rotation.matrix_from_angles(self.case.convention, p[3:6])
+        return [list(r) for r in R] if self.conv["transpose"] else _transpose(R)
+
+    def rotation(self, p) -> "_Rotation":
+        """M = Rᵀ (camera ← object), its angle derivatives and angular rates at p: once per iteration."""
+        return _Rotation(self.rotation_D(*p[3:6]), self.rates(*p[3:6]))
+
+    def project(self, p, M=None) -> tuple[list, list[bool]]:
+        """Residuals (v_x, v_y) = observed − computed of every point and whether it lies in front of the
+        camera, by collinearity ([L] Q5, (1)): u = M·(P − S), x = x0 + depth_sign·f·u_ξ/u_δ (M once)."""
         f, x0, y0 = self.interior(p)
-        out = []
-        for (x, y), P in zip(self.obs, self.P):
-            cx, cy = self.forward(p[0], p[1], p[2], p[3], p[4], p[5], f, x0, y0, *P)
-            out.append((x - cx, y - cy))
-        return out
+        M = M or self.camera_rotation(p)
+        ix, iy, idp = self.layout
+        sign = self.depth_sign
+        k = sign * f
+        S0, S1, S2 = p[:3]
+        Mx, My, Md = M[ix], M[iy], M[idp]
+        res, front = [], []
+        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
+            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
+            ud = Md[0] * d0 + Md[1] * d1 + Md[2] * d2
+            q = 1 / ud          # the operations of normal(), so that both give the same residuals
+            res.append((x - x0 - k * ((Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q),
+                        y - y0 - k * ((My[0] * d0 + My[1] * d1 + My[2] * d2) * q)))
+            front.append(sign * ud > 0)
+        return res, front
+
+    def residuals(self, p):
+        return self.project(p)[0]
 
     def in_front(self, p) -> list[bool]:
-        R = rotation.matrix_from_angles(self.case.convention, p[3:6])
-        R = _transpose(R) if self.conv["transpose"] else R           # object ← camera
-        cam = self.conv["camera"]
-        out = []
-        for P in self.P:
-            v = _mat_vec(_transpose(R), _sub(P, p[:3]))
-            out.append(cam["depth_sign"] * v[cam["depth"]] > 0)
-        return out
+        return self.project(p)[1]
 
-    def normal(self, p):
-        """N = AᵀPA, g = AᵀPv and vᵀPv at p, summed point by point in the order of the points.
+    def normal(self, p, newton: bool = False):
+        """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p.
 
-        The arithmetic is that of the lecture's sums, operation for operation ((w·a_i)·a_j, summed in
-        point order), so that a solve's digits do not depend on how fast this runs: w·a_i is formed
-        once per row, the sums are kept in plain lists, and N is filled by symmetry where w = 1
-        (there a_i·a_j and a_j·a_i are the same rounded product)."""
+        With ``newton``, also H = N − S, the Hessian of vᵀPv/2, S = Σ w·(v_x·∇²x + v_y·∇²y) the
+        second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).
+
+        Per iteration, once: M = Rᵀ, its angle derivatives and the angular rates a_k (derived:
+        eo_reference._generated.newton).  Per point, only the camera vector u = M·d (d = P − S) and
+        what follows from it: with c = depth_sign·f/u_δ, ξ̂ = u_ξ/u_δ and b = c·(ξ̂·M_δ − M_ξ) (M_ξ, M_δ rows
+        of M) the design row of x is ∂x/∂S = b, ∂x/∂t_k = a_k·(b × d) (derivations/newton.py: ∂M/∂t_k·d =
+        M·(a_k × d)), ∂x/∂(f, x0, y0) = (depth_sign·ξ̂, 1, 0); y alike with η.  The sums run over
+        the rows r = (b, b × d, …) ("reduced" rows; the a_k are applied to the sums once, N = T·N_r·Tᵀ),
+        each summed exactly in integers and rounded once (:class:`_Fixed`), so that no digit depends
+        on the order of the points.
+
+        Newton's S (from ∇²x = J_uᵀ·∇²_u x·J_u + Σ_c ∂x/∂u_c·∇²u_c, u-Hessian of the projection proved in
+        derivations/newton.py): the first part is −(C + Cᵀ) in reduced rows, C = Σ w·(v_x·r_x + v_y·r_y)·ζᵀ,
+        ζ = (−M_δ, d × M_δ)/u_δ the reduced gradient of log u_δ; the second contracts Λ = Σλ and Q = Σλ·dᵀ,
+        λ = w·c·(v_x·(e_ξ − ξ̂e_δ) + v_y·(e_η − η̂e_δ)), with the derived ∂M/∂t_k (position × angle block:
+        −(∂M/∂t_k)ᵀΛ) and ∂²M/∂t_k∂t_l (angle block: Σ (∂²M/∂t_k∂t_l)_ab·Q_ab); with f unknown,
+        ∂²x/∂f∂p_j = (∂x/∂p_j)/f gives S_fj = g_j/f."""
         f, x0, y0 = self.interior(p)
+        rot = self.rotation(p)
+        M = rot.M
+        ix, iy, idp = self.layout
+        sign = self.depth_sign
+        k = sign * f
+        S0, S1, S2 = p[:3]
+        Mx, My, Md = M[ix], M[iy], M[idp]
+        nMd = [-m for m in Md]
+        interior = self.case.interior
+        weighted = not all(w == 1 for w in self.w)
+        rows = [[] for _ in range(6)]            # reduced design rows: x of point 1, y of point 1, x of point 2, …
+        v = []
+        if newton:
+            z_cols = [[] for _ in range(6)]      # ζ, per point
+            lam = [[] for _ in range(3)]         # λ, per point
+            dcols = [[] for _ in range(3)]       # d, per point
+        if interior:
+            ext = [[], [], []]                   # ∂/∂(f, x0, y0)
+        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
+            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
+            q = 1 / (Md[0] * d0 + Md[1] * d1 + Md[2] * d2)
+            xh = (Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q
+            yh = (My[0] * d0 + My[1] * d1 + My[2] * d2) * q
+            vx, vy = x - x0 - k * xh, y - y0 - k * yh
+            c = k * q
+            bx0, bx1, bx2 = c * (xh * Md[0] - Mx[0]), c * (xh * Md[1] - Mx[1]), c * (xh * Md[2] - Mx[2])
+            by0, by1, by2 = c * (yh * Md[0] - My[0]), c * (yh * Md[1] - My[1]), c * (yh * Md[2] - My[2])
+            rx = (bx0, bx1, bx2, bx1 * d2 - bx2 * d1, bx2 * d0 - bx0 * d2, bx0 * d1 - bx1 * d0)
+            ry = (by0, by1, by2, by1 * d2 - by2 * d1, by2 * d0 - by0 * d2, by0 * d1 - by1 * d0)
+            for i in range(6):
+                rows[i].append(rx[i])
+                rows[i].append(ry[i])
+            v.append(vx)
+            v.append(vy)
+            if interior:
+                ext[0] += (sign * xh, sign * yh)
+                ext[1] += (self._one, self._zero)
+                ext[2] += (self._zero, self._one)
+            if newton:
+                z = (nMd[0] * q, nMd[1] * q, nMd[2] * q)
+                for i, zi in enumerate((z[0], z[1], z[2], z[1] * d2 - z[2] * d1, z[2] * d0 - z[0] * d2, z[0] * d1 - z[1] * d0)):
+                    z_cols[i].append(zi)
+                lx, ly = c * vx, c * vy            # λ / w
+                for a, la in ((ix, lx), (iy, ly), (idp, -(lx * xh + ly * yh))):
+                    lam[a].append(la)
+                dcols[0].append(d0)
+                dcols[1].append(d1)
+                dcols[2].append(d2)
+        if interior:
+            rows += ext
         u = self.u
-        N = [[mpmath.mpf(0)] * u for _ in range(u)]
-        g = [mpmath.mpf(0)] * u
-        vtpv = mpmath.mpf(0)
-        args = p[:6]
-        symmetric = all(w == 1 for w in self.w)
-        for (x, y), P, w in zip(self.obs, self.P, self.w):
-            cx, cy = self.forward(*args, f, x0, y0, *P)
-            J = self.jacobian(*args, f, x0, y0, *P)
-            for row, v in ((J[0], x - cx), (J[1], y - cy)):
-                a = row[:u]
-                for i in range(u):
-                    wa = w * a[i]
-                    g[i] += wa * v
-                    Ni = N[i]
-                    if symmetric:
-                        for j in range(i, u):
-                            Ni[j] += wa * a[j]
-                    else:
-                        for j in range(u):
-                            Ni[j] += wa * a[j]
-                vtpv += w * v * v
-        if symmetric:
-            for i in range(u):
-                for j in range(i):
-                    N[i][j] = N[j][i]
-        return mpmath.matrix(N), mpmath.matrix(g), vtpv
+        # the sums, in integers (:class:`_Fixed`): weights, products and sums exact, each rounded once
+        bits = mp.prec + 64 + 2 * len(v).bit_length()
+        R = [_Fixed.of(col, bits) for col in rows]
+        V = _Fixed.of(v, bits)
+        if weighted:
+            w2 = _Fixed.of([w for w in self.w for _ in (0, 1)], bits)
+            WR, WV = [w2.times(col) for col in R], w2.times(V)
+        else:
+            WR, WV = R, V
+        Nr = [[None] * u for _ in range(u)]
+        for i in range(u):
+            for j in range(i, u):
+                Nr[i][j] = Nr[j][i] = WR[i].dot(R[j])
+        gr = [WR[i].dot(V) for i in range(u)]
+        vtpv = WV.dot(V)
+        W = rot.rates
+        N, g = _congruence(W, Nr), _apply(W, gr)
+        if not newton:
+            return mpmath.matrix(N), mpmath.matrix(g), vtpv
+        Hr = [list(r) for r in Nr]
+        Z = [_Fixed.of(col, bits) for col in z_cols]
+        E = [WV.pairs(R[i]) for i in range(6)]     # per point w·(v_x·r_x + v_y·r_y)
+        for i in range(6):
+            for j in range(6):
+                cij = E[i].dot(Z[j])
+                Hr[i][j] += cij
+                Hr[j][i] += cij
+        H = _congruence(W, Hr)
+        L = [_Fixed.of(col, bits) for col in lam]
+        if weighted:
+            w1 = _Fixed.of(self.w, bits)
+            L = [w1.times(col) for col in L]
+        D = [_Fixed.of(col, bits) for col in dcols]
+        Lam = [col.total() for col in L]
+        Q = [[L[a].dot(D[b]) for b in range(3)] for a in range(3)]
+        for kk, dM in enumerate(rot.dM):          # positions × angles: −(∂M/∂t_k)ᵀ·Λ
+            for j in range(3):
+                s = -(dM[0][j] * Lam[0] + dM[1][j] * Lam[1] + dM[2][j] * Lam[2])
+                H[j][3 + kk] -= s
+                H[3 + kk][j] -= s
+        for (kk, ll), d2M in zip(PAIRS, rot.d2M):  # angles × angles: Σ (∂²M/∂t_k∂t_l)_ab·Q_ab
+            s = mpmath.fsum(d2M[a][b] * Q[a][b] for a in range(3) for b in range(3))
+            H[3 + kk][3 + ll] -= s
+            if kk != ll:
+                H[3 + ll][3 + kk] -= s
+        if interior:                               # f × (positions, angles): g_j / f
+            for j in range(6):
+                s = g[j] / f
+                H[6][j] -= s
+                H[j][6] -= s
+        return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(H)
 
     def second_order(self, p):
-        """S = Σ w·v·∇²(x, y) (u×u), the second-order residual term of the Hessian of vᵀPv/2 = N − S.
-
-        By forward differences of the derived Jacobian, step h = 10^(−dps/2)·(1 + |p_j|): accurate to
-        about half the working digits, which is all a Newton step needs of it (the step's fixed point
-        does not depend on S)."""
-        f, x0, y0 = self.interior(p)
-        u = self.u
-        base = []
-        for (x, y), P in zip(self.obs, self.P):
-            cx, cy = self.forward(*p[:6], f, x0, y0, *P)
-            base.append((x - cx, y - cy, self.jacobian(*p[:6], f, x0, y0, *P)))
-        S = mpmath.matrix(u, u)
-        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
-        for j in range(u):
-            h = tiny * (1 + abs(p[j]))
-            q = list(p)
-            q[j] += h
-            fq, x0q, y0q = self.interior(q)
-            col = [mpmath.mpf(0)] * u
-            for (vx, vy, J), P, w in zip(base, self.P, self.w):
-                Jq = self.jacobian(*q[:6], fq, x0q, y0q, *P)
-                for i in range(u):
-                    col[i] += w * (vx * (Jq[0][i] - J[0][i]) + vy * (Jq[1][i] - J[1][i]))
-            for i in range(u):
-                S[i, j] = col[i] / h
-        return (S + S.T) / 2
+        """S = Σ w·v·∇²(x, y) (u×u), the second-order residual term: N − H of :meth:`normal`."""
+        N, _, _, H = self.normal(p, newton=True)
+        return N - H
 
     # --- the start ------------------------------------------------------------------------
+    def bearing(self, i: int):
+        """The unit camera-frame ray of point i (from the principal point)."""
+        x, y = self.obs[i]
+        r = _camera_vector(self.conv, x - self.x0, y - self.y0, self.f)
+        L = _norm(r)
+        return [c / L for c in r]
+
     def bearings(self):
-        out = []
-        for x, y in self.obs:
-            r = _camera_vector(self.conv, x - self.x0, y - self.y0, self.f)
-            L = _norm(r)
-            out.append([c / L for c in r])
-        return out
+        return [self.bearing(i) for i in range(len(self.obs))]
 
     def pose_from_rotation(self, R, S):
         published = _transpose(R) if self.conv["transpose"] else R
@@ -290,7 +474,7 @@ class _Problem:
         return p
 
     def p3p(self, idx) -> list[list[mpmath.mpf]]:
-        j = [self.bearings()[i] for i in idx]
+        j = [self.bearing(i) for i in idx]
         P = [self.P[i] for i in idx]
         a2 = _dot(_sub(P[1], P[2]), _sub(P[1], P[2]))
         b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
@@ -326,9 +510,15 @@ class _Problem:
         return mpmath.sqrt(mpmath.fsum(vx * vx + vy * vy for vx, vy in res) / len(res))
 
     def cost(self, p):
-        res = self.residuals(p)
-        behind = sum(1 for ok in self.in_front(p) if not ok)
-        return (behind, mpmath.fsum(w * (vx * vx + vy * vy) for w, (vx, vy) in zip(self.w, res)))
+        """(points behind the camera, vᵀPv) at p."""
+        return self.fit(p)[0]
+
+    def fit(self, p):
+        """(:meth:`cost`, the rms image residual) from one projection."""
+        res, front = self.project(p)
+        behind = sum(1 for ok in front if not ok)
+        sq = [vx * vx + vy * vy for vx, vy in res]
+        return (behind, mpmath.fsum(w * e for w, e in zip(self.w, sq))), mpmath.sqrt(mpmath.fsum(sq) / len(res))
 
     def triples(self):
         n = len(self.P)
@@ -364,61 +554,89 @@ class _Problem:
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
             coarse = _Problem(self.case, checked=True)
-            candidates = []
+            candidates, fits = [], []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
             for t in coarse.triples():
-                candidates.extend(coarse.p3p(t))
+                new = coarse.p3p(t)
+                candidates.extend(new)
+                fits.extend(coarse.fit(c) for c in new)
                 # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
                 # start; other triples are tried only when no pose of those so far does
-                if any(coarse.cost(c)[0] == 0 and coarse.rms(c) <= extent / 10**4 for c in candidates):
+                if any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
                     break
             if not candidates:
                 raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
                               "(all behind the camera, or on a critical configuration)")
-            scored = sorted(((coarse.cost(c), k) for k, c in enumerate(candidates)), key=lambda t: (t[0], t[1]))
+            scored = sorted(((fit[0], k) for k, fit in enumerate(fits)), key=lambda t: (t[0], t[1]))
             if scored[0][0][0] == len(coarse.P):
                 raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
             ordered = [candidates[k] for _, k in scored]
         return [[mpmath.mpf(v) for v in c] for c in ordered]
 
 
-#: step ratio above which Gauss–Newton is taken to converge only linearly (large residuals): there a
-#: warm-started run switches to Newton's step with the second-order residual term
-LINEAR_RATIO = mpmath.mpf(10) ** -12
+#: Newton's step is taken where H is positive definite and the step is at most this many times as long
+#: as the Gauss–Newton step (the quadratic model of vᵀPv is trusted there); else the Gauss–Newton step
+NEWTON_TRUST = 2
 
 
-def linearised_step(prob: "_Problem", p: list, S=None) -> tuple:
-    """Lecture Q8, one correction: the normal equations N·δ = g at the pose p (N − S·… with the
-    second-order term S when given), solved; returns (N, g, vᵀPv, δ, p + δ)."""
-    N, g, vtpv = prob.normal(p)
-    if S is not None:
-        N = N - S
+def _cholesky_solve(A, b):
+    """x with A·x = b for a symmetric positive definite A (lists, Cholesky); None when A is not
+    positive definite (a pivot ≤ 0)."""
+    n = len(b)
+    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    for j in range(n):
+        s = A[j][j] - mpmath.fsum(L[j][k] * L[j][k] for k in range(j))
+        if not s > 0:
+            return None
+        L[j][j] = mpmath.sqrt(s)
+        for i in range(j + 1, n):
+            L[i][j] = (A[i][j] - mpmath.fsum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
+    y = [mpmath.mpf(0)] * n
+    for i in range(n):
+        y[i] = (b[i] - mpmath.fsum(L[i][k] * y[k] for k in range(i))) / L[i][i]
+    x = [mpmath.mpf(0)] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - mpmath.fsum(L[k][i] * x[k] for k in range(i + 1, n))) / L[i][i]
+    return x
+
+
+def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
+    """[L] Q8, one correction: the normal equations N·δ = g at the pose p, solved; returns
+    (N, g, vᵀPv, δ, p + δ).
+
+    ``newton``: Newton's step H·δ = g instead (H = N − S, S the second-order residual term,
+    :meth:`_Problem.normal`) where H is positive definite and that step is at most
+    :data:`NEWTON_TRUST` times as long as the Gauss–Newton one.  Gauss–Newton converges only linearly
+    where the residuals are not small (its rate grows with them); Newton's step quadratically."""
+    out = prob.normal(p, newton=newton)
+    N, g, vtpv = out[:3]
     try:
         delta = mpmath.lu_solve(N, g)
     except ZeroDivisionError:
         raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose") from None
+    if newton:
+        H = out[3]
+        u = prob.u
+        step = _cholesky_solve([[H[i, j] for j in range(u)] for i in range(u)], [g[i] for i in range(u)])
+        if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(delta[i]) for i in range(u)):
+            delta = mpmath.matrix(step)
     return N, g, vtpv, delta, [a + delta[i] for i, a in enumerate(p)]
 
 
-def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
-    """Lecture Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+    """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
-    ``newton``: where two successive corrections show linear convergence (ratio above
-    :data:`LINEAR_RATIO`: residuals large enough that the Gauss–Newton model is poor), the step becomes
-    Newton's, (N − S)·δ = g with S = Σ w·v·∇²(x, y) (:meth:`_Problem.second_order`, evaluated once, at the
-    switch, and kept: the convergence stays far faster than linear as long as the step is small against
-    the pose).  The fixed point is the same (∇(vᵀPv) = 0), so the result is too; used for the certification's
-    higher-precision run, which starts at the lower run's solution."""
+    Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
+    Newton's where the quadratic model is trusted (:func:`linearised_step`), so that noisy data
+    converge quadratically too (Gauss–Newton alone: linearly, 11–17 iterations at 60 digits); the
+    fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose."""
     history = []
-    S = None
     for it in range(1, MAX_ITERATIONS + 1):
-        _, _, _, delta, p = linearised_step(prob, p, S)
+        _, _, _, delta, p = linearised_step(prob, p, newton)
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
             return p, it, history, True
-        if newton and S is None and len(history) >= 2 and history[-2] and step > LINEAR_RATIO * history[-2]:
-            S = prob.second_order(p)
     return p, MAX_ITERATIONS, history, False
 
 
@@ -518,7 +736,7 @@ def _warm(prob: _Problem, warm: list):
     (None, …) when that does not end at a pose facing every point (then the cold route is taken)."""
     start = [to_mpf(v) for v in warm]
     try:
-        p, it, hist, ok = gauss_newton(prob, start, newton=True)
+        p, it, hist, ok = gauss_newton(prob, start)
     except EOError:
         return (None,) * 5
     if not ok or not all(prob.in_front(p)):
