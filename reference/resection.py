@@ -53,7 +53,7 @@ START_DIGITS = 25            # the closed-form start is computed at this precisi
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 # --- stated limits and thresholds (docs/limits.md) ------------------------------------------
-MAX_POINTS = 200             # Gauss–Newton at <= 50 digits: O(n) per iteration, at two precisions (~40 s)
+MAX_POINTS = 5000            # Gauss–Newton/Newton at <= 50 digits: O(n) per iteration, at two precisions (~15 s)
 MAX_PAIRS_SEPARATE = 780     # separate determination at <= 50 digits: all n(n−1)/2 pairs per iteration (n <= 40)
 BUDGET_DIGITS = 50           # above this, the limits shrink as (BUDGET_DIGITS/digits)² (work grows ~ digits²)
 MIN_POINTS_SEPARATE = 4      # with 3 points the P3P poses are ambiguous: the equal-angle equations have several roots
@@ -243,12 +243,8 @@ def _triad_rotation(Q, P):
 def _check_geometry(P):
     n = len(P)
     c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
-    M = mpmath.matrix(3, 3)
-    for p in P:
-        d = _sub(p, c)
-        for i in range(3):
-            for j in range(3):
-                M[i, j] += d[i] * d[j]
+    cols = [[p[i] - c[i] for p in P] for i in range(3)]
+    M = mpmath.matrix([[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)])
     ev = sorted(mp.eigsy(M)[0])
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
@@ -526,10 +522,16 @@ class _Problem:
             chosen = list(range(n))
         else:   # farthest-point sampling from the centroid: a deterministic, well-spread subset
             c = [mpmath.fsum(p[i] for p in self.P) / n for i in range(3)]
-            chosen = [max(range(n), key=lambda i: (_norm(_sub(self.P[i], c)), -i))]
+
+            def dist2(a, b):
+                d0, d1, d2 = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+                return d0 * d0 + d1 * d1 + d2 * d2
+            chosen = [max(range(n), key=lambda i: (dist2(self.P[i], c), -i))]
+            nearest = [dist2(P, self.P[chosen[0]]) for P in self.P]   # squared distance to the nearest chosen point
             while len(chosen) < 7:
-                chosen.append(max((i for i in range(n) if i not in chosen),
-                                  key=lambda i: (min(_norm(_sub(self.P[i], self.P[k])) for k in chosen), -i)))
+                nxt = max((i for i in range(n) if i not in chosen), key=lambda i: (nearest[i], -i))
+                chosen.append(nxt)
+                nearest = [min(a, dist2(P, self.P[nxt])) for a, P in zip(nearest, self.P)]
         triples = list(itertools.combinations(sorted(chosen), 3))
         area = lambda t: _norm(_cross(_sub(self.P[t[1]], self.P[t[0]]), _sub(self.P[t[2]], self.P[t[0]])))  # noqa: E731
         triples.sort(key=lambda t: (-area(t), t))
@@ -688,7 +690,8 @@ def _same_pose(a, b, scale) -> bool:
             and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
 
 
-def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True) -> dict:
+def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True,
+          checked: bool = False) -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
 
     ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
@@ -696,10 +699,13 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
 
     ``warm``: a pose (exact rationals, e.g. the same case's solution at a lower precision) to start from
     instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
-    Not used with three points (every P3P pose is followed there)."""
+    Not used with three points (every P3P pose is followed there).
+
+    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits)."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
-    validate_case(case, method)
+    if not checked:
+        validate_case(case, method)
     prob = _Problem(case, checked=True)
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
@@ -991,7 +997,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     warm: list = []
 
     def compute():   # the higher-precision run starts from the lower one's pose
-        out = solve(case, method, warm[-1] if warm else None)
+        out = solve(case, method, warm[-1] if warm else None, checked=True)
         pose = out.pop(POSE_KEY, None)
         if pose is not None:
             warm.append(pose.value)

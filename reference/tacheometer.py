@@ -85,9 +85,9 @@ def check_case(case: TacheometerCase) -> None:
 def warnings(result: dict) -> list[dict]:
     """Warnings on a rendered chain: ``facade-behind-camera`` when the line of sight (γ) points away from
     the façade, 90° < γ_(Y−V) < 270° — a camera centre on the far side of the façade plane turns α by 180°."""
-    from .reading import parse_decimal
+    from .precision import decimal_fraction   # our own certified text, of any length (--digits 10000)
 
-    g = parse_decimal(result["gamma_YV"]["deg"])
+    g = decimal_fraction(result["gamma_YV"]["deg"])
     if 90 < g < 270:
         return [{"code": "facade-behind-camera", "message":
                  f"γ_(Y−V) = {result['gamma_YV']['dms']}: the line of sight points away from the façade, so α is "

@@ -72,8 +72,8 @@ def test_newton_from_the_lower_pose_reaches_the_cold_fixed_point_in_few_iteratio
 
 
 def test_second_order_term_against_differences_of_the_gradient():
-    """S = N − H: H by central differences of g = AᵀPv (an independent route from the forward
-    differences of the Jacobian that second_order() uses)."""
+    """S = N − H: H by central differences of g = AᵀPv (an independent route from the derived second
+    derivatives that second_order() uses)."""
     case = _noisy_case(n=8, seed=3)
     with working_precision(60):
         prob = resection._Problem(case)
