@@ -119,7 +119,16 @@ def synthetic_resection(n: int, noise: bool = False):
     return resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
 
 
-def oracle_jobs(big: bool) -> dict:
+def resection_sizes(big: bool) -> list[tuple[int, bool]]:
+    """(points, noisy) of the resection jobs; ``big`` adds 5,000 noisy points (the largest accepted)."""
+    return [(6, False), (20, False), (6, True), (20, True), (100, True), (1000, True)] + ([(5000, True)] if big else [])
+
+
+def _selected(label: str, match: list[str] | None) -> bool:
+    return not match or any(m in label for m in match)
+
+
+def oracle_jobs(big: bool, match: list[str] | None = None) -> dict:
     from eo_reference import paper, resection, tacheometer
     from eo_reference.precision import certify, working_precision
 
@@ -130,41 +139,44 @@ def oracle_jobs(big: bool) -> dict:
         "example 357: exact chain + rigid model + printed-figure replay, each certified at 50 digits (`eo-reference example`)":
             lambda: paper.compute(50),
     }
-    sizes = [(6, False), (20, False), (6, True), (20, True), (100, True)] + ([(1000, True)] if big else [])
-    for n, noisy in sizes:
+    for n, noisy in resection_sizes(big):
         case = synthetic_resection(n, noisy)
         kind = "noisy" if noisy else "error-free"
         if n <= 20:
             def one(case=case):
                 with working_precision(60):
                     resection.solve(case)
-            jobs[f"resection, {n} {kind} points: one solve at 60 digits (closed-form start + Gauss–Newton)"] = one
+            jobs[f"resection, {n} {kind} points: one solve at 60 digits (closed-form start + Newton's step)"] = one
         jobs[f"resection, {n} {kind} points: certified at 50 digits (runs at 60 and 120; the 120 run warm-started)"] = (
             lambda case=case: resection.resect_certified(case, "gauss-newton", 50))
-    return jobs
+    return {k: v for k, v in jobs.items() if _selected(k, match)}
 
 
-def iterations(big: bool) -> dict:
+def iterations(big: bool, match: list[str] | None = None) -> dict:
     """Iterations of the two certification runs per resection job (counts, not timings)."""
     from eo_reference import resection
     from eo_reference.precision import working_precision
 
     out = {}
-    for n, noisy in [(6, False), (20, False), (6, True), (20, True), (100, True)] + ([(1000, True)] if big else []):
+    for n, noisy in resection_sizes(big):
+        label = f"{n} {'noisy' if noisy else 'error-free'} points"
+        if not _selected(f"resection, {label}", match):
+            continue
         case = synthetic_resection(n, noisy)
         with working_precision(60):
             low = resection.solve(case)
         with working_precision(120):
             high = resection.solve(case, "gauss-newton", low[resection.POSE_KEY].value)
             cold = resection.solve(case)
-        out[f"{n} {'noisy' if noisy else 'error-free'} points"] = {
-            "60-digit run": int(low["iterations"].value), "120-digit run, warm (Newton where linear)": int(high["iterations"].value),
-            "120-digit run, cold (before)": int(cold["iterations"].value)}
+        out[label] = {
+            "60-digit run (closed-form start)": int(low["iterations"].value),
+            "120-digit run, warm (from the 60-digit pose)": int(high["iterations"].value),
+            "120-digit run, cold (closed-form start)": int(cold["iterations"].value)}
     return out
 
 
-def child(rounds: int, big: bool) -> dict:
-    return {"machine": machine(), "oracle": paired(oracle_jobs(big), rounds), "iterations": iterations(big)}
+def child(rounds: int, big: bool, match: list[str] | None = None) -> dict:
+    return {"machine": machine(), "oracle": paired(oracle_jobs(big, match), rounds), "iterations": iterations(big, match)}
 
 
 # --- the precision cost curve ----------------------------------------------------------------------------
@@ -372,7 +384,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks")
     parser.add_argument("--rounds", type=int, default=5, help="paired rounds per figure (≥ 5)")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--big", action="store_true", help="add the 1,000-noisy-point oracle job (minutes per round)")
+    parser.add_argument("--big", action="store_true", help="add the 5,000-noisy-point oracle job (the largest accepted)")
+    parser.add_argument("--match", action="append", metavar="TEXT",
+                        help="oracle section: only the jobs whose label contains TEXT (repeatable), e.g. '1000 noisy'; "
+                             "their figures replace those of results.json, the other jobs' are kept")
     parser.add_argument("--quick", action="store_true", help="curve to 1,000 digits, golden verify of the smoke tier only")
     parser.add_argument("--problems", type=int, default=10_000)
     parser.add_argument("--only", action="append", choices=["oracle", "curve", "float64", "verify", "conform"],
@@ -381,7 +396,7 @@ def main(argv=None) -> int:
     if args.rounds < 5 and not args.child:
         parser.error("--rounds must be at least 5 (figures are medians over paired rounds)")
     if args.child:
-        print(json.dumps(child(args.rounds, args.big)))
+        print(json.dumps(child(args.rounds, args.big, args.match)))
         return 0
     started = load()
     path = HERE / "results.json"
@@ -392,11 +407,17 @@ def main(argv=None) -> int:
         for label, env in (("gmpy2", {}), ("pure Python", {"MPMATH_NOGMPY": "1"})):
             e = {k: v for k, v in os.environ.items() if k != "MPMATH_NOGMPY"}
             e.update(env)
-            r = subprocess.run([PY, "-m", "benchmarks", "--child", "--rounds", str(args.rounds)] + (["--big"] if args.big else []),
+            extra = (["--big"] if args.big else []) + [a for m in (args.match or []) for a in ("--match", m)]
+            r = subprocess.run([PY, "-m", "benchmarks", "--child", "--rounds", str(args.rounds)] + extra,
                                capture_output=True, text=True, env=e, cwd=ROOT, check=True)
             runs[label] = json.loads(r.stdout)
+        oracle = {k: v["oracle"] for k, v in runs.items()}
+        its = runs["gmpy2"]["iterations"]
+        if args.match:   # only some jobs measured: merge them into the figures kept
+            oracle = {k: {**result.get("oracle", {}).get(k, {}), **v} for k, v in oracle.items()}
+            its = {**result.get("iterations", {}), **its}
         result.update({"backends": {k: v["machine"]["mpmath_backend"] for k, v in runs.items()},
-                       "oracle": {k: v["oracle"] for k, v in runs.items()}, "iterations": runs["gmpy2"]["iterations"]})
+                       "oracle": oracle, "iterations": its})
     if "curve" in sections:
         result["precision_curve"] = curve(args.rounds, [50, 100, 300, 1000] + ([] if args.quick else [3000, 10000]))
     if "float64" in sections:

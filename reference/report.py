@@ -315,10 +315,11 @@ def performance_markdown(r: dict) -> str:
                   _table(["job"] + backends, [[j] + [_spread(r["oracle"][b][j], 1000, "ms") for b in backends] for j in jobs]), ""]
     if "iterations" in r:
         it = r["iterations"]
-        heads = list(next(iter(it.values())))
-        lines += ["Iterations of the certification's two runs (the 120-digit run starts from the 60-digit pose and "
-                  "takes Newton's step where Gauss–Newton converges only linearly; 'cold' is the run as it was, from "
-                  "the closed-form start):", "", _table(["case"] + heads, [[k] + [str(v[h]) for h in heads] for k, v in it.items()]), ""]
+        heads = list(dict.fromkeys(h for v in it.values() for h in v))
+        lines += ["Iterations of the certification's two runs (Newton's step with the derived second-order term "
+                  "wherever the quadratic model is trusted; the 120-digit run starts from the 60-digit pose, 'cold' "
+                  "from the closed-form start):", "",
+                  _table(["case"] + heads, [[k] + [str(v.get(h, "–")) for h in heads] for k, v in it.items()]), ""]
     if "precision_curve" in r:
         rows = [[str(c["digits"])] + [_spread(c[k]) for k in c if k != "digits"] for c in r["precision_curve"]]
         heads = [k for k in r["precision_curve"][0] if k != "digits"]

@@ -245,7 +245,7 @@ def _check_geometry(P):
     c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
     cols = [[p[i] - c[i] for p in P] for i in range(3)]
     M = mpmath.matrix([[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)])
-    ev = sorted(mp.eigsy(M)[0])
+    ev = sorted(mp.eigsy(M, eigvals_only=True))
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     if ev[2] <= scale * tiny:
@@ -257,7 +257,7 @@ def _check_geometry(P):
 class _Problem:
     """The case at the working precision."""
 
-    def __init__(self, case: ResectionCase, checked: bool = False):
+    def __init__(self, case: ResectionCase, checked: bool = False, geometry_checked: bool = False):
         if not checked:
             validate_case(case)
         self.case = case
@@ -280,7 +280,8 @@ class _Problem:
             raise EOError("too-few-points", f"{self.u} unknowns need at least {(self.u + 1) // 2} points, got {n}")
         if any(w <= 0 for w in self.w):
             raise EOError("bad-case", "points: weights must be positive")
-        _check_geometry(self.P)
+        if not geometry_checked:
+            _check_geometry(self.P)
 
     def interior(self, p):
         return (p[6], p[7], p[8]) if self.case.interior else (self.f, self.x0, self.y0)
@@ -321,7 +322,12 @@ class _Problem:
         return self.project(p)[1]
 
     def normal(self, p, newton: bool = False):
-        """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p.
+        """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (mpmath
+        matrices; with ``newton`` also H): :meth:`sums`."""
+        return tuple(mpmath.matrix(x) if isinstance(x, list) else x for x in self.sums(p, newton))
+
+    def sums(self, p, newton: bool = False):
+        """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (lists).
 
         With ``newton``, also H = N − S, the Hessian of vᵀPv/2, S = Σ w·(v_x·∇²x + v_y·∇²y) the
         second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).
@@ -411,7 +417,7 @@ class _Problem:
         W = rot.rates
         N, g = _congruence(W, Nr), _apply(W, gr)
         if not newton:
-            return mpmath.matrix(N), mpmath.matrix(g), vtpv
+            return N, g, vtpv
         Hr = [list(r) for r in Nr]
         Z = [_Fixed.of(col, bits) for col in z_cols]
         E = [WV.pairs(R[i]) for i in range(6)]     # per point w·(v_x·r_x + v_y·r_y)
@@ -443,7 +449,7 @@ class _Problem:
                 s = g[j] / f
                 H[6][j] -= s
                 H[j][6] -= s
-        return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(H)
+        return N, g, vtpv, H
 
     def second_order(self, p):
         """S = Σ w·v·∇²(x, y) (u×u), the second-order residual term: N − H of :meth:`normal`."""
@@ -555,7 +561,7 @@ class _Problem:
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
-            coarse = _Problem(self.case, checked=True)
+            coarse = _Problem(self.case, checked=True, geometry_checked=True)   # checked at the working precision
             candidates, fits = [], []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
             for t in coarse.triples():
@@ -610,19 +616,16 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
     :meth:`_Problem.normal`) where H is positive definite and that step is at most
     :data:`NEWTON_TRUST` times as long as the Gauss–Newton one.  Gauss–Newton converges only linearly
     where the residuals are not small (its rate grows with them); Newton's step quadratically."""
-    out = prob.normal(p, newton=newton)
+    out = prob.sums(p, newton=newton)
     N, g, vtpv = out[:3]
-    try:
-        delta = mpmath.lu_solve(N, g)
-    except ZeroDivisionError:
-        raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose") from None
+    delta = _cholesky_solve(N, g)
+    if delta is None:
+        raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose")
     if newton:
-        H = out[3]
-        u = prob.u
-        step = _cholesky_solve([[H[i, j] for j in range(u)] for i in range(u)], [g[i] for i in range(u)])
-        if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(delta[i]) for i in range(u)):
-            delta = mpmath.matrix(step)
-    return N, g, vtpv, delta, [a + delta[i] for i, a in enumerate(p)]
+        step = _cholesky_solve(out[3], g)
+        if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(x) for x in delta):
+            delta = step
+    return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), [a + d for a, d in zip(p, delta)]
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
@@ -659,7 +662,7 @@ def _statistics(prob: _Problem, p) -> dict:
     corr = {a: {b: Q[i, j] / mpmath.sqrt(Q[i, i] * Q[j, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
     d = [1 / mpmath.sqrt(N[i, i]) for i in range(prob.u)]
     scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
-    ev = mp.eigsy(scaled)[0]
+    ev = mp.eigsy(scaled, eigvals_only=True)
     cond = max(ev) / min(ev)
     res = prob.residuals(p)
     return {
@@ -900,7 +903,7 @@ def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:
         return sum(1 for d in diag if d > 0), mpmath.inf
     d = [1 / mpmath.sqrt(x) for x in diag]
     scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(u)] for i in range(u)])
-    ev = sorted(abs(e) for e in mp.eigsy(scaled)[0])
+    ev = sorted(abs(e) for e in mp.eigsy(scaled, eigvals_only=True))
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     rank = sum(1 for e in ev if e > ev[-1] * tiny)
     return rank, (ev[-1] / ev[0] if ev[0] > 0 else mpmath.inf)
