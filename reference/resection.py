@@ -30,6 +30,7 @@ Conventions
 from __future__ import annotations
 
 import itertools
+import math
 import operator
 from dataclasses import dataclass
 from fractions import Fraction
@@ -324,13 +325,15 @@ class _Problem:
     def normal(self, p, newton: bool = False):
         """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (mpmath
         matrices; with ``newton`` also H): :meth:`sums`."""
-        return tuple(mpmath.matrix(x) if isinstance(x, list) else x for x in self.sums(p, newton))
+        out = self.sums(p, newton)
+        return (mpmath.matrix(out[0]), mpmath.matrix(out[1]), out[2]) + ((mpmath.matrix(out[3]),) if newton else ())
 
-    def sums(self, p, newton: bool = False):
+    def sums(self, p, newton: bool = False, residuals: list | None = None):
         """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (lists).
 
         With ``newton``, also H = N − S, the Hessian of vᵀPv/2, S = Σ w·(v_x·∇²x + v_y·∇²y) the
-        second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).
+        second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).  A list given as
+        ``residuals`` receives every point's (v_x, v_y) (the numbers of :meth:`project`).
 
         Per iteration, once: M = Rᵀ, its angle derivatives and the angular rates a_k (derived:
         eo_reference._generated.newton).  Per point, only the camera vector u = M·d (d = P − S) and
@@ -398,6 +401,8 @@ class _Problem:
                 dcols[2].append(d2)
         if interior:
             rows += ext
+        if residuals is not None:     # the residuals (v_x, v_y) of every point, as :meth:`project` computes them
+            residuals.extend(zip(v[0::2], v[1::2]))
         u = self.u
         # the sums, in integers (:class:`_Fixed`): weights, products and sums exact, each rounded once
         bits = mp.prec + 64 + 2 * len(v).bit_length()
@@ -651,7 +656,9 @@ def _unknown_names(prob: _Problem) -> list[str]:
 
 
 def _statistics(prob: _Problem, p) -> dict:
-    N, _, vtpv = prob.normal(p)
+    res = []
+    N, _, vtpv = prob.sums(p, residuals=res)
+    N = mpmath.matrix(N)
     n = len(prob.P)
     r = 2 * n - prob.u
     Q = mpmath.inverse(N)
@@ -664,7 +671,6 @@ def _statistics(prob: _Problem, p) -> dict:
     scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
     ev = mp.eigsy(scaled, eigvals_only=True)
     cond = max(ev) / min(ev)
-    res = prob.residuals(p)
     return {
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
@@ -806,8 +812,11 @@ def validate_case(case: ResectionCase, method: str = "gauss-newton", digits: int
     if big > OBJECT_MAX:
         raise EOError("out-of-range", f"points: an object coordinate of {_brief(big)}; at most 10^15 in magnitude "
                       "(express the object in a larger unit, or reduce the coordinates to a nearby origin)")
-    centroid = [sum(p.object[i] for p in case.points) / n for i in range(3)]
-    spread2 = max(sum((p.object[i] - centroid[i]) ** 2 for i in range(3)) for p in case.points)
+    # the spread around the centroid, exactly, in integers over the common denominator of the coordinates
+    den = math.lcm(*(c.denominator for p in case.points for c in p.object))
+    ints = [[c.numerator * (den // c.denominator) for c in p.object] for p in case.points]
+    sums = [sum(q[i] for q in ints) for i in range(3)]
+    spread2 = Fraction(max(sum((n * q[i] - sums[i]) ** 2 for i in range(3)) for q in ints), (n * den) ** 2)
     if n > 1 and spread2 != 0 and (spread2 < OBJECT_SPREAD_MIN ** 2 or big ** 2 > OBJECT_OFFSET_RATIO ** 2 * spread2):
         raise EOError("out-of-range", f"points: the control points spread over {_brief(spread2, sqrt=True)} object units "
                       f"around coordinates up to {_brief(big)}; the spread must be at least 10^-12 and at least "

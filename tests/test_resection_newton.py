@@ -96,6 +96,9 @@ def test_residuals_of_project_are_those_of_the_generated_forward_form():
         for (vx, vy), (x, y), P in zip(prob.residuals(p), prob.obs, prob.P):
             cx, cy = prob.forward(*p[:6], f, x0, y0, *P)
             assert _rel(vx, x - cx) <= mpmath.mpf(10) ** -50 and _rel(vy, y - cy) <= mpmath.mpf(10) ** -50
+        res = []
+        prob.sums(p, residuals=res)
+        assert res == prob.residuals(p)          # the same operations: σ0 and the published residuals agree
 
 
 def test_newton_converges_in_few_iterations_on_noisy_data_to_the_gauss_newton_fixed_point():
