@@ -361,14 +361,9 @@ class _Problem:
         nMd = [-m for m in Md]
         interior = self.case.interior
         weighted = not all(w == 1 for w in self.w)
-        rows = [[] for _ in range(6)]            # reduced design rows: x of point 1, y of point 1, x of point 2, …
+        design = []                              # reduced design rows: x of point 1, y of point 1, x of point 2, …
         v = []
-        if newton:
-            z_cols = [[] for _ in range(6)]      # ζ, per point
-            lam = [[] for _ in range(3)]         # λ, per point
-            dcols = [[] for _ in range(3)]       # d, per point
-        if interior:
-            ext = [[], [], []]                   # ∂/∂(f, x0, y0)
+        zeta, lam, ds = [], [], []               # Newton: ζ, λ/w (camera axes) and d, per point
         for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
             d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
             q = 1 / (Md[0] * d0 + Md[1] * d1 + Md[2] * d2)
@@ -380,27 +375,24 @@ class _Problem:
             by0, by1, by2 = c * (yh * Md[0] - My[0]), c * (yh * Md[1] - My[1]), c * (yh * Md[2] - My[2])
             rx = (bx0, bx1, bx2, bx1 * d2 - bx2 * d1, bx2 * d0 - bx0 * d2, bx0 * d1 - bx1 * d0)
             ry = (by0, by1, by2, by1 * d2 - by2 * d1, by2 * d0 - by0 * d2, by0 * d1 - by1 * d0)
-            for i in range(6):
-                rows[i].append(rx[i])
-                rows[i].append(ry[i])
+            if interior:                         # ∂/∂(f, x0, y0)
+                rx += (sign * xh, self._one, self._zero)
+                ry += (sign * yh, self._zero, self._one)
+            design.append(rx)
+            design.append(ry)
             v.append(vx)
             v.append(vy)
-            if interior:
-                ext[0] += (sign * xh, sign * yh)
-                ext[1] += (self._one, self._zero)
-                ext[2] += (self._zero, self._one)
             if newton:
-                z = (nMd[0] * q, nMd[1] * q, nMd[2] * q)
-                for i, zi in enumerate((z[0], z[1], z[2], z[1] * d2 - z[2] * d1, z[2] * d0 - z[0] * d2, z[0] * d1 - z[1] * d0)):
-                    z_cols[i].append(zi)
-                lx, ly = c * vx, c * vy            # λ / w
-                for a, la in ((ix, lx), (iy, ly), (idp, -(lx * xh + ly * yh))):
-                    lam[a].append(la)
-                dcols[0].append(d0)
-                dcols[1].append(d1)
-                dcols[2].append(d2)
-        if interior:
-            rows += ext
+                z0, z1, z2 = nMd[0] * q, nMd[1] * q, nMd[2] * q
+                zeta.append((z0, z1, z2, z1 * d2 - z2 * d1, z2 * d0 - z0 * d2, z0 * d1 - z1 * d0))
+                lx, ly = c * vx, c * vy
+                la = [None] * 3
+                la[ix], la[iy], la[idp] = lx, ly, -(lx * xh + ly * yh)
+                lam.append(la)
+                ds.append((d0, d1, d2))
+        rows = [list(col) for col in zip(*design)]
+        if newton:
+            z_cols, lam, dcols = [list(col) for col in zip(*zeta)], [list(col) for col in zip(*lam)], [list(col) for col in zip(*ds)]
         if residuals is not None:     # the residuals (v_x, v_y) of every point, as :meth:`project` computes them
             residuals.extend(zip(v[0::2], v[1::2]))
         u = self.u
