@@ -11,7 +11,9 @@ Conventions
   (default 1; the same weight for x and y).  Collinearity, its Jacobian and the P3P quartic
   come from eo_reference._generated (SymPy); the rotation of a pose is R = object ← camera.
 * Gauss–Newton: each step solves the weighted normal equations N·δ = Jᵀ·P·v (v = observed −
-  computed); iteration stops when max|δ| ≤ 10^(8 − digits)·(1 + max|p|), the threshold set by
+  computed) — as Newton's step (N − S)·δ = Jᵀ·P·v, S = Σ w·v·∇²(x, y) from derived second
+  derivatives, where N − S is positive definite and the step no longer than twice Gauss–Newton's
+  (:func:`linearised_step`); iteration stops when max|δ| ≤ 10^(8 − digits)·(1 + max|p|), the threshold set by
   the working precision, or after :data:`MAX_ITERATIONS` (``not-converged``).  At the end:
   σ0 = √(vᵀPv / r) with redundancy r = 2n − u, the covariance σ0²·N⁻¹, standard deviations and
   correlations (from N⁻¹, so that they are defined on error-free data too), residuals per point,
