@@ -226,7 +226,7 @@ def test_moderate_weights_and_small_scales_solve(tmp_path):
 def test_points_limits(tmp_path):
     many = [{"id": str(i), "image": ["1", "2"], "object": [str(i), "1", "2"]} for i in range(10_000)]
     assert code_of(_resect(tmp_path, aerial(points=many))) == "too-large"
-    assert code_of(_resect(tmp_path, aerial(points=many[:1000]), "separate")) == "too-large"
+    assert code_of(_resect(tmp_path, aerial(points=many[:resection.max_points("separate") + 1]), "separate")) == "too-large"
     pts = [{"id": str(i), "xyz": ["-20", str(i), str(i % 7)]} for i in range(10_001)]
     assert code_of(run_file(tmp_path, "solve", tacheometer(control_points=pts))) == "too-large"
     pairs = identify_base()["pairs"] * 51

@@ -93,6 +93,11 @@ def test_separate_solve_reaches_the_pair_loop_centre(n, noise):
         assert out["pairs"] == str(n * (n - 1) // 2)
 
 
-def test_separate_limit_is_that_of_gauss_newton():
-    for digits in (30, 50, 60, 100, 200):
-        assert resection.max_points("separate", digits) == resection.max_points("gauss-newton", digits)
+def test_separate_limit_is_linear_sized_and_shrinks_like_gauss_newton():
+    """O(n) sums: the limit is no longer that of n(n−1)/2 pairs (40 points); it shrinks with the digits as
+    Gauss–Newton's does (work ~ digits² per operation)."""
+    assert resection.max_points("separate") >= 25 * 40
+    for digits in (60, 100, 200):
+        sep = Fraction(resection.max_points("separate", digits), resection.max_points("separate"))
+        gn = Fraction(resection.max_points("gauss-newton", digits), resection.max_points("gauss-newton"))
+        assert abs(sep - gn) < Fraction(1, 100), digits
