@@ -49,7 +49,7 @@ from ._generated import newton as newton_gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
-from .precision import Info, fraction_of, to_mpf
+from .precision import Info, brief, fraction_of, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
@@ -721,7 +721,7 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
                 solutions.append((p, it, hist))
         if not solutions:
             raise EOError("not-converged", "no P3P pose refines to a fit of the three points")
-        solutions.sort(key=lambda s: [mpmath.nstr(v, 20) for v in s[0][:3]])
+        solutions.sort(key=lambda s: [brief(v, 20) for v in s[0][:3]])
         p, it, hist = solutions[0]
         out = _assemble(prob, p, it, hist, method="gauss-newton")
         out["ambiguous"] = len(solutions) > 1
@@ -818,7 +818,7 @@ def validate_case(case: ResectionCase, method: str = "gauss-newton", digits: int
 def _brief(q: Fraction, sqrt: bool = False) -> str:
     with mp.workdps(15):
         v = to_mpf(q)
-        return mpmath.nstr(mpmath.sqrt(v) if sqrt else v, 6)
+        return brief(mpmath.sqrt(v) if sqrt else v, 6)
 
 
 def _start_problem(prob: _Problem, p) -> str | None:
@@ -882,7 +882,7 @@ def _refine(prob: _Problem):
         raise _rank_verdict(prob, start) from None
     if not ok:
         raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
-                      + ", ".join(mpmath.nstr(h, 3) for h in hist[-5:]))
+                      + ", ".join(brief(h, 3) for h in hist[-5:]))
     behind = sum(1 for ok in prob.in_front(p) if not ok)
     if behind:
         raise EOError("degenerate-geometry", f"{behind} of {len(prob.P)} control points lie behind the camera at the "
@@ -917,13 +917,13 @@ def _rank_verdict(prob: _Problem, start) -> EOError:
                        "the points do not determine the pose")
     return EOError("not-converged", f"the normal matrix became numerically singular during the iteration although the "
                    f"design has full rank {prob.u} at the closed-form start (scaled condition number "
-                   f"{mpmath.nstr(cond, 3)}): raise --digits")
+                   f"{brief(cond, 3)}): raise --digits")
 
 
 def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
-           "history": Info([mpmath.nstr(h, 3) for h in history])}
+           "history": Info([brief(h) for h in history])}
     if full:
         out.update(_statistics(prob, p))
     else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
@@ -1004,7 +1004,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
             break
     if not converged:
         raise EOError("not-converged", "the equal-angle equations (9.1) did not converge; last corrections "
-                      + ", ".join(mpmath.nstr(h, 3) for h in history[-5:]))
+                      + ", ".join(brief(h, 3) for h in history[-5:]))
     # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
     H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
           for k in range(3)] for i in range(3)]
@@ -1044,7 +1044,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     cond = result["condition_number"]
     if cond.value > ILL_CONDITIONED or fewest < MIN_CERTIFIED_DIGITS:
         warnings.append({"code": "ill-conditioned", "message":
-                         f"scaled condition number {mpmath.nstr(cond.value, 3)}; the fewest certified significant digits "
+                         f"scaled condition number {brief(cond.value, 3)}; the fewest certified significant digits "
                          f"of a published value: {fewest} (points near the critical cylinder, or too little spread)"})
     warnings = list(result.pop("start", None) or []) + warnings
     out = render(result)
