@@ -244,41 +244,10 @@ def _checkout() -> Path:
 
 
 def conformance_section() -> str:
-    import json
+    """Rendered from benchmarks/conformance.json (``make conformance``): pass/fail, ulp scores, planted candidates."""
+    from .conformance_report import section
 
-    path = _checkout() / "benchmarks" / "conformance.json"
-    if not path.is_file():
-        raise EOError("report-needs-checkout", f"{path} is missing; run `make conformance` first")
-    results = json.loads(path.read_text(encoding="utf-8"))
-    rows = []
-    for r in results:
-        if "skipped" in r:
-            rows.append([r["candidate"], "—", "—", "—", r["skipped"]])
-            continue
-        by = ", ".join(f"{k} {v}" for k, v in r.get("failures_by_field", {}).items()) or "—"
-        rows.append([f"{r['candidate']} ({r['version']})", r["family"], f"{r['passed']}/{r['cases']}", str(r["seconds"]), by])
-    return "\n".join([
-        "## 6. Conformance of candidates",
-        "",
-        "Each candidate reads the golden inputs and is judged per field against the golden tolerance "
-        f"(`eo-reference conform`; tier {results[0].get('tier', 'full')}; written by `make conformance` into "
-        "benchmarks/conformance.json, rendered here). A failure is counted per case; the last column counts "
-        "failing fields.",
-        "",
-        _table(["candidate", "family", "passed", "seconds", "failing fields"], rows),
-        "",
-        "Where the failures fall (tags of the failing golden cases, measured worst errors):",
-        "",
-    ] + [_conformance_note(r) for r in results if r.get("failed")] + [
-        "",
-        "numpy_f64 is our own float64 implementation from the numpy twin of the generated code; it passes "
-        "everything, and seven planted bugs in copies of it (transposed matrix, flipped angle sign, "
-        "intrinsic/extrinsic swap, degrees read as radians, atan for atan2, wrong quarter, −f for +f) are each "
-        "caught with the field named (tests/test_golden.py). The peers' adapters (candidates/peers/) only convert "
-        "frames, spelled out in their docstrings; they add no checks of their own, so a peer that accepts a "
-        "non-rotation or a collinear point set is reported as such.",
-        "",
-    ])
+    return section(_checkout())
 
 
 def performance_section() -> str:
@@ -347,23 +316,6 @@ def performance_markdown(r: dict) -> str:
     if "targets" in r:
         lines += ["Targets: " + "; ".join(f"{k} {v}" for k, v in r["targets"].items()) + "."]
     return "\n".join(lines).rstrip()
-
-
-def _conformance_note(r: dict) -> str:
-    tags = ", ".join(f"{k} {v}" for k, v in list(r.get("failures_by_tag", {}).items())[:6])
-    worst = ", ".join(f"{k} {v['worst_error']} {v['unit']}" for k, v in r["fields"].items() if v["failed"])
-    refused = r.get("refused_by_points")
-    conv = ", ".join(f"{k} {v}" for k, v in list(r.get("failures_by_convention", {}).items())[:8])
-    text = f"- **{r['candidate']}**, {r['family']}: {r['failed']} failing cases; by tag: {tags}; by convention: {conv}."
-    if worst:
-        text += f" Worst errors of failing fields: {worst}."
-    if refused:
-        text += " Refused (error where a value was expected) by number of points: " + ", ".join(
-            f"{n} points {c}" for n, c in sorted(refused.items())) + "."
-    kinds = r.get("resection_failures")
-    if kinds:
-        text += " Kinds: " + ", ".join(f"{k} {v}" for k, v in kinds.items() if v) + "."
-    return text
 
 
 def certification_section(digits: int) -> str:

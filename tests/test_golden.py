@@ -14,6 +14,7 @@ import jsonschema
 import pytest
 
 from eo_reference import conform
+from eo_reference.candidates import planted
 from eo_reference.golden import binary64, case_id, cases, generate, golden_dir, parametrize, verify
 from eo_reference.golden.families import UNITS
 from eo_reference.golden.schema import line_schema
@@ -22,7 +23,6 @@ from .conftest import ROOT, run_cli
 
 FAMILIES = list(UNITS)
 CANDIDATE = f"{sys.executable} -m eo_reference.candidates.numpy_f64"
-MUTANT = f"{sys.executable} -m candidates.numpy_f64"   # a copy of candidates/ under its folder name (relative imports)
 
 
 def test_binary64_agrees_with_the_platform_float():
@@ -232,31 +232,11 @@ def test_conform_cli_exit_codes_and_report(tmp_path):
 
 # --- mutation proof -------------------------------------------------------------------------------
 
-MUTANTS = [
-    ("transposed matrix", "rotation", 'return {f"m{i + 1}{j + 1}": M[i, j] for i in range(3) for j in range(3)}',
-     'return {f"m{i + 1}{j + 1}": M[j, i] for i in range(3) for j in range(3)}', "m12"),
-    ("flipped sign of one angle", "rotation", 'M = matrix_of(name, [_rad(a) for a in inp["angles"]])',
-     'M = matrix_of(name, [(-1 if k == 1 else 1) * _rad(a) for k, a in enumerate(inp["angles"])])', "m11"),
-    ("intrinsic/extrinsic swap", "rotation", 'fn = getattr(ROT, REG[name]["matrix_function"])',
-     'fn = getattr(ROT, REG[({"s": "r", "r": "s"}[name[0]] + name[1:]) if len(name) == 4 else name]["matrix_function"])', "m12"),
-    ("degrees read as radians", "collinearity", "return np.radians(_f(deg))", "return _f(deg)", "x"),
-    ("atan for atan2", "rotation", 'return (np.arctan2(s1, c1), t2, np.arctan2(s3, c3)), ""',
-     'return (np.arctan(s1 / c1), t2, np.arctan(s3 / c3)), ""', "angle1"),
-    ("wrong quarter", "direction", 'return r, "III", 180.0 + r, None', 'return r, "III", 180.0 - r, None', "direction"),
-    ("−f for +f", "collinearity", 'x, y = getattr(COL, f"image_from_object_{n}")(*S, *ang, f, x0, y0,',
-     'x, y = getattr(COL, f"image_from_object_{n}")(*S, *ang, -f, x0, y0,', "x"),
-]
-
-
-@pytest.mark.parametrize("label,family,old,new,field", MUTANTS, ids=[m[0] for m in MUTANTS])
-def test_planted_bug_is_caught_with_its_field(tmp_path, label, family, old, new, field):
-    pkg = tmp_path / "mutant"
-    shutil.copytree(ROOT / "candidates", pkg / "candidates", ignore=shutil.ignore_patterns("__pycache__"))
-    src = pkg / "candidates" / "numpy_f64" / "families.py"
-    text = src.read_text(encoding="utf-8")
-    assert text.count(old) == 1, f"mutation point not found once: {old}"
-    src.write_text(text.replace(old, new), encoding="utf-8")
-    s = conform.conform(family, "ci", MUTANT, cwd=pkg)
+@pytest.mark.parametrize("label", list(planted.BUGS))
+def test_planted_bug_is_caught_with_its_field(tmp_path, label):
+    family, _, field = planted.BUGS[label]
+    pkg = planted.plant(label, tmp_path / "mutant")
+    s = conform.conform(family, "ci", planted.command(), cwd=pkg)
     assert s["failed"] > 0, label
     failed_fields = {p["field"] for f in s["failures"] for p in f["problems"]}
     assert field in failed_fields, (label, failed_fields)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
+import re
 from decimal import Decimal, localcontext
 
 import mpmath
@@ -20,9 +20,10 @@ pytest.importorskip("flint")
 
 
 def test_every_numeric_field_records_its_certificate():
+    """Every numeric field of every case of the full tier names its method (text fields are not numbers to certify)."""
     for family in UNITS:
         numeric = [k for k, u in UNITS[family].items() if u != "text"]
-        for c in cases(family, "ci"):
+        for c in cases(family, "full"):
             if c["expected"] is None:
                 assert c["certificates"] is None
                 continue
@@ -75,6 +76,18 @@ def test_krawczyk_refuses_a_pose_that_is_not_the_optimum():
     assert "X_S" not in proved and proved.get("Y_S") == "krawczyk" and proved.get("Z_S") == "krawczyk"
 
 
+def test_arb_engine_proves_a_named_and_a_drawn_case_of_every_family():
+    """The fast twin of the tier runs below (slow): the checker of `golden verify --engine arb` on the first named
+    and the first drawn case of each family that expect values (every recorded ball/krawczyk proved again)."""
+    for family in UNITS:
+        smoke = [c for c in cases(family, "smoke") if c["expected"] is not None]
+        named = next(c for c in smoke if c["provenance"].get("generator") == "named")
+        drawn = next(c for c in smoke if c["provenance"].get("generator") != "named")
+        for c in (named, drawn):
+            assert arb.check_case(family, c) is None
+
+
+@pytest.mark.slow
 def test_arb_engine_verifies_the_ci_tier():
     counts = verify.verify(None, "ci", 1, progress=False, engine="arb")
     assert all(n > 0 for n in counts.values())
@@ -100,14 +113,21 @@ def _away_by_one_unit(text: str, exact: mpmath.mpf) -> str:
     return f"{moved.quantize(unit):f}"
 
 
-@pytest.mark.parametrize("family,field", [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"),
-                                          ("plane", "A"), ("resection", "X_S")])
-def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
+def _with_wrong_last_digit(tmp_path, family, field, tier):
+    """A golden folder holding ``family`` with one generic case of ``tier`` wrong by one unit in the last place of
+    ``field``, its manifest entry and set digest forged to match (so only recomputation can tell); (folder, the start of the message that must name it).
+    For ``smoke`` the folder is a set generated to the smoke tier only (ten lines: the fast twin)."""
+    from eo_reference.golden import TIERS
+    from eo_reference.golden.distribution import summary
+    from eo_reference.golden.manifest import set_digest
+
     g = tmp_path / "golden"
-    shutil.copytree(golden_dir(), g)
-    p = g / f"{family}.jsonl"
-    lines = p.read_text(encoding="utf-8").splitlines()
-    k = next(i for i, l in enumerate(lines) if json.loads(l)["expected"] and "generic" in json.loads(l)["tags"])
+    g.mkdir()
+    lines = (golden_dir() / f"{family}.jsonl").read_text(encoding="utf-8").splitlines()
+    if tier == "smoke":
+        lines = [l for l in lines if json.loads(l)["tier"] == "smoke"]
+    k = next(i for i, l in enumerate(lines) if (c := json.loads(l))["expected"] and field in c["expected"]
+             and "generic" in c["tags"] and c["tier"] == tier)
     case = json.loads(lines[k])
     with working_precision(80):
         exact = compute(family, case["inputs"])[field]
@@ -117,14 +137,38 @@ def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
     assert wrong != case["expected"][field]
     case["expected"][field] = wrong
     lines[k] = json.dumps(case, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
-    body = "\n".join(lines) + "\n"
-    p.write_text(body, encoding="utf-8")
-    manifest = json.loads((g / "MANIFEST.json").read_text(encoding="utf-8"))
-    manifest["files"][family]["sha256"] = hashlib.sha256(body.encode("utf-8")).hexdigest()   # a forged manifest
-    manifest["files"][family]["bytes"] = len(body.encode("utf-8"))
-    from eo_reference.golden.manifest import set_digest
-    manifest["digest"] = set_digest(manifest["files"])                                      # and set digest
+    if tier == "smoke":                     # the altered case first: the engines meet it before any costly solve
+        lines.insert(0, lines.pop(k))
+    body = ("\n".join(lines) + "\n").encode("utf-8")
+    (g / f"{family}.jsonl").write_bytes(body)
+    manifest = json.loads((golden_dir() / "MANIFEST.json").read_text(encoding="utf-8"))
+    manifest["files"][family].update(sha256=hashlib.sha256(body).hexdigest(), bytes=len(body))   # a forged manifest
+    if tier == "smoke":
+        manifest["files"][family].update(tier="smoke", cases={t: len(lines) for t in TIERS},
+                                         distribution=summary([json.loads(l) for l in lines]))
+    manifest["digest"] = set_digest(manifest["files"])                                           # and set digest
     (g / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
+    return g, f"{case['id']}: {field} = {wrong}"
+
+
+WRONG_DIGIT = [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"), ("collinearity", "X"),
+               ("rotation", "m12"), ("rotation", "angle1"), ("plane", "A"), ("resection", "X_S"), ("separate", "X_S")]
+
+
+@pytest.mark.parametrize("family,field", [w for w in WRONG_DIGIT if w[0] != "separate"])   # separate: slow tier
+def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
+    """Fast twin (the smoke tier of the one family); the full-tier run is below, in the slow tier."""
+    g, named = _with_wrong_last_digit(tmp_path, family, field, "smoke")
     for engine in ("mpmath", "arb"):
-        with pytest.raises(verify.VerifyError, match=case["id"]):
+        with pytest.raises(verify.VerifyError, match=re.escape(named)):
+            verify.verify([family], "smoke", 1, g, progress=False, engine=engine)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family,field", WRONG_DIGIT)
+def test_a_wrong_last_digit_of_the_full_tier_is_caught_by_both_engines(tmp_path, family, field):
+    tier = "ci" if family == "separate" else "full"
+    g, named = _with_wrong_last_digit(tmp_path, family, field, tier)
+    for engine in ("mpmath", "arb"):
+        with pytest.raises(verify.VerifyError, match=re.escape(named)):
             verify.verify([family], "full", 1, g, progress=False, engine=engine)

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 
 import pytest
 
 from eo_reference import conform
+from eo_reference.candidates import planted
 from eo_reference.errors import EOError
 from eo_reference.golden import case_id, cases, golden_dir
 from eo_reference.golden.distribution import MINIMUM_GENERIC_SHARE
@@ -121,45 +121,24 @@ def test_generic_direction_and_rotation_have_no_special_values():
 
 
 # --- planted candidates -------------------------------------------------------------------------
-PLANTED = {
-    "float32": [("numpy_f64/families.py", "def _f(text) -> float:\n    return float(text)",
-                 "def _f(text) -> float:\n    return float(np.float32(float(text)))"),
-                ("protocol.py", "return v if isinstance(v, str) else float(v).hex()",
-                 "return v if isinstance(v, str) else float(np.float32(v)).hex()")],
-    "relative-1e-12": [("protocol.py", "return v if isinstance(v, str) else float(v).hex()",
-                        "return v if isinstance(v, str) else (float(v) * (1 + 1e-12)).hex()")],
-}
-
-
-def _planted(tmp_path, label):
-    pkg = tmp_path / label
-    shutil.copytree(ROOT / "candidates", pkg / "candidates", ignore=shutil.ignore_patterns("__pycache__"))
-    for rel, old, new in PLANTED[label]:
-        src = pkg / "candidates" / rel
-        text = src.read_text(encoding="utf-8")
-        assert text.count(old) == 1, f"plant point not found once: {old}"
-        src.write_text(text.replace(old, new), encoding="utf-8")
-    return pkg
-
-
 def _failed_generic_share(tmp_path, label, family, tier):
-    pkg = _planted(tmp_path, label) if not (tmp_path / label).exists() else tmp_path / label
-    s = conform.conform(family, tier, f"{sys.executable} -m candidates.numpy_f64", cwd=pkg)
+    pkg = planted.plant(label, tmp_path / label)
+    s = conform.conform(family, tier, planted.command(), cwd=pkg)
     generic = {c["id"] for c in cases(family, tier) if "generic" in c["tags"]}
     failed = {f["id"] for f in s["failures"]} & generic
     return len(failed), len(generic)
 
 
-@pytest.mark.parametrize("label", list(PLANTED))
+@pytest.mark.parametrize("label", list(planted.PRECISION))
 @pytest.mark.parametrize("family", FLOAT_FAMILIES)
 def test_planted_candidates_fail_the_generic_cases(tmp_path, label, family):
     failed, total = _failed_generic_share(tmp_path, label, family, "ci")
-    assert total > 0 and failed >= 0.95 * total, (label, family, failed, total)
+    assert total > 0 and failed >= planted.GENERIC_FAIL_SHARE * total, (label, family, failed, total)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("label", list(PLANTED))
+@pytest.mark.parametrize("label", list(planted.PRECISION))
 @pytest.mark.parametrize("family", FLOAT_FAMILIES)
 def test_planted_candidates_fail_the_generic_cases_of_the_full_tier(tmp_path, label, family):
     failed, total = _failed_generic_share(tmp_path, label, family, "full")
-    assert total > 0 and failed >= 0.95 * total, (label, family, failed, total)
+    assert total > 0 and failed >= planted.GENERIC_FAIL_SHARE * total, (label, family, failed, total)

@@ -4,7 +4,7 @@ For a stationarity system g(p) = 0 (the normal equations) with derivative G, a b
 and Y ≈ G(m)⁻¹: if the Krawczyk image K(X) = m − Y·g(m) + (I − Y·G(X))·(X − m) lies inside the
 interior of X, then X holds exactly one zero of g.  G(X) is enclosed by forward-mode derivatives
 (:class:`Dual`) evaluated on balls covering X; every operation is Arb ball arithmetic, so the
-enclosure is rigorous.  The centre m is the published pose refined by Newton steps on midpoints.
+enclosure is rigorous.  The centre m is the published pose; the box is sized from the Newton step there (:func:`_krawczyk`).
 
 * ``plane``: unknowns (n, λ) of (S − λI)·n = 0, (n·n − 1)/2 = 0 (S the scatter matrix about the
   centroid); the published normal's eigenvalue is the smallest (checked: the other two roots of
@@ -113,35 +113,49 @@ def _widen(m, rad):
     return [flint.arb(mi.mid(), r) for mi, r in zip(m, rad)]
 
 
-def _krawczyk(g_and_G, m0, scale, steps=3):
-    """Refine m0 by chord steps m ← m − Y·g(m) (Y the inverse of the derivative at m0, midpoints), then run the
-    Krawczyk test on a box around m; the enclosing box, or None.  ``g_and_G(p, True)`` gives g and G,
-    ``g_and_G(p, False)`` g alone (cheaper)."""
+def _midpoint_inverse(G):
+    flint = _ctx()
+    k = len(G)
+    Y = flint.arb_mat([[x.mid() for x in row] for row in G]).inv()
+    return flint.arb_mat([[Y[i, j].mid() for j in range(k)] for i in range(k)])
+
+
+def _krawczyk(g_and_G, m0, scale, tries=3):
+    """The Krawczyk test on a box around m0: (the enclosure of the zero, a list of balls; the derivative G
+    enclosed over the whole box), or (None, None).
+
+    ``g_and_G(p, True)`` gives g and its derivative G (the costly evaluation: duals of duals);
+    ``g_and_G(p, False)`` gives g and an approximate derivative or None (Gauss–Newton's Jᵀ·J, from the
+    same one layer of duals that gives g).  The box is sized from the step to the zero: its half-width
+    is four times the approximate Newton step |Y·g(m)| (at least 10^-BOX of the unknowns' size), so
+    one derivative enclosure over the box serves both as Y (its midpoint inverse) and in K(X), and
+    the published pose itself is the centre.  Should the test fail (a poor approximate derivative), the
+    centre moves to the Newton point and the box is sized again (at most ``tries`` times)."""
     flint = _ctx()
     k = len(m0)
     m = [flint.arb(x.mid()) for x in m0]
-    _, G0 = g_and_G(m, True)
-    Y = flint.arb_mat([[x.mid() for x in row] for row in G0]).inv()
-    Y = flint.arb_mat([[Y[i, j].mid() for j in range(k)] for i in range(k)])
-    for _ in range(steps):
-        g, _ = g_and_G(m, False)
-        step = Y * flint.arb_mat([[x] for x in g])
-        m = [flint.arb((m[i] - step[i, 0]).mid()) for i in range(k)]
-    rad = [flint.arb(10) ** -BOX * s for s in scale]
-    rad = [r.mid() + r.rad() for r in rad]
-    X = _widen(m, rad)
-    gm, _ = g_and_G(m, False)
-    _, GX = g_and_G(X, True)
+    floor = [flint.arb(10) ** -BOX * s for s in scale]
+    floor = [r.mid() + r.rad() for r in floor]
+    gm, Ga = g_and_G(m, False)
+    if Ga is None:
+        _, Ga = g_and_G(m, True)
+    Y = _midpoint_inverse(Ga)
     I = flint.arb_mat(k, k)
     for i in range(k):
         I[i, i] = 1
-    A = I - Y * flint.arb_mat(GX)
-    dX = flint.arb_mat([[X[i] - m[i]] for i in range(k)])
-    K = flint.arb_mat([[m[i]] for i in range(k)]) - Y * flint.arb_mat([[x] for x in gm]) + A * dX
-    for i in range(k):
-        if not bool(abs(K[i, 0] - m[i]) < flint.arb(rad[i])):
-            return None
-    return [K[i, 0] for i in range(k)]
+    for _ in range(tries):
+        step = Y * flint.arb_mat([[x] for x in gm])
+        rad = [max(fl, 4 * abs(step[i, 0].mid()) + 4 * step[i, 0].rad()) for i, fl in enumerate(floor)]
+        X = _widen(m, rad)
+        _, GX = g_and_G(X, True)
+        Y = _midpoint_inverse(GX)
+        dX = flint.arb_mat([[X[i] - m[i]] for i in range(k)])
+        K = flint.arb_mat([[m[i]] for i in range(k)]) - Y * flint.arb_mat([[x] for x in gm]) + (I - Y * flint.arb_mat(GX)) * dX
+        if all(bool(abs(K[i, 0] - m[i]) < flint.arb(rad[i])) for i in range(k)):
+            return [K[i, 0] for i in range(k)], GX
+        m = [flint.arb(K[i, 0].mid()) for i in range(k)]            # the Newton point: try again from there
+        gm, _ = g_and_G(m, False)
+    return None, None
 
 
 # --- resection -----------------------------------------------------------------------------------
@@ -160,14 +174,15 @@ def _resection_system(inp):
             r += [x - img[0], y - img[1]]
         return r
 
-    return residuals, lambda p, with_G: _gradient_and_hessian(residuals, p) if with_G else (_gradient(residuals, p), None)
+    return residuals, lambda p, with_G: _gradient_and_hessian(residuals, p) if with_G else _gradient(residuals, p)
 
 
 def _gradient(residuals, p):
-    """g = Σ r·∇r by one layer of duals."""
+    """g = Σ r·∇r and Gauss–Newton's approximation Σ ∇r·∇rᵀ of its derivative, by one layer of duals."""
     k = len(p)
     r = residuals([Dual(p[i], [1 if j == i else 0 for j in range(k)]) for i in range(k)])
-    return [sum((ri.v * ri.d[a] for ri in r), 0) for a in range(k)]
+    g = [sum((ri.v * ri.d[a] for ri in r), 0) for a in range(k)]
+    return g, [[sum((ri.d[a] * ri.d[b] for ri in r), 0) for b in range(k)] for a in range(k)]
 
 
 def _gradient_and_hessian(residuals, p):
@@ -226,9 +241,9 @@ def rotation_fit(name: str, T, angles_deg: list[str]):
         f = objective([Dual(theta[i], [1 if j == i else 0 for j in range(3)]) for i in range(3)])
         return list(f.d), None
 
-    box = _krawczyk(g_and_G, [_rad(a) for a in angles_deg], [_ctx().arb(1)] * 3)
-    if box is None or not _negative_definite(g_and_G(box, True)[1]):
-        return None                     # not proved, or a stationary point that is not the maximum
+    box, H = _krawczyk(g_and_G, [_rad(a) for a in angles_deg], [_ctx().arb(1)] * 3)
+    if box is None or not _negative_definite(H):
+        return None                     # not proved, or a stationary point that is not the maximum (H: over a box ⊇ it)
     return box
 
 
@@ -248,7 +263,7 @@ def resection(inp: dict, expected: dict) -> dict:
     m0 = [_b(expected[f"{k}_S"]) for k in "XYZ"] + [_rad(expected[a]) for a in names]
     residuals, g_and_G = _resection_system(inp)
     size = max(abs(parse_decimal(expected[f"{k}_S"])) for k in "XYZ") + 1
-    box = _krawczyk(g_and_G, m0, [flint.arb(size.numerator) / size.denominator] * 3 + [flint.arb(1)] * 3)
+    box, _ = _krawczyk(g_and_G, m0, [flint.arb(size.numerator) / size.denominator] * 3 + [flint.arb(1)] * 3)
     if box is None:
         return {}
     out = {}
@@ -287,11 +302,11 @@ def separate(inp: dict, expected: dict) -> dict:
         return [_run(gen_res.q9_residual, list(S) + P[a] + P[b] + [cos])[0] for (a, b), cos in zip(pairs, cosines)]
 
     def g_and_G(S, with_G):
-        return _gradient_and_hessian(residuals, S) if with_G else (_gradient(residuals, S), None)
+        return _gradient_and_hessian(residuals, S) if with_G else _gradient(residuals, S)
 
     m0 = [_b(expected[f"{k}_S"]) for k in "XYZ"]
     size = max(abs(parse_decimal(expected[f"{k}_S"])) for k in "XYZ") + 1
-    box = _krawczyk(g_and_G, m0, [flint.arb(size.numerator) / size.denominator] * 3)
+    box, _ = _krawczyk(g_and_G, m0, [flint.arb(size.numerator) / size.denominator] * 3)
     if box is None:
         return {}
     out = {k: "krawczyk" for i, k in enumerate(("X_S", "Y_S", "Z_S")) if _inside(box[i], expected[k], "m")}
@@ -349,7 +364,7 @@ def plane(inp: dict, expected: dict) -> dict:
         return g, G
 
     scale = max(abs(x) for row in S for x in row) + 1
-    box = _krawczyk(g_and_G, n0 + [lam0], [flint.arb(1)] * 3 + [scale])
+    box, _ = _krawczyk(g_and_G, n0 + [lam0], [flint.arb(1)] * 3 + [scale])
     if box is None:
         return {}
     # the smallest eigenvalue: the other roots μ1, μ2 of the characteristic cubic (μ1 + μ2 = tr − λ,
