@@ -8,7 +8,7 @@ PIP    := $(BIN)/python -m pip install --quiet -c constraints.txt
 STAMP  := $(VENV)/.installed
 TESTSTAMP := $(VENV)/.installed-test
 
-.PHONY: demo test test-all installed derive derive-check report bench golden verify conformance clean
+.PHONY: demo test test-all installed derive derive-check report bench golden verify conformance recovery clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -57,6 +57,9 @@ verify: $(STAMP)
 conformance: $(STAMP)
 	$(PIP) -e ".[peers]"
 	$(BIN)/python -m benchmarks.conformance
+
+recovery: $(STAMP)
+	$(BIN)/python -m benchmarks.recovery
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from mpmath import mp
 
-from . import __version__, examples, paper, plane
+from . import __version__, examples, paper, plane, rotation
 from .output import brief, render, short_dms, write_atomic
 
 from .angles import parse_dms
@@ -158,7 +158,7 @@ def audit_section() -> str:
         "Each formula the two sources print was transcribed exactly as printed (derivations/seed_formulas.py, "
         "transcription damage noted, never repaired) and held against the derivation: rotation matrices built "
         "from elementary rotations by Rodrigues' formula, identities proved exactly (sines and cosines reduced "
-        "modulo sin² + cos² = 1), rotation orders found by searching all 27 registry conventions and every "
+        f"modulo sin² + cos² = 1), rotation orders found by searching all {len(rotation.REGISTRY)} registry conventions and every "
         "assignment of the angles, small-angle forms by series with a proved truncation bound "
         f"(majorant series, stated for |α|, |ω|, |κ| ≤ {SMALL_ANGLE_RANGE_DEG}°), the paper's arithmetic in exact "
         "rationals. `eo-reference audit` prints this table; `--json` adds what was printed, what was derived and why.",
@@ -209,15 +209,32 @@ def resection_section(digits: int) -> str:
         "",
         f"σ0 = {brief(gn['sigma0'], 3)} mm with redundancy {gn['redundancy']} (the rounding of the image coordinates); "
         f"the two methods differ by {brief(d['position'], 3)} m in position and {brief(d['angles'], 3)} rad in angle — "
-        "different estimators on the same rounded data. On error-free data the tests require agreement to 40 "
-        "significant digits, and recovery of a drawn pose to 45 digits at 60-digit precision from no guess, for "
-        "aerial poses of any heading and terrestrial views up to 85° of tilt.",
+        "different estimators on the same rounded data. " + recovery_text(),
         "",
         f"With only three of the points the problem is ambiguous: {len(amb['solutions'])} poses fit them exactly "
         "and all are returned, flagged `ambiguous`. Near the danger cylinder the normal matrix becomes singular; "
         "the solver then warns `ill-conditioned` with the condition number and publishes only the certified digits.",
         "",
     ])
+
+
+def recovery_text() -> str:
+    """What ``python -m benchmarks.recovery`` measured (benchmarks/recovery.json, ``make recovery``)."""
+    import json
+
+    path = _checkout() / "benchmarks" / "recovery.json"
+    if not path.is_file():
+        raise EOError("report-needs-checkout", f"{path} is missing; run `make recovery` first")
+    r = json.loads(path.read_text(encoding="utf-8"))
+    a, t = r["aerial"], r["terrestrial"]
+    return (f"On error-free data (`make recovery`, benchmarks/recovery.json: {r['poses']} known poses with "
+            f"{r['points']} points each — {a['poses']} aerial in {' and '.join(a['conventions'])} with headings from "
+            f"{a['headings_deg'][0]}° to {a['headings_deg'][1]}°, {t['poses']} terrestrial views tilted up to "
+            f"{t['max_abs_tilt_deg']}°), solved at {r['digits']} digits from no initial guess, Gauss–Newton recovers "
+            f"every pose to {r['worst_gauss_newton_digits']} of the {r['digits']} working digits (the worst pose), the "
+            f"separate determination to {r['worst_separate_digits']}, and the two methods agree to "
+            f"{r['worst_methods_agree_digits']} digits "
+            "(position relative to its size, rotation matrix entries absolutely).")
 
 
 def degrees_text(a) -> str:
@@ -334,7 +351,7 @@ def certification_section(digits: int) -> str:
         "way.",
         "",
         "Closed forms are enclosed a second way, by interval arithmetic (mpmath's `iv` context, on interval twins "
-        "of the generated code): the rotation matrices of all 27 conventions, the collinearity equations and the "
+        f"of the generated code): the rotation matrices of all {len(rotation.REGISTRY)} conventions, the collinearity equations and the "
         "camera-centre offset. Evaluated on intervals containing the exact inputs they contain the exact results, "
         "and the tests require every published value to lie within one unit of its last place of the enclosure "
         "(reference/enclosure.py).",

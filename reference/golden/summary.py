@@ -70,6 +70,7 @@ def golden_section(folder: Path | None = None, heading: str = "## 5. Golden data
         "",
         f"Made by {', '.join(f'{k} {v}' for k, v in g.items())}. `eo-reference golden verify` checks the manifest's "
         "sha256, the strict schemas, each id against its inputs, and recomputes every expected value; "
-        "`eo-reference golden verify --engine arb` re-certifies the ball-certified fields with Arb.",
+        "`eo-reference golden verify --engine arb` proves again, with Arb, every field recorded as ball- or "
+        "krawczyk-certified (and that every field an Arb ball evaluates lies inside its last-place interval).",
         "",
     ])
