@@ -89,7 +89,8 @@ def score_part(judged: list[dict]) -> list[str]:
         for field, v in (r.get("score") or {}).get("fields", {}).items():
             zero = f"; {v['zero_cases']} zero-valued (max abs error {v['zero_max_abs_error']})" if v["zero_cases"] else ""
             rows.append([r["candidate"], r["family"], field, f"{v['scored']}{zero}", v["median_ulps"] or "—",
-                         v["p99_ulps"] or "—", v["max_ulps"] or "—", ", ".join(v["worst"]) or "—"])
+                         v["p99_ulps"] or "—", v["max_ulps"] or "—",
+                         ", ".join(v["worst"]) if v["max_ulps"] not in (None, "0") else "—"])   # no worst where all are exact
     if not rows:
         return []
     return ["### Accuracy in ulps", "",

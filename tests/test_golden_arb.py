@@ -62,6 +62,19 @@ def test_least_squares_optima_are_enclosed(family):
         assert set(certs.values()) == {"krawczyk"}, (c["id"], c["certificates"])
 
 
+def test_tacheometer_chain_is_enclosed():
+    """Balls for S, ν, ω, κ and the façade plane's Krawczyk box for the rest: every numeric field of a generic case
+    proved (a direction on an axis is a discrete decision balls cannot make, so those cases are not asked here)."""
+    from eo_reference.golden import krawczyk
+    generic = [c for c in cases("tacheometer", "ci") if "generic" in c["tags"] and c["expected"] is not None][:12]
+    assert generic
+    for c in generic:
+        proved = krawczyk.tacheometer(c["inputs"], c["expected"])
+        assert set(proved) == set(c["expected"]) - {"quarter"}, (c["id"], proved)
+        assert {proved[k] for k in ("X_S", "nu", "omega", "kappa")} == {"ball"}
+        assert {proved[k] for k in ("X_N", "distance", "rhumb", "gamma_YV", "alpha")} == {"krawczyk"}
+
+
 def test_krawczyk_refuses_a_pose_that_is_not_the_optimum():
     """Move the published X_S of a resection by two units of its last place: the enclosure of the true
     optimum (still proved) lies outside that digit string's interval, so X_S alone loses its certificate."""
@@ -152,7 +165,8 @@ def _with_wrong_last_digit(tmp_path, family, field, tier):
 
 
 WRONG_DIGIT = [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"), ("collinearity", "X"),
-               ("rotation", "m12"), ("rotation", "angle1"), ("plane", "A"), ("resection", "X_S"), ("separate", "X_S")]
+               ("rotation", "m12"), ("rotation", "angle1"), ("plane", "A"), ("tacheometer", "distance"),
+               ("tacheometer", "alpha"), ("resection", "X_S"), ("separate", "X_S")]
 
 
 @pytest.mark.parametrize("family,field", [w for w in WRONG_DIGIT if w[0] != "separate"])   # separate: slow tier

@@ -9,7 +9,8 @@ Conventions
   inside the last-place interval [d − u/2, d + u/2]: the exact value provably rounds to d
   (half-even decides only an exact tie, which a ball of an exact rational can hit).  A ball that straddles a
   discrete decision (a quarter, an axis, a branch) is not accepted.
-* Families: :data:`BALL_FAMILIES`.  Angles are compared on the circle (mod 360°).
+* Families: :data:`BALL_FAMILIES`, and the tacheometer chain (balls on the façade plane's Krawczyk enclosure,
+  reference/golden/krawczyk.py).  Angles are compared on the circle (mod 360°).
 * Arb is optional (extra ``arb``); :func:`available` says whether it is installed.
 """
 
@@ -195,6 +196,12 @@ def check_case(family: str, case: dict) -> str | None:
             if not _inside(b, case["expected"][k], units[k]):
                 return (f"{case['id']}: {k} = {case['expected'][k]}: the Arb ball {b.str(20)} does not lie within half "
                         "a unit of the last published place")
+    if family == "tacheometer":                   # the chain's enclosures (balls, and the façade plane's Krawczyk box)
+        from .krawczyk import tacheometer_enclosures
+        for k, (b, m) in tacheometer_enclosures(case["inputs"]).items():
+            if k in case["expected"] and not _inside(b, case["expected"][k], units[k]):
+                return (f"{case['id']}: {k} = {case['expected'][k]}: the Arb enclosure ({m}) {b.str(20)} does not lie "
+                        "within half a unit of the last published place")
     claimed = {k: m for k, m in (case.get("certificates") or {}).items() if m != "two-precision"}
     proved = certificates(family, case["inputs"], case["expected"])
     for k, m in claimed.items():

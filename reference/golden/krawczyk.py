@@ -16,6 +16,8 @@ enclosure is rigorous.  The centre m is the published pose; the box is sized fro
   that box, the equal-weight rotation fit as the maximiser of Σ R(θ)_ij·T_ij in the angles θ (a
   second Krawczyk test, with −∂² f proved positive definite over the box: the maximum, not another
   stationary point), and σ0 over both boxes.
+* ``tacheometer``: the façade plane as for ``plane`` (started from an inverse iteration, not from published
+  coefficients: the family publishes none), then N, the distance and the angles in balls on that box.
 * ``rotation`` (matrix-to-angles, outside gimbal lock): the angles of the nearest rotation, as the
   maximiser of Σ R(θ)_ij·M_ij (the polar factor maximises it).
 
@@ -24,6 +26,7 @@ A published field is ``krawczyk``-certified when its enclosure lies inside d ± 
 
 from __future__ import annotations
 
+import functools
 import itertools
 
 from ..numbers import parse_decimal
@@ -114,9 +117,13 @@ def _widen(m, rad):
 
 
 def _midpoint_inverse(G):
+    """The inverse of G's midpoint matrix, rounded to midpoints; None if that matrix is singular."""
     flint = _ctx()
     k = len(G)
-    Y = flint.arb_mat([[x.mid() for x in row] for row in G]).inv()
+    try:
+        Y = flint.arb_mat([[x.mid() for x in row] for row in G]).inv()
+    except ZeroDivisionError:
+        return None
     return flint.arb_mat([[Y[i, j].mid() for j in range(k)] for i in range(k)])
 
 
@@ -140,6 +147,8 @@ def _krawczyk(g_and_G, m0, scale, tries=3):
     if Ga is None:
         _, Ga = g_and_G(m, True)
     Y = _midpoint_inverse(Ga)
+    if Y is None:
+        return None, None
     I = flint.arb_mat(k, k)
     for i in range(k):
         I[i, i] = 1
@@ -149,6 +158,8 @@ def _krawczyk(g_and_G, m0, scale, tries=3):
         X = _widen(m, rad)
         _, GX = g_and_G(X, True)
         Y = _midpoint_inverse(GX)
+        if Y is None:
+            return None, None
         dX = flint.arb_mat([[X[i] - m[i]] for i in range(k)])
         K = flint.arb_mat([[m[i]] for i in range(k)]) - Y * flint.arb_mat([[x] for x in gm]) + (I - Y * flint.arb_mat(GX)) * dX
         if all(bool(abs(K[i, 0] - m[i]) < flint.arb(rad[i])) for i in range(k)):
@@ -346,13 +357,13 @@ def _sigma0(inp, pose):
 
 
 # --- plane ---------------------------------------------------------------------------------------
-def plane(inp: dict, expected: dict) -> dict:
+def plane_enclosure(pts, n0):
+    """The orthogonal least-squares plane of the points (balls) near the unit normal n0: (n, D) enclosed, with n
+    the eigenvector of the smallest eigenvalue of the scatter matrix (proved), or None."""
     flint = _ctx()
-    pts = [[_b(v) for v in p] for p in inp["points"]]
     n_pts = len(pts)
     c = [sum((p[i] for p in pts), 0) / n_pts for i in range(3)]
     S = [[sum(((p[i] - c[i]) * (p[j] - c[j]) for p in pts), 0) for j in range(3)] for i in range(3)]
-    n0 = [_b(expected[k]) for k in "ABC"]
     lam0 = sum((n0[i] * S[i][j] * n0[j] for i in range(3) for j in range(3)), 0)
 
     def g_and_G(u, with_G):
@@ -364,9 +375,9 @@ def plane(inp: dict, expected: dict) -> dict:
         return g, G
 
     scale = max(abs(x) for row in S for x in row) + 1
-    box, _ = _krawczyk(g_and_G, n0 + [lam0], [flint.arb(1)] * 3 + [scale])
+    box, _ = _krawczyk(g_and_G, list(n0) + [lam0], [flint.arb(1)] * 3 + [scale])
     if box is None:
-        return {}
+        return None
     # the smallest eigenvalue: the other roots μ1, μ2 of the characteristic cubic (μ1 + μ2 = tr − λ,
     # μ1·μ2 = m − λ(μ1 + μ2), m the sum of the principal 2×2 minors) both lie above λ
     lam = box[3]
@@ -375,9 +386,18 @@ def plane(inp: dict, expected: dict) -> dict:
     s = tr - lam
     q = minors - lam * s
     if not (bool(q - lam * s + lam * lam > 0) and bool(s > 2 * lam)):
-        return {}
+        return None
     n = box[:3]
-    D = -(n[0] * c[0] + n[1] * c[1] + n[2] * c[2])
+    return n, -(n[0] * c[0] + n[1] * c[1] + n[2] * c[2])
+
+
+def plane(inp: dict, expected: dict) -> dict:
+    flint = _ctx()
+    pts = [[_b(v) for v in p] for p in inp["points"]]
+    found = plane_enclosure(pts, [_b(expected[k]) for k in "ABC"])
+    if found is None:
+        return {}
+    n, D = found
     out = {k: "krawczyk" for i, k in enumerate("ABC") if _inside(n[i], expected[k], "1")}
     if _inside(D, expected["D"], "m"):
         out["D"] = "krawczyk"
@@ -392,6 +412,157 @@ def plane(inp: dict, expected: dict) -> dict:
     return out
 
 
+# --- tacheometer ---------------------------------------------------------------------------------
+def _angle_ball(a):
+    """An ExactAngle (deg or gon: an exact rational number of degrees) as a ball in degrees; None for radians."""
+    flint = _ctx()
+    try:
+        q = a.degrees()
+    except ValueError:
+        return None
+    return flint.arb(q.numerator) / q.denominator
+
+
+def tacheometer_enclosures(inp: dict) -> dict:
+    """See :func:`_tacheometer_enclosures` (one evaluation serves the check and the certificates of a case)."""
+    import json
+    return _tacheometer_cached(json.dumps(inp, sort_keys=True))
+
+
+@functools.lru_cache(maxsize=2)
+def _tacheometer_cached(key: str) -> dict:
+    import json
+    return _tacheometer_enclosures(json.loads(key))
+
+
+def _tacheometer_enclosures(inp: dict) -> dict:
+    """The tacheometer chain (reference/tacheometer.py, golden/README.md) in balls: ``{field: (ball, method)}``.
+
+    S, ν and the angles that need no plane are closed forms (``ball``); the façade plane is the Krawczyk
+    enclosure of the orthogonal fit (started from an inverse iteration on midpoints, which only seeds the test),
+    and every field that depends on it (N, the distance, the rhumb and direction, γ_(Y−V), α) is ``krawczyk``.
+    A discrete decision the balls do not settle (the quarter, an axis, the normal's orientation) leaves the
+    fields after it out.  Empty where the case is refused, or an angle is given in radians."""
+    from .. import casefile
+    from .._generated import telescope
+    from ..errors import EOError
+
+    flint = _ctx()
+    try:
+        case = casefile.tacheometer_case(inp)
+    except EOError:
+        return {}
+    angles = {k: _angle_ball(getattr(case, k)) for k in ("horizontal_angle", "zenith_distance", "zenith_place",
+                                                           "d_alpha", "d_omega", "d_kappa")}
+    if any(v is None for v in angles.values()) or case.model not in ("additive", "rigid"):
+        return {}
+    rad = {k: v * flint.arb.pi() / 180 for k, v in angles.items()}
+    q = lambda x: flint.arb(x.numerator) / x.denominator  # noqa: E731
+    nu_deg = angles["zenith_place"] - angles["zenith_distance"]
+    nu = nu_deg * flint.arb.pi() / 180
+    if case.camera_centre is not None:
+        S = [q(x) for x in case.camera_centre]
+    elif case.camera_offset is not None:
+        S = [q(s) + o for s, o in zip(case.station, _on_arb(telescope.camera_offset, [rad["horizontal_angle"], nu]
+                                                            + [q(x) for x in case.camera_offset]))]
+    else:
+        return {}
+    out = {f"{k}_S": (S[i], "ball") for i, k in enumerate("XYZ")}
+    out["nu"] = (nu_deg, "ball")
+    gamma = angles["horizontal_angle"]
+    if case.model == "additive":
+        out["omega"] = (nu_deg - angles["d_omega"], "ball")
+        out["kappa"] = (angles["d_kappa"], "ball")
+        C = None
+    else:
+        C = _on_arb(telescope.camera_frame_rigid, [rad["horizontal_angle"], nu, rad["d_alpha"], rad["d_omega"], rad["d_kappa"]])
+        o = [C[i][0] for i in range(3)]
+        r = [-C[i][1] for i in range(3)]
+        out["omega"] = (_deg_of(flint.arb.atan2(o[2], (o[0] * o[0] + o[1] * o[1]).sqrt())), "ball")
+        h = [o[1], -o[0], flint.arb(0)]
+        hn = (h[0] * h[0] + h[1] * h[1]).sqrt()
+        h = [v / hn for v in h]
+        hxr = [h[1] * r[2] - h[2] * r[1], h[2] * r[0] - h[0] * r[2], h[0] * r[1] - h[1] * r[0]]
+        out["kappa"] = (_deg_of(flint.arb.atan2(sum((a * b for a, b in zip(hxr, o)), 0), sum((a * b for a, b in zip(h, r)), 0))),
+                        "ball")
+    pts = [[q(c) for c in xyz] for _, xyz in case.control_points]
+    n0 = _smallest_eigenvector(pts)             # only the start of the Krawczyk test (which proves or refuses it)
+    if n0 is None:
+        return out
+    found = plane_enclosure(pts, n0)
+    if found is None:
+        return out
+    n, D = found
+    l = n[0] * S[0] + n[1] * S[1] + n[2] * S[2] + D
+    if bool(l < 0):                              # the normal points towards S
+        n, D, l = [-v for v in n], -D, -l
+    elif not bool(l > 0):
+        return out
+    N = [S[i] - l * n[i] for i in range(3)]
+    out.update({f"{k}_N": (N[i], "krawczyk") for i, k in enumerate("XYZ")})
+    out["distance"] = (l, "krawczyk")
+    dX, dY = N[0] - S[0], N[1] - S[1]
+    sx, sy = _sign(dX), _sign(dY)
+    if sx is None or sy is None or (sx == 0 and sy == 0):
+        return out                               # the quarter (or an axis) is not decided by the balls
+    if sx == 0 or sy == 0:
+        rhumb = flint.arb(0) if sy == 0 else flint.arb(90)
+        direction = flint.arb({(1, 0): 0, (-1, 0): 180, (0, 1): 90, (0, -1): 270}[(sx, sy)])
+    else:
+        rhumb = _deg_of((abs(dY) / abs(dX)).atan())
+        direction = {(1, 1): rhumb, (-1, 1): 180 - rhumb, (-1, -1): 180 + rhumb, (1, -1): 360 - rhumb}[(sx, sy)]
+    gamma_YV = _turns(gamma - direction)
+    out.update(rhumb=(rhumb, "krawczyk"), gamma_Y=(direction, "krawczyk"), gamma_YV=(gamma_YV, "krawczyk"))
+    if case.model == "additive":
+        out["alpha"] = (_turns(gamma_YV + angles["d_alpha"]), "krawczyk")
+    else:
+        out["alpha"] = (_turns(_deg_of(flint.arb.atan2(C[1][0], C[0][0])) - direction), "krawczyk")
+    return out
+
+
+def _smallest_eigenvector(pts):
+    """A start for the plane's Krawczyk test: the scatter matrix's smallest eigenvector by inverse iteration with
+    Rayleigh shifts, on midpoints (exactness not needed: the test proves, or refuses, whatever it is given)."""
+    flint = _ctx()
+    n = len(pts)
+    c = [sum((p[i] for p in pts), 0) / n for i in range(3)]
+    M = flint.arb_mat([[sum(((p[i] - c[i]) * (p[j] - c[j]) for p in pts), 0).mid() for j in range(3)] for i in range(3)])
+    v = flint.arb_mat([[1], [1], [1]])
+    shift = -(M[0, 0] + M[1, 1] + M[2, 2] + 1) * flint.arb(10) ** -30     # below the smallest eigenvalue (S ≥ 0; 3 points: 0)
+    for step in range(12):
+        try:
+            w = (M - shift * flint.arb_mat([[int(i == j) for j in range(3)] for i in range(3)])).solve(v)
+        except ZeroDivisionError:            # the shift is an eigenvalue to the working precision: v is converged
+            break
+        norm = (w[0, 0] ** 2 + w[1, 0] ** 2 + w[2, 0] ** 2).sqrt()
+        v = flint.arb_mat([[(w[i, 0] / norm).mid()] for i in range(3)])
+        if step >= 2:                         # unshifted first (towards the smallest), then Rayleigh quotients
+            shift = (v.transpose() * M * v)[0, 0].mid()
+    return [v[i, 0] for i in range(3)]
+
+
+def _deg_of(x):
+    return x * 180 / _ctx().arb.pi()
+
+
+def _sign(x):
+    """+1, −1, or 0 for an exact zero; None when the ball contains 0 but is not exactly 0."""
+    if bool(x > 0):
+        return 1
+    if bool(x < 0):
+        return -1
+    return 0 if x.is_exact() and bool(x == 0) else None
+
+
+def _turns(x):
+    """x reduced by whole turns to about [0°, 360°) (by its midpoint; the comparison on the circle does the rest)."""
+    return x - 360 * (x.mid() / 360).floor().mid()
+
+
+def tacheometer(inp: dict, expected: dict) -> dict:
+    from .families import UNITS
+    return {k: m for k, (b, m) in tacheometer_enclosures(inp).items()
+            if k in expected and _inside(b, expected[k], UNITS["tacheometer"][k])}
 def rotation_inverse(inp: dict, expected: dict) -> dict:
     """matrix-to-angles: the published angles' rotation is the nearest to M (maximises Σ R_ij·M_ij)."""
     if inp["mode"] != "matrix-to-angles" or expected.get("gimbal"):
@@ -405,7 +576,8 @@ def rotation_inverse(inp: dict, expected: dict) -> dict:
             if _inside(theta[i] * 180 / flint.arb.pi(), expected[f"angle{i + 1}"], "angle")}
 
 
-SOLVERS = {"plane": plane, "resection": resection, "separate": separate, "rotation": rotation_inverse}
+SOLVERS = {"plane": plane, "resection": resection, "separate": separate, "rotation": rotation_inverse,
+           "tacheometer": tacheometer}
 
 
 def krawczyk_certified(family: str, inputs: dict, expected: dict) -> dict:

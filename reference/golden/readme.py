@@ -182,9 +182,13 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "test — reference/golden/krawczyk.py — encloses the optimum of the family's normal equations (plane: the "
         "smallest eigenpair of the scatter matrix; resection: the gradient of ½‖v‖²; separate: the (9.1) normal "
         "equations, then the equal-weight rotation fit as a maximiser; rotation matrix-to-angles: the nearest "
-        "rotation as the maximiser of Σ R(θ)ᵢⱼ·Mᵢⱼ) in a box of relative width 1e−90 that lies inside the "
-        "last-place interval). `eo-reference golden verify --engine arb` proves every recorded ball and krawczyk "
-        "field again.",
+        "rotation as the maximiser of Σ R(θ)ᵢⱼ·Mᵢⱼ; tacheometer: the façade plane's smallest eigenpair, then the "
+        "rest of the chain in balls on that enclosure) — the box is centred on the published values, four times the "
+        "Newton step wide (at least 1e−90 relative) — and the enclosure of the optimum lies inside the "
+        "last-place interval). In the tacheometer family S, ν, ω and κ are `ball` (closed forms), N, the distance "
+        "and the angles that follow from the plane `krawczyk`; a direction on an axis (a ball cannot decide it) "
+        "keeps `two-precision`. `eo-reference golden verify --engine arb` proves every recorded ball and krawczyk "
+        "field again, and that every field the engine encloses lies inside its last-place interval.",
         "- `tags` — categories: `generic` (drawn, see The mix), boundary (axis, quarter-edge, azimuth-wrap, dms-carry, "
         "half-even, gimbal-lock, kappa-near-180, omega-near-90, noise-free, camera-near-plane, …), near-degenerate, "
         "seed-example, expected-error with `error:<code>`.",
