@@ -20,7 +20,7 @@ def _table(head: list[str], rows: list[list[str]]) -> str:
 
 
 def _words(n: int) -> str:
-    from .golden.summary import _words as words
+    from .report import _words as words
     return words(n)
 
 

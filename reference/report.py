@@ -20,6 +20,11 @@ from .resources import checkout_root
 from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
 
 
+def _words(n: int) -> str:
+    from .golden.summary import _words as words
+    return words(n)
+
+
 def _table(head: list[str], rows: list[list[str]]) -> str:
     def cell(x: str) -> str:
         return str(x).replace("|", "\\|")
@@ -50,6 +55,7 @@ def paper_section(digits: int) -> str:
     rg = result["rigid"]
     model_rows = []
     with working_precision(40):
+        nu_text = decimal_text(ex["nu"]["deg"].value, -1)
         for k in ("alpha", "omega", "kappa"):
             diff = (rg[k]["deg"].value - ex[k]["deg"].value) * 3600
             model_rows.append([k, short_dms(ex[k]["deg"].text, 3), short_dms(rg[k]["deg"].text, 3), f'{decimal_text(diff, -3)}"'])
@@ -83,7 +89,8 @@ def paper_section(digits: int) -> str:
         "",
         "### Which least squares made Table 2",
         "",
-        "The paper says only that the plane (1) was solved \"by least squares\". Fitting Table 1's five points "
+        "The paper says only that the plane (1) was solved \"by least squares\". "
+        f"Fitting Table 1's {_words(len(paper.TABLE_1))} points "
         "by each candidate method and rounding to the printed digits:",
         "",
         _table(["method", "minimises", "A", "B", "C", "D"], fit_rows),
@@ -97,7 +104,8 @@ def paper_section(digits: int) -> str:
         "instrument and \"change with the measured horizontal and vertical angles\", but not how. "
         f"We tried {len(paper._offset_hypotheses()) * 3} hypotheses (every assignment of ±ΔX, ±ΔY, ±ΔZ to the "
         "telescope's up, trunnion-axis and sight directions, turned with both circles, with the horizontal "
-        "circle only, or not at all). Exactly one reproduces Table 7's X_S, Y_S, Z_S to all six printed "
+        "circle only, or not at all). Exactly one reproduces Table 7's X_S, Y_S, Z_S to all "
+        f"{_words(min(paper._places(paper.T7[k]) for k in ('X_S', 'Y_S', 'Z_S')))} printed "
         f"decimals: {'; '.join(rp['frames'])}. In formulas:",
         "",
         "S = I + T(γ, ν)·(ΔZ·e_sight + ΔY·e_axis + ΔX·e_up),  T(γ, ν) = R_Z(γ)·R_Y(−ν),",
@@ -126,7 +134,7 @@ def paper_section(digits: int) -> str:
         "The paper adds the calibration angles to the circle readings (α = γ_(Y−V) + Δα, ω = ν − Δω, κ = Δκ). "
         "If the camera is instead a rigid body on the telescope — its axes T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ), "
         "with α, ω, κ read off the composed frame (`\"model\": \"rigid\"`) — the two agree for a horizontal "
-        "line of sight and differ for an inclined one. For image 357 (ν ≈ 16.8°):",
+        f"line of sight and differ for an inclined one. For image 357 (ν ≈ {nu_text}°):",
         "",
         _table(["angle", "additive (the paper's)", "rigid", "rigid − additive"], model_rows),
         "",
@@ -135,8 +143,8 @@ def paper_section(digits: int) -> str:
         "for its calibration, which the paper does not describe; a user should know the two differ by this much.",
         "",
         "The paper also states that the four coefficients of (1) need four points. They are fixed only up to a "
-        "common factor, so three points in general position determine the plane; the paper's five points give "
-        "two redundant observations.",
+        "common factor, so three points in general position determine the plane; the paper's "
+        f"{_words(len(paper.TABLE_1))} points give {_words(len(paper.TABLE_1) - 3)} redundant observations.",
         "",
     ]
     return "\n".join(out)
