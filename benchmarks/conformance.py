@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 from eo_reference import conform
+from eo_reference.output import write_atomic
 from eo_reference.golden.families import UNITS
 
 HERE = Path(__file__).resolve().parent
@@ -151,7 +152,7 @@ def main(argv=None) -> int:
             print(f"{label:30s} {family:13s} {r['passed']}/{r['cases']}", flush=True)
     out = {"tier": args.tier, "golden_sha256": _golden_sha256(), "candidates": results,
            "planted": planted_runs(args.tier, list(UNITS))}
-    (HERE / "conformance.json").write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    write_atomic(HERE / "conformance.json", json.dumps(out, indent=1, ensure_ascii=False) + "\n")
     return 0
 
 

@@ -20,6 +20,7 @@ import mpmath
 
 from eo_reference import resection, rotation
 from eo_reference._generated import collinearity as C
+from eo_reference.output import write_atomic
 from eo_reference.precision import fraction_of, working_precision
 
 HERE = Path(__file__).resolve().parent
@@ -104,7 +105,7 @@ def main() -> int:
         "seconds": round(time.perf_counter() - t, 1),
         "runs": runs,
     }
-    (HERE / "recovery.json").write_text(json.dumps(summary, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    write_atomic(HERE / "recovery.json", json.dumps(summary, indent=1, ensure_ascii=False) + "\n")
     return 0
 
 

@@ -107,7 +107,7 @@ def planted_part(planted: dict, tier: str) -> list[str]:
     bugs = planted["bugs"]
     caught = [b for b in bugs if b["caught"]]
     lines = ["### Planted candidates", "",
-             f"{_words(len(bugs)).capitalize()} planted bugs, each in a copy of numpy_f64 "
+             f"{_words(len(bugs)).capitalize()} planted bug{'s' if len(bugs) != 1 else ''}, each in a copy of numpy_f64 "
              "(eo_reference.candidates.planted), were run on the same tier: "
              f"{len(caught)} of {len(bugs)} are caught with the field named.", "",
              _table(["planted bug", "family", "failing cases", "field it must name", "caught"],

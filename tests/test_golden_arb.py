@@ -164,7 +164,7 @@ def _with_wrong_last_digit(tmp_path, family, field, tier):
     return g, f"{case['id']}: {field} = {wrong}"
 
 
-WRONG_DIGIT = [("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"), ("collinearity", "X"),
+WRONG_DIGIT = [("dms", "deg"), ("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"), ("collinearity", "X"),
                ("rotation", "m12"), ("rotation", "angle1"), ("plane", "A"), ("tacheometer", "distance"),
                ("tacheometer", "alpha"), ("resection", "X_S"), ("separate", "X_S")]
 
