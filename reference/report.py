@@ -364,11 +364,27 @@ def certification_section(digits: int) -> str:
         "and the tests require every published value to lie within one unit of its last place of the enclosure "
         "(reference/enclosure.py).",
         "",
+        certificates_paragraph(),
+        "",
         "The tests confirm values by independent routes: the direction angle of the Y axis from the plane "
         "normal alone, the nadir's lying on the plane with S − N parallel to the normal, the rhumb and quarter "
         "against a two-argument arctangent, and agreement of the digits shared by runs at 30, 50 and 100 digits.",
         "",
     ])
+
+
+def certificates_paragraph() -> str:
+    """The golden data's second engine, with the fields it proves counted from MANIFEST.json."""
+    from .golden.summary import METHOD_TEXT, certificate_totals
+
+    totals = certificate_totals()
+    counted = "; ".join(f"{METHOD_TEXT.get(k, k)}: {v} fields" for k, v in totals.items()) or "no golden data generated"
+    return ("The golden data (section 5) is certified once more by an independent engine, Arb ball arithmetic "
+            "(python-flint, `eo-reference golden verify --engine arb`): closed forms re-evaluated in balls, the "
+            "least-squares optima (plane, resection, separate, the nearest rotation, the tacheometer's façade plane) "
+            "enclosed by a Krawczyk test on their normal equations; a digit string is accepted only where the ball "
+            "or enclosure lies inside its last-place interval. Each field records the method that certified it; "
+            f"over the full tier: {counted}.")
 
 
 def hardening_section() -> str:

@@ -27,6 +27,19 @@ def _words(n: int) -> str:
             10: "ten", 11: "eleven", 12: "twelve"}.get(n, str(n))
 
 
+def certificate_totals(folder: Path | None = None) -> dict:
+    """Fields per certificate method over all cases of the full tier, from MANIFEST.json ({} without golden data)."""
+    try:
+        manifest = json.loads(((folder or golden_dir()) / "MANIFEST.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    totals: dict = {}
+    for info in manifest["files"].values():
+        for k, v in info.get("distribution", {}).get("full", {}).get("certificates", {}).items():
+            totals[k] = totals.get(k, 0) + v
+    return dict(sorted(totals.items()))
+
+
 def golden_section(folder: Path | None = None, heading: str = "## 5. Golden data") -> str:
     folder = folder or golden_dir()
     try:
@@ -34,13 +47,11 @@ def golden_section(folder: Path | None = None, heading: str = "## 5. Golden data
     except (OSError, ValueError):
         return f"{heading}\n\nNo golden data has been generated (`eo-reference golden generate`).\n"
     files = manifest["files"]
-    rows, methods_total, boundary = [], {}, {}
+    rows, boundary = [], {}
     for family, info in files.items():
         full = info.get("distribution", {}).get("full", {})
         errors = full.get("expected_errors", {})
         certs = full.get("certificates", {})
-        for k, v in certs.items():
-            methods_total[k] = methods_total.get(k, 0) + v
         for tag, n in full.get("tags", {}).items():
             if tag not in ("random", "generic", "inverse", "noisy") and not tag.startswith(("style-", "error:")):
                 boundary[tag] = boundary.get(tag, 0) + n
@@ -63,7 +74,7 @@ def golden_section(folder: Path | None = None, heading: str = "## 5. Golden data
         _table(["family"] + list(TIERS) + ["generic share", "expected errors", "field certificates", "MB"], rows),
         "",
         "Certificates, per field over all cases: " + "; ".join(f"{METHOD_TEXT.get(k, k)}: {v}"
-                                                                 for k, v in sorted(methods_total.items())) + ".",
+                                                                 for k, v in certificate_totals(folder).items()) + ".",
         "",
         "Named categories over all cases: " + ", ".join(f"{k} {v}" for k, v in sorted(boundary.items(), key=lambda kv: -kv[1]))
         + ".",
