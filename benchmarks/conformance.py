@@ -70,11 +70,12 @@ def _golden_sha256() -> dict:
     return {k: v["sha256"] for k, v in read_manifest()["files"].items()}
 
 
-def judge_candidate(label: str, cmd: str, family: str, tier: str, version: str, cwd: Path = ROOT) -> dict:
-    """One candidate on one family: pass/fail, the ulp score and where the failures fall."""
+def judge_candidate(label: str, cmd: str, family: str, tier: str, version: str, cwd: Path = ROOT,
+                    score: bool = True) -> dict:
+    """One candidate on one family: pass/fail, the ulp score (``score``) and where the failures fall."""
     t = time.perf_counter()
     try:
-        s = conform.conform(family, tier, cmd, cwd=cwd, score=True)
+        s = conform.conform(family, tier, cmd, cwd=cwd, score=score)
     except conform.ConformError as exc:
         s = {"family": family, "cases": 0, "passed": 0, "failed": 1, "fields": {}, "failures": [], "run_error": str(exc)}
     s["seconds"] = round(time.perf_counter() - t, 2)
@@ -128,7 +129,7 @@ def planted_runs(tier: str, families: list[str]) -> dict:
         for label in planted.PRECISION:
             pkg = planted.plant(label, Path(tmp) / label)
             for family in families:
-                r = judge_candidate(label, planted.command(), family, tier, "planted", pkg)
+                r = judge_candidate(label, planted.command(), family, tier, "planted", pkg, score=False)
                 g = r["generic"]
                 out["precision"].append({"label": label, "family": family, "generic_cases": g["cases"],
                                          "generic_failed": g["failed"], "required_share": planted.GENERIC_FAIL_SHARE,
