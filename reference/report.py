@@ -10,7 +10,7 @@ from pathlib import Path
 
 from mpmath import mp
 
-from . import __version__, examples, paper, plane
+from . import __version__, examples, paper, plane, rotation
 from .output import brief, render, short_dms, write_atomic
 
 from .angles import parse_dms
@@ -18,6 +18,11 @@ from .figures import report_section as figures_report_section
 from .errors import EOError
 from .resources import checkout_root
 from .precision import ABSOLUTE_FLOOR_EXPONENT, DEFAULT_DIGITS, GUARD_DIGITS, MIN_CERTIFIED_DIGITS, decimal_text, to_mpf, working_precision
+
+
+def _words(n: int) -> str:
+    from .golden.summary import _words as words
+    return words(n)
 
 
 def _table(head: list[str], rows: list[list[str]]) -> str:
@@ -50,6 +55,7 @@ def paper_section(digits: int) -> str:
     rg = result["rigid"]
     model_rows = []
     with working_precision(40):
+        nu_text = decimal_text(ex["nu"]["deg"].value, -1)
         for k in ("alpha", "omega", "kappa"):
             diff = (rg[k]["deg"].value - ex[k]["deg"].value) * 3600
             model_rows.append([k, short_dms(ex[k]["deg"].text, 3), short_dms(rg[k]["deg"].text, 3), f'{decimal_text(diff, -3)}"'])
@@ -83,7 +89,8 @@ def paper_section(digits: int) -> str:
         "",
         "### Which least squares made Table 2",
         "",
-        "The paper says only that the plane (1) was solved \"by least squares\". Fitting Table 1's five points "
+        "The paper says only that the plane (1) was solved \"by least squares\". "
+        f"Fitting Table 1's {_words(len(paper.TABLE_1))} points "
         "by each candidate method and rounding to the printed digits:",
         "",
         _table(["method", "minimises", "A", "B", "C", "D"], fit_rows),
@@ -97,7 +104,8 @@ def paper_section(digits: int) -> str:
         "instrument and \"change with the measured horizontal and vertical angles\", but not how. "
         f"We tried {len(paper._offset_hypotheses()) * 3} hypotheses (every assignment of ±ΔX, ±ΔY, ±ΔZ to the "
         "telescope's up, trunnion-axis and sight directions, turned with both circles, with the horizontal "
-        "circle only, or not at all). Exactly one reproduces Table 7's X_S, Y_S, Z_S to all six printed "
+        "circle only, or not at all). Exactly one reproduces Table 7's X_S, Y_S, Z_S to all "
+        f"{_words(min(paper._places(paper.T7[k]) for k in ('X_S', 'Y_S', 'Z_S')))} printed "
         f"decimals: {'; '.join(rp['frames'])}. In formulas:",
         "",
         "S = I + T(γ, ν)·(ΔZ·e_sight + ΔY·e_axis + ΔX·e_up),  T(γ, ν) = R_Z(γ)·R_Y(−ν),",
@@ -126,7 +134,7 @@ def paper_section(digits: int) -> str:
         "The paper adds the calibration angles to the circle readings (α = γ_(Y−V) + Δα, ω = ν − Δω, κ = Δκ). "
         "If the camera is instead a rigid body on the telescope — its axes T(γ, ν)·R_Z(Δα)·R_Y(Δω)·R_X(Δκ), "
         "with α, ω, κ read off the composed frame (`\"model\": \"rigid\"`) — the two agree for a horizontal "
-        "line of sight and differ for an inclined one. For image 357 (ν ≈ 16.8°):",
+        f"line of sight and differ for an inclined one. For image 357 (ν ≈ {nu_text}°):",
         "",
         _table(["angle", "additive (the paper's)", "rigid", "rigid − additive"], model_rows),
         "",
@@ -135,8 +143,8 @@ def paper_section(digits: int) -> str:
         "for its calibration, which the paper does not describe; a user should know the two differ by this much.",
         "",
         "The paper also states that the four coefficients of (1) need four points. They are fixed only up to a "
-        "common factor, so three points in general position determine the plane; the paper's five points give "
-        "two redundant observations.",
+        "common factor, so three points in general position determine the plane; the paper's "
+        f"{_words(len(paper.TABLE_1))} points give {_words(len(paper.TABLE_1) - 3)} redundant observations.",
         "",
     ]
     return "\n".join(out)
@@ -158,7 +166,7 @@ def audit_section() -> str:
         "Each formula the two sources print was transcribed exactly as printed (derivations/seed_formulas.py, "
         "transcription damage noted, never repaired) and held against the derivation: rotation matrices built "
         "from elementary rotations by Rodrigues' formula, identities proved exactly (sines and cosines reduced "
-        "modulo sin² + cos² = 1), rotation orders found by searching all 27 registry conventions and every "
+        f"modulo sin² + cos² = 1), rotation orders found by searching all {len(rotation.REGISTRY)} registry conventions and every "
         "assignment of the angles, small-angle forms by series with a proved truncation bound "
         f"(majorant series, stated for |α|, |ω|, |κ| ≤ {SMALL_ANGLE_RANGE_DEG}°), the paper's arithmetic in exact "
         "rationals. `eo-reference audit` prints this table; `--json` adds what was printed, what was derived and why.",
@@ -209,15 +217,32 @@ def resection_section(digits: int) -> str:
         "",
         f"σ0 = {brief(gn['sigma0'], 3)} mm with redundancy {gn['redundancy']} (the rounding of the image coordinates); "
         f"the two methods differ by {brief(d['position'], 3)} m in position and {brief(d['angles'], 3)} rad in angle — "
-        "different estimators on the same rounded data. On error-free data the tests require agreement to 40 "
-        "significant digits, and recovery of a drawn pose to 45 digits at 60-digit precision from no guess, for "
-        "aerial poses of any heading and terrestrial views up to 85° of tilt.",
+        "different estimators on the same rounded data. " + recovery_text(),
         "",
         f"With only three of the points the problem is ambiguous: {len(amb['solutions'])} poses fit them exactly "
         "and all are returned, flagged `ambiguous`. Near the danger cylinder the normal matrix becomes singular; "
         "the solver then warns `ill-conditioned` with the condition number and publishes only the certified digits.",
         "",
     ])
+
+
+def recovery_text() -> str:
+    """What ``python -m benchmarks.recovery`` measured (benchmarks/recovery.json, ``make recovery``)."""
+    import json
+
+    path = _checkout() / "benchmarks" / "recovery.json"
+    if not path.is_file():
+        raise EOError("report-needs-checkout", f"{path} is missing; run `make recovery` first")
+    r = json.loads(path.read_text(encoding="utf-8"))
+    a, t = r["aerial"], r["terrestrial"]
+    return (f"On error-free data (`make recovery`, benchmarks/recovery.json: {r['poses']} known poses with "
+            f"{r['points']} points each — {a['poses']} aerial in {' and '.join(a['conventions'])} with headings from "
+            f"{a['headings_deg'][0]}° to {a['headings_deg'][1]}°, {t['poses']} terrestrial views tilted up to "
+            f"{t['max_abs_tilt_deg']}°), solved at {r['digits']} digits from no initial guess, Gauss–Newton recovers "
+            f"every pose to {r['worst_gauss_newton_digits']} of the {r['digits']} working digits (the worst pose), the "
+            f"separate determination to {r['worst_separate_digits']}, and the two methods agree to "
+            f"{r['worst_methods_agree_digits']} digits "
+            "(position relative to its size, rotation matrix entries absolutely).")
 
 
 def degrees_text(a) -> str:
@@ -244,41 +269,10 @@ def _checkout() -> Path:
 
 
 def conformance_section() -> str:
-    import json
+    """Rendered from benchmarks/conformance.json (``make conformance``): pass/fail, ulp scores, planted candidates."""
+    from .conformance_report import section
 
-    path = _checkout() / "benchmarks" / "conformance.json"
-    if not path.is_file():
-        raise EOError("report-needs-checkout", f"{path} is missing; run `make conformance` first")
-    results = json.loads(path.read_text(encoding="utf-8"))
-    rows = []
-    for r in results:
-        if "skipped" in r:
-            rows.append([r["candidate"], "—", "—", "—", r["skipped"]])
-            continue
-        by = ", ".join(f"{k} {v}" for k, v in r.get("failures_by_field", {}).items()) or "—"
-        rows.append([f"{r['candidate']} ({r['version']})", r["family"], f"{r['passed']}/{r['cases']}", str(r["seconds"]), by])
-    return "\n".join([
-        "## 6. Conformance of candidates",
-        "",
-        "Each candidate reads the golden inputs and is judged per field against the golden tolerance "
-        f"(`eo-reference conform`; tier {results[0].get('tier', 'full')}; written by `make conformance` into "
-        "benchmarks/conformance.json, rendered here). A failure is counted per case; the last column counts "
-        "failing fields.",
-        "",
-        _table(["candidate", "family", "passed", "seconds", "failing fields"], rows),
-        "",
-        "Where the failures fall (tags of the failing golden cases, measured worst errors):",
-        "",
-    ] + [_conformance_note(r) for r in results if r.get("failed")] + [
-        "",
-        "numpy_f64 is our own float64 implementation from the numpy twin of the generated code; it passes "
-        "everything, and seven planted bugs in copies of it (transposed matrix, flipped angle sign, "
-        "intrinsic/extrinsic swap, degrees read as radians, atan for atan2, wrong quarter, −f for +f) are each "
-        "caught with the field named (tests/test_golden.py). The peers' adapters (candidates/peers/) only convert "
-        "frames, spelled out in their docstrings; they add no checks of their own, so a peer that accepts a "
-        "non-rotation or a collinear point set is reported as such.",
-        "",
-    ])
+    return section(_checkout())
 
 
 def performance_section() -> str:
@@ -351,23 +345,6 @@ def performance_markdown(r: dict) -> str:
     return "\n".join(lines).rstrip()
 
 
-def _conformance_note(r: dict) -> str:
-    tags = ", ".join(f"{k} {v}" for k, v in list(r.get("failures_by_tag", {}).items())[:6])
-    worst = ", ".join(f"{k} {v['worst_error']} {v['unit']}" for k, v in r["fields"].items() if v["failed"])
-    refused = r.get("refused_by_points")
-    conv = ", ".join(f"{k} {v}" for k, v in list(r.get("failures_by_convention", {}).items())[:8])
-    text = f"- **{r['candidate']}**, {r['family']}: {r['failed']} failing cases; by tag: {tags}; by convention: {conv}."
-    if worst:
-        text += f" Worst errors of failing fields: {worst}."
-    if refused:
-        text += " Refused (error where a value was expected) by number of points: " + ", ".join(
-            f"{n} points {c}" for n, c in sorted(refused.items())) + "."
-    kinds = r.get("resection_failures")
-    if kinds:
-        text += " Kinds: " + ", ".join(f"{k} {v}" for k, v in kinds.items() if v) + "."
-    return text
-
-
 def certification_section(digits: int) -> str:
     return "\n".join([
         "## 3. How the digits are certified",
@@ -384,16 +361,32 @@ def certification_section(digits: int) -> str:
         "way.",
         "",
         "Closed forms are enclosed a second way, by interval arithmetic (mpmath's `iv` context, on interval twins "
-        "of the generated code): the rotation matrices of all 27 conventions, the collinearity equations and the "
+        f"of the generated code): the rotation matrices of all {len(rotation.REGISTRY)} conventions, the collinearity equations and the "
         "camera-centre offset. Evaluated on intervals containing the exact inputs they contain the exact results, "
         "and the tests require every published value to lie within one unit of its last place of the enclosure "
         "(reference/enclosure.py).",
+        "",
+        certificates_paragraph(),
         "",
         "The tests confirm values by independent routes: the direction angle of the Y axis from the plane "
         "normal alone, the nadir's lying on the plane with S − N parallel to the normal, the rhumb and quarter "
         "against a two-argument arctangent, and agreement of the digits shared by runs at 30, 50 and 100 digits.",
         "",
     ])
+
+
+def certificates_paragraph() -> str:
+    """The golden data's second engine, with the fields it proves counted from MANIFEST.json."""
+    from .golden.summary import METHOD_TEXT, certificate_totals
+
+    totals = certificate_totals()
+    counted = "; ".join(f"{METHOD_TEXT.get(k, k)}: {v} fields" for k, v in totals.items()) or "no golden data generated"
+    return ("The golden data (section 5) is certified once more by an independent engine, Arb ball arithmetic "
+            "(python-flint, `eo-reference golden verify --engine arb`): closed forms re-evaluated in balls, the "
+            "least-squares optima (plane, resection, separate, the nearest rotation, the tacheometer's façade plane) "
+            "enclosed by a Krawczyk test on their normal equations; a digit string is accepted only where the ball "
+            "or enclosure lies inside its last-place interval. Each field records the method that certified it; "
+            f"over the full tier: {counted}.")
 
 
 def hardening_section() -> str:
