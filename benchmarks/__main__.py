@@ -62,19 +62,23 @@ def load() -> list[float]:
 
 def paired(jobs: dict, rounds: int, warm: bool = True) -> dict:
     """Run every job once per round (order rotated each round); per job: median, min, max seconds and
-    the per-round times.  ``warm``: one untimed run of each first (imports, caches, compilation)."""
+    the per-round times of the wall clock, and under ``cpu`` the same of this process's CPU time (all its
+    threads, user + system: on a loaded machine the wall clock also counts the time other processes held the
+    cores).  ``warm``: one untimed run of each first (imports, caches, compilation)."""
     names = list(jobs)
     if warm:
         for n in names:
             jobs[n]()
     times = {n: [] for n in names}
+    cpu = {n: [] for n in names}
     for r in range(rounds):
         order = names[r % len(names):] + names[:r % len(names)]
         for n in order:
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             jobs[n]()
+            cpu[n].append(time.process_time() - c)
             times[n].append(time.perf_counter() - t)
-    return {n: stats(ts) for n, ts in times.items()}
+    return {n: {**stats(ts), "cpu": stats(cpu[n])} for n, ts in times.items()}
 
 
 def stats(ts: list[float]) -> dict:
@@ -240,6 +244,23 @@ def _judge_poses(poses, refs, scale):
     return counts
 
 
+def _threads() -> dict:
+    """The thread settings both solvers ran with (neither is changed by the benchmark): numpy's BLAS pool
+    (OPENBLAS_NUM_THREADS / OMP_NUM_THREADS as set in the environment), OpenCV's cv2.getNumThreads() and
+    the process's thread count (/proc/self/status).  solvePnP and the batch's small per-problem matrix
+    products run on one thread each either way; the CPU figures count every thread."""
+    out = {k: os.environ.get(k) for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
+    if importlib.util.find_spec("cv2") is not None:
+        import cv2
+        out["cv2.getNumThreads()"] = cv2.getNumThreads()
+    try:
+        out["process threads"] = next(int(line.split()[1]) for line in Path("/proc/self/status").read_text().splitlines()
+                                      if line.startswith("Threads:"))
+    except (OSError, StopIteration, ValueError):
+        pass
+    return out
+
+
 LABEL_BATCH = ("batch resection: numpy_f64.batch.resect_batch, one call per camera convention on all the problems "
                "(timed: the calls alone; packing the arrays and reading centres and rotations off the answers not timed)")
 
@@ -335,13 +356,40 @@ def float64_resection(rounds: int, count: int) -> dict:
         answers["of the refused: raised an exception"] = raised.get(k, 0)
         out["solvers"][k] = {**v, "per_problem_us": _r(v["median_s"] / count * 1e6),
                              "per_problem_us_min_max": [_r(v["min_s"] / count * 1e6), _r(v["max_s"] / count * 1e6)],
+                             "cpu_per_problem_us": _r(v["cpu"]["median_s"] / count * 1e6),
+                             "cpu_per_problem_us_min_max": [_r(v["cpu"]["min_s"] / count * 1e6),
+                                                            _r(v["cpu"]["max_s"] / count * 1e6)],
                              "answers": answers}
     sq = next((k for k in timing if "SQPnP" in k), None)
     if sq:
         out["solvers"][LABEL_BATCH]["speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"] = ratio(timing[LABEL_BATCH], timing[sq])
+        out["solvers"][LABEL_BATCH]["CPU-time ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"] = ratio(
+            timing[LABEL_BATCH]["cpu"], timing[sq]["cpu"])
+    out["threads"] = _threads()
     out["reference"] = ("the least-squares optimum per problem by scipy.optimize.least_squares (method lm) from the true "
                         "pose, with its own projection and a rotation-vector parametrisation (no generated code)")
     return out
+
+
+def cpu_markdown(result: dict) -> str:
+    """The float64 section's wall-clock and CPU time per problem side by side, with the thread settings
+    (RESULTS.md; reference/report.py renders the wall-clock table)."""
+    fr = result.get("float64_resection")
+    if not fr or not all("cpu_per_problem_us" in v for v in fr["solvers"].values()):
+        return ""
+    rows = ["| solver | wall per problem, µs | CPU per problem, µs (this process, all threads) |", "|---|---|---|"]
+    for k, v in fr["solvers"].items():
+        a, b = v["per_problem_us_min_max"], v["cpu_per_problem_us_min_max"]
+        rows.append(f"| {k.split(':')[0]} | {v['per_problem_us']} ({a[0]}–{a[1]}) | {v['cpu_per_problem_us']} ({b[0]}–{b[1]}) |")
+    ours = next(iter(fr["solvers"].values()))
+    lines = ["", "Float64 resection, wall clock and CPU time per problem (the same paired rounds):", "", *rows, ""]
+    for key in ("speed ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)",
+                "CPU-time ratio vs OpenCV SQPnP, same rounds (≥ 1: batch faster)"):
+        if key in ours:
+            q = ours[key]
+            lines.append(f"- batch, {key}: {q['median']} ({q['min']}–{q['max']})")
+    lines += [f"- threads: {', '.join(f'{k} = {v}' for k, v in fr.get('threads', {}).items())}", ""]
+    return "\n".join(lines)
 
 
 # --- golden verify, conform -------------------------------------------------------------------------------
@@ -435,7 +483,7 @@ def main(argv=None) -> int:
     result["load_average_1_5_15_min"][f"end ({', '.join(sections)})"] = load()
     path.write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     from eo_reference.report import performance_markdown
-    text = "# Benchmark results\n\n" + performance_markdown(result) + "\n"
+    text = "# Benchmark results\n\n" + performance_markdown(result) + "\n" + cpu_markdown(result)
     (HERE / "RESULTS.md").write_text(text, encoding="utf-8")
     print(text)
     return 0
