@@ -12,6 +12,11 @@ Conventions
   P = S + (c − S_k)/d_k · d with d = R·r.
 * Jacobian ``image_D_params``: ∂(x, y)/∂(X_S, Y_S, Z_S, t1, t2, t3, f, x0, y0, X, Y, Z), 2 × 12,
   by SymPy differentiation of the forward form (lecture Q8's coefficients).
+* Camera-frame increment ``image_D_increment`` (numpy twin only, for the batch float64 resection):
+  the image as a function of the camera-frame vector v = Rᵀ(P − S), and its Jacobian in a
+  translation t and a small rotation w, both in the camera frame, at t = w = 0: the pose
+  (S + R·t, R·exp([w]×)) sees the point at v' = exp(−[w]×)(v − t), and to first order
+  v' = (I − [w]×)(v − t), so ∂/∂(t, w) at 0 are those of that linear form (SymPy differentiation).
 * Horizontal image (lecture Q6): the point of the tilted image (relative to its principal
   point) carried to the image of the same bundle with all angles 0:
   x⁰ = depth_sign·f·d_ξ/d_depth, y⁰ = depth_sign·f·d_η/d_depth.
@@ -75,6 +80,22 @@ def jacobian(name: str) -> sp.Matrix:
     return image_from_object(name).jacobian(sp.Matrix(PARAMS))
 
 
+V1, V2, V3, T1, T2, T3, W1, W2, W3 = sp.symbols("v1 v2 v3 tx ty tz wx wy wz", real=True)
+
+
+@functools.cache
+def increment(name: str) -> tuple[sp.Matrix, sp.Matrix]:
+    """(x − x0, y − y0) of camera-frame vector v, and its 2×6 Jacobian in (t, w) at t = w = 0."""
+    L = REGISTRY[name].image
+    v, t, w = sp.Matrix([V1, V2, V3]), sp.Matrix([T1, T2, T3]), sp.Matrix([W1, W2, W3])
+    skew = sp.Matrix([[0, -W3, W2], [W3, 0, -W1], [-W2, W1, 0]])
+    vp = (sp.eye(3) - skew) * (v - t)
+    img = sp.Matrix([L.depth_sign * f * vp[L.xi] / vp[L.depth], L.depth_sign * f * vp[L.eta] / vp[L.depth]])
+    zero = {T1: 0, T2: 0, T3: 0, W1: 0, W2: 0, W3: 0}
+    J = img.jacobian(sp.Matrix([T1, T2, T3, W1, W2, W3])).subs(zero)
+    return img.subs(zero), J.applyfunc(sp.simplify)
+
+
 def _close(a: sp.Expr, b: sp.Expr, point: dict) -> bool:
     return abs(sp.N((a - b).subs(point), 60)) < sp.Float("1e-45")
 
@@ -123,6 +144,13 @@ def functions(backend: str) -> list[str]:
             f"horizontal_from_tilted_{n}", (t1, t2, t3, f, x, y), list(horizontal_from_tilted(name)),
             f"{name}: (x⁰, y⁰) on the untilted image of the same bundle, from (x, y) relative to the principal "
             "point — lecture Q6 transformation formulas.", backend))
+        if backend == "numpy":
+            img, J = increment(name)
+            out.append(function_source(
+                f"image_D_increment_{n}", (V1, V2, V3, f), list(img) + list(J),
+                f"{name}: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by "
+                "row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at "
+                "t = w = 0.", backend))
     return out
 
 

@@ -64,6 +64,37 @@ def test_image_from_the_f_column_of_the_jacobian(name):
         assert abs(a[8] + a[6] * J[1][6] - y) <= mpmath.mpf(10) ** -45 * (1 + abs(y))
 
 
+@pytest.mark.parametrize("name", CAMERAS)
+def test_camera_frame_increment_is_the_derivative_of_the_collinearity(name):
+    """The refinement's generated increment Jacobian, against central differences of the forward collinearity
+    (in the published angles) at poses moved by (S + R·t, R·exp([w]×)), the exponential by scipy's rotation."""
+    from scipy.spatial.transform import Rotation
+
+    n = name.replace("-", "_")
+    g = batch._Group(name, np.array([150.0]), np.zeros(1), np.zeros(1), np.zeros((1, 1, 2)), np.zeros((1, 1, 3)), np.ones((1, 1), bool))
+    truth, obs, P = _scene(name, n=4, seed=2)
+    R = g.object_from_camera(truth[None])[0]
+    fwd = getattr(COL, "image_from_object_" + n)
+
+    def image(delta):
+        Rm = R @ Rotation.from_rotvec(delta[3:]).as_matrix()
+        published = Rm.T if batch.REG[name]["transpose"] else Rm
+        ang = batch.angles_of_batch(name, published)
+        x, y = fwd(*(truth[:3] + R @ delta[:3]), *ang, 150.0, 0.0, 0.0, P[:, 0], P[:, 1], P[:, 2])
+        return np.stack([x, y])                                       # (2, points)
+
+    v = (P - truth[:3]) @ R                                           # camera frame, per point
+    out = getattr(COL, "image_D_increment_" + n)(v[:, 0], v[:, 1], v[:, 2], 150.0)
+    assert np.allclose(np.stack([out[0], out[1]]), obs.T, rtol=0, atol=1e-9)
+    J = np.stack([np.broadcast_to(np.asarray(e, float), (len(P),)) for e in out[2:]]).reshape(2, 6, -1)
+    h = 1e-6 * np.array([100, 100, 100, 1, 1, 1])
+    for k in range(6):
+        e = np.zeros(6)
+        e[k] = h[k]
+        fd = (image(e) - image(-e)) / (2 * h[k])
+        assert np.abs(fd - J[:, k]).max() <= 1e-5 * (1 + np.abs(J[:, k]).max()), (k, fd, J[:, k])
+
+
 def _scene(name, n=8, seed=1, behind=False):
     rng = np.random.default_rng(seed)
     c = batch.REG[name]["camera"]

@@ -112,6 +112,17 @@ def horizontal_from_tilted_lecture_first_system(t1, t2, t3, f, x, y):
     return (-_x10*(-_x0*_x2 + x*(_x5 + _x6*_x8) + y*(-_x3*_x7 + _x6*_x9)), -_x10*(_x1*_x4*y + _x1*_x7*x + _x6*f))
 
 
+def image_D_increment_lecture_first_system(v1, v2, v3, f):
+    """lecture-first-system: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at t = w = 0."""
+    _x0 = f/v3
+    _x1 = _x0*v1
+    _x2 = -_x0*v2
+    _x3 = f/v3**2
+    _x4 = _x3*v1
+    _x5 = _x4*v2
+    return (-_x1, _x2, _x0, 0, -_x4, -_x5, _x3*v1**2 + f, _x2, 0, _x0, -_x3*v2, -_x3*v2**2 - f, _x5, _x1)
+
+
 def image_from_object_wolf_opk(XS, YS, ZS, t1, t2, t3, f, x0, y0, X, Y, Z):
     """wolf-opk: image coordinates (x, y) of object point (X, Y, Z) — lecture Q5 inverse; angles omega=t1, phi=t2, kappa=t3 in radians; f, x0, y0 in image units."""
     _x0 = numpy.cos(t3)
@@ -218,6 +229,17 @@ def horizontal_from_tilted_wolf_opk(t1, t2, t3, f, x, y):
     return (-_x10*(-_x0*f - _x1*_x2*y + _x2*_x3*x), -_x10*(_x5*_x6 + x*(_x0*_x7 + _x8) + y*(-_x0*_x9 + _x3*_x4)))
 
 
+def image_D_increment_wolf_opk(v1, v2, v3, f):
+    """wolf-opk: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at t = w = 0."""
+    _x0 = f/v3
+    _x1 = _x0*v1
+    _x2 = -_x0*v2
+    _x3 = f/v3**2
+    _x4 = _x3*v1
+    _x5 = _x4*v2
+    return (-_x1, _x2, _x0, 0, -_x4, -_x5, _x3*v1**2 + f, _x2, 0, _x0, -_x3*v2, -_x3*v2**2 - f, _x5, _x1)
+
+
 def image_from_object_photo_theodolite(XS, YS, ZS, t1, t2, t3, f, x0, y0, X, Y, Z):
     """photo-theodolite: image coordinates (x, z) of object point (X, Y, Z) — lecture Q5 inverse; angles alpha=t1, omega=t2, kappa=t3 in radians; f, x0, y0 in image units."""
     _x0 = numpy.sin(t3)
@@ -322,6 +344,18 @@ def horizontal_from_tilted_photo_theodolite(t1, t2, t3, f, x, y):
     _x9 = _x0*_x4
     _x10 = f/(_x2*_x3 + x*(-_x5*_x8 - _x9) + y*(-_x3*_x4*_x5 + _x7))
     return (_x10*(_x0*_x2 + x*(_x3*_x4 - _x5*_x7) + y*(-_x5*_x9 - _x8)), _x10*(_x1*_x4*y + _x1*_x6*x + _x5*f))
+
+
+def image_D_increment_photo_theodolite(v1, v2, v3, f):
+    """photo-theodolite: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at t = w = 0."""
+    _x0 = f/v2
+    _x1 = _x0*v1
+    _x2 = _x0*v3
+    _x3 = -_x0
+    _x4 = f/v2**2
+    _x5 = _x4*v1
+    _x6 = _x5*v3
+    return (_x1, _x2, _x3, _x5, 0, -_x6, -_x2, _x4*v1**2 + f, 0, _x4*v3, _x3, -_x4*v3**2 - f, _x1, _x6)
 
 
 PARAMETERS = ('X_S', 'Y_S', 'Z_S', 'angle1', 'angle2', 'angle3', 'f', 'x0', 'y0', 'X', 'Y', 'Z')

@@ -17,11 +17,13 @@ count with zero weights):
    reprojection cost).
 3. Refinement: Levenberg–Marquardt (a Gauss–Newton step, damped only when it fails to lower
    the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
-   until the step is at the float64 floor.
+   until the step is at the float64 floor; in the camera frame (the pose as centre and rotation
+   matrix, each step a camera-frame translation and small rotation, the generated
+   ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).
 4. Decision: the lowest-cost converged minimum is the answer.  A problem is refused, never
    guessed, when no start converges (``not-converged``), when the answer has a point behind the
-   camera or a normal matrix too ill-conditioned for float64 to fix the pose (scaled condition
-   number above :data:`MAX_CONDITION`; ``degenerate-geometry``), or when a second, distinct
+   camera or a normal matrix (in the published centre and angles, at the answer) too
+   ill-conditioned for float64 to fix the pose (scaled condition number above :data:`MAX_CONDITION`; ``degenerate-geometry``), or when a second, distinct
    minimum fits as well as the first to float64's resolution of the cost (``ambiguous``, sent
    as ``degenerate-geometry`` on the conformance protocol: the points do not determine a
    unique pose).
@@ -179,6 +181,7 @@ class _Group:
         n_ = name.replace("-", "_")
         self.fwd = getattr(COL, f"image_from_object_{n_}")
         self.jac = getattr(COL, f"image_D_params_{n_}")
+        self.inc = getattr(COL, f"image_D_increment_{n_}")
         self.mat = getattr(ROT, self.reg["matrix_function"])
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
         self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
@@ -240,6 +243,37 @@ class _Group:
             At *= self.w2[idx][:, None, :]           # weights 0 or 1: w·w = w
         M = At @ np.swapaxes(At, 1, 2)                # [[N, g], [gᵀ, vᵀPv]]
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
+
+    def camera(self, S, R, idx):
+        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera."""
+        d = [c[idx] - S[:, k, None] for k, c in enumerate(self.XYZ)]
+        return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
+
+    def lin_increment(self, S, R, idx, cost_only=False):
+        """As :meth:`lin` (or the cost alone), in the camera-frame increment (t, w) of the pose (S, R): the
+        pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once."""
+        n = self.w.shape[1]
+        out = self.inc(*self.camera(S, R, idx), self.f[idx][:, None])
+        At = np.empty((len(idx), 7, 2 * n))
+        np.subtract(self.ox[idx], self.x0[idx][:, None] + out[0], out=At[:, 6, :n])
+        np.subtract(self.oy[idx], self.y0[idx][:, None] + out[1], out=At[:, 6, n:])
+        if cost_only:
+            v = At[:, 6]
+            return np.sum(self.w2[idx] * v * v, axis=-1)
+        for k in range(6):
+            At[:, k, :n] = out[2 + k]
+            At[:, k, n:] = out[8 + k]
+        if self.padded:
+            At *= self.w2[idx][:, None, :]
+        M = At @ np.swapaxes(At, 1, 2)
+        return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
+
+    @staticmethod
+    def moved(S, R, delta):
+        """The pose (S + R·t, R·exp([w]×)) for delta = (t, w) (M, 6): the rotation by the quaternion (1, w/2)
+        (the same rotation to second order in w; exact as a rotation matrix)."""
+        Q = np.array(ROT.matrix_from_quaternion(np.ones(len(delta)), *(delta[:, 3 + k] / 2 for k in range(3))))
+        return S + np.einsum("bij,bj->bi", R, delta[:, :3]), R @ np.moveaxis(Q, (0, 1), (-2, -1))
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -332,23 +366,23 @@ class _Group:
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
-    def refine(self, p, idx):
-        """Levenberg–Marquardt from p (M,6) for problems idx (M,): (p, cost, iterations, converged, N).
+    def refine(self, S, R, idx):
+        """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
+        camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged).
 
         A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
         near the solution without lowering the cost at every step when residuals are large); near the
         solution the damping is dropped.  Converged on an undamped step with every correction below
-        :data:`STEP_FLOOR` × (1 + |parameter|), or with δᵀNδ below the rounding floor of the residuals
-        of the residuals, or when the contraction of the last two undamped steps leaves less than that
-        floor to go.  N is the normal matrix at the last linearisation."""
+        :data:`STEP_FLOOR` (translations × (1 + |centre|), rotations in radians), or with δᵀNδ below the
+        rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
+        than that floor to go."""
         M = len(idx)
         lam = np.zeros(M)
         with np.errstate(all="ignore"):
-            Ns, gs, cost = self.lin(p, idx)
+            Ns, gs, cost = self.lin_increment(S, R, idx)
         floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
-        Nlast = np.full((M, 6, 6), np.nan)
         prev = np.full(M, np.inf)
         active = np.flatnonzero(np.isfinite(cost))
         eye = np.eye(6)
@@ -358,7 +392,6 @@ class _Group:
             a = active
             with np.errstate(all="ignore"):
                 N, g = Ns[a], gs[a]
-                Nlast[a] = N
                 D = np.einsum("bii->bi", N)
                 Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
                 ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
@@ -372,9 +405,9 @@ class _Group:
                                 delta[k] = np.linalg.solve(Nd[k], g[k])
                             except np.linalg.LinAlgError:
                                 ok[k] = False
-                trial = p[a] + delta
+                tS, tR = self.moved(S[a], R[a], delta)
             its[a] += 1
-            step = (np.abs(delta) / (1 + np.abs(trial))).max(axis=1)
+            step = np.maximum((np.abs(delta[:, :3]) / (1 + np.abs(tS))).max(axis=1), np.abs(delta[:, 3:]).max(axis=1))
             gn = lam[a] == 0
             pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
             # ... or when the contraction r seen over the last two undamped steps puts what is left
@@ -389,12 +422,12 @@ class _Group:
             c1, Nt, gt = np.empty(len(a)), np.empty((len(a), 6, 6)), np.empty((len(a), 6))
             with np.errstate(all="ignore"):
                 if final.any():
-                    c1[final] = self.cost(trial[final], idx[a[final]])
+                    c1[final] = self.lin_increment(tS[final], tR[final], idx[a[final]], cost_only=True)
                 if full.any():
-                    Nt[full], gt[full], c1[full] = self.lin(trial[full], idx[a[full]])
+                    Nt[full], gt[full], c1[full] = self.lin_increment(tS[full], tR[full], idx[a[full]])
             better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
             ab = a[better]
-            p[ab], cost[ab] = trial[better], c1[better]
+            S[ab], R[ab], cost[ab] = tS[better], tR[better], c1[better]
             bf = better & full
             Ns[a[bf]], gs[a[bf]] = Nt[bf], gt[bf]
             lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
@@ -406,7 +439,7 @@ class _Group:
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
             active = a[~fin & ~dead]
-        return p, cost, its, done, Nlast
+        return S, R, cost, its, done
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
@@ -533,46 +566,49 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     second = np.argmin(key2, axis=1)
     c1s = cst[ib, first]
     rival = np.isfinite(key2[ib, second]) & (key2[ib, second] <= RIVAL_START * c1s + _floor(gp))
-    runs = [(p1, np.ones(len(L), bool)), (cand[ib, second], rival)][:REFINED_STARTS]
+    runs = [(p1, Rc[ib, first], np.ones(len(L), bool)), (cand[ib, second], Rc[ib, second], rival)][:REFINED_STARTS]
     best_p = np.full((len(L), 6), np.nan)
+    best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
-    best_N = np.full((len(L), 6, 6), np.nan)
     best_it = np.zeros(len(L), dtype=int)
     other_p = np.full((len(L), 6), np.nan)
+    other_R = np.full((len(L), 3, 3), np.nan)
     other_c = np.full(len(L), np.inf)
-    for k, (p0, use) in enumerate(runs):
+    for k, (p0, R0, use) in enumerate(runs):
         sel = np.flatnonzero(use & ~nostart)
-        p, cost, its, conv, N = g.refine(p0[sel].copy(), sel)
+        S, R, cost, its, conv = g.refine(p0[sel, :3].copy(), R0[sel].copy(), sel)
         best_it[sel] += its
-        s_, pp, cc, NN = sel[conv], p[conv], cost[conv], N[conv]
+        s_, pp, RR, cc = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv]
         if k == 0:
-            best_p[s_], best_c[s_], best_N[s_] = pp, cc, NN
+            best_p[s_], best_R[s_], best_c[s_] = pp, RR, cc
             continue
         # a second minimum; the same minimum reached twice keeps the first run's answer
-        other = _distinct(g, pp, best_p[s_], scale[L][s_]) | ~np.isfinite(best_c[s_])
+        other = _distinct(g, pp, best_p[s_], scale[L][s_], RR, best_R[s_]) | ~np.isfinite(best_c[s_])
         swap = other & (cc < best_c[s_])
         keep = other & ~swap
         o, q = s_[keep], s_[swap]
-        other_p[o], other_c[o] = pp[keep], cc[keep]
-        other_p[q], other_c[q] = best_p[q], best_c[q]
-        best_p[q], best_c[q], best_N[q] = pp[swap], cc[swap], NN[swap]
+        other_p[o], other_R[o], other_c[o] = pp[keep], RR[keep], cc[keep]
+        other_p[q], other_R[q], other_c[q] = best_p[q], best_R[q], best_c[q]
+        best_p[q], best_R[q], best_c[q] = pp[swap], RR[swap], cc[swap]
     have = np.isfinite(best_c)
-    # angles in the principal range of the convention (re-read from the matrix)
-    R = g.object_from_camera(np.where(have[:, None], best_p, 0.0))
+    # angles in the principal range of the convention (read from the matrix)
+    R = np.where(have[:, None, None], best_R, np.eye(3))
     published = np.swapaxes(R, -1, -2) if g.reg["transpose"] else R
     best_p[:, 3:] = np.where(have[:, None], angles_of_batch(convention, published), np.nan)
     hv = np.flatnonzero(have)
     behind = np.zeros(len(L), dtype=int)
     conditioned = np.zeros(len(L), bool)
     if len(hv):
-        behind[hv] = g.behind(best_p[hv], hv)
-        conditioned[hv] = g.well_conditioned(best_N[hv])
+        behind[hv] = g.behind(best_p[hv], hv, best_R[hv])
+        # the condition of the normal matrix in the published parameters (centre and angles) at the answer
+        with np.errstate(all="ignore"):
+            conditioned[hv] = g.well_conditioned(g.lin(best_p[hv], hv)[0])
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
     with np.errstate(all="ignore"):
         twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
     tw = np.flatnonzero(twin)
     if len(tw):   # a mirror pose (the points behind the camera) fits as well and is no rival
-        twin[tw] = g.behind(other_p[tw], tw) == 0
+        twin[tw] = g.behind(other_p[tw], tw, other_R[tw]) == 0
     r = np.maximum(2 * g.n - 6, 0)
     iterations[L] = best_it
     # the first reason that applies, in this order (np.select takes the first true condition)
