@@ -17,6 +17,10 @@ Conventions
   translation t and a small rotation w, both in the camera frame, at t = w = 0: the pose
   (S + R·t, R·exp([w]×)) sees the point at v' = exp(−[w]×)(v − t), and to first order
   v' = (I − [w]×)(v − t), so ∂/∂(t, w) at 0 are those of that linear form (SymPy differentiation).
+  ``increment_D_angles`` (numpy twin only): the camera-frame rotation rate per unit change of each
+  angle, the columns w_k = vee(Rᵀ·∂R/∂t_k) (Rᵀ∂R/∂t_k is skew: R(t + dt) = R(I + [Σ w_k dt_k]×) to
+  first order); with t = Rᵀ·dS, the normal matrix in (X_S, Y_S, Z_S, angles) is Jᵀ·N·J for
+  J = diag(Rᵀ, [w_1 w_2 w_3]).
 * Horizontal image (lecture Q6): the point of the tilted image (relative to its principal
   point) carried to the image of the same bundle with all angles 0:
   x⁰ = depth_sign·f·d_ξ/d_depth, y⁰ = depth_sign·f·d_η/d_depth.
@@ -96,6 +100,19 @@ def increment(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     return img.subs(zero), J.applyfunc(sp.simplify)
 
 
+@functools.cache
+def angle_rates(name: str) -> sp.Matrix:
+    """3×3: column k the camera-frame rotation vector per unit change of angle k, vee(Rᵀ·∂R/∂t_k)."""
+    R = object_from_camera(REGISTRY[name])
+    cols = []
+    for t in (t1, t2, t3):
+        W = (R.T * R.diff(t)).applyfunc(sp.simplify)
+        if (W + W.T).applyfunc(sp.simplify) != sp.zeros(3, 3):
+            raise SystemExit(f"derivation collinearity: Rᵀ∂R/∂{t} is not skew for {name}")
+        cols.append([W[2, 1], W[0, 2], W[1, 0]])
+    return sp.Matrix(cols).T
+
+
 def _close(a: sp.Expr, b: sp.Expr, point: dict) -> bool:
     return abs(sp.N((a - b).subs(point), 60)) < sp.Float("1e-45")
 
@@ -151,6 +168,11 @@ def functions(backend: str) -> list[str]:
                 f"{name}: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by "
                 "row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at "
                 "t = w = 0.", backend))
+            a = ", ".join(f"{n_}={s_}" for n_, s_ in zip(conv.angles, (t1, t2, t3)))
+            out.append(function_source(
+                f"increment_D_angles_{n}", (t1, t2, t3), angle_rates(name),
+                f"{name}: 3×3, column k the camera-frame rotation vector w per unit change of angle k ({a}, "
+                "radians): vee(Rᵀ·∂R/∂t_k), R = object ← camera.", backend))
     return out
 
 

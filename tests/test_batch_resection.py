@@ -95,6 +95,21 @@ def test_camera_frame_increment_is_the_derivative_of_the_collinearity(name):
         assert np.abs(fd - J[:, k]).max() <= 1e-5 * (1 + np.abs(J[:, k]).max()), (k, fd, J[:, k])
 
 
+@pytest.mark.parametrize("name", CAMERAS)
+def test_normal_matrix_in_the_angles_from_the_camera_frame_one(name):
+    """Jᵀ·N·J of the camera-frame increment (generated rotation rates) is the normal matrix of the angles'
+    Jacobian (the generated image_D_params), at a noisy pose."""
+    truth, obs, P = _scene(name, n=9, seed=4)
+    obs = obs + np.random.default_rng(6).normal(scale=0.01, size=obs.shape)
+    g = batch._Group(name, np.array([150.0]), np.zeros(1), np.zeros(1), obs[None], P[None], np.ones((1, len(P)), bool))
+    p = truth[None] + np.array([[0.3, -0.2, 0.1, 0.01, -0.02, 0.015]])
+    R = g.object_from_camera(p)
+    Nc, _, cost_c = g.lin_increment(p[:, :3], R, np.arange(1))
+    Ne, _, cost_e = g.lin(p, np.arange(1))
+    assert np.allclose(cost_c, cost_e, rtol=1e-12, atol=0)
+    assert np.allclose(g.normal_in_angles(Nc, p, R), Ne, rtol=1e-9, atol=1e-9 * np.abs(Ne).max())
+
+
 def _scene(name, n=8, seed=1, behind=False):
     rng = np.random.default_rng(seed)
     c = batch.REG[name]["camera"]

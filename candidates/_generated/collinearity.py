@@ -123,6 +123,18 @@ def image_D_increment_lecture_first_system(v1, v2, v3, f):
     return (-_x1, _x2, _x0, 0, -_x4, -_x5, _x3*v1**2 + f, _x2, 0, _x0, -_x3*v2, -_x3*v2**2 - f, _x5, _x1)
 
 
+def increment_D_angles_lecture_first_system(t1, t2, t3):
+    """lecture-first-system: 3×3, column k the camera-frame rotation vector w per unit change of angle k (alpha=t1, omega=t2, kappa=t3, radians): vee(Rᵀ·∂R/∂t_k), R = object ← camera."""
+    _x0 = numpy.sin(t3)
+    _x1 = numpy.cos(t2)
+    _x2 = numpy.cos(t3)
+    return (
+        (_x0*_x1, _x2, 0),
+        (_x1*_x2, -_x0, 0),
+        (-numpy.sin(t2), 0, 1),
+    )
+
+
 def image_from_object_wolf_opk(XS, YS, ZS, t1, t2, t3, f, x0, y0, X, Y, Z):
     """wolf-opk: image coordinates (x, y) of object point (X, Y, Z) — lecture Q5 inverse; angles omega=t1, phi=t2, kappa=t3 in radians; f, x0, y0 in image units."""
     _x0 = numpy.cos(t3)
@@ -238,6 +250,18 @@ def image_D_increment_wolf_opk(v1, v2, v3, f):
     _x4 = _x3*v1
     _x5 = _x4*v2
     return (-_x1, _x2, _x0, 0, -_x4, -_x5, _x3*v1**2 + f, _x2, 0, _x0, -_x3*v2, -_x3*v2**2 - f, _x5, _x1)
+
+
+def increment_D_angles_wolf_opk(t1, t2, t3):
+    """wolf-opk: 3×3, column k the camera-frame rotation vector w per unit change of angle k (omega=t1, phi=t2, kappa=t3, radians): vee(Rᵀ·∂R/∂t_k), R = object ← camera."""
+    _x0 = numpy.cos(t2)
+    _x1 = numpy.cos(t3)
+    _x2 = numpy.sin(t3)
+    return (
+        (_x0*_x1, _x2, 0),
+        (-_x0*_x2, _x1, 0),
+        (numpy.sin(t2), 0, 1),
+    )
 
 
 def image_from_object_photo_theodolite(XS, YS, ZS, t1, t2, t3, f, x0, y0, X, Y, Z):
@@ -356,6 +380,18 @@ def image_D_increment_photo_theodolite(v1, v2, v3, f):
     _x5 = _x4*v1
     _x6 = _x5*v3
     return (_x1, _x2, _x3, _x5, 0, -_x6, -_x2, _x4*v1**2 + f, 0, _x4*v3, _x3, -_x4*v3**2 - f, _x1, _x6)
+
+
+def increment_D_angles_photo_theodolite(t1, t2, t3):
+    """photo-theodolite: 3×3, column k the camera-frame rotation vector w per unit change of angle k (alpha=t1, omega=t2, kappa=t3, radians): vee(Rᵀ·∂R/∂t_k), R = object ← camera."""
+    _x0 = numpy.sin(t3)
+    _x1 = numpy.cos(t2)
+    _x2 = numpy.cos(t3)
+    return (
+        (-_x0*_x1, _x2, 0),
+        (-numpy.sin(t2), 0, -1),
+        (-_x1*_x2, -_x0, 0),
+    )
 
 
 PARAMETERS = ('X_S', 'Y_S', 'Z_S', 'angle1', 'angle2', 'angle3', 'f', 'x0', 'y0', 'X', 'Y', 'Z')

@@ -22,7 +22,7 @@ count with zero weights):
    ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).
 4. Decision: the lowest-cost converged minimum is the answer.  A problem is refused, never
    guessed, when no start converges (``not-converged``), when the answer has a point behind the
-   camera or a normal matrix (in the published centre and angles, at the answer) too
+   camera or a normal matrix (in the published centre and angles, at the last linearisation) too
    ill-conditioned for float64 to fix the pose (scaled condition number above :data:`MAX_CONDITION`; ``degenerate-geometry``), or when a second, distinct
    minimum fits as well as the first to float64's resolution of the cost (``ambiguous``, sent
    as ``degenerate-geometry`` on the conformance protocol: the points do not determine a
@@ -182,6 +182,7 @@ class _Group:
         self.fwd = getattr(COL, f"image_from_object_{n_}")
         self.jac = getattr(COL, f"image_D_params_{n_}")
         self.inc = getattr(COL, f"image_D_increment_{n_}")
+        self.rates = getattr(COL, f"increment_D_angles_{n_}")
         self.mat = getattr(ROT, self.reg["matrix_function"])
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
         self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
@@ -267,6 +268,17 @@ class _Group:
             At *= self.w2[idx][:, None, :]
         M = At @ np.swapaxes(At, 1, 2)
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
+
+    def normal_in_angles(self, N, p, R):
+        """The normal matrix in the published parameters (X_S, Y_S, Z_S, angles), Jᵀ·N·J, from N (M,6,6) in the
+        camera-frame increment at poses p (M,6) with rotations R (M,3,3): J = diag(Rᵀ, E), E the generated
+        rotation rates of the angles (the chain rule: (t, w) = (Rᵀ·dS, E·dangles))."""
+        E = np.array([[np.broadcast_to(np.asarray(e, float), (len(p),)) for e in row]
+                      for row in self.rates(p[:, 3], p[:, 4], p[:, 5])])            # (3, 3, M)
+        J = np.zeros((len(p), 6, 6))
+        J[:, :3, :3] = np.swapaxes(R, 1, 2)
+        J[:, 3:, 3:] = np.moveaxis(E, (0, 1), (-2, -1))
+        return np.swapaxes(J, 1, 2) @ N @ J
 
     @staticmethod
     def moved(S, R, delta):
@@ -368,7 +380,8 @@ class _Group:
     # --- refinement --------------------------------------------------------------------------
     def refine(self, S, R, idx):
         """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
-        camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged).
+        camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged, N), N the
+        normal matrix (camera-frame increment) at the last linearisation.
 
         A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
         near the solution without lowering the cost at every step when residuals are large); near the
@@ -383,6 +396,7 @@ class _Group:
         floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
+        Nlast = np.full((M, 6, 6), np.nan)
         prev = np.full(M, np.inf)
         active = np.flatnonzero(np.isfinite(cost))
         eye = np.eye(6)
@@ -392,6 +406,7 @@ class _Group:
             a = active
             with np.errstate(all="ignore"):
                 N, g = Ns[a], gs[a]
+                Nlast[a] = N
                 D = np.einsum("bii->bi", N)
                 Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
                 ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
@@ -439,7 +454,7 @@ class _Group:
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
             active = a[~fin & ~dead]
-        return S, R, cost, its, done
+        return S, R, cost, its, done, Nlast
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
@@ -570,17 +585,18 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     best_p = np.full((len(L), 6), np.nan)
     best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
+    best_N = np.full((len(L), 6, 6), np.nan)
     best_it = np.zeros(len(L), dtype=int)
     other_p = np.full((len(L), 6), np.nan)
     other_R = np.full((len(L), 3, 3), np.nan)
     other_c = np.full(len(L), np.inf)
     for k, (p0, R0, use) in enumerate(runs):
         sel = np.flatnonzero(use & ~nostart)
-        S, R, cost, its, conv = g.refine(p0[sel, :3].copy(), R0[sel].copy(), sel)
+        S, R, cost, its, conv, N = g.refine(p0[sel, :3].copy(), R0[sel].copy(), sel)
         best_it[sel] += its
-        s_, pp, RR, cc = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv]
+        s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[conv]
         if k == 0:
-            best_p[s_], best_R[s_], best_c[s_] = pp, RR, cc
+            best_p[s_], best_R[s_], best_c[s_], best_N[s_] = pp, RR, cc, NN
             continue
         # a second minimum; the same minimum reached twice keeps the first run's answer
         other = _distinct(g, pp, best_p[s_], scale[L][s_], RR, best_R[s_]) | ~np.isfinite(best_c[s_])
@@ -589,7 +605,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
         o, q = s_[keep], s_[swap]
         other_p[o], other_R[o], other_c[o] = pp[keep], RR[keep], cc[keep]
         other_p[q], other_R[q], other_c[q] = best_p[q], best_R[q], best_c[q]
-        best_p[q], best_R[q], best_c[q] = pp[swap], RR[swap], cc[swap]
+        best_p[q], best_R[q], best_c[q], best_N[q] = pp[swap], RR[swap], cc[swap], NN[swap]
     have = np.isfinite(best_c)
     # angles in the principal range of the convention (read from the matrix)
     R = np.where(have[:, None, None], best_R, np.eye(3))
@@ -600,9 +616,9 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     conditioned = np.zeros(len(L), bool)
     if len(hv):
         behind[hv] = g.behind(best_p[hv], hv, best_R[hv])
-        # the condition of the normal matrix in the published parameters (centre and angles) at the answer
+        # the condition of the normal matrix (last linearisation) in the published parameters: centre and angles
         with np.errstate(all="ignore"):
-            conditioned[hv] = g.well_conditioned(g.lin(best_p[hv], hv)[0])
+            conditioned[hv] = g.well_conditioned(g.normal_in_angles(best_N[hv], best_p[hv], best_R[hv]))
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
     with np.errstate(all="ignore"):
         twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
