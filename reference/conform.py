@@ -43,9 +43,9 @@ from pathlib import Path
 
 from .errors import EOError
 from .golden import binary64, in_tier
-from .golden.families import UNITS, distance
+from .golden.families import UNITS
 from .golden.manifest import family_lines, read_manifest
-from .reading import JsonNumber, decode, loads, parse_decimal, read_bytes
+from .reading import JsonNumber, decimal_parts, decode, loads_line, parse_decimal, read_bytes
 
 #: longest candidate output line read (characters); a longer line is malformed
 MAX_LINE_CHARS = 1 << 20
@@ -130,17 +130,25 @@ def _value(x) -> Fraction:
     ValueError ("not a number") for anything else, for text longer than MAX_NUMBER_CHARS, and for
     an exponent outside the bounds — all checked on the text before it is converted.
     """
+    n, p2, p10 = _parts(x)
+    return n * Fraction(2) ** p2 * Fraction(10) ** p10
+
+
+def _parts(x) -> tuple[int, int, int]:
+    """:func:`_value` as integers ``(n, p2, p10)``: the value is exactly ``n·2**p2·10**p10``."""
     if not isinstance(x, str):          # JSON numbers arrive as their text (a str subclass)
         raise ValueError("not a number")
     if len(x) > MAX_NUMBER_CHARS:
         raise ValueError("too long")
     t = x.strip(" \t\r\n")
     if t.lstrip("+-")[:2].lower() == "0x":
-        return _from_hex(t)
+        n, p2 = _hex_parts(t)
+        return n, p2, 0
     try:
-        return parse_decimal(t)       # ASCII digits, length and exponent checked before conversion
+        n, p10 = decimal_parts(t)     # ASCII digits, length and exponent checked before conversion
     except EOError:
         raise ValueError("not a decimal") from None
+    return n, 0, p10
 
 
 def _exponent(digits: str) -> int:
@@ -149,8 +157,8 @@ def _exponent(digits: str) -> int:
     return 10**7 if len(digits) > 6 else int(digits)
 
 
-def _from_hex(text: str) -> Fraction:
-    """Exact value of C99/``float.hex`` hex text; ValueError for what ``float.fromhex`` refuses."""
+def _hex_parts(text: str) -> tuple[int, int]:
+    """Exact value ``n·2**p2`` of C99/``float.hex`` hex text as ``(n, p2)``; ValueError for what ``float.fromhex`` refuses."""
     m = _HEX.fullmatch(text)
     if not m:
         raise ValueError("malformed hex")
@@ -161,9 +169,18 @@ def _from_hex(text: str) -> Fraction:
     e = _exponent(exp) if exp is not None else 0
     if e > MAX_BINARY_EXPONENT:
         raise ValueError("hex exponent out of range")
-    value = Fraction(int(whole or "0", 16)) + (Fraction(int(frac, 16), 16 ** len(frac)) if frac else 0)
-    value *= Fraction(2) ** (-e if esign == "-" else e)
-    return -value if sign == "-" else value
+    n = int(whole + frac or "0", 16)
+    return (-n if sign == "-" else n), (-e if esign == "-" else e) - 4 * len(frac)
+
+
+def _scaled(x: tuple[int, int, int], y: tuple[int, int], z: tuple[int, int]) -> tuple[int, int, int, int]:
+    """``x = n·2**p2·10**p10`` and two decimals ``y, z = n·10**k`` as integers over one common
+    denominator ``D = 2**a·10**b`` (``a, b ≥ 0``): ``(x·D, y·D, z·D, D)``, for exact comparisons
+    without building Fractions."""
+    (xn, x2, x10), (yn, yk), (zn, zk) = x, y, z
+    a = -x2 if x2 < 0 else 0
+    b = -min(0, x10, yk, zk)
+    return (xn * 10 ** (x10 + b)) << (x2 + a), (yn * 10 ** (yk + b)) << a, (zn * 10 ** (zk + b)) << a, (1 << a) * 10**b
 
 
 # --- running the candidate ---------------------------------------------------------------------
@@ -305,7 +322,7 @@ def parse_answers(output_text: str, by_id: dict, deadline: float | None = None) 
         if len(line) > MAX_LINE_CHARS:
             raise ConformError(f"output line {n} is longer than {MAX_LINE_CHARS} characters")
         try:
-            obj = loads(line, "candidate output", first_line=n)
+            obj = loads_line(line, f"candidate output line {n}")
         except EOError as exc:
             raise ConformError(f"output line {n} is not JSON: {exc.message}") from None
         if not isinstance(obj, dict) or "id" not in obj or ("outputs" in obj) == ("error" in obj):
@@ -385,23 +402,33 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
                 problems.append((field, f"got {_show(got)}, expected {expected!r}"))
             continue
         try:
-            g = _value(got)
+            g = _parts(got)
         except (ValueError, EOError, ZeroDivisionError, OverflowError):
             problems.append((field, f"not a number: {_show(got)}"))
             continue
-        e = parse_decimal(expected)
-        err = distance(units[field], g, e)
-        tol = parse_decimal(case["tolerance"][field]["abs"])
+        # exact, in integers over one denominator D (no Fraction per field: 10,000 cases judge in well under a second)
+        en, ek = decimal_parts(expected)
+        tn, tk = decimal_parts(case["tolerance"][field]["abs"])
+        gi, ei, ti, D = _scaled(g, (en, ek), (tn, tk))
+        err = abs(gi - ei)                       # families.distance, times D
+        if units[field] == "angle":
+            turn = 360 * D
+            err %= turn
+            err = min(err, turn - err)
+        failed = err > ti
         if fields is not None:
-            stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
-                                             "worst_ulps": Fraction(0), "worst_case": None})
+            stat = fields.get(field)
+            if stat is None:
+                stat = fields[field] = {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
+                                        "worst_ulps": Fraction(0), "worst_case": None}
             stat["cases"] += 1
-            if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
-                stat["worst_error"], stat["worst_case"] = err, case["id"]
-                stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
-            stat["failed"] += err > tol
-        if err > tol:
-            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(err)} {units[field]} "
+            worst = stat["worst_error"]
+            if stat["worst_case"] is None or err * worst.denominator > worst.numerator * D:   # the worst case, and its error in ulps
+                stat["worst_error"], stat["worst_case"] = Fraction(err, D), case["id"]
+                stat["worst_ulps"] = stat["worst_error"] / binary64.ulp(binary64.nearest(parse_decimal(expected)))
+            stat["failed"] += failed
+        if failed:
+            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(Fraction(err, D))} {units[field]} "
                                     f"> tolerance {case['tolerance'][field]['abs']}"))
     return problems
 

@@ -295,6 +295,58 @@ def read_json(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> Any:
     return loads(read_text(path, max_bytes), path)
 
 
+#: a line the C scanner may read: no possible lone-surrogate escape (``\\uD800``–``\\uDFFF``; a false
+#: alarm, e.g. an escaped backslash before ``ud8``, only sends the line to :func:`loads`)
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
+
+
+def _unique_pairs(where: str):
+    def hook(pairs):
+        out = {}
+        for k, v in pairs:
+            if k in out:
+                raise EOError("duplicate-key", f"{where}: key {k!r} appears twice in one object (no value is silently dropped)")
+            out[k] = v
+        return out
+    return hook
+
+
+def _number_text(where: str):
+    def hook(text: str) -> JsonNumber:
+        if len(text) > MAX_NUMBER_CHARS:
+            raise EOError("too-large", f"{where}: a number of {len(text)} characters; at most {MAX_NUMBER_CHARS} (docs/limits.md)")
+        return JsonNumber(text)
+    return hook
+
+
+def _no_constant(where: str):
+    def hook(name: str):
+        raise EOError("bad-json", f"{where}: {name} is not JSON")
+    return hook
+
+
+def needs_exact_reader(raw: str) -> bool:
+    """Whether a line might nest deeper than MAX_NESTING or hold a surrogate escape (then :func:`loads` reads it)."""
+    return raw.count("[") + raw.count("{") > MAX_NESTING or _SURROGATE_ESCAPE.search(raw) is not None
+
+
+def loads_line(raw: str, where: str, parse_int=None) -> Any:
+    """One JSON line under the contract of :func:`loads` (RFC 8259 only, duplicate keys refused,
+    nesting at most MAX_NESTING, numbers at most MAX_NUMBER_CHARS and kept as :class:`JsonNumber` text,
+    no lone surrogate escape), on the C JSON scanner, which is ~7× faster on bulk lines (golden files,
+    candidate answers); values are plain (not located).  A line that might nest too deep or hold a
+    surrogate escape is read by :func:`loads` itself.  ``parse_int``: how an integer's text is taken
+    (default: :class:`JsonNumber` like every number)."""
+    if needs_exact_reader(raw):
+        return loads(raw, where)
+    number = _number_text(where)
+    try:
+        return json.loads(raw, object_pairs_hook=_unique_pairs(where), parse_int=parse_int or number,
+                          parse_float=number, parse_constant=_no_constant(where))
+    except (ValueError, RecursionError) as exc:
+        raise EOError("bad-json", f"{where}: {str(exc)[:120]}") from None
+
+
 def loads_lines(text: str, source: Any = "<input>") -> Iterator[tuple[int, Any]]:
     """JSON Lines: ``(line number, value)`` for every non-blank line, each read by :func:`loads`."""
     for number, raw in enumerate(text.split("\n"), 1):
@@ -316,6 +368,31 @@ def exact_digits(whole: str, frac: str | None = None) -> Fraction:
     return Fraction(int(whole + frac), 10 ** len(frac))
 
 
+def decimal_parts(text: Any, field: str = "value", source: Any = None) -> tuple[int, int]:
+    """``(n, k)`` with the exact value of decimal text ``n·10**k``, under the checks of :func:`parse_decimal`
+    (the integer form a bulk comparison uses without building Fractions)."""
+    if not isinstance(text, str):
+        raise EOError("number-syntax", f"{where(text, field, source)}: expected a decimal string, got "
+                      f"{type(text).__name__} {_show(text)}")
+    check_length(text, field, source)
+    m = _DECIMAL.match(text)
+    if not m:
+        raise EOError("number-syntax", f"{where(text, field, source)}: {_show(text)} is not a decimal number "
+                      "(ASCII digits, optional sign, point or comma, exponent)")
+    sign, whole, frac, only_frac, exp = m.groups()
+    if whole is None:
+        whole, frac = "0", only_frac
+    frac = frac or ""
+    n, k = int(whole + frac), -len(frac)
+    if exp:
+        e = int(exp)
+        if abs(e) > MAX_EXPONENT:
+            raise EOError("too-large", f"{where(text, field, source)}: exponent {e} of {_show(text)}; "
+                          f"at most ±{MAX_EXPONENT} (docs/limits.md)")
+        k += e
+    return (-n if sign == "-" else n), k
+
+
 def parse_decimal(text: Any, field: str = "value", source: Any = None) -> Fraction:
     """Exact value of decimal text; ``number-syntax`` or ``too-large`` naming ``field``.
 
@@ -331,23 +408,8 @@ def parse_decimal(text: Any, field: str = "value", source: Any = None) -> Fracti
         return text
     if isinstance(text, int) and not isinstance(text, bool):
         return Fraction(text)
-    if not isinstance(text, str):
-        raise EOError("number-syntax", f"{where(text, field, source)}: expected a decimal string, got "
-                      f"{type(text).__name__} {_show(text)}")
-    check_length(text, field, source)
-    m = _DECIMAL.match(text)
-    if not m:
-        raise EOError("number-syntax", f"{where(text, field, source)}: {_show(text)} is not a decimal number "
-                      "(ASCII digits, optional sign, point or comma, exponent)")
-    sign, whole, frac, only_frac, exp = m.groups()
-    value = exact_digits(whole, frac) if whole is not None else exact_digits("0", only_frac)
-    if exp:
-        e = int(exp)
-        if abs(e) > MAX_EXPONENT:
-            raise EOError("too-large", f"{where(text, field, source)}: exponent {e} of {_show(text)}; "
-                          f"at most ±{MAX_EXPONENT} (docs/limits.md)")
-        value *= Fraction(10) ** e
-    return -value if sign == "-" else value
+    n, k = decimal_parts(text, field, source)
+    return Fraction(n * 10**k) if k >= 0 else Fraction(n, 10**-k)
 
 
 def parse_count(text: Any, field: str, low: int, high: int, source: Any = "command line") -> int:

@@ -17,7 +17,6 @@ Conventions
 from __future__ import annotations
 
 import hashlib
-import json
 import re
 from pathlib import Path
 
@@ -76,38 +75,20 @@ def _plain(obj):
     return obj
 
 
-def _unique_keys(where: str):
-    def hook(pairs):
-        out = {}
-        for k, v in pairs:
-            if k in out:
-                raise EOError("duplicate-key", f"{where}: the key {k!r} appears twice")
-            out[k] = v
-        return out
-    return hook
-
-
 def _big_int(text: str):
     if len(text) > 30:
         raise EOError("too-large", f"an integer of {len(text)} digits")
     return int(text)
 
 
-def _no_constant(name: str):
-    raise EOError("bad-json", f"{name} is not JSON")
-
-
 def read_line(raw: str, where: str):
     """One golden line (already covered by the manifest's sha256): the reading layer's contract —
     duplicate keys refused, nesting at most reading.MAX_NESTING, no NaN/Infinity, integers of at
-    most 30 digits — on the C JSON scanner, as reading.loads costs 7× more on 17 MB of golden data."""
-    if raw.count("[") + raw.count("{") > reading.MAX_NESTING:
+    most 30 digits — on the C JSON scanner (reading.loads_line), as reading.loads costs 7× more on
+    17 MB of golden data."""
+    if reading.needs_exact_reader(raw):
         return _plain(reading.loads(raw, where))      # the exact nesting count (and its refusal)
-    try:
-        return json.loads(raw, object_pairs_hook=_unique_keys(where), parse_int=_big_int,
-                          parse_float=reading.JsonNumber, parse_constant=_no_constant)
-    except (ValueError, RecursionError) as exc:
-        raise EOError("bad-json", f"{where}: {str(exc)[:120]}") from None
+    return reading.loads_line(raw, where, parse_int=_big_int)
 
 
 def _check_entry(family: str, info) -> None:
