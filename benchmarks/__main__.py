@@ -329,39 +329,52 @@ def float64_resection(rounds: int, count: int) -> dict:
 def golden_verify(rounds: int, tiers: list[str]) -> dict:
     from eo_reference.golden import golden_dir, verify
 
-    jobs = {f"golden verify, tier {t}, 2 jobs": (lambda t=t: verify.verify(None, t, 2, golden_dir(), progress=False)) for t in tiers}
+    jobs = {f"eo-reference golden verify --tier {t} --jobs 2 (every family; manifest, schema, fields, draws, values "
+            f"recomputed, tolerances re-derived)": (lambda t=t: verify.verify(None, t, 2, golden_dir(), progress=False))
+            for t in tiers}
     return paired(jobs, rounds, warm=False)
 
 
+def echo_answers(cases: list[dict]) -> str:
+    """The right answer line of each case, precomputed for benchmarks/echo_candidate.py: the golden binary64
+    twin (hex) of every numeric field, text fields as published, the expected error code."""
+    lines = []
+    for c in cases:
+        if c["expected_error"] is not None:
+            lines.append({"id": c["id"], "error": c["expected_error"]})
+        else:
+            lines.append({"id": c["id"], "outputs": {k: c["expected_binary64"].get(k, v) for k, v in c["expected"].items()}})
+    return "".join(json.dumps(a, ensure_ascii=False) + "\n" for a in lines)
+
+
 def conform_overhead(rounds: int) -> dict:
-    """`eo-reference conform --cmd` end to end over every family's full tier (10,000 cases), against the
-    candidate's own run on the same payloads (its process started on a file of the case lines)."""
+    """`eo-reference conform --family all --tier full --cmd CANDIDATE` end to end over every family's full tier
+    (one runner process, one candidate run), minus the candidate's own run on the same payload: the runner's
+    overhead (its process start, reading and checking the golden data, writing the payload, reading the
+    candidate's output, judging).  The candidate is benchmarks/echo_candidate.py (precomputed right answers),
+    so that what is subtracted is small and the figure does not hide in the noise of a real candidate's time."""
     from eo_reference import conform
     from eo_reference.golden.families import UNITS
 
-    cmd = f"{PY} -m eo_reference.candidates.numpy_f64"
-    payloads = {}
     tmp = Path(tempfile.mkdtemp(prefix="eo-bench-"))
-    n = 0
-    for fam in UNITS:
-        cases = conform.load_cases(fam, "full")
-        n += len(cases)
-        p = tmp / f"{fam}.jsonl"
-        p.write_text("".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
-                             for c in cases), encoding="utf-8")
-        payloads[fam] = p
+    cases = [c for fam in UNITS for c in conform.load_cases(fam, "full")]
+    n = len(cases)
+    (tmp / "answers.jsonl").write_text(echo_answers(cases), encoding="utf-8")
+    payload = tmp / "payload.jsonl"
+    payload.write_bytes(conform._payload(cases))         # the bytes the runner writes to the candidate
+    cmd = [PY, "-m", "benchmarks.echo_candidate", str(tmp / "answers.jsonl")]
 
     def candidate_alone():
-        for fam, p in payloads.items():
-            with p.open("rb") as fh:
-                subprocess.run(shlex.split(cmd), stdin=fh, stdout=subprocess.DEVNULL, check=True, cwd=ROOT)
+        with payload.open("rb") as fh:
+            subprocess.run(cmd, stdin=fh, stdout=subprocess.DEVNULL, check=True, cwd=ROOT)
 
     def end_to_end():
-        for fam in payloads:
-            subprocess.run([PY, "-m", "eo_reference", "conform", "--family", fam, "--tier", "full", "--cmd", cmd],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
-    t = paired({"candidate alone (numpy_f64 on every family's payload, 10 process starts)": candidate_alone,
-                "eo-reference conform --cmd, every family, full tier, end to end (10 CLI runs)": end_to_end}, rounds)
+        r = subprocess.run([PY, "-m", "eo_reference", "conform", "--family", "all", "--tier", "full", "--cmd", shlex.join(cmd)],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+        if r.returncode != 0 or f"{n} cases, {n} passed, 0 failed" not in r.stdout:
+            raise RuntimeError(f"conform --cmd did not pass every case: status {r.returncode}: {r.stdout[-300:]} {r.stderr[-300:]}")
+    t = paired({"candidate alone (benchmarks/echo_candidate.py on the payload of every family's full tier, one process)": candidate_alone,
+                f"eo-reference conform --family all --tier full --cmd (echo candidate), {n} cases, end to end": end_to_end}, rounds)
     a, b = t.values()
     over = [y - x for x, y in zip(a["per_round_s"], b["per_round_s"])]
     return {"cases": n, **t, "overhead per 10,000 cases (end to end − candidate alone), s": {
@@ -373,7 +386,7 @@ def main(argv=None) -> int:
     parser.add_argument("--rounds", type=int, default=5, help="paired rounds per figure (≥ 5)")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--big", action="store_true", help="add the 1,000-noisy-point oracle job (minutes per round)")
-    parser.add_argument("--quick", action="store_true", help="curve to 1,000 digits, golden verify of the smoke tier only")
+    parser.add_argument("--quick", action="store_true", help="curve to 1,000 digits, golden verify of the smoke tier (not full)")
     parser.add_argument("--problems", type=int, default=10_000)
     parser.add_argument("--only", action="append", choices=["oracle", "curve", "float64", "verify", "conform"],
                         help="measure only this section (repeatable), keeping the others of results.json")
@@ -402,7 +415,7 @@ def main(argv=None) -> int:
     if "float64" in sections:
         result["float64_resection"] = float64_resection(args.rounds, args.problems)
     if "verify" in sections:
-        result["golden_verify"] = golden_verify(args.rounds, ["smoke"] if args.quick else ["smoke", "ci", "full"])
+        result["golden_verify"] = golden_verify(args.rounds, ["smoke"] if args.quick else ["full"])
     if "conform" in sections:
         result["conform"] = conform_overhead(args.rounds)
     result.update({

@@ -167,7 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p, digits=False)
 
     p = sub.add_parser("conform", help="judge an implementation against the golden data")
-    p.add_argument("--family", required=True)
+    p.add_argument("--family", required=True, help="a family, families joined by commas, or all (one candidate run for them)")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--cmd", help="the candidate's command line (reads cases on stdin, writes outputs on stdout)")
     src.add_argument("--outputs", type=Path, help="a file of the candidate's output lines")

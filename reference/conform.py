@@ -105,7 +105,18 @@ def read_outputs_file(path: Path) -> bytes:
 
 # --- golden cases ------------------------------------------------------------------------------
 
-def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]:
+def family_names(spec: str) -> list[str]:
+    """The families of ``--family``: one name, names joined by commas, or ``all``; ``usage`` for an unknown one."""
+    names = list(UNITS) if spec == "all" else spec.split(",")
+    for name in names:
+        if name not in UNITS:
+            raise EOError("usage", f"unknown family {name!r}; families: {', '.join(UNITS)}, or all")
+    if len(set(names)) != len(names):
+        raise EOError("usage", f"--family {spec!r} names a family twice")
+    return names
+
+
+def load_cases(family: str, tier: str, folder: Path | None = None, manifest: dict | None = None) -> list[dict]:
     """The golden cases of ``family`` up to ``tier``, after the manifest and sha256 checks.
 
     A missing manifest or file is ``golden-missing`` (EOError); an altered or malformed one makes
@@ -114,7 +125,7 @@ def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]
     if family not in UNITS:
         raise EOError("usage", f"unknown family {family!r}; families: {', '.join(UNITS)}")
     try:
-        manifest = read_manifest(folder)
+        manifest = manifest if manifest is not None else read_manifest(folder)    # a run of several families reads it once
         return [c for _, c in family_lines(manifest, family) if in_tier(c["tier"], tier)]
     except EOError as exc:
         if exc.code == "golden-altered":
@@ -347,12 +358,15 @@ def _show(x) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def judge(family: str, cases: list[dict], output_text: str, deadline: float | None = None) -> dict:
-    """Compare candidate output lines with the golden cases; the summary (see module doc)."""
+def judge(family: str, cases: list[dict], output_text: str | None, deadline: float | None = None,
+          answers: dict | None = None) -> dict:
+    """Compare candidate output lines with the golden cases; the summary (see module doc).  ``answers``:
+    the lines already read by :func:`parse_answers` (then ``output_text`` is not read again)."""
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     by_id = {c["id"]: c for c in cases}
-    answers = parse_answers(output_text, by_id, deadline)
+    if answers is None:
+        answers = parse_answers(output_text, by_id, deadline)
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
         raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
@@ -443,6 +457,9 @@ def _sci(q: Fraction) -> str:
 
 
 def summary_text(s: dict) -> str:
+    if "families" in s:          # several families judged in one run
+        parts = [summary_text(v) for v in s["families"].values()]
+        return "\n\n".join(parts + [f"all {len(s['families'])} families: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed"])
     lines = [f"conformance, family {s['family']}: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed", "",
              f"{'field':22s} {'unit':6s} {'cases':>6s} {'failed':>6s} {'worst error':>12s} {'worst ulps':>11s}  worst case"]
     for k, v in s["fields"].items():
@@ -459,32 +476,63 @@ def report_inputs(family: str, outputs: Path | None, folder: Path | None) -> lis
     """What a run reads (a report must never be written over one of them)."""
     from .golden import golden_dir
     g = folder or golden_dir()
-    return [p for p in (outputs, g / "MANIFEST.json", g / f"{family}.jsonl") if p is not None]
+    try:
+        names = family_names(family)
+    except EOError:
+        names = [family]
+    return [p for p in (outputs, g / "MANIFEST.json", *(g / f"{n}.jsonl" for n in names)) if p is not None]
+
+
+def _manifest(folder: Path | None) -> dict:
+    try:
+        return read_manifest(folder)
+    except EOError as exc:
+        if exc.code == "golden-altered":
+            raise ConformError(f"golden data unreadable or altered: {exc.message}") from None
+        raise
 
 
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
             timeout: float = 600, folder: Path | None = None, cwd: Path | None = None, score: bool = False) -> dict:
     """Judge a candidate (``cmd``) or its saved output (``outputs``); the summary of :func:`judge`.
 
+    ``family`` may name several families (``a,b`` or ``all``): one payload, one candidate run, and the
+    summary holds each family's under ``families`` with the totals beside them.
+
     Arguments are checked before anything runs (``usage``); ``timeout`` bounds the run and the
     judging together.
     """
     if (cmd is None) == (outputs is None):
         raise EOError("usage", "give exactly one of --cmd and --outputs")
+    names = family_names(family)
+    if score and len(names) > 1:
+        raise EOError("usage", "--score takes one family")
     timeout = check_timeout(timeout)
     if cmd is not None:
         command_words(cmd)
     deadline = time.monotonic() + timeout
     data = read_outputs_file(outputs) if outputs is not None else None
-    cases = load_cases(family, tier, folder)
+    manifest = _manifest(folder) if len(names) > 1 else None
+    per_family = {name: load_cases(name, tier, folder, manifest) for name in names}
+    cases = [c for name in names for c in per_family[name]]
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     if cmd is not None:
-        text = run_candidate(cmd, cases, timeout, cwd, deadline)
+        text = run_candidate(cmd, cases, timeout, cwd, deadline)    # one candidate run for every family asked for
     else:
         text = _text(data, f"--outputs {outputs}")
-    summary = judge(family, cases, text, deadline)
-    if score:
-        from .score import score as accuracy
-        summary["score"] = accuracy(family, cases, text)
-    return summary
+    if len(names) == 1:
+        summary = judge(family, cases, text, deadline)
+        if score:
+            from .score import score as accuracy
+            summary["score"] = accuracy(family, cases, text)
+        return summary
+    by_id = {c["id"]: c for c in cases}
+    answers = parse_answers(text, by_id, deadline)
+    missing = [cid for cid in by_id if cid not in answers]
+    if missing:
+        raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
+    summaries = {name: judge(name, per_family[name], None, deadline, answers) for name in names if per_family[name]}
+    return {"family": family, "families": summaries, "cases": len(cases),
+            "passed": sum(v["passed"] for v in summaries.values()), "failed": sum(v["failed"] for v in summaries.values()),
+            "fields": {}, "failures": [f for v in summaries.values() for f in v["failures"]]}

@@ -300,34 +300,54 @@ def read_json(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> Any:
 _SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
 
 
-def _unique_pairs(where: str):
-    def hook(pairs):
-        out = {}
-        for k, v in pairs:
-            if k in out:
-                raise EOError("duplicate-key", f"{where}: key {k!r} appears twice in one object (no value is silently dropped)")
-            out[k] = v
-        return out
-    return hook
+def _unique_pairs(pairs):
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        seen: set = set()
+        key = next(k for k, _ in pairs if k in seen or seen.add(k))
+        raise EOError("duplicate-key", f"key {key!r} appears twice in one object (no value is silently dropped)")
+    return out
 
 
-def _number_text(where: str):
-    def hook(text: str) -> JsonNumber:
-        if len(text) > MAX_NUMBER_CHARS:
-            raise EOError("too-large", f"{where}: a number of {len(text)} characters; at most {MAX_NUMBER_CHARS} (docs/limits.md)")
-        return JsonNumber(text)
-    return hook
+def _checked_number(text: str) -> JsonNumber:
+    if len(text) > MAX_NUMBER_CHARS:
+        raise EOError("too-large", f"a number of {len(text)} characters; at most {MAX_NUMBER_CHARS} (docs/limits.md)")
+    return JsonNumber(text)
 
 
-def _no_constant(where: str):
-    def hook(name: str):
-        raise EOError("bad-json", f"{where}: {name} is not JSON")
-    return hook
+def _no_constant(name: str):
+    raise EOError("bad-json", f"{name} is not JSON")
+
+
+def _decoder(parse_int, short: bool) -> json.JSONDecoder:
+    """A C-scanner decoder under the reading layer's rules (a line shorter than MAX_NUMBER_CHARS cannot hold a
+    number that is too long: its numbers skip the length check)."""
+    number = JsonNumber if short else _checked_number
+    return json.JSONDecoder(object_pairs_hook=_unique_pairs, parse_int=parse_int or number, parse_float=number,
+                            parse_constant=_no_constant)
+
+
+_DECODERS: dict = {}
+
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
 
 
 def needs_exact_reader(raw: str) -> bool:
-    """Whether a line might nest deeper than MAX_NESTING or hold a surrogate escape (then :func:`loads` reads it)."""
-    return raw.count("[") + raw.count("{") > MAX_NESTING or _SURROGATE_ESCAPE.search(raw) is not None
+    """Whether a line might nest deeper than MAX_NESTING or holds a surrogate escape (then :func:`loads` reads it)."""
+    if _SURROGATE_ESCAPE.search(raw) is not None:
+        return True
+    if raw.count("[") + raw.count("{") <= MAX_NESTING:
+        return False
+    depth = deepest = 0                       # brackets outside strings, by the C regex and translate
+    for c in _NOT_BRACKET.sub("", _STRING.sub("", raw)):
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        else:
+            depth -= 1
+    return deepest > MAX_NESTING
 
 
 def loads_line(raw: str, where: str, parse_int=None) -> Any:
@@ -339,12 +359,16 @@ def loads_line(raw: str, where: str, parse_int=None) -> Any:
     (default: :class:`JsonNumber` like every number)."""
     if needs_exact_reader(raw):
         return loads(raw, where)
-    number = _number_text(where)
+    short = len(raw) <= MAX_NUMBER_CHARS
+    decoder = _DECODERS.get((parse_int, short))
+    if decoder is None:
+        decoder = _DECODERS[(parse_int, short)] = _decoder(parse_int, short)
     try:
-        return json.loads(raw, object_pairs_hook=_unique_pairs(where), parse_int=parse_int or number,
-                          parse_float=number, parse_constant=_no_constant(where))
+        return decoder.decode(raw)
     except (ValueError, RecursionError) as exc:
         raise EOError("bad-json", f"{where}: {str(exc)[:120]}") from None
+    except EOError as exc:
+        raise EOError(exc.code, f"{where}: {exc.message}") from None
 
 
 def loads_lines(text: str, source: Any = "<input>") -> Iterator[tuple[int, Any]]:

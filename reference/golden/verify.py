@@ -40,9 +40,9 @@ from ..precision import fraction_of, to_mpf, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance, warm_start
-from .manifest import MANIFEST, GoldenAltered, family_bytes, family_entry, parse_lines, read_manifest, require_complete
+from .manifest import MANIFEST, GoldenAltered, family_entry, family_lines, read_manifest, require_complete
 from .rules import generation_order, significant_digits
-from .schema import line_schema
+from .schema import compile_schema, line_schema
 
 VERIFY_DIGITS = 60
 #: what a 60-digit recomputation resolves: one unit of the last published place, or 1e-52 of the
@@ -153,8 +153,9 @@ def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], s
     return None
 
 
-def fields_problem(family: str, case: dict, reference_version: str) -> str | None:
-    """Every field that needs no oracle run: binary64 twins, digits, tolerance units, provenance, key sets."""
+def fields_problem(family: str, case: dict, reference_version: str, draws: bool = True) -> str | None:
+    """Every field that needs no oracle run: binary64 twins, digits, tolerance units, provenance, key sets,
+    and (``draws``) a drawn case's draw and tags."""
     from .generate import DIGITS, _hexes, provenance
 
     cid = case["id"]
@@ -190,7 +191,7 @@ def fields_problem(family: str, case: dict, reference_version: str) -> str | Non
     if case["provenance"] != want or strategy not in (f"named.{family}", f"strategies.{family}") or \
             (strategy == f"named.{family}") != (want["generator"] == "named"):
         return f"{cid}: provenance {case['provenance']} is not what the generator records"
-    if want["generator"] == "drawn":
+    if want["generator"] == "drawn" and draws:
         return _prefixed(cid, drawn_tags_problem(family, case))
     return None
 
@@ -277,7 +278,13 @@ def layout_problem(family: str, lines: list[tuple[int, dict]], info: dict) -> st
 
 def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1, folder: Path | None = None,
            progress: bool = True, engine: str = "mpmath") -> dict:
-    """Raise VerifyError (golden-altered) or EOError (golden-missing) with the first failure; counts per family."""
+    """Raise VerifyError (golden-altered) or EOError (golden-missing) with the first failure; counts per family.
+
+    The first failure is the one a check of the families in order would meet first (per family: the lines
+    in order — schema, id, fields, the draw's tags —, the layout, the distribution, then the recomputed
+    values in order), however the work is spread: with ``jobs`` > 1 one pool for the whole run takes every
+    line's checks and recomputation and the strategies' draws, the costliest families first, while this
+    process reads the next family; the findings are then read in that order."""
     manifest = read_manifest(folder)
     if not families:
         require_complete(manifest)
@@ -285,62 +292,158 @@ def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1,
     version = (manifest.get("generator") or {}).get("eo-reference") if isinstance(manifest.get("generator"), dict) else None
     if not isinstance(version, str):
         raise VerifyError(f"{MANIFEST}: 'generator' does not record the eo-reference version")
-    counts = {}
-    for family in families:
-        info = family_entry(manifest, family)
-        data = family_bytes(manifest, family)
-        selected = _checked_lines(family, data, info, version, tier)
-        if "distribution" in info:   # the stated mix (generic share, tags, errors, certificates) is recomputed too
-            from . import distribution
-            from .manifest import parse_lines
-            if distribution.summary([case for _, case in parse_lines(family, data)]) != info["distribution"]:
-                raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
-        checker = check_case
-        if engine == "arb":                     # the second, independent certifier (eo_reference.golden.arb)
-            from .arb import check_item as checker
-        if jobs > 1:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                results = _bar(pool.map(checker, selected, chunksize=8), len(selected), family, progress)
-                bad = next((r for r in results if r), None)
-        else:
-            bad = next((r for r in _bar(map(checker, selected), len(selected), family, progress) if r), None)
-        if bad:
-            raise VerifyError(bad)
-        counts[family] = len(selected)
-    return counts
-
-
-def _checked_lines(family: str, data: bytes, info: dict, version: str, tier: str) -> list[tuple[str, dict]]:
-    """Steps 2 and 3 for one family; the (family, case) items of ``tier`` for the oracle."""
-    lines = parse_lines(family, data)
-    validator = jsonschema.Draft202012Validator(line_schema(family))
-    selected, seen = [], set()
-    for n, case in lines:
-        # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
-        # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
-        t = case.get("tier") if isinstance(case, dict) else None
-        if t in TIERS and not in_tier(t, tier):
-            if not isinstance(case.get("provenance"), dict) or case.get("id") in seen:
-                raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: no provenance object, or a repeated id")
-            seen.add(case.get("id"))
-            continue
-        errors = list(validator.iter_errors(case))
-        if errors:
-            raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: {jsonschema.exceptions.best_match(errors).message}")
-        if case["id"] != case_id(family, case["inputs"]) or case["id"] in seen:
-            raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
-        seen.add(case["id"])
+    if jobs <= 1:
+        return {family: _verify_family(family, manifest, version, tier, engine, None, progress) for family in families}
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
         try:
-            problem = fields_problem(family, case, version)
-        except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
-            problem = f"{case['id']}: {exc.code}: {exc.message}"
+            planned = []
+            for family in sorted(families, key=lambda f: -COST.get(f, 1)):      # costliest first: no straggler at the end
+                planned.append((family, _submit(pool, family, manifest, version, tier, engine)))
+            by_family = dict(planned)
+            return {family: _verify_family(family, manifest, version, tier, engine, by_family[family], progress)
+                    for family in families}
+        except BaseException:
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+
+
+#: relative cost of one line's recomputation (orders the pool's work, never what is checked)
+COST = {"separate": 400, "resection": 60, "tacheometer": 4, "convert": 3, "plane": 3, "jacobian": 2}
+#: lines per task sent to a worker (resection and separate: one, they are the long ones)
+CHUNK = 24
+
+
+def _submit(pool, family: str, manifest: dict, version: str, tier: str, engine: str):
+    """Every task of one family, submitted: the line tasks (chunks) and the draw blocks; or the exception
+    reading the family raised (it is raised when the family's turn comes)."""
+    try:
+        lines = family_lines(manifest, family)
+    except EOError as exc:
+        return exc
+    items = [(family, n, case, version, tier, engine) for n, case in lines if in_tier(case["tier"], tier)]
+    size = 1 if COST.get(family, 1) >= 60 else CHUNK
+    line_futures = [pool.submit(_line_tasks, items[i:i + size]) for i in range(0, len(items), size)]
+    n_drawn = sum(1 for _, _, c, *_ in items if isinstance(c.get("provenance"), dict) and c["provenance"].get("generator") == "drawn")
+    upto = min(MAX_DRAW_INDEX, n_drawn + n_drawn // 20 + 8) if n_drawn else 0
+    step = max(50, upto // 8)
+    draw_futures = [pool.submit(_draw_block, family, k, min(k + step, upto)) for k in range(0, upto, step)]
+    return lines, line_futures, (upto, draw_futures)
+
+
+def _verify_family(family: str, manifest: dict, version: str, tier: str, engine: str, submitted, progress: bool) -> int:
+    """The checks of one family in their order (module doc), from the pool's results when ``submitted``."""
+    info = family_entry(manifest, family)
+    if submitted is None:
+        lines = family_lines(manifest, family)
+        # serial: every line's checks first, the recomputations after them, each only when its turn comes
+        results = ((_line_task((family, n, case, version, tier, engine), recompute=False)) for n, case in lines
+                   if in_tier(case["tier"], tier))
+    else:
+        if isinstance(submitted, BaseException):
+            raise submitted
+        lines, line_futures, (upto, draw_futures) = submitted
+        results = (r for f in line_futures for r in f.result())
+        if draw_futures and family not in _DRAWS:       # the draws the pool made, merged in k order
+            seen: dict = {}
+            for f in draw_futures:
+                for cid, tags in f.result():
+                    seen.setdefault(cid, tags)
+            _DRAWS[family] = (upto, seen)
+    recomputed = []
+    seen_ids: set = set()
+    for n, case in _bar(lines, len(lines), family, progress):
+        if not in_tier(case["tier"], tier):
+            # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
+            # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
+            if not isinstance(case.get("provenance"), dict) or case.get("id") in seen_ids:
+                raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: no provenance object, or a repeated id")
+            seen_ids.add(case.get("id"))
+            continue
+        line_problem, value_problem = next(results)
+        if line_problem is not None and line_problem[0] == "schema":
+            raise VerifyError(line_problem[1])
+        if (line_problem is not None and line_problem[0] == "id") or case["id"] in seen_ids:
+            raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
+        seen_ids.add(case["id"])
+        problem = line_problem[1] if line_problem is not None else None
+        if problem is None and case["provenance"]["strategy"].startswith("strategies."):   # generate.provenance: drawn
+            try:
+                problem = _prefixed(case["id"], drawn_tags_problem(family, case))
+            except EOError as exc:
+                problem = f"{case['id']}: {exc.code}: {exc.message}"
         if problem:
             raise VerifyError(f"{family}.jsonl:{n}: {problem}")
-        selected.append((family, case))
+        recomputed.append(value_problem if submitted is not None else (family, case, engine))
     problem = layout_problem(family, lines, info)
     if problem:
         raise VerifyError(problem)
-    return selected
+    if "distribution" in info:   # the stated mix (generic share, tags, errors, certificates) is recomputed too
+        from . import distribution
+        if distribution.summary([case for _, case in lines]) != info["distribution"]:
+            raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
+    values = recomputed if submitted is not None else (_value_problem(*item) for item in recomputed)
+    bad = next((r for r in values if r), None)
+    if bad:
+        raise VerifyError(bad)
+    return len(recomputed)
+
+
+_VALIDATORS: dict = {}
+
+
+def _line_tasks(items: list) -> list:
+    return [_line_task(item) for item in items]
+
+
+def _line_task(item: tuple, recompute: bool = True) -> tuple:
+    """(line problem, value problem) of one line of the tier asked for (runs in a worker): the line problem is
+    ("schema", message), ("id", None) for an id that is not the hash of the inputs, ("fields", message) or None;
+    the value problem (the oracle's recomputation and the tolerances; with ``recompute``) only when it is None."""
+    family, n, case, version, tier, engine = item
+    line = _line_problem(family, n, case, version)
+    if line is not None or not recompute:
+        return line, None
+    return None, _value_problem(family, case, engine)
+
+
+def _value_problem(family: str, case: dict, engine: str) -> str | None:
+    checker = check_case
+    if engine == "arb":                     # the second, independent certifier (eo_reference.golden.arb)
+        from .arb import check_item as checker
+    try:
+        return checker((family, case))
+    except Exception as exc:                # reported only if the line's turn comes (a line that fails a later check)
+        return f"{case['id']}: the recomputation failed: {type(exc).__name__}: {exc}"
+
+
+def _line_problem(family: str, n: int, case: dict, version: str) -> tuple | None:
+    """Steps 2 and 3 of one line of the tier asked for, but the repeat and the draw (they need the other lines)."""
+    if family not in _VALIDATORS:
+        _VALIDATORS[family] = (compile_schema(line_schema(family)), jsonschema.Draft202012Validator(line_schema(family)))
+    valid, validator = _VALIDATORS[family]
+    if not valid(case):
+        errors = list(validator.iter_errors(case))
+        if errors:            # the compiled validator only decides; jsonschema names the failure
+            return "schema", f"{family}.jsonl:{n} ({case.get('id')}): schema: {jsonschema.exceptions.best_match(errors).message}"
+        raise AssertionError(f"{family}.jsonl:{n}: the compiled schema and jsonschema disagree")
+    if case["id"] != case_id(family, case["inputs"]):
+        return "id", None
+    try:
+        problem = fields_problem(family, case, version, draws=False)
+    except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
+        problem = f"{case['id']}: {exc.code}: {exc.message}"
+    return ("fields", problem) if problem else None
+
+
+def _draw_block(family: str, start: int, stop: int) -> list:
+    """(id, tags) of the draws start ≤ k < stop of the family's strategy (runs in a worker)."""
+    from .strategies import drawn
+
+    out = []
+    for k in range(start, stop):
+        inputs, tags = drawn(family, k)
+        out.append((case_id(family, inputs), tags))
+    return out
 
 
 def toolchain_differences(folder: Path | None = None) -> list[str]:
