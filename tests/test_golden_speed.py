@@ -173,3 +173,16 @@ def test_verify_with_a_pool_finds_what_the_serial_run_finds(tmp_path, edit):
         found.append(str(exc.value))
     assert found[0] == found[1] and lines[k]["id"] in found[0]
     assert verify.verify(["dms", "nadir"], "smoke", 2, g, progress=False) == {"dms": 10, "nadir": 10}
+
+
+def test_hex_of_spells_as_float_hex():
+    import struct
+
+    from eo_reference.golden import binary64
+
+    rnd = random.Random(13)
+    xs = [5e-324, 2.2250738585072014e-308, 2.225073858507201e-308, 1.7976931348623157e308, 1.0, 0.1, -1.5]
+    xs += [struct.unpack("<d", struct.pack("<Q", rnd.getrandbits(64)))[0] for _ in range(3000)]
+    for x in xs:
+        if x == x and abs(x) != float("inf") and x != 0:
+            assert binary64.hex_of(Fraction(x)) == x.hex()

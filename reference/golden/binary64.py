@@ -62,13 +62,12 @@ def hex_of(q: Fraction) -> str:
     if q == 0:
         return "0x0.0p+0"
     sign = "-" if q < 0 else ""
-    q = abs(q)
-    e, m = _split(q)
-    if e < EMIN:
-        frac = q / Fraction(2) ** EMIN
-        digits = int(frac * 2**MANT)
-        return f"{sign}0x0.{digits:013x}p{EMIN:+d}"
-    digits = int((m - 1) * 2**MANT)
+    num, den = abs(q.numerator), q.denominator
+    e = _log2(num, den)
+    if e < EMIN:                            # subnormal: q / 2**EMIN in 0.xxx
+        return f"{sign}0x0.{(num << (MANT - EMIN)) // den:013x}p{EMIN:+d}"
+    shift = MANT - e                        # the 52 fraction bits of q / 2**e (integers only)
+    digits = ((num << shift) // den if shift >= 0 else num // (den << -shift)) - (1 << MANT)
     return f"{sign}0x1.{digits:013x}p{e:+d}"
 
 
