@@ -124,12 +124,12 @@ def test_conform_several_families_in_one_run(tmp_path):
         for c in lines_of(g, family):
             right[c["id"]] = ({"id": c["id"], "outputs": c["expected"]} if c["expected"] is not None
                               else {"id": c["id"], "error": c["expected_error"]})
-    path = write_lines(tmp_path / "right.json", right.values())
+    path = write_lines(tmp_path / "right", right.values())
     prog = tmp_path / "cand.py"
     prog.write_text("import json, sys\nA = {json.loads(l)['id']: l for l in open(sys.argv[1])}\n"
                     "n = 0\nfor line in sys.stdin:\n    n += 1\n    sys.stdout.write(A[json.loads(line)['id']])\n"
                     "open(sys.argv[2], 'a').write('run\\n')\n", encoding="utf-8")
-    runs = tmp_path / "runs.txt"
+    runs = tmp_path / "runs"
     status, out, _ = run("conform", "--family", "dms,nadir", "--tier", "smoke", "--dir", str(g),
                          "--cmd", f"{PY} {prog} {path} {runs}", "--json")
     summary = json.loads(out)
