@@ -360,6 +360,8 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
             seen_ids.add(case.get("id"))
             continue
         line_problem, value_problem = next(results)
+        if line_problem is not None and line_problem[0] == "crash":
+            raise line_problem[1]
         if line_problem is not None and line_problem[0] == "schema":
             raise VerifyError(line_problem[1])
         if (line_problem is not None and line_problem[0] == "id") or case["id"] in seen_ids:
@@ -392,7 +394,13 @@ _VALIDATORS: dict = {}
 
 
 def _line_tasks(items: list) -> list:
-    return [_line_task(item) for item in items]
+    out = []
+    for item in items:
+        try:
+            out.append(_line_task(item))
+        except Exception as exc:      # what the serial run would raise, raised at this line's turn
+            out.append((("crash", exc), None))
+    return out
 
 
 def _line_task(item: tuple, recompute: bool = True) -> tuple:
