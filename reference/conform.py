@@ -43,9 +43,9 @@ from pathlib import Path
 
 from .errors import EOError
 from .golden import binary64, in_tier
-from .golden.families import UNITS, distance
+from .golden.families import UNITS
 from .golden.manifest import family_lines, read_manifest
-from .reading import JsonNumber, decode, loads, parse_decimal, read_bytes
+from .reading import JsonNumber, decimal_parts, decode, loads_line, parse_decimal, read_bytes
 
 #: longest candidate output line read (characters); a longer line is malformed
 MAX_LINE_CHARS = 1 << 20
@@ -105,7 +105,18 @@ def read_outputs_file(path: Path) -> bytes:
 
 # --- golden cases ------------------------------------------------------------------------------
 
-def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]:
+def family_names(spec: str) -> list[str]:
+    """The families of ``--family``: one name, names joined by commas, or ``all``; ``usage`` for an unknown one."""
+    names = list(UNITS) if spec == "all" else spec.split(",")
+    for name in names:
+        if name not in UNITS:
+            raise EOError("usage", f"unknown family {name!r}; families: {', '.join(UNITS)}, or all")
+    if len(set(names)) != len(names):
+        raise EOError("usage", f"--family {spec!r} names a family twice")
+    return names
+
+
+def load_cases(family: str, tier: str, folder: Path | None = None, manifest: dict | None = None) -> list[dict]:
     """The golden cases of ``family`` up to ``tier``, after the manifest and sha256 checks.
 
     A missing manifest or file is ``golden-missing`` (EOError); an altered or malformed one makes
@@ -114,7 +125,7 @@ def load_cases(family: str, tier: str, folder: Path | None = None) -> list[dict]
     if family not in UNITS:
         raise EOError("usage", f"unknown family {family!r}; families: {', '.join(UNITS)}")
     try:
-        manifest = read_manifest(folder)
+        manifest = manifest if manifest is not None else read_manifest(folder)    # a run of several families reads it once
         return [c for _, c in family_lines(manifest, family) if in_tier(c["tier"], tier)]
     except EOError as exc:
         if exc.code == "golden-altered":
@@ -130,17 +141,25 @@ def _value(x) -> Fraction:
     ValueError ("not a number") for anything else, for text longer than MAX_NUMBER_CHARS, and for
     an exponent outside the bounds — all checked on the text before it is converted.
     """
+    n, p2, p10 = _parts(x)
+    return n * Fraction(2) ** p2 * Fraction(10) ** p10
+
+
+def _parts(x) -> tuple[int, int, int]:
+    """:func:`_value` as integers ``(n, p2, p10)``: the value is exactly ``n·2**p2·10**p10``."""
     if not isinstance(x, str):          # JSON numbers arrive as their text (a str subclass)
         raise ValueError("not a number")
     if len(x) > MAX_NUMBER_CHARS:
         raise ValueError("too long")
     t = x.strip(" \t\r\n")
     if t.lstrip("+-")[:2].lower() == "0x":
-        return _from_hex(t)
+        n, p2 = _hex_parts(t)
+        return n, p2, 0
     try:
-        return parse_decimal(t)       # ASCII digits, length and exponent checked before conversion
+        n, p10 = decimal_parts(t)     # ASCII digits, length and exponent checked before conversion
     except EOError:
         raise ValueError("not a decimal") from None
+    return n, 0, p10
 
 
 def _exponent(digits: str) -> int:
@@ -149,8 +168,8 @@ def _exponent(digits: str) -> int:
     return 10**7 if len(digits) > 6 else int(digits)
 
 
-def _from_hex(text: str) -> Fraction:
-    """Exact value of C99/``float.hex`` hex text; ValueError for what ``float.fromhex`` refuses."""
+def _hex_parts(text: str) -> tuple[int, int]:
+    """Exact value ``n·2**p2`` of C99/``float.hex`` hex text as ``(n, p2)``; ValueError for what ``float.fromhex`` refuses."""
     m = _HEX.fullmatch(text)
     if not m:
         raise ValueError("malformed hex")
@@ -161,9 +180,18 @@ def _from_hex(text: str) -> Fraction:
     e = _exponent(exp) if exp is not None else 0
     if e > MAX_BINARY_EXPONENT:
         raise ValueError("hex exponent out of range")
-    value = Fraction(int(whole or "0", 16)) + (Fraction(int(frac, 16), 16 ** len(frac)) if frac else 0)
-    value *= Fraction(2) ** (-e if esign == "-" else e)
-    return -value if sign == "-" else value
+    n = int(whole + frac or "0", 16)
+    return (-n if sign == "-" else n), (-e if esign == "-" else e) - 4 * len(frac)
+
+
+def _scaled(x: tuple[int, int, int], y: tuple[int, int], z: tuple[int, int]) -> tuple[int, int, int, int]:
+    """``x = n·2**p2·10**p10`` and two decimals ``y, z = n·10**k`` as integers over one common
+    denominator ``D = 2**a·10**b`` (``a, b ≥ 0``): ``(x·D, y·D, z·D, D)``, for exact comparisons
+    without building Fractions."""
+    (xn, x2, x10), (yn, yk), (zn, zk) = x, y, z
+    a = -x2 if x2 < 0 else 0
+    b = -min(0, x10, yk, zk)
+    return (xn * 10 ** (x10 + b)) << (x2 + a), (yn * 10 ** (yk + b)) << a, (zn * 10 ** (zk + b)) << a, (1 << a) * 10**b
 
 
 # --- running the candidate ---------------------------------------------------------------------
@@ -305,7 +333,7 @@ def parse_answers(output_text: str, by_id: dict, deadline: float | None = None) 
         if len(line) > MAX_LINE_CHARS:
             raise ConformError(f"output line {n} is longer than {MAX_LINE_CHARS} characters")
         try:
-            obj = loads(line, "candidate output", first_line=n)
+            obj = loads_line(line, f"candidate output line {n}")
         except EOError as exc:
             raise ConformError(f"output line {n} is not JSON: {exc.message}") from None
         if not isinstance(obj, dict) or "id" not in obj or ("outputs" in obj) == ("error" in obj):
@@ -330,12 +358,15 @@ def _show(x) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def judge(family: str, cases: list[dict], output_text: str, deadline: float | None = None) -> dict:
-    """Compare candidate output lines with the golden cases; the summary (see module doc)."""
+def judge(family: str, cases: list[dict], output_text: str | None, deadline: float | None = None,
+          answers: dict | None = None) -> dict:
+    """Compare candidate output lines with the golden cases; the summary (see module doc).  ``answers``:
+    the lines already read by :func:`parse_answers` (then ``output_text`` is not read again)."""
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     by_id = {c["id"]: c for c in cases}
-    answers = parse_answers(output_text, by_id, deadline)
+    if answers is None:
+        answers = parse_answers(output_text, by_id, deadline)
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
         raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
@@ -385,23 +416,33 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
                 problems.append((field, f"got {_show(got)}, expected {expected!r}"))
             continue
         try:
-            g = _value(got)
+            g = _parts(got)
         except (ValueError, EOError, ZeroDivisionError, OverflowError):
             problems.append((field, f"not a number: {_show(got)}"))
             continue
-        e = parse_decimal(expected)
-        err = distance(units[field], g, e)
-        tol = parse_decimal(case["tolerance"][field]["abs"])
+        # exact, in integers over one denominator D (no Fraction per field: 10,000 cases judge in well under a second)
+        en, ek = decimal_parts(expected)
+        tn, tk = decimal_parts(case["tolerance"][field]["abs"])
+        gi, ei, ti, D = _scaled(g, (en, ek), (tn, tk))
+        err = abs(gi - ei)                       # families.distance, times D
+        if units[field] == "angle":
+            turn = 360 * D
+            err %= turn
+            err = min(err, turn - err)
+        failed = err > ti
         if fields is not None:
-            stat = fields.setdefault(field, {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
-                                             "worst_ulps": Fraction(0), "worst_case": None})
+            stat = fields.get(field)
+            if stat is None:
+                stat = fields[field] = {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
+                                        "worst_ulps": Fraction(0), "worst_case": None}
             stat["cases"] += 1
-            if err > stat["worst_error"] or stat["worst_case"] is None:   # the worst case, and its error in ulps
-                stat["worst_error"], stat["worst_case"] = err, case["id"]
-                stat["worst_ulps"] = err / binary64.ulp(binary64.nearest(e))
-            stat["failed"] += err > tol
-        if err > tol:
-            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(err)} {units[field]} "
+            worst = stat["worst_error"]
+            if stat["worst_case"] is None or err * worst.denominator > worst.numerator * D:   # the worst case, and its error in ulps
+                stat["worst_error"], stat["worst_case"] = Fraction(err, D), case["id"]
+                stat["worst_ulps"] = stat["worst_error"] / binary64.ulp(binary64.nearest(parse_decimal(expected)))
+            stat["failed"] += failed
+        if failed:
+            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(Fraction(err, D))} {units[field]} "
                                     f"> tolerance {case['tolerance'][field]['abs']}"))
     return problems
 
@@ -416,6 +457,9 @@ def _sci(q: Fraction) -> str:
 
 
 def summary_text(s: dict) -> str:
+    if "families" in s:          # several families judged in one run
+        parts = [summary_text(v) for v in s["families"].values()]
+        return "\n\n".join(parts + [f"all {len(s['families'])} families: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed"])
     lines = [f"conformance, family {s['family']}: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed", "",
              f"{'field':22s} {'unit':6s} {'cases':>6s} {'failed':>6s} {'worst error':>12s} {'worst ulps':>11s}  worst case"]
     for k, v in s["fields"].items():
@@ -432,32 +476,63 @@ def report_inputs(family: str, outputs: Path | None, folder: Path | None) -> lis
     """What a run reads (a report must never be written over one of them)."""
     from .golden import golden_dir
     g = folder or golden_dir()
-    return [p for p in (outputs, g / "MANIFEST.json", g / f"{family}.jsonl") if p is not None]
+    try:
+        names = family_names(family)
+    except EOError:
+        names = [family]
+    return [p for p in (outputs, g / "MANIFEST.json", *(g / f"{n}.jsonl" for n in names)) if p is not None]
+
+
+def _manifest(folder: Path | None) -> dict:
+    try:
+        return read_manifest(folder)
+    except EOError as exc:
+        if exc.code == "golden-altered":
+            raise ConformError(f"golden data unreadable or altered: {exc.message}") from None
+        raise
 
 
 def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path | None = None,
             timeout: float = 600, folder: Path | None = None, cwd: Path | None = None, score: bool = False) -> dict:
     """Judge a candidate (``cmd``) or its saved output (``outputs``); the summary of :func:`judge`.
 
+    ``family`` may name several families (``a,b`` or ``all``): one payload, one candidate run, and the
+    summary holds each family's under ``families`` with the totals beside them.
+
     Arguments are checked before anything runs (``usage``); ``timeout`` bounds the run and the
     judging together.
     """
     if (cmd is None) == (outputs is None):
         raise EOError("usage", "give exactly one of --cmd and --outputs")
+    names = family_names(family)
+    if score and len(names) > 1:
+        raise EOError("usage", "--score takes one family")
     timeout = check_timeout(timeout)
     if cmd is not None:
         command_words(cmd)
     deadline = time.monotonic() + timeout
     data = read_outputs_file(outputs) if outputs is not None else None
-    cases = load_cases(family, tier, folder)
+    manifest = _manifest(folder) if len(names) > 1 else None
+    per_family = {name: load_cases(name, tier, folder, manifest) for name in names}
+    cases = [c for name in names for c in per_family[name]]
     if not cases:
         raise ConformError("zero cases selected: nothing was judged")
     if cmd is not None:
-        text = run_candidate(cmd, cases, timeout, cwd, deadline)
+        text = run_candidate(cmd, cases, timeout, cwd, deadline)    # one candidate run for every family asked for
     else:
         text = _text(data, f"--outputs {outputs}")
-    summary = judge(family, cases, text, deadline)
-    if score:
-        from .score import score as accuracy
-        summary["score"] = accuracy(family, cases, text)
-    return summary
+    if len(names) == 1:
+        summary = judge(family, cases, text, deadline)
+        if score:
+            from .score import score as accuracy
+            summary["score"] = accuracy(family, cases, text)
+        return summary
+    by_id = {c["id"]: c for c in cases}
+    answers = parse_answers(text, by_id, deadline)
+    missing = [cid for cid in by_id if cid not in answers]
+    if missing:
+        raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
+    summaries = {name: judge(name, per_family[name], None, deadline, answers) for name in names if per_family[name]}
+    return {"family": family, "families": summaries, "cases": len(cases),
+            "passed": sum(v["passed"] for v in summaries.values()), "failed": sum(v["failed"] for v in summaries.values()),
+            "fields": {}, "failures": [f for v in summaries.values() for f in v["failures"]]}

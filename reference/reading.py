@@ -295,6 +295,82 @@ def read_json(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> Any:
     return loads(read_text(path, max_bytes), path)
 
 
+#: a line the C scanner may read: no possible lone-surrogate escape (``\\uD800``–``\\uDFFF``; a false
+#: alarm, e.g. an escaped backslash before ``ud8``, only sends the line to :func:`loads`)
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
+
+
+def _unique_pairs(pairs):
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        seen: set = set()
+        key = next(k for k, _ in pairs if k in seen or seen.add(k))
+        raise EOError("duplicate-key", f"key {key!r} appears twice in one object (no value is silently dropped)")
+    return out
+
+
+def _checked_number(text: str) -> JsonNumber:
+    if len(text) > MAX_NUMBER_CHARS:
+        raise EOError("too-large", f"a number of {len(text)} characters; at most {MAX_NUMBER_CHARS} (docs/limits.md)")
+    return JsonNumber(text)
+
+
+def _no_constant(name: str):
+    raise EOError("bad-json", f"{name} is not JSON")
+
+
+def _decoder(parse_int, short: bool) -> json.JSONDecoder:
+    """A C-scanner decoder under the reading layer's rules (a line shorter than MAX_NUMBER_CHARS cannot hold a
+    number that is too long: its numbers skip the length check)."""
+    number = JsonNumber if short else _checked_number
+    return json.JSONDecoder(object_pairs_hook=_unique_pairs, parse_int=parse_int or number, parse_float=number,
+                            parse_constant=_no_constant)
+
+
+_DECODERS: dict = {}
+
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+
+
+def needs_exact_reader(raw: str) -> bool:
+    """Whether a line might nest deeper than MAX_NESTING or holds a surrogate escape (then :func:`loads` reads it)."""
+    if _SURROGATE_ESCAPE.search(raw) is not None:
+        return True
+    if raw.count("[") + raw.count("{") <= MAX_NESTING:
+        return False
+    depth = deepest = 0                       # brackets outside strings, by the C regex and translate
+    for c in _NOT_BRACKET.sub("", _STRING.sub("", raw)):
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        else:
+            depth -= 1
+    return deepest > MAX_NESTING
+
+
+def loads_line(raw: str, where: str, parse_int=None) -> Any:
+    """One JSON line under the contract of :func:`loads` (RFC 8259 only, duplicate keys refused,
+    nesting at most MAX_NESTING, numbers at most MAX_NUMBER_CHARS and kept as :class:`JsonNumber` text,
+    no lone surrogate escape), on the C JSON scanner, which is ~7× faster on bulk lines (golden files,
+    candidate answers); values are plain (not located).  A line that might nest too deep or hold a
+    surrogate escape is read by :func:`loads` itself.  ``parse_int``: how an integer's text is taken
+    (default: :class:`JsonNumber` like every number)."""
+    if needs_exact_reader(raw):
+        return loads(raw, where)
+    short = len(raw) <= MAX_NUMBER_CHARS
+    decoder = _DECODERS.get((parse_int, short))
+    if decoder is None:
+        decoder = _DECODERS[(parse_int, short)] = _decoder(parse_int, short)
+    try:
+        return decoder.decode(raw)
+    except (ValueError, RecursionError) as exc:
+        raise EOError("bad-json", f"{where}: {str(exc)[:120]}") from None
+    except EOError as exc:
+        raise EOError(exc.code, f"{where}: {exc.message}") from None
+
+
 def loads_lines(text: str, source: Any = "<input>") -> Iterator[tuple[int, Any]]:
     """JSON Lines: ``(line number, value)`` for every non-blank line, each read by :func:`loads`."""
     for number, raw in enumerate(text.split("\n"), 1):
@@ -316,6 +392,31 @@ def exact_digits(whole: str, frac: str | None = None) -> Fraction:
     return Fraction(int(whole + frac), 10 ** len(frac))
 
 
+def decimal_parts(text: Any, field: str = "value", source: Any = None) -> tuple[int, int]:
+    """``(n, k)`` with the exact value of decimal text ``n·10**k``, under the checks of :func:`parse_decimal`
+    (the integer form a bulk comparison uses without building Fractions)."""
+    if not isinstance(text, str):
+        raise EOError("number-syntax", f"{where(text, field, source)}: expected a decimal string, got "
+                      f"{type(text).__name__} {_show(text)}")
+    check_length(text, field, source)
+    m = _DECIMAL.match(text)
+    if not m:
+        raise EOError("number-syntax", f"{where(text, field, source)}: {_show(text)} is not a decimal number "
+                      "(ASCII digits, optional sign, point or comma, exponent)")
+    sign, whole, frac, only_frac, exp = m.groups()
+    if whole is None:
+        whole, frac = "0", only_frac
+    frac = frac or ""
+    n, k = int(whole + frac), -len(frac)
+    if exp:
+        e = int(exp)
+        if abs(e) > MAX_EXPONENT:
+            raise EOError("too-large", f"{where(text, field, source)}: exponent {e} of {_show(text)}; "
+                          f"at most ±{MAX_EXPONENT} (docs/limits.md)")
+        k += e
+    return (-n if sign == "-" else n), k
+
+
 def parse_decimal(text: Any, field: str = "value", source: Any = None) -> Fraction:
     """Exact value of decimal text; ``number-syntax`` or ``too-large`` naming ``field``.
 
@@ -331,23 +432,8 @@ def parse_decimal(text: Any, field: str = "value", source: Any = None) -> Fracti
         return text
     if isinstance(text, int) and not isinstance(text, bool):
         return Fraction(text)
-    if not isinstance(text, str):
-        raise EOError("number-syntax", f"{where(text, field, source)}: expected a decimal string, got "
-                      f"{type(text).__name__} {_show(text)}")
-    check_length(text, field, source)
-    m = _DECIMAL.match(text)
-    if not m:
-        raise EOError("number-syntax", f"{where(text, field, source)}: {_show(text)} is not a decimal number "
-                      "(ASCII digits, optional sign, point or comma, exponent)")
-    sign, whole, frac, only_frac, exp = m.groups()
-    value = exact_digits(whole, frac) if whole is not None else exact_digits("0", only_frac)
-    if exp:
-        e = int(exp)
-        if abs(e) > MAX_EXPONENT:
-            raise EOError("too-large", f"{where(text, field, source)}: exponent {e} of {_show(text)}; "
-                          f"at most ±{MAX_EXPONENT} (docs/limits.md)")
-        value *= Fraction(10) ** e
-    return -value if sign == "-" else value
+    n, k = decimal_parts(text, field, source)
+    return Fraction(n * 10**k) if k >= 0 else Fraction(n, 10**-k)
 
 
 def parse_count(text: Any, field: str, low: int, high: int, source: Any = "command line") -> int:
