@@ -19,6 +19,7 @@ import collections
 import json
 import os
 import re
+import shlex
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -32,7 +33,8 @@ from eo_reference.golden.families import UNITS
 from eo_reference.golden.manifest import MANIFEST, set_digest
 from eo_reference.reading import MAX_EXPONENT, MAX_NUMBER_CHARS
 
-from .test_hardening_golden import PY, answers, lines_of, rehash, run, small_golden, snapshot
+from .fuzz_inputs import merge_figures
+from .test_hardening_golden import answers, lines_of, rehash, run, small_golden, snapshot
 
 CI = dict(deadline=None, derandomize=True, database=None, suppress_health_check=list(HealthCheck))
 SLOW_N = int(os.environ.get("EO_FUZZ_N", "10000"))   # per entry point; EO_FUZZ_N overrides (docs/fuzz-results-conform.md)
@@ -48,6 +50,28 @@ def _dump_stats():
 
 
 atexit.register(_dump_stats)
+
+
+def slow_tier(entry: str, strategy, check) -> None:
+    """SLOW_N inputs drawn from ``strategy`` through ``check``; when all pass, their figures go to
+    docs/fuzz-results-conform.json (read by REPORT.md's "Hostile and careless input") and the .md table."""
+    STATS.pop(entry, None)
+    start = time.monotonic()
+
+    @settings(max_examples=SLOW_N, **{**CI, "derandomize": False})
+    @given(strategy)
+    def inner(x):
+        check(x)
+
+    inner()
+    s = STATS[entry]
+    figures = {"inputs": s["inputs"], "success": s["exit 0"] + s["exit 1"], "refusal": s["exit 2"],
+               "internal": s["internal"], "hang": s["over bound"], "silent acceptance": s["silent acceptance"],
+               "false failure": s["false failure"], "exit 0": s["exit 0"], "exit 1": s["exit 1"], "exit 2": s["exit 2"],
+               "seconds": round(time.monotonic() - start), "slowest run ms": s["max seconds x1000"]}
+    figures.update({k: v for k, v in s.items() if k.startswith("code:") or k == "last digit within the 60-digit band"})
+    merge_figures("fuzz-results-conform.json", entry, figures)
+    assert s["inputs"] >= SLOW_N
 
 
 def _record(entry: str, status: int, seconds: float, expected: int) -> None:
@@ -290,68 +314,87 @@ def test_fuzz_conform_outputs(small, tmp_path_factory, x):
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_N, **{**CI, "derandomize": False})
-@given(outputs_input)
-def test_fuzz_conform_outputs_slow(small, tmp_path_factory, x):
-    family, ops, rep = x
-    check_outputs(small, tmp_path_factory.mktemp("o"), family, ops, rep)
+def test_fuzz_conform_outputs_slow(small, tmp_path_factory):
+    slow_tier("conform --outputs", outputs_input,
+              lambda x: check_outputs(small, tmp_path_factory.mktemp("o"), x[0], x[1], x[2]))
 
 
 # --- conform --cmd ------------------------------------------------------------------------------
+# A misbehaving candidate is a tiny POSIX ``sh`` script (a few milliseconds to start, against ~50 ms
+# for Python) composed of three drawn parts: what it does first, what it writes to stdout, how it
+# ends.  The runner runs in this process on the committed smoke lines of one family.  The status a
+# correct runner gives is decided here, from the parts alone: 0 only when the script writes every
+# right answer exactly once (any order, any line ending, blank lines allowed) and exits 0 without
+# hanging; 1 otherwise.
 
-BEHAVIOURS = {
-    # name: (script body, status a correct runner gives)
-    "right": ("import json, sys\nA = json.load(open(sys.argv[1]))\nfor line in sys.stdin:\n"
-              "    c = json.loads(line); print(json.dumps(A[c['id']]), flush=True)\n", 0),
-    "right-then-exit-early": ("import json, sys, os\nA = json.load(open(sys.argv[1]))\n"
-                              "print('\\n'.join(json.dumps(a) for a in A.values()), flush=True)\n", 0),
-    "crash": ("import sys\nsys.exit({n})\n", 1),
-    "raise": ("raise RuntimeError('boom')\n", 1),
-    "killed": ("import os, signal\nos.kill(os.getpid(), signal.SIGKILL)\n", 1),
-    "hang": ("import time\ntime.sleep(600)\n", 1),
-    "hang-after-reading": ("import sys, time\nsys.stdin.read()\ntime.sleep(600)\n", 1),
-    "garbage": ("import sys\nsys.stdout.buffer.write({blob!r})\n", 1),
-    "garbage-stderr": ("import sys\nsys.stderr.buffer.write({blob!r} * 10000)\nsys.exit(2)\n", 1),
-    "child-holds-stdout": ("import json, subprocess, sys\nA = json.load(open(sys.argv[1]))\n"
-                           "subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(600)'])\n"
-                           "for line in sys.stdin:\n    c = json.loads(line); print(json.dumps(A[c['id']]), flush=True)\n", 0),
-    "grandchild-hangs": ("import subprocess, sys, time\n"
-                         "subprocess.Popen([sys.executable, '-c', 'import subprocess, sys, time; "
-                         "subprocess.Popen([sys.executable, \"-c\", \"import time; time.sleep(600)\"]); time.sleep(600)'])\n"
-                         "time.sleep(600)\n", 1),
-    "wrong": ("import json, sys\nA = json.load(open(sys.argv[1]))\nfor line in sys.stdin:\n"
-              "    c = json.loads(line); a = A[c['id']]\n"
-              "    a = {{'id': a['id'], 'outputs': {{k: '0x' for k in (a.get('outputs') or {{'x': 1}})}}}}\n"
-              "    print(json.dumps(a), flush=True)\n", 1),
-    "no-output": ("import sys\nsys.stdin.read()\n", 1),
-    "close-stdin": ("import sys, os\nos.close(0)\nprint('{{}}')\n", 1),
-    "flood": ("import sys\nfor _ in range({n} * 10):\n    sys.stdout.write('x' * 1000 + '\\n')\n", 1),
+PRE = {
+    # name: (sh lines, hangs)
+    "nothing": ("", False),
+    "read-stdin": ("cat >/dev/null\n", False),
+    "close-stdin": ("exec 0<&-\n", False),
+    "child-holds-stdout": ("sleep 600 &\n", False),          # the runner must kill it at exit, not wait for EOF
+    "grandchild-holds-stdout": ("sh -c 'sleep 600 & sleep 600' &\n", False),
+    "stderr-flood": ("head -c {n}000 /dev/zero | tr '\\0' e >&2\n", False),
+    "hang-first": ("sleep 600\n", True),
 }
+ANSWER = ("right", "right-crlf", "right-blank-lines", "drop-one", "duplicate-one", "wrong-value", "hex-0x",
+          "unknown-id", "error-instead", "garbage", "non-utf8", "nothing", "flood", "right-then-garbage")
+POST = {
+    # name: (sh lines, status the script ends with is 0, hangs)
+    "exit-0": ("exit 0\n", True, False),
+    "exit-n": ("exit {status}\n", False, False),
+    "killed": ("kill -9 $$\n", False, False),
+    "terminated": ("kill -TERM $$\n", False, False),
+    "hang": ("sleep 600\n", False, True),
+    "hang-in-child": ("sleep 600 &\nwait\n", False, True),
+}
+HANG_TIMEOUT = "0.1"      # hanging candidates: the runner must end them promptly, whatever they hold open
 
-cmd_input = st.tuples(st.sampled_from(sorted(BEHAVIOURS)), st.integers(1, 120), st.binary(min_size=1, max_size=40),
-                      st.sampled_from(["dms", "direction", "nadir"]))
+
+def candidate_output(family_answers: list[dict], answer: str, k: int, n: int, blob: bytes, order: list[int]) -> tuple[bytes, bool]:
+    """What the candidate writes to stdout and whether that output alone is a pass."""
+    lines = [json.dumps(family_answers[i]) for i in order]
+    i = k % len(lines)
+    if answer == "right":
+        return "".join(l + "\n" for l in lines).encode(), True
+    if answer == "right-crlf":
+        return "".join(l + "\r\n" for l in lines).encode(), True
+    if answer == "right-blank-lines":
+        return ("\n \n" + "\n\n".join(lines) + "\n\n").encode(), True
+    if answer == "drop-one":
+        return "".join(l + "\n" for j, l in enumerate(lines) if j != i).encode(), False
+    if answer == "duplicate-one":
+        return "".join(l + "\n" for l in lines + [lines[i]]).encode(), False
+    if answer in ("wrong-value", "hex-0x", "unknown-id", "error-instead"):
+        a = json.loads(lines[i])
+        if answer == "unknown-id":
+            a["id"] = a["id"] + "-x"
+        elif answer == "error-instead" or "outputs" not in a:
+            a.pop("outputs", None)
+            a["error"] = "not-" + str(a.get("error", "usage"))      # never the expected code
+        else:
+            a["outputs"] = {f: ("0x" if answer == "hex-0x" else _far(v)) for f, v in a["outputs"].items()}
+        lines[i] = json.dumps(a)
+        return "".join(l + "\n" for l in lines).encode(), False
+    if answer == "garbage":
+        return blob if not _utf8_json_lines(blob) else b"\xff" + blob, False
+    if answer == "non-utf8":
+        return "".join(l + "\n" for l in lines).encode()[:-1] + b"\xc3\n", False
+    if answer == "nothing":
+        return b"", False
+    if answer == "flood":
+        return b"", False                     # the script floods stdout itself (no file)
+    if answer == "right-then-garbage":
+        return "".join(l + "\n" for l in lines).encode() + b"{" + blob[:8].hex().encode() + b"\n", False
+    raise AssertionError(answer)
 
 
-def check_cmd(golden: Path, tmp: Path, behaviour: str, n: int, blob: bytes, family: str) -> None:
-    body, expected = BEHAVIOURS[behaviour]
-    if behaviour == "garbage" and _utf8_json_lines(blob):
-        blob = b"\xff" + blob
-    script = tmp / "candidate.py"
-    script.write_text(body.format(n=n, blob=blob), encoding="utf-8")
-    answer_file = tmp / "answers.json"
-    answer_file.write_text(json.dumps({a["id"]: a for a in answers(golden, family)}), encoding="utf-8")
-    hangs = behaviour.startswith("hang") or behaviour == "grandchild-hangs"
-    timeout = "0.2" if hangs else "30"
-    before_g, before_t = snapshot(golden), snapshot(tmp)
-    t = time.monotonic()
-    status, stdout, stderr = run("conform", "--family", family, "--tier", "smoke", "--dir", str(golden),
-                                 "--cmd", f"{PY} -S {script} {answer_file}", "--timeout", timeout)
-    seconds = time.monotonic() - t
-    _record("conform --cmd", status, seconds, expected)
-    assert status != 3, stderr
-    assert seconds < BOUND
-    assert status == expected, (behaviour, stdout[-1500:], stderr)
-    assert snapshot(golden) == before_g and snapshot(tmp) == before_t
+def _far(v: str) -> str:
+    """An answer far outside any tolerance: the expected value plus 12345 (text fields: another text)."""
+    try:
+        return str(Fraction(v) + 12345)
+    except (ValueError, ZeroDivisionError):
+        return v + "?"
 
 
 def _utf8_json_lines(blob: bytes) -> bool:
@@ -362,17 +405,62 @@ def _utf8_json_lines(blob: bytes) -> bool:
     return True
 
 
-@settings(max_examples=20, **CI)
+# weighted so that about a quarter of the candidates deserve a pass (a false failure is a defect too)
+cmd_input = st.tuples(st.sampled_from(sorted(PRE) + ["nothing", "read-stdin", "child-holds-stdout"] * 2),
+                      st.sampled_from(ANSWER + ("right", "right-crlf", "right-blank-lines") * 4),
+                      st.sampled_from(sorted(POST) + ["exit-0"] * 5),
+                      st.integers(0, 10**6), st.integers(1, 200), st.integers(1, 255), st.binary(min_size=1, max_size=40),
+                      st.sampled_from(["dms", "direction", "nadir"]), st.randoms(use_true_random=False))
+
+
+def check_cmd(golden: Path, tmp: Path, pre: str, answer: str, post: str, k: int, n: int, status_code: int, blob: bytes,
+              family: str, rnd) -> None:
+    fam = answers(golden, family)
+    order = list(range(len(fam)))
+    rnd.shuffle(order)
+    data, output_passes = candidate_output(fam, answer, k, n, blob, order)
+    (tmp / "out").write_bytes(data)
+    pre_sh, pre_hangs = PRE[pre]
+    post_sh, post_ok, post_hangs = POST[post]
+    out = shlex.quote(str(tmp / "out"))
+    body = pre_sh.format(n=n) + (f"head -c {n}0000 /dev/zero | tr '\\0' x\n" if answer == "flood" else f"cat {out}\n")
+    script = tmp / "candidate.sh"
+    script.write_text(body + post_sh.format(status=status_code), encoding="utf-8")
+    hangs = pre_hangs or post_hangs
+    expected = 0 if output_passes and post_ok and not hangs else 1
+    timeout = HANG_TIMEOUT if hangs else "30"
+    before_g, before_t = snapshot(golden), snapshot(tmp)
+    t = time.monotonic()
+    status, stdout, stderr = run("conform", "--family", family, "--tier", "smoke", "--dir", str(golden),
+                                 "--cmd", f"sh {shlex.quote(str(script))}", "--timeout", timeout)
+    seconds = time.monotonic() - t
+    _record("conform --cmd", status, seconds, expected)
+    assert status != 3, stderr
+    assert seconds < BOUND
+    assert status == expected, ((pre, answer, post), stdout[-1500:], stderr)
+    assert snapshot(golden) == before_g and snapshot(tmp) == before_t
+
+
+@pytest.fixture()
+def cmd_folder(tmp_path_factory):
+    return tmp_path_factory.mktemp("c")
+
+
+def _fresh(folder: Path) -> Path:
+    for p in folder.iterdir():
+        p.unlink()
+    return folder
+
+
+@settings(max_examples=60, **CI)
 @given(cmd_input)
-def test_fuzz_conform_cmd(small, tmp_path_factory, x):
-    check_cmd(small, tmp_path_factory.mktemp("c"), *x)
+def test_fuzz_conform_cmd(small, cmd_folder, x):
+    check_cmd(small, _fresh(cmd_folder), *x)
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_N, **{**CI, "derandomize": False})
-@given(cmd_input)
-def test_fuzz_conform_cmd_slow(small, tmp_path_factory, x):
-    check_cmd(small, tmp_path_factory.mktemp("c"), *x)
+def test_fuzz_conform_cmd_slow(small, cmd_folder):
+    slow_tier("conform --cmd", cmd_input, lambda x: check_cmd(small, _fresh(cmd_folder), *x))
 
 
 # --- golden verify on corrupted copies ----------------------------------------------------------
@@ -506,10 +594,8 @@ def test_fuzz_golden_verify(small, tmp_path_factory, x):
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_N, **{**CI, "derandomize": False})
-@given(verify_input)
-def test_fuzz_golden_verify_slow(small, tmp_path_factory, x):
-    check_verify(small, tmp_path_factory.mktemp("v"), *x)
+def test_fuzz_golden_verify_slow(small, tmp_path_factory):
+    slow_tier("golden verify", verify_input, lambda x: check_verify(small, tmp_path_factory.mktemp("v"), *x))
 
 
 def test_the_independent_judge_agrees_with_python():

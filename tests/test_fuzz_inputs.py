@@ -106,34 +106,4 @@ def test_fuzz_slow_tier(entry, tmp_path_factory):
 
 
 def _record(entry: str, counts: collections.Counter) -> None:
-    """Merge one entry point's figures into docs/fuzz-results.json and rewrite docs/fuzz-results.md."""
-    import fcntl
-
-    store = ROOT / "docs" / "fuzz-results.json"
-    with open(ROOT / "docs" / ".fuzz-results.lock", "w") as lock:   # slow tiers may run in parallel processes
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        data = json.loads(store.read_text(encoding="utf-8")) if store.exists() else {}
-        data[entry] = dict(sorted(counts.items()))
-        store.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
-        _write_table(data)
-
-
-def _write_table(data: dict) -> None:
-    lines = ["# Fuzz results (slow tier)", "",
-             "Written by `tests/test_fuzz_inputs.py::test_fuzz_slow_tier` (run: `nice -n 10 python -m pytest "
-             "tests/test_fuzz_inputs.py -m slow`); the inputs are those of tests/fuzz_inputs.py, run in-process "
-             f"through `eo_reference.cli.main` under a {fz.HANG_SECONDS} s hang guard. Any `internal` exit, unknown "
-             "code, traceback, hang or changed file fails the run, so a row exists only if it had none. "
-             f"The resection rows are {SLOW_EXAMPLES:,} edits refused before solving (a solve costs seconds) plus "
-             f"{SLOW_SOLVER_EXAMPLES} drawn from every edit, degenerate geometry and bad starts; the others are "
-             f"{SLOW_EXAMPLES:,} drawn from every edit. Seconds are wall-clock on a shared, loaded machine at nice 10.", "",
-             "| entry point | inputs | refusals | successes | internal | hangs | files changed | seconds |",
-             "|---|---|---|---|---|---|---|---|"]
-    for name, c in data.items():
-        lines.append(f"| {name} | {c.get('success', 0) + c.get('refusal', 0)} | {c.get('refusal', 0)} | "
-                     f"{c.get('success', 0)} | 0 | 0 | 0 | {c.get('seconds', '')} |")
-    lines += ["", "Refusals by code:", ""]
-    for name, c in data.items():
-        codes = ", ".join(f"`{k[5:]}` {v}" for k, v in sorted(c.items()) if k.startswith("code:"))
-        lines.append(f"- {name}: {codes}")
-    (ROOT / "docs" / "fuzz-results.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    fz.merge_figures("fuzz-results.json", entry, counts)
