@@ -191,8 +191,12 @@ def normalise(rad: mpmath.mpf) -> mpmath.mpf:
 class AngleValue(dict):
     """An angle result: ``{"rad": mpf, "deg": mpf}``, both computed at the working precision.
 
-    The dict form lets :func:`eo_reference.precision.certify` certify each representation.
+    The dict form lets :func:`eo_reference.precision.certify` certify each representation; ``circular``
+    tells it to compare the two precisions' values on the circle (an angle at ±180° may land on either
+    side of the cut, e.g. κ = 180° solved from data exact to 40 digits: −π + 10⁻³¹ at 80 digits, +π at 40).
     """
+
+    circular = True
 
 
 def angle_value(rad: mpmath.mpf) -> AngleValue:

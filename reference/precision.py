@@ -283,12 +283,24 @@ def certify(compute: Callable[[], Any], digits: int = DEFAULT_DIGITS, minimum: i
     return _walk(low, high, digits, "", minimum)
 
 
+def _same_turn(low: dict, high: dict, digits: int) -> dict:
+    """``low``, an angle ``{"rad", "deg"}``, moved by a whole turn onto the side of the cut ``high`` is on."""
+    d = high["rad"] - low["rad"]
+    with working_precision(digits + GUARD_DIGITS):
+        if abs(d) <= mp.pi:
+            return low
+        k = 1 if d > 0 else -1
+        return type(low)(rad=low["rad"] + k * 2 * mp.pi, deg=low["deg"] + k * 360)
+
+
 def _walk(low: Any, high: Any, digits: int, path: str, minimum: int = MIN_CERTIFIED_DIGITS) -> Any:
     if isinstance(high, Info):
         return low.value
     if isinstance(high, mpmath.mpf):
         return certify_leaf(low, high, digits, path or "value", minimum)
     if isinstance(high, dict):
+        if getattr(high, "circular", False):
+            low = _same_turn(low, high, digits)
         if set(low) != set(high):
             raise EOError("uncertified", f"{path}: result structure differs between precisions")
         out = type(high)()

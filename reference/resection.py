@@ -160,7 +160,9 @@ def _check_geometry(P):
     ev = sorted(mp.eigsy(M)[0])
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
-    if ev[2] <= scale * tiny:
+    # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
+    # at 30 digits); the scatter's eigenvalues are squares of lengths, hence tiny²
+    if ev[2] <= scale * tiny ** 2:
         raise EOError("degenerate-geometry", "the control points coincide")
     if ev[1] <= ev[2] * tiny:
         raise EOError("degenerate-geometry", "the control points are collinear: the pose is not determined")
@@ -169,7 +171,9 @@ def _check_geometry(P):
 class _Problem:
     """The case at the working precision."""
 
-    def __init__(self, case: ResectionCase, checked: bool = False):
+    def __init__(self, case: ResectionCase, checked: bool = False, coarse: bool = False):
+        """``checked``: validate_case has run; ``coarse``: the same case re-read at a lower precision for the start
+        (its geometry was checked at the working precision, where a small spread far from the origin still shows)."""
         if not checked:
             validate_case(case)
         self.case = case
@@ -185,7 +189,8 @@ class _Problem:
             raise EOError("too-few-points", f"{self.u} unknowns need at least {(self.u + 1) // 2} points, got {n}")
         if any(w <= 0 for w in self.w):
             raise EOError("bad-case", "points: weights must be positive")
-        _check_geometry(self.P)
+        if not coarse:
+            _check_geometry(self.P)
 
     def interior(self, p):
         return (p[6], p[7], p[8]) if self.case.interior else (self.f, self.x0, self.y0)
@@ -363,7 +368,7 @@ class _Problem:
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
-            coarse = _Problem(self.case, checked=True)
+            coarse = _Problem(self.case, checked=True, coarse=True)
             candidates = []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
             for t in coarse.triples():

@@ -49,6 +49,11 @@ def _snapshot(folder: Path) -> dict:
 
 def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
     """Run the CLI in-process; ``("success"|"refusal", code)`` or raise :class:`Defect`."""
+    return run_full(argv, folder)[:2]
+
+
+def run_full(argv: list[str], folder: Path) -> tuple[str, str | None, str]:
+    """:func:`run`, and the run's stdout."""
     before = _snapshot(folder)
     out, err = io.StringIO(), io.StringIO()
     previous = signal.signal(signal.SIGALRM, _alarm)
@@ -67,7 +72,7 @@ def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
     if "Traceback" in stderr:
         raise Defect(f"traceback: {stderr[-500:]}")
     if rc == 0:
-        return "success", None
+        return "success", None, out.getvalue()
     if rc != 2:
         raise Defect(f"exit {rc}: {stderr[:500]} for {argv}")
     if "--json" in argv:
@@ -81,7 +86,7 @@ def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
         code = stderr[len("error: "):].split(":", 1)[0]
     if code not in CODES or code == "internal":
         raise Defect(f"unknown code {code!r}: {stderr[:300]}")
-    return "refusal", code
+    return "refusal", code, out.getvalue()
 
 
 # --- base inputs ---------------------------------------------------------------------------

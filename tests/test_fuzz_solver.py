@@ -1,0 +1,342 @@
+"""Fuzz of the resection *solvers* (issue 9): valid geometry, hostile everything else.
+
+The mutation fuzz (tests/test_fuzz_inputs.py) has most inputs refused before any solver runs.
+Here every input is a well-formed case whose true pose is known: Hypothesis draws a pose, a camera
+(f from 10^-6 to 10^6, a field of view from telephoto to ultra-wide, an offset principal point), a
+configuration of control points in front of it (a cloud, a tilted plane, a near line, points on the
+danger cylinder through the centre), a scale and an offset of the object (up to the stated limits),
+weights (uniform at 10^±300, one point at 10^±12 of the rest, random) and a start (none, the truth,
+near it, 10^6 away, on a control point, turned by 180°, mirrored through the points, behind them).
+The control points are built in the camera frame and carried into the object by the drawn pose,
+their image coordinates projected there by the pinhole model written out below — not by the
+reference's collinearity code — so the data are consistent to 40 digits and the least-squares
+optimum *is* the drawn pose, whatever the weights and the start.
+
+A run must end in one of:
+
+* exit 0 with the drawn pose (centre within 10^-9 of the scene's size, rotation matrix entries
+  within 10^-9, f, x0, y0 too when solved for); or, for a configuration drawn near-degenerate,
+  exit 0 with an ``ill-conditioned`` warning and a pose that fits the data (σ0 at most 10^-12 of
+  the image extent) — a warned answer;
+* exit 2 with ``uncertified`` (the two precisions agree on too few digits — of a residual of exact
+  data, say — and the message says to raise ``--digits``: honest, counted);
+* exit 2 with ``out-of-range`` when the drawn case breaks a stated limit (docs/limits.md, checked
+  here from the thresholds' definitions), or with ``degenerate-geometry`` / ``not-converged`` for a
+  configuration drawn near-degenerate (near a line, on or near the danger cylinder, a telephoto
+  view, interior orientation from a plane).
+
+Anything else — ``internal``, an unknown code, a hang past 60 s, a refusal of a well-posed case, a
+pose other than the drawn one without a warning (a *silent acceptance*) — fails the run.  Each
+input's trip through the solver is counted (``reached solver``: Gauss–Newton iterated at least
+once; ``reached separate``: the equal-angle iteration ran).
+
+CI tier: a few inputs per method (about a second each); slow tier (``-m slow``): SOLVER_N per
+method (default 10,000; ``EO_FUZZ_SOLVER_N`` overrides), figures into docs/fuzz-results.json.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import os
+import time
+from fractions import Fraction
+
+import mpmath
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from eo_reference import resection, rotation
+from eo_reference.precision import to_mpf
+
+from . import fuzz_inputs as fz
+
+SOLVER_N = int(os.environ.get("EO_FUZZ_SOLVER_N", "10000"))
+CI_N = 3
+METHODS = {"resect (solver)": [], "resect --method separate (solver)": ["--method", "separate"]}
+TOL = Fraction(1, 10**9)          # the drawn pose, relative to the scene (centre) or absolute (matrix entries)
+FIT = Fraction(1, 10**12)         # a warned answer must fit the data: σ0 at most this of the image extent
+DIGITS = 60                       # the truth and the data are computed at this precision, written to 40 digits
+_SETTINGS = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck), phases=(Phase.explicit, Phase.generate))
+
+STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+
+
+def _dec(x) -> str:
+    """40 significant digits as plain decimal text (the reading layer's exponent form)."""
+    with mpmath.workdps(DIGITS):
+        x = to_mpf(x) if isinstance(x, Fraction) else mpmath.mpf(x)
+        return mpmath.nstr(x, 40, min_fixed=-mpmath.inf, max_fixed=mpmath.inf) if x else "0"
+
+
+def _q(text: str) -> Fraction:
+    return Fraction(text)
+
+
+def _num(draw, lo: int, hi: int, den: int = 1000) -> Fraction:
+    return Fraction(draw(st.integers(lo * den, hi * den)), den)
+
+
+@st.composite
+def solver_case(draw, method: str):
+    """(case dict, truth, hard, info): a valid resection case whose least-squares pose is ``truth``."""
+    conv_name = draw(st.sampled_from(["lecture-first-system", "wolf-opk", "photo-theodolite"]))
+    conv = rotation.convention(conv_name)
+    cam = conv["camera"]
+    kind = draw(st.sampled_from(["cloud"] * 4 + ["plane"] * 3 + ["near-line", "cylinder"]))
+    hard = kind in ("near-line", "cylinder")
+    n = draw(st.sampled_from([4, 4, 5, 5, 6])) if kind != "cylinder" else draw(st.sampled_from([4, 5]))
+    ratio = draw(st.sampled_from([Fraction(1, 1000), Fraction(1, 20), Fraction(3, 10), Fraction(7, 10), Fraction(3, 2),
+                                  Fraction(10)]))
+    hard |= ratio in (Fraction(1, 1000), Fraction(10))
+    interior = method == "gauss-newton" and n >= 5 and draw(st.integers(0, 7)) == 0
+    hard |= interior and kind != "cloud"
+    with mpmath.workdps(DIGITS):
+        m = to_mpf
+        r = m(ratio)
+        pts = []          # camera frame: (lateral A, lateral B, forward distance d > 0), d about 1
+        if kind == "cloud":
+            relief = m(draw(st.sampled_from([Fraction(1, 20), Fraction(3, 10), Fraction(6, 10)])))
+            for _ in range(n):
+                d = 1 + relief * m(_num(draw, -1, 1))
+                pts.append((r * d * m(_num(draw, -1, 1)), r * d * m(_num(draw, -1, 1)), d))
+        elif kind == "plane":     # d = 1 + ta·A + tb·B, |ta·A| and |tb·B| at most 0.4
+            ta, tb = (m(_num(draw, -2, 2, 10)) / 5 / r for _ in range(2))
+            for _ in range(n):
+                A, B = r * m(_num(draw, -1, 1)), r * m(_num(draw, -1, 1))
+                pts.append((A, B, 1 + ta * A + tb * B))
+        elif kind == "near-line":
+            eps = m(draw(st.sampled_from([Fraction(1, 100), Fraction(1, 10**5), Fraction(1, 10**9)])))
+            for _ in range(n):
+                t = m(_num(draw, -1, 1))
+                pts.append((r * t + eps * r * m(_num(draw, -1, 1)), r * t / 2 + eps * r * m(_num(draw, -1, 1)),
+                            1 + t / 4 + eps * m(_num(draw, -1, 1))))
+        else:   # the danger cylinder: a circle in the (A, d) plane at height B = h, the centre on its cylinder ± eps
+            eps = m(draw(st.sampled_from([Fraction(0), Fraction(1, 10**9), Fraction(1, 10**4), Fraction(1, 100)])))
+            rho, h = mpmath.mpf(1) / 2, r * m(_num(draw, -1, 1)) / 2
+            for k in range(n):
+                theta = mpmath.radians(10 + mpmath.mpf(160) * k / (n - 1) + m(_num(draw, -3, 3)))
+                pts.append((rho * mpmath.cos(theta), h, rho * (1 + eps) + rho * mpmath.sin(theta)))
+        scale = Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 0, 2, 3, 6, 9]))
+        offset = Fraction(10) ** draw(st.sampled_from([0, 0, 3, 6, 9, 12])) * scale
+        S = [offset * _num(draw, -1, 1) + scale * _num(draw, -5, 5) for _ in range(3)]
+        angles = [_num(draw, -180, 180, 10), _num(draw, -85, 85, 10), _num(draw, -180, 180, 10)]
+        published = rotation.matrix_from_angles(conv_name, [mpmath.radians(m(a)) for a in angles])
+        R = [[published[j][i] for j in range(3)] for i in range(3)] if conv["transpose"] else published   # object ← camera
+        f = Fraction(draw(st.sampled_from([15324, 3500, 100])), 100) * Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 3, 6]))
+        x0, y0 = (f * ratio * draw(st.sampled_from([Fraction(0), Fraction(0), Fraction(1, 100), Fraction(-3, 100)]))
+                  for _ in range(2))
+        points = []
+        for k, (A, B, d) in enumerate(pts):
+            c = [mpmath.mpf(0)] * 3
+            c[cam["xi"]], c[cam["eta"]], c[cam["depth"]] = A, B, cam["depth_sign"] * d
+            P = [m(S[i]) + m(scale) * mpmath.fsum(R[i][j] * c[j] for j in range(3)) for i in range(3)]
+            x, y = m(x0) + m(f) * A / d, m(y0) + m(f) * B / d          # the pinhole: image ray ∝ (x − x0, y − y0, ±f)
+            points.append({"id": f"p{k}", "image": [_dec(x), _dec(y)], "object": [_dec(v) for v in P]})
+        weights = draw(st.sampled_from(["none", "none", "uniform", "one", "random"]))
+        if weights == "uniform":
+            w = draw(st.sampled_from(["1e-300", "1e-12", "1e12", "1e300"]))
+            for p in points:
+                p["weight"] = w
+        elif weights == "one":
+            points[draw(st.integers(0, n - 1))]["weight"] = draw(st.sampled_from(["1e12", "1e-12", "1e6"]))
+        elif weights == "random":
+            for p in points:
+                p["weight"] = _dec(_num(draw, 1, 100) / 10)
+        case = {"kind": "resection", "convention": conv_name,
+                "camera": {"f": _dec(f), "x0": _dec(x0), "y0": _dec(y0)}, "points": points}
+        if interior:
+            case["unknowns"] = "exterior+interior"
+        start = draw(st.sampled_from(["none", "none", "truth", "near", "far", "on-point", "turned", "mirrored", "zero",
+                                      "behind"]))
+        centroid = [sum(_q(p["object"][i]) for p in points) / n for i in range(3)]
+        size = max(mpmath.sqrt(m(sum((_q(p["object"][i]) - S[i]) ** 2 for i in range(3)))) for p in points)
+        pos, ang = list(S), list(angles)
+        if start == "near":
+            pos = [v + Fraction(mpmath.nstr(size, 20)) * _num(draw, -1, 1) / 10 for v in S]
+            ang = [a + _num(draw, -5, 5) for a in angles]
+        elif start == "far":
+            pos = [v + Fraction(mpmath.nstr(size, 20)) * 10**6 * _num(draw, -1, 1) for v in S]
+        elif start == "on-point":
+            pos = [_q(v) for v in points[draw(st.integers(0, n - 1))]["object"]]
+        elif start == "turned":
+            ang[draw(st.integers(0, 2))] += 180
+        elif start == "mirrored":
+            pos = [2 * c - v for c, v in zip(centroid, S)]
+        elif start == "zero":
+            ang = [0, 0, 0]
+        elif start == "behind":
+            pos = [2 * c - v for c, v in zip(centroid, S)]
+            ang = [a + 180 for a in angles]
+        if start != "none":
+            case["initial"] = {"position": [_dec(v) for v in pos], "angles": [_dec(a) for a in ang]}
+        truth = {"S": [Fraction(v) for v in S], "R": [[Fraction(mpmath.nstr(v, 50)) for v in row] for row in published],
+                 "interior": (f, x0, y0), "size": Fraction(mpmath.nstr(size, 20)),
+                 "extent": max(max(abs(_q(p["image"][0]) - x0), abs(_q(p["image"][1]) - y0)) for p in points)}
+    info = dict(kind=kind, start=start, weights=weights, ratio=str(ratio), interior=interior)
+    return case, truth, hard, info
+
+
+def breaks_a_limit(case: dict) -> bool:
+    """Whether the case breaks a stated limit (docs/limits.md), from the thresholds' definitions."""
+    f, x0, y0 = (Fraction(case["camera"][k]) for k in ("f", "x0", "y0"))
+    pts = case["points"]
+    extent = max(max(abs(Fraction(p["image"][0]) - x0), abs(Fraction(p["image"][1]) - y0)) for p in pts)
+    w = [Fraction(p.get("weight", "1")) for p in pts]
+    obj = [[Fraction(v) for v in p["object"]] for p in pts]
+    big = max(abs(v) for P in obj for v in P)
+    c = [sum(P[i] for P in obj) / len(obj) for i in range(3)]
+    spread2 = max(sum((P[i] - c[i]) ** 2 for i in range(3)) for P in obj)
+    return (extent > resection.FOCAL_RATIO * f or extent * resection.PARALLEL_RATIO < f
+            or max(w) > resection.WEIGHT_RATIO * min(w) or big > resection.OBJECT_MAX
+            or spread2 < resection.OBJECT_SPREAD_MIN ** 2 or big ** 2 > resection.OBJECT_OFFSET_RATIO ** 2 * spread2)
+
+
+def is_drawn_pose(out: dict, truth: dict) -> bool:
+    S = [Fraction(out["position"][k]) for k in "XYZ"]
+    R = [[Fraction(v) for v in row] for row in out["rotation_matrix"]]
+    ok = (max(abs(a - b) for a, b in zip(S, truth["S"])) <= TOL * truth["size"]
+          and max(abs(R[i][j] - truth["R"][i][j]) for i in range(3) for j in range(3)) <= TOL)
+    if "interior" in out:
+        f = truth["interior"][0]
+        ok &= all(abs(Fraction(out["interior"][k]) - v) <= TOL * f for k, v in zip(("f", "x0", "y0"), truth["interior"]))
+    return ok
+
+
+class _Counting:
+    """Counts calls of resection.gauss_newton and resection.separate during one run."""
+
+    def __init__(self):
+        self.calls = collections.Counter()
+
+    def __enter__(self):
+        self.saved = resection.gauss_newton, resection.separate
+
+        def gn(*a, **k):
+            self.calls["gauss-newton"] += 1
+            return self.saved[0](*a, **k)
+
+        def sep(*a, **k):
+            self.calls["separate"] += 1
+            return self.saved[1](*a, **k)
+
+        resection.gauss_newton, resection.separate = gn, sep
+        return self
+
+    def __exit__(self, *exc):
+        resection.gauss_newton, resection.separate = self.saved
+
+
+def check(entry: str, drawn, folder) -> None:
+    case, truth, hard, info = drawn
+    path = folder / "case.json"
+    path.write_text(json.dumps(case), encoding="utf-8")
+    argv = ["resect", *METHODS[entry], "--input", str(path), "--json", "--digits", fz.DIGITS]
+    s = STATS[entry]
+    with _Counting() as counted:
+        outcome, code, stdout = fz.run_full(argv, folder)
+    s["inputs"] += 1
+    s[outcome] += 1
+    s["hard"] += hard
+    s["reached solver"] += counted.calls["gauss-newton"] > 0
+    s["reached separate"] += counted.calls["separate"] > 0
+    if outcome == "refusal":
+        s[f"code:{code}"] += 1
+        if code == "out-of-range" and breaks_a_limit(case):
+            return
+        if hard and code in ("degenerate-geometry", "not-converged", "out-of-range"):
+            return
+        if code == "uncertified":     # too few digits agree between the two precisions: honest, says "raise --digits"
+            s["uncertified: " + json.loads(stdout)["error"]["message"].split(":")[0].split(".")[0]] += 1
+            return
+        s["false refusal"] += 1
+        raise fz.Defect(f"a well-posed case refused ({code}): {info}\n{json.dumps(case)[:3000]}")
+    out = json.loads(stdout)
+    if is_drawn_pose(out, truth):
+        s["drawn pose"] += 1
+        s["start replaced"] += any(w["code"] == "start-replaced" for w in out["warnings"])
+        return
+    warned = any(w["code"] == "ill-conditioned" for w in out["warnings"])
+    if hard and warned and out.get("sigma0") is not None and Fraction(out["sigma0"]) <= FIT * truth["extent"]:
+        s["warned exact fit"] += 1
+        return
+    s["silent acceptance"] += 1
+    raise fz.Defect(f"exit 0 with a pose that is not the drawn one: {info}\nposition {out['position']}, "
+                    f"warnings {out['warnings']}\n{json.dumps(case)[:3000]}")
+
+
+def _tier(entry: str, examples: int, folder, derandomize: bool) -> None:
+    method = "separate" if "separate" in entry else "gauss-newton"
+
+    @settings(max_examples=examples, derandomize=derandomize, **_SETTINGS)
+    @given(solver_case(method))
+    def inner(drawn):
+        check(entry, drawn, folder)
+
+    inner()
+
+
+@pytest.mark.parametrize("entry", METHODS)
+def test_fuzz_solver_ci(entry, tmp_path):
+    _tier(entry, CI_N, tmp_path, derandomize=True)
+    assert STATS[entry]["reached solver"] >= 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("entry", METHODS)
+def test_fuzz_solver_slow(entry, tmp_path):
+    STATS.pop(entry, None)
+    start = time.monotonic()
+    _tier(entry, SOLVER_N, tmp_path, derandomize=False)
+    got = dict(STATS[entry])
+    got.update(internal=0, hang=0, seconds=round(time.monotonic() - start))
+    got.setdefault("silent acceptance", 0)
+    fz.merge_figures("fuzz-results.json", entry, got)
+    assert got["inputs"] >= SOLVER_N
+
+
+@pytest.mark.parametrize("method,shift,scale", [("gauss-newton", 10**12, 1), ("separate", 10**12, 1),
+                                                ("gauss-newton", 5 * 10**8, Fraction(1, 10**6))])
+def test_a_distant_origin_is_not_coincidence(tmp_path, method, shift, scale):
+    """Found by this fuzz: object coordinates far from the origin against their spread (offset ratio 10^9 and
+    5·10^14, inside the stated 10^15) were refused as "the control points coincide" — by the coincidence test at
+    the working precision (a relative test on squared lengths against 10^(−dps/2) instead of 10^(−dps)), and by the
+    same test repeated on the 25-digit copy of the case that computes the closed-form start.  The case scaled and
+    shifted solves to the base pose scaled and shifted (an independent route: the base case's own solve)."""
+    from eo_reference import examples
+
+    base = examples.aerial_case()
+    moved = dict(base, points=[dict(p, object=[_dec(Fraction(v) * scale + shift) for v in p["object"]])
+                               for p in base["points"]])
+    got = {}
+    for name, case in (("base", base), ("moved", moved)):
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(case), encoding="utf-8")
+        outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                             "--digits", fz.DIGITS], tmp_path)
+        assert outcome == "success", (name, code, stdout[:300])
+        got[name] = json.loads(stdout)
+    for k in "XYZ":
+        moved_back = (Fraction(got["moved"]["position"][k]) - shift) / scale
+        assert abs(moved_back - Fraction(got["base"]["position"][k])) < Fraction(1, 10**4)
+    for a, b in zip(got["moved"]["rotation_matrix"], got["base"]["rotation_matrix"]):
+        assert max(abs(Fraction(x) - Fraction(y)) for x, y in zip(a, b)) < Fraction(1, 10**9)
+
+
+def test_an_angle_on_the_cut_is_certified():
+    """Found by this fuzz: κ = 180° solved from data exact to 40 digits is −π + 10⁻³¹ at 80 working digits and
+    +π at 40 (there the cut's snap of 10^(−dps/2) moves it); certify compared them as numbers and refused the
+    pose as ``uncertified``.  The two runs' angles are now compared on the circle."""
+    from mpmath import mp
+
+    from eo_reference.angles import angle_value
+    from eo_reference.precision import certify
+
+    def compute():
+        return {"kappa": angle_value(mp.pi if mp.dps < 60 else -mp.pi + mpmath.mpf(10) ** -31)}
+
+    kappa = certify(compute, 30)["kappa"]
+    assert abs(Fraction(kappa["deg"].text)) == 180 and kappa["rad"].text.startswith("-3.14159265358979323846")
+    with pytest.raises(Exception, match="uncertified|digits"):      # a real disagreement is still refused
+        certify(lambda: {"kappa": angle_value(mpmath.mpf(1) if mp.dps < 60 else mpmath.mpf(2))}, 30)
