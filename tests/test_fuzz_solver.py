@@ -9,8 +9,9 @@ weights (uniform at 10^±300, one point at 10^±12 of the rest, random) and a st
 near it, 10^6 away, on a control point, turned by 180°, mirrored through the points, behind them).
 The control points are built in the camera frame and carried into the object by the drawn pose,
 their image coordinates projected there by the pinhole model written out below — not by the
-reference's collinearity code — so the data are consistent to 40 digits and the least-squares
-optimum *is* the drawn pose, whatever the weights and the start.
+reference's collinearity code — and written to 15 significant digits (a measurement's rounding) or
+to 40 (exact to the working precision), so the least-squares optimum is the drawn pose to about
+10^-15 (or 10^-40) times the configuration's conditioning, whatever the weights and the start.
 
 A run must end in one of:
 
@@ -63,11 +64,11 @@ _SETTINGS = dict(deadline=None, database=None, suppress_health_check=list(Health
 STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
 
 
-def _dec(x) -> str:
-    """40 significant digits as plain decimal text (the reading layer's exponent form)."""
+def _dec(x, digits: int = 40) -> str:
+    """``digits`` significant digits as plain decimal text."""
     with mpmath.workdps(DIGITS):
         x = to_mpf(x) if isinstance(x, Fraction) else mpmath.mpf(x)
-        return mpmath.nstr(x, 40, min_fixed=-mpmath.inf, max_fixed=mpmath.inf) if x else "0"
+        return mpmath.nstr(x, digits, min_fixed=-mpmath.inf, max_fixed=mpmath.inf) if x else "0"
 
 
 def _q(text: str) -> Fraction:
@@ -127,13 +128,16 @@ def solver_case(draw, method: str):
         f = Fraction(draw(st.sampled_from([15324, 3500, 100])), 100) * Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 3, 6]))
         x0, y0 = (f * ratio * draw(st.sampled_from([Fraction(0), Fraction(0), Fraction(1, 100), Fraction(-3, 100)]))
                   for _ in range(2))
+        # image coordinates to 15 digits (a measurement's rounding: residuals, σ0 and standard deviations then
+        # have digits to certify) or to 40 (data exact to the working precision: those are rounding noise)
+        image_digits = draw(st.sampled_from([15, 15, 15, 40]))
         points = []
         for k, (A, B, d) in enumerate(pts):
             c = [mpmath.mpf(0)] * 3
             c[cam["xi"]], c[cam["eta"]], c[cam["depth"]] = A, B, cam["depth_sign"] * d
             P = [m(S[i]) + m(scale) * mpmath.fsum(R[i][j] * c[j] for j in range(3)) for i in range(3)]
             x, y = m(x0) + m(f) * A / d, m(y0) + m(f) * B / d          # the pinhole: image ray ∝ (x − x0, y − y0, ±f)
-            points.append({"id": f"p{k}", "image": [_dec(x), _dec(y)], "object": [_dec(v) for v in P]})
+            points.append({"id": f"p{k}", "image": [_dec(x, image_digits), _dec(y, image_digits)], "object": [_dec(v) for v in P]})
         weights = draw(st.sampled_from(["none", "none", "uniform", "one", "random"]))
         if weights == "uniform":
             w = draw(st.sampled_from(["1e-300", "1e-12", "1e12", "1e300"]))
@@ -174,7 +178,7 @@ def solver_case(draw, method: str):
         truth = {"S": [Fraction(v) for v in S], "R": [[Fraction(mpmath.nstr(v, 50)) for v in row] for row in published],
                  "interior": (f, x0, y0), "size": Fraction(mpmath.nstr(size, 20)),
                  "extent": max(max(abs(_q(p["image"][0]) - x0), abs(_q(p["image"][1]) - y0)) for p in points)}
-    info = dict(kind=kind, start=start, weights=weights, ratio=str(ratio), interior=interior)
+    info = dict(kind=kind, start=start, weights=weights, ratio=str(ratio), interior=interior, image_digits=image_digits)
     return case, truth, hard, info
 
 
@@ -238,6 +242,9 @@ def check(entry: str, drawn, folder) -> None:
         outcome, code, stdout = fz.run_full(argv, folder)
     s["inputs"] += 1
     s[outcome] += 1
+    if os.environ.get("EO_FUZZ_PROGRESS") and s["inputs"] % 50 == 0:      # a long run's progress, to a file
+        with open(os.environ["EO_FUZZ_PROGRESS"], "a", encoding="utf-8") as log:
+            log.write(json.dumps({"entry": entry, "at": time.strftime("%H:%M:%S"), **s}) + "\n")
     s["hard"] += hard
     s["reached solver"] += counted.calls["gauss-newton"] > 0
     s["reached separate"] += counted.calls["separate"] > 0
