@@ -394,6 +394,29 @@ def certification_section(digits: int) -> str:
     ])
 
 
+#: the outcome counts of a slow fuzz entry (docs/fuzz-results*.json) shown as columns; an entry without
+#: "inputs" (an older run) counts its successes and refusals; "—": not judged by that fuzz
+FUZZ_COLUMNS = (("inputs", "inputs"), ("refusal", "clean refusals"), ("success", "successes"), ("internal", "internal"),
+                ("hang", "hangs"), ("silent acceptance", "silent acceptances"), ("reached solver", "reached the solver"))
+_FUZZ_NOT_JUDGED = ("silent acceptance", "reached solver")
+
+
+def fuzz_row(entry: str, v: dict) -> list[str]:
+    """One entry point's row of the hostile-input table (see :data:`FUZZ_COLUMNS`)."""
+    shown = {k for k, _ in FUZZ_COLUMNS} | {"seconds"}
+    cells = [entry]
+    for key, _ in FUZZ_COLUMNS:
+        if key == "inputs":
+            cells.append(str(v.get("inputs", v.get("success", 0) + v.get("refusal", 0))))
+        elif key in _FUZZ_NOT_JUDGED and key not in v:
+            cells.append("—")
+        else:
+            cells.append(str(v.get(key, 0)))
+    codes = sorted(((n, k[5:]) for k, n in v.items() if k.startswith("code:")), reverse=True)
+    other = [f"{k} {n}" for k, n in v.items() if k not in shown and not k.startswith("code:") and isinstance(n, int) and n]
+    return cells + [", ".join(other) or "—", ", ".join(f"{c} {n}" for n, c in codes[:4]) or "—"]
+
+
 def hardening_section() -> str:
     """The slow fuzz tiers' figures (tests/test_fuzz_*.py -m slow write docs/fuzz-results*.json)."""
     import json
@@ -404,12 +427,7 @@ def hardening_section() -> str:
         if not path.is_file():
             continue
         for entry, v in json.loads(path.read_text(encoding="utf-8")).items():
-            counted = {k: n for k, n in v.items() if not k.startswith("code:") and k != "seconds"}
-            codes = sorted(((n, k[5:]) for k, n in v.items() if k.startswith("code:")), reverse=True)
-            rows.append([entry, str(sum(counted.values()))] +
-                        [str(counted.pop(k, 0)) for k in ("refusal", "success", "internal", "hang")] +
-                        [", ".join(f"{k} {n}" for k, n in counted.items()) or "—",
-                         ", ".join(f"{c} {n}" for n, c in codes[:4])])
+            rows.append(fuzz_row(entry, v))
     if not rows:
         raise EOError("report-needs-checkout", "docs/fuzz-results.json is missing: run the slow fuzz tier first")
     return "\n".join([
@@ -417,13 +435,15 @@ def hardening_section() -> str:
         "",
         "Every entry point reads its input through one reading layer (UTF-8, JSON without duplicate keys and "
         "with a nesting limit, ASCII decimals with length and exponent limits; docs/limits.md). The slow fuzz "
-        "tier (`pytest -m slow tests/test_fuzz_inputs.py tests/test_fuzz_conform.py`) feeds each entry point "
-        "Hypothesis-drawn malformed inputs and counts the outcomes: a clean refusal (exit 2 with a known code), "
-        "a success (exit 0, or for the runner a judged verdict), `internal` (exit 3) and hangs. Figures of the "
-        "last run (docs/fuzz-results*.json):",
+        "tier (`pytest -m slow tests/test_fuzz_inputs.py tests/test_fuzz_solver.py tests/test_fuzz_conform.py`) "
+        "feeds each entry point Hypothesis-drawn malformed inputs and counts the outcomes: a clean refusal (exit 2 "
+        "with a known code), a success (exit 0, or for the runner a verdict equal to an independent judge's), "
+        "`internal` (exit 3), hangs, and silent acceptances (exit 0 where the input deserved a refusal or a failure, "
+        "or — for the solver rows, valid cases with a known pose — a pose other than the drawn one without a "
+        "warning); \"reached the solver\": inputs for which the resection's iteration ran; \"—\": not judged by that "
+        "fuzz. Figures of the last run (docs/fuzz-results*.json, docs/fuzz-results.md):",
         "",
-        _table(["entry point", "inputs", "clean refusals", "successes", "internal", "hangs", "other outcomes",
-                "most frequent codes"], rows),
+        _table(["entry point", *(label for _, label in FUZZ_COLUMNS), "other outcomes", "most frequent codes"], rows),
         "",
     ])
 

@@ -89,6 +89,61 @@ def run_full(argv: list[str], folder: Path) -> tuple[str, str | None, str]:
     return "refusal", code, out.getvalue()
 
 
+# --- an independent judge of a success ------------------------------------------------------
+def _non_ascii_digit(text: str) -> bool:
+    import unicodedata
+
+    return any(unicodedata.category(ch) == "Nd" and not "0" <= ch <= "9" for ch in text)
+
+
+def refusal_deserved(data: bytes) -> str | None:
+    """Why a case file must be refused whatever its content means (or None), judged without the reading
+    layer: not UTF-8 (BOM allowed) nor UTF-16 with its BOM (the documented encodings), not strict JSON,
+    a duplicate key, or a digit of another script in any string."""
+    import codecs
+
+    if data.startswith((codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
+        return "UTF-32"
+    try:
+        if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+            text = data.decode("utf-16")
+        else:
+            text = (data[3:] if data.startswith(codecs.BOM_UTF8) else data).decode("utf-8")
+    except UnicodeDecodeError:
+        return "not UTF-8 or BOM-marked UTF-16"
+    text = text[1:] if text.startswith("\ufeff") else text
+
+    def pairs(items):
+        keys = [k for k, _ in items]
+        if len(set(keys)) != len(keys):
+            raise ValueError("duplicate key")
+        return dict(items)
+
+    def constant(name):
+        raise ValueError(f"JSON has no {name}")
+
+    try:
+        tree = json.loads(text, object_pairs_hook=pairs, parse_constant=constant)
+    except (ValueError, RecursionError) as exc:
+        return f"not strict JSON: {str(exc)[:80]}"
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, dict):
+            stack += [*node.keys(), *node.values()]
+        elif isinstance(node, list):
+            stack += node
+        elif isinstance(node, str) and _non_ascii_digit(node):
+            return f"a digit of another script in {node[:20]!r}"
+    return None
+
+
+def argv_refusal_deserved(argv: list[str]) -> str | None:
+    """Why a command line must be refused (or None): a digit of another script in any argument."""
+    bad = [a for a in argv if _non_ascii_digit(a)]
+    return f"a digit of another script in {bad[0][:20]!r}" if bad else None
+
+
 # --- base inputs ---------------------------------------------------------------------------
 def identify_base() -> dict:
     pairs = []

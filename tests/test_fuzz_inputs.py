@@ -31,15 +31,21 @@ STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Coun
 def _one(entry: str, drawn, folder) -> None:
     if entry == "rotation":
         argv = drawn
+        deserved = fz.argv_refusal_deserved(argv)
     else:
         data, extra = drawn
         path = folder / "case.json"
         path.write_bytes(data)
         argv = fz.argv_for(entry, path, extra)
+        deserved = fz.refusal_deserved(data) or fz.argv_refusal_deserved(argv)
     outcome, code = fz.run(argv, folder)
+    STATS[entry]["inputs"] += 1
     STATS[entry][outcome] += 1
     if code:
         STATS[entry][f"code:{code}"] += 1
+    if outcome == "success" and deserved:
+        STATS[entry]["silent acceptance"] += 1
+        raise fz.Defect(f"exit 0 for an input that deserves a refusal ({deserved}): {argv}")
 
 
 def _strategy(entry: str, cheap: bool):
@@ -99,7 +105,9 @@ def test_fuzz_slow_tier(entry, tmp_path_factory):
     _tier(entry, SLOW_EXAMPLES, resect, tmp_path_factory)
     if resect:
         _tier(entry, SLOW_SOLVER_EXAMPLES, False, tmp_path_factory)
-    got = STATS[entry] - before
+    got = dict(STATS[entry] - before)
+    for key in ("internal", "hang", "silent acceptance"):     # any of those fails the run: a recorded run had none
+        got[key] = 0
     got["seconds"] = round(time.monotonic() - start)
     _record(entry, got)
     assert got["success"] + got["refusal"] >= SLOW_EXAMPLES
@@ -107,3 +115,17 @@ def test_fuzz_slow_tier(entry, tmp_path_factory):
 
 def _record(entry: str, counts: collections.Counter) -> None:
     fz.merge_figures("fuzz-results.json", entry, counts)
+
+
+def test_report_section_shows_the_recorded_figures():
+    """REPORT.md's "Hostile and careless input" has a row per recorded entry point, with its figures."""
+    from eo_reference.report import fuzz_row, hardening_section
+
+    text = hardening_section()
+    for name in fz.STORES:
+        for entry, figures in json.loads((ROOT / "docs" / name).read_text(encoding="utf-8")).items():
+            assert "| " + " | ".join(fuzz_row(entry, figures)) + " |" in text
+    row = fuzz_row("x", {"inputs": 7, "refusal": 2, "success": 5, "internal": 0, "hang": 0, "silent acceptance": 0,
+                         "reached solver": 6, "drawn pose": 5, "code:usage": 2, "seconds": 9})
+    assert row == ["x", "7", "2", "5", "0", "0", "0", "6", "drawn pose 5", "usage 2"]
+    assert fuzz_row("old", {"success": 1, "refusal": 3})[1:8] == ["4", "3", "1", "0", "0", "—", "—"]
