@@ -436,7 +436,10 @@ def _statistics(prob: _Problem, p) -> dict:
     N, _, vtpv = prob.normal(p)
     n = len(prob.P)
     r = 2 * n - prob.u
-    Q = mpmath.inverse(N)
+    try:
+        Q = mpmath.inverse(N)
+    except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
+        raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
     std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
@@ -687,13 +690,13 @@ def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:
     return rank, (ev[-1] / ev[0] if ev[0] > 0 else mpmath.inf)
 
 
-def _rank_verdict(prob: _Problem, start) -> EOError:
+def _rank_verdict(prob: _Problem, start, where: str = "at the closed-form start") -> EOError:
     rank, cond = design_rank(prob, start)
     if rank < prob.u:
-        return EOError("degenerate-geometry", f"the design matrix has rank {rank} < {prob.u} at the closed-form start: "
-                       "the points do not determine the pose")
+        return EOError("degenerate-geometry", f"the design matrix has rank {rank} < {prob.u} {where}: "
+                       "the points do not determine the pose" + (" and the interior orientation" if prob.case.interior else ""))
     return EOError("not-converged", f"the normal matrix became numerically singular during the iteration although the "
-                   f"design has full rank {prob.u} at the closed-form start (scaled condition number "
+                   f"design has full rank {prob.u} {where} (scaled condition number "
                    f"{mpmath.nstr(cond, 3)}): raise --digits")
 
 

@@ -197,14 +197,14 @@ def breaks_a_limit(case: dict) -> bool:
             or spread2 < resection.OBJECT_SPREAD_MIN ** 2 or big ** 2 > resection.OBJECT_OFFSET_RATIO ** 2 * spread2)
 
 
-def is_drawn_pose(out: dict, truth: dict) -> bool:
+def is_drawn_pose(out: dict, truth: dict, tol: Fraction = TOL) -> bool:
     S = [Fraction(out["position"][k]) for k in "XYZ"]
     R = [[Fraction(v) for v in row] for row in out["rotation_matrix"]]
-    ok = (max(abs(a - b) for a, b in zip(S, truth["S"])) <= TOL * truth["size"]
-          and max(abs(R[i][j] - truth["R"][i][j]) for i in range(3) for j in range(3)) <= TOL)
+    ok = (max(abs(a - b) for a, b in zip(S, truth["S"])) <= tol * truth["size"]
+          and max(abs(R[i][j] - truth["R"][i][j]) for i in range(3) for j in range(3)) <= tol)
     if "interior" in out:
         f = truth["interior"][0]
-        ok &= all(abs(Fraction(out["interior"][k]) - v) <= TOL * f for k, v in zip(("f", "x0", "y0"), truth["interior"]))
+        ok &= all(abs(Fraction(out["interior"][k]) - v) <= tol * f for k, v in zip(("f", "x0", "y0"), truth["interior"]))
     return ok
 
 
@@ -268,18 +268,30 @@ def check(entry: str, drawn, folder) -> None:
     if hard and warned and out.get("sigma0") is not None and Fraction(out["sigma0"]) <= FIT * truth["extent"]:
         s["warned exact fit"] += 1
         return
+    if hard and warned and is_drawn_pose(out, truth, 100 * Fraction(out["condition_number"]) / 10 ** info["image_digits"]):
+        s["warned, within the conditioning"] += 1      # the data's rounding times the condition number
+        return
     s["silent acceptance"] += 1
     raise fz.Defect(f"exit 0 with a pose that is not the drawn one: {info}\nposition {out['position']}, "
                     f"warnings {out['warnings']}\n{json.dumps(case)[:3000]}")
 
 
-def _tier(entry: str, examples: int, folder, derandomize: bool) -> None:
+def _tier(entry: str, examples: int, folder, derandomize: bool, defects: list | None = None) -> None:
+    """``defects``: a list to collect the defects in (the run goes on) instead of failing at the first."""
     method = "separate" if "separate" in entry else "gauss-newton"
 
     @settings(max_examples=examples, derandomize=derandomize, **_SETTINGS)
     @given(solver_case(method))
     def inner(drawn):
-        check(entry, drawn, folder)
+        try:
+            check(entry, drawn, folder)
+        except fz.Defect as exc:
+            if defects is None:
+                raise
+            text = str(exc)
+            STATS[entry]["internal"] += text.startswith("exit 3")
+            STATS[entry]["hang"] += text.startswith("hang")
+            defects.append(text[:4000])
 
     inner()
 
@@ -295,11 +307,15 @@ def test_fuzz_solver_ci(entry, tmp_path):
 def test_fuzz_solver_slow(entry, tmp_path):
     STATS.pop(entry, None)
     start = time.monotonic()
-    _tier(entry, SOLVER_N, tmp_path, derandomize=False)
+    defects: list[str] = []
+    _tier(entry, SOLVER_N, tmp_path, derandomize=False, defects=defects)
     got = dict(STATS[entry])
-    got.update(internal=0, hang=0, seconds=round(time.monotonic() - start))
-    got.setdefault("silent acceptance", 0)
+    for key in ("internal", "hang", "silent acceptance", "false refusal"):
+        got.setdefault(key, 0)
+    got["defects"] = len(defects)
+    got["seconds"] = round(time.monotonic() - start)
     fz.merge_figures("fuzz-results.json", entry, got)
+    assert not defects, "\n\n".join(defects[:5])
     assert got["inputs"] >= SOLVER_N
 
 
@@ -347,3 +363,43 @@ def test_an_angle_on_the_cut_is_certified():
     assert abs(Fraction(kappa["deg"].text)) == 180 and kappa["rad"].text.startswith("-3.14159265358979323846")
     with pytest.raises(Exception, match="uncertified|digits"):      # a real disagreement is still refused
         certify(lambda: {"kappa": angle_value(mpmath.mpf(1) if mp.dps < 60 else mpmath.mpf(2))}, 30)
+
+
+#: found by this fuzz: f, x0, y0 solved from a plane of points (rank 8 < 9) converged, then the covariance's
+#: inverse of the singular normal matrix raised ZeroDivisionError — `internal`
+PLANE_WITH_INTERIOR = {
+    "kind": "resection", "convention": "lecture-first-system", "unknowns": "exterior+interior",
+    "camera": {"f": "0.000035", "x0": "0.000000525", "y0": "0.000000525"},
+    "points": [{"id": f"p{i}", "image": im, "object": ob} for i, (im, ob) in enumerate([
+        (["0.00001940989208633093525179856115107913669065", "-0.000001316276978417266187050359712230215827338"],
+         ["65.29336836276368318032420227335033739894", "-15.32624391985615984755203668226430389055",
+          "-49.86913274193316898851388030441973284507"]),
+        (["-0.000000690326703973589919078867909336124642699", "0.00005336529147711260517734208301461411489996"],
+         ["128.4005460652453513657597195971850358265", "116.6645475992808032396739394387318832196",
+          "-133.8412734350173396392918562956515746412"]),
+        (["-0.00001042129778586850683713644638245628889547", "0.00001513858536895135684348672791160408111426"],
+         ["37.97681487129203790517567896287416865031", "79.11458511766397612930996984082233980192",
+          "-76.05028764490606616640516767719173286087"]),
+        (["-0.00002114501338688085676037483266398929049531", "-0.000046856191432396251673360107095046854083"],
+         ["-85.83440183212152365702959406806875497306", "15.02240657219974238257929918298514471355",
+          "8.308956683837780565628652080733192820985"]),
+        (["0.00003292275660115147905499305141949573158626", "0.00001194672920389120508239031169346833432599"],
+         ["128.8048573115403005709381170338292392631", "-32.43403477957303773410169127210164835477",
+          "-72.52242405709559171410953263334024442098"])])],
+    "initial": {"position": ["24653784.6946242699066", "-38870025.3834951992688", "157100052.7124597637114"],
+                "angles": ["18.3", "-29.1", "-53.0"]},
+}
+
+
+def test_interior_orientation_from_a_plane_is_degenerate_not_internal(tmp_path):
+    """The five points lie on a plane (built so by the fuzz: d = 1 + ta·A + tb·B in the camera frame), where
+    f, x0, y0 and the pose are not separable: the answer is the rank of the design at the solution."""
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(PLANE_WITH_INTERIOR), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", fz.DIGITS], tmp_path)
+    assert (outcome, code) == ("refusal", "degenerate-geometry")
+    assert "rank 8 < 9 at the solution" in json.loads(stdout)["error"]["message"]
+    obj = [[Fraction(v) for v in p["object"]] for p in PLANE_WITH_INTERIOR["points"]]     # the points are coplanar
+    a, b, c = ([x - y for x, y in zip(obj[k], obj[0])] for k in (1, 2, 3))
+    normal = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    assert abs(sum(n * x for n, x in zip(normal, c))) < Fraction(1, 10**30) * sum(abs(n) for n in normal) * 100
