@@ -510,7 +510,19 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
-    out = _assemble(prob, p, it, hist, method, full) if method == "gauss-newton" else separate(prob, start, p, full)
+    if method == "gauss-newton":
+        out = _assemble(prob, p, it, hist, method, full)
+    else:
+        try:
+            out = separate(prob, start, p, full)
+        except EOError as exc:
+            # a user's start that Gauss–Newton refined to the best fit may still lie where the equal-angle
+            # equations (9.1) have another root or a singular matrix (e.g. mirrored through the points)
+            if exc.code not in ("degenerate-geometry", "not-converged") or start != prob.user_start():
+                raise
+            out = separate(prob, prob.closed_form_starts()[0], p, full)
+            notes = list(notes) + [_start_warning("the equal-angle iteration (9.1) from the initial position failed "
+                                                  f"({exc.message})")]
     out["start"] = Info(notes)
     out[POSE_KEY] = Info([fraction_of(v) for v in p])
     return out

@@ -403,3 +403,23 @@ def test_interior_orientation_from_a_plane_is_degenerate_not_internal(tmp_path):
     a, b, c = ([x - y for x, y in zip(obj[k], obj[0])] for k in (1, 2, 3))
     normal = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     assert abs(sum(n * x for n, x in zip(normal, c))) < Fraction(1, 10**30) * sum(abs(n) for n in normal) * 100
+
+
+#: found by this fuzz: a start mirrored through the points and turned by 180° (the points in front of it) that
+#: Gauss–Newton refines to the best fit, from which the equal-angle iteration of the separate method meets a
+#: singular matrix — refused as degenerate-geometry although the points determine the pose
+MIRRORED_START = json.loads(r'''{"kind": "resection", "convention": "photo-theodolite", "camera": {"f": "0.001", "x0": "0", "y0": "-0.000045"}, "points": [{"id": "p0", "image": ["-0.000423833574683008", "0.000104666231059937"], "object": ["-4.061857676709460251966094744356768702063", "-0.1223488041776927306834585765770446413253", "-1.978612224096325979006288694812924541171"], "weight": "1e-12"}, {"id": "p1", "image": ["0", "-0.000288065340794718"], "object": ["-4.707083372996889904353493193029799668894", "-0.1562627191794265758405422814056494341823", "-1.944487030768569417600154273990465920732"], "weight": "1e-12"}, {"id": "p2", "image": ["-0.000388066722147845", "-0.00034758349314325"], "object": ["-4.450791789376101371624679273919386386924", "0.131926607716808967031866204984966352574", "-2.182137241010940228370156896646743278871"], "weight": "1e-12"}, {"id": "p3", "image": ["0.000190875820292781", "-0.0000733947501261989"], "object": ["-4.693611790135050321450882943149902837453", "-0.3763106137386260803145685521132883137985", "-1.765122812053520213531229160486834262632"], "weight": "1e-12"}, {"id": "p4", "image": ["-0.000571560385482879", "-0.000298742054541726"], "object": ["-4.245102683101453850350051128632373122397", "0.2429976028396214654370079404912996344303", "-2.27480047861013551940921445600726168104"], "weight": "1e-12"}], "initial": {"position": ["-4.128378924927582279898080513235292287092", "-0.3079991706157259817478781058478865609207", "-3.073063914615796543166817392777691873778"], "angles": ["338.1", "121.7", "205.9"]}}''')
+
+
+def test_separate_from_a_mirrored_start_falls_back_to_the_closed_form_start(tmp_path):
+    got = {}
+    for name, case in (("mirrored start", MIRRORED_START), ("no start", dict(MIRRORED_START, initial=None))):
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(case), encoding="utf-8")
+        outcome, code, stdout = fz.run_full(["resect", "--method", "separate", "--input", str(path), "--json",
+                                             "--digits", fz.DIGITS], tmp_path)
+        assert outcome == "success", (name, code, stdout[:400])
+        got[name] = json.loads(stdout)
+    assert any(w["code"] == "start-replaced" and "equal-angle" in w["message"] for w in got["mirrored start"]["warnings"])
+    for k in "XYZ":
+        assert abs(Fraction(got["mirrored start"]["position"][k]) - Fraction(got["no start"]["position"][k])) < Fraction(1, 10**12)
