@@ -252,7 +252,9 @@ def _check_geometry(P):
     ev = sorted(mp.eigsy(M, eigvals_only=True))
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
-    if ev[2] <= scale * tiny:
+    # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
+    # at 30 digits); the scatter's eigenvalues are squares of lengths, hence tiny²
+    if ev[2] <= scale * tiny ** 2:
         raise EOError("degenerate-geometry", "the control points coincide")
     if ev[1] <= ev[2] * tiny:
         raise EOError("degenerate-geometry", "the control points are collinear: the pose is not determined")
@@ -262,6 +264,9 @@ class _Problem:
     """The case at the working precision."""
 
     def __init__(self, case: ResectionCase, checked: bool = False, geometry_checked: bool = False):
+        """``checked``: validate_case has run; ``geometry_checked``: the same case re-read at a lower precision
+        for the start (its geometry was checked at the working precision, where a small spread far from the
+        origin still shows)."""
         if not checked:
             validate_case(case)
         self.case = case
@@ -656,7 +661,10 @@ def _statistics(prob: _Problem, p) -> dict:
     N = mpmath.matrix(N)
     n = len(prob.P)
     r = 2 * n - prob.u
-    Q = mpmath.inverse(N)
+    try:
+        Q = mpmath.inverse(N)
+    except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
+        raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
     std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
@@ -730,7 +738,19 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
-    out = _assemble(prob, p, it, hist, method, full) if method == "gauss-newton" else separate(prob, start, p, full)
+    if method == "gauss-newton":
+        out = _assemble(prob, p, it, hist, method, full)
+    else:
+        try:
+            out = separate(prob, start, p, full)
+        except EOError as exc:
+            # a user's start that Gauss–Newton refined to the best fit may still lie where the equal-angle
+            # equations (9.1) have another root or a singular matrix (e.g. mirrored through the points)
+            if exc.code not in ("degenerate-geometry", "not-converged") or start != prob.user_start():
+                raise
+            out = separate(prob, prob.closed_form_starts()[0], p, full)
+            notes = list(notes) + [_start_warning("the equal-angle iteration (9.1) from the initial position failed "
+                                                  f"({exc.message})")]
     out["start"] = Info(notes)
     out[POSE_KEY] = Info([fraction_of(v) for v in p])
     return out
@@ -910,13 +930,13 @@ def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:
     return rank, (ev[-1] / ev[0] if ev[0] > 0 else mpmath.inf)
 
 
-def _rank_verdict(prob: _Problem, start) -> EOError:
+def _rank_verdict(prob: _Problem, start, where: str = "at the closed-form start") -> EOError:
     rank, cond = design_rank(prob, start)
     if rank < prob.u:
-        return EOError("degenerate-geometry", f"the design matrix has rank {rank} < {prob.u} at the closed-form start: "
-                       "the points do not determine the pose")
+        return EOError("degenerate-geometry", f"the design matrix has rank {rank} < {prob.u} {where}: "
+                       "the points do not determine the pose" + (" and the interior orientation" if prob.case.interior else ""))
     return EOError("not-converged", f"the normal matrix became numerically singular during the iteration although the "
-                   f"design has full rank {prob.u} at the closed-form start (scaled condition number "
+                   f"design has full rank {prob.u} {where} (scaled condition number "
                    f"{brief(cond, 3)}): raise --digits")
 
 

@@ -49,6 +49,11 @@ def _snapshot(folder: Path) -> dict:
 
 def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
     """Run the CLI in-process; ``("success"|"refusal", code)`` or raise :class:`Defect`."""
+    return run_full(argv, folder)[:2]
+
+
+def run_full(argv: list[str], folder: Path) -> tuple[str, str | None, str]:
+    """:func:`run`, and the run's stdout."""
     before = _snapshot(folder)
     out, err = io.StringIO(), io.StringIO()
     previous = signal.signal(signal.SIGALRM, _alarm)
@@ -67,7 +72,7 @@ def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
     if "Traceback" in stderr:
         raise Defect(f"traceback: {stderr[-500:]}")
     if rc == 0:
-        return "success", None
+        return "success", None, out.getvalue()
     if rc != 2:
         raise Defect(f"exit {rc}: {stderr[:500]} for {argv}")
     if "--json" in argv:
@@ -81,7 +86,62 @@ def run(argv: list[str], folder: Path) -> tuple[str, str | None]:
         code = stderr[len("error: "):].split(":", 1)[0]
     if code not in CODES or code == "internal":
         raise Defect(f"unknown code {code!r}: {stderr[:300]}")
-    return "refusal", code
+    return "refusal", code, out.getvalue()
+
+
+# --- an independent judge of a success ------------------------------------------------------
+def _non_ascii_digit(text: str) -> bool:
+    import unicodedata
+
+    return any(unicodedata.category(ch) == "Nd" and not "0" <= ch <= "9" for ch in text)
+
+
+def refusal_deserved(data: bytes) -> str | None:
+    """Why a case file must be refused whatever its content means (or None), judged without the reading
+    layer: not UTF-8 (BOM allowed) nor UTF-16 with its BOM (the documented encodings), not strict JSON,
+    a duplicate key, or a digit of another script in any string."""
+    import codecs
+
+    if data.startswith((codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
+        return "UTF-32"
+    try:
+        if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+            text = data.decode("utf-16")
+        else:
+            text = (data[3:] if data.startswith(codecs.BOM_UTF8) else data).decode("utf-8")
+    except UnicodeDecodeError:
+        return "not UTF-8 or BOM-marked UTF-16"
+    text = text[1:] if text.startswith("\ufeff") else text
+
+    def pairs(items):
+        keys = [k for k, _ in items]
+        if len(set(keys)) != len(keys):
+            raise ValueError("duplicate key")
+        return dict(items)
+
+    def constant(name):
+        raise ValueError(f"JSON has no {name}")
+
+    try:
+        tree = json.loads(text, object_pairs_hook=pairs, parse_constant=constant)
+    except (ValueError, RecursionError) as exc:
+        return f"not strict JSON: {str(exc)[:80]}"
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, dict):
+            stack += [*node.keys(), *node.values()]
+        elif isinstance(node, list):
+            stack += node
+        elif isinstance(node, str) and _non_ascii_digit(node):
+            return f"a digit of another script in {node[:20]!r}"
+    return None
+
+
+def argv_refusal_deserved(argv: list[str]) -> str | None:
+    """Why a command line must be refused (or None): a digit of another script in any argument."""
+    bad = [a for a in argv if _non_ascii_digit(a)]
+    return f"a digit of another script in {bad[0][:20]!r}" if bad else None
 
 
 # --- base inputs ---------------------------------------------------------------------------
@@ -320,3 +380,60 @@ def rotation_argv(draw):
 def argv_for(entry: str, path: Path, extra: list[str]) -> list[str]:
     argv = ARGV[entry] + ["--input", str(path)]
     return argv + (extra if "--digits" in extra else extra + ["--digits", DIGITS])
+
+
+# --- recorded figures ------------------------------------------------------------------------
+#: the columns of docs/fuzz-results.md (and of REPORT.md's "Hostile and careless input"); a json entry
+#: without "inputs" (older runs) counts its successes and refusals
+COLUMNS = ("inputs", "refusal", "success", "internal", "hang", "silent acceptance", "reached solver")
+STORES = ("fuzz-results.json", "fuzz-results-conform.json")
+
+
+def merge_figures(store_name: str, entry: str, figures: dict) -> None:
+    """Merge one entry point's slow-tier figures into docs/<store_name> and rewrite docs/fuzz-results.md."""
+    import fcntl
+
+    from .conftest import ROOT
+
+    docs = ROOT / "docs"
+    with open(docs / ".fuzz-results.lock", "w") as lock:   # slow tiers may run in parallel processes
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        store = docs / store_name
+        data = json.loads(store.read_text(encoding="utf-8")) if store.exists() else {}
+        data[entry] = dict(sorted(figures.items()))
+        store.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+        tables = {name: json.loads((docs / name).read_text(encoding="utf-8")) for name in STORES if (docs / name).exists()}
+        (docs / "fuzz-results.md").write_text(figures_markdown(tables), encoding="utf-8")
+
+
+def column(figures: dict, key: str) -> str:
+    if key == "inputs":
+        return str(figures.get("inputs", figures.get("success", 0) + figures.get("refusal", 0)))
+    if key == "reached solver":
+        return str(figures[key]) if key in figures else "—"
+    return str(figures.get(key, 0))
+
+
+def figures_markdown(tables: dict) -> str:
+    lines = ["# Fuzz results (slow tier)", "",
+             "Generated by the slow fuzz tier — `nice -n 10 python -m pytest -m slow tests/test_fuzz_inputs.py "
+             "tests/test_fuzz_solver.py tests/test_fuzz_conform.py` — from docs/fuzz-results.json and "
+             "docs/fuzz-results-conform.json (the inputs: tests/fuzz_inputs.py, tests/test_fuzz_solver.py, "
+             "tests/test_fuzz_conform.py; what each entry point is fed: docs/fuzz-results-conform.md and "
+             "docs/fuzz-solver.md). Any `internal` exit, unknown code, traceback, hang, changed file or silent "
+             f"acceptance fails the run, so a row exists only if it had none. Hang bound: {HANG_SECONDS} s per input. "
+             "For the runner (`conform`) a success is a verdict (exit 0 or 1) equal to the one an independent judge "
+             "expects; `reached solver`: inputs for which the resection's iteration ran. Seconds: wall clock on a "
+             "shared, loaded machine at nice 10.", "",
+             "| entry point | inputs | refusals | successes | internal | hangs | silent acceptances | reached solver | seconds |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for data in tables.values():
+        for name, c in data.items():
+            lines.append(f"| {name} | " + " | ".join(column(c, k) for k in COLUMNS) + f" | {c.get('seconds', '')} |")
+    lines += ["", "Refusals by code:", ""]
+    for data in tables.values():
+        for name, c in data.items():
+            codes = ", ".join(f"`{k[5:]}` {v}" for k, v in sorted(c.items()) if k.startswith("code:"))
+            if codes:
+                lines.append(f"- {name}: {codes}")
+    return "\n".join(lines) + "\n"

@@ -31,15 +31,21 @@ STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Coun
 def _one(entry: str, drawn, folder) -> None:
     if entry == "rotation":
         argv = drawn
+        deserved = fz.argv_refusal_deserved(argv)
     else:
         data, extra = drawn
         path = folder / "case.json"
         path.write_bytes(data)
         argv = fz.argv_for(entry, path, extra)
+        deserved = fz.refusal_deserved(data) or fz.argv_refusal_deserved(argv)
     outcome, code = fz.run(argv, folder)
+    STATS[entry]["inputs"] += 1
     STATS[entry][outcome] += 1
     if code:
         STATS[entry][f"code:{code}"] += 1
+    if outcome == "success" and deserved:
+        STATS[entry]["silent acceptance"] += 1
+        raise fz.Defect(f"exit 0 for an input that deserves a refusal ({deserved}): {argv}")
 
 
 def _strategy(entry: str, cheap: bool):
@@ -99,41 +105,27 @@ def test_fuzz_slow_tier(entry, tmp_path_factory):
     _tier(entry, SLOW_EXAMPLES, resect, tmp_path_factory)
     if resect:
         _tier(entry, SLOW_SOLVER_EXAMPLES, False, tmp_path_factory)
-    got = STATS[entry] - before
+    got = dict(STATS[entry] - before)
+    for key in ("internal", "hang", "silent acceptance"):     # any of those fails the run: a recorded run had none
+        got[key] = 0
     got["seconds"] = round(time.monotonic() - start)
     _record(entry, got)
     assert got["success"] + got["refusal"] >= SLOW_EXAMPLES
 
 
 def _record(entry: str, counts: collections.Counter) -> None:
-    """Merge one entry point's figures into docs/fuzz-results.json and rewrite docs/fuzz-results.md."""
-    import fcntl
-
-    store = ROOT / "docs" / "fuzz-results.json"
-    with open(ROOT / "docs" / ".fuzz-results.lock", "w") as lock:   # slow tiers may run in parallel processes
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        data = json.loads(store.read_text(encoding="utf-8")) if store.exists() else {}
-        data[entry] = dict(sorted(counts.items()))
-        store.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
-        _write_table(data)
+    fz.merge_figures("fuzz-results.json", entry, counts)
 
 
-def _write_table(data: dict) -> None:
-    lines = ["# Fuzz results (slow tier)", "",
-             "Written by `tests/test_fuzz_inputs.py::test_fuzz_slow_tier` (run: `nice -n 10 python -m pytest "
-             "tests/test_fuzz_inputs.py -m slow`); the inputs are those of tests/fuzz_inputs.py, run in-process "
-             f"through `eo_reference.cli.main` under a {fz.HANG_SECONDS} s hang guard. Any `internal` exit, unknown "
-             "code, traceback, hang or changed file fails the run, so a row exists only if it had none. "
-             f"The resection rows are {SLOW_EXAMPLES:,} edits refused before solving (a solve costs seconds) plus "
-             f"{SLOW_SOLVER_EXAMPLES} drawn from every edit, degenerate geometry and bad starts; the others are "
-             f"{SLOW_EXAMPLES:,} drawn from every edit. Seconds are wall-clock on a shared, loaded machine at nice 10.", "",
-             "| entry point | inputs | refusals | successes | internal | hangs | files changed | seconds |",
-             "|---|---|---|---|---|---|---|---|"]
-    for name, c in data.items():
-        lines.append(f"| {name} | {c.get('success', 0) + c.get('refusal', 0)} | {c.get('refusal', 0)} | "
-                     f"{c.get('success', 0)} | 0 | 0 | 0 | {c.get('seconds', '')} |")
-    lines += ["", "Refusals by code:", ""]
-    for name, c in data.items():
-        codes = ", ".join(f"`{k[5:]}` {v}" for k, v in sorted(c.items()) if k.startswith("code:"))
-        lines.append(f"- {name}: {codes}")
-    (ROOT / "docs" / "fuzz-results.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+def test_report_section_shows_the_recorded_figures():
+    """REPORT.md's "Hostile and careless input" has a row per recorded entry point, with its figures."""
+    from eo_reference.report import fuzz_row, hardening_section
+
+    text = hardening_section()
+    for name in fz.STORES:
+        for entry, figures in json.loads((ROOT / "docs" / name).read_text(encoding="utf-8")).items():
+            assert "| " + " | ".join(fuzz_row(entry, figures)) + " |" in text
+    row = fuzz_row("x", {"inputs": 7, "refusal": 2, "success": 5, "internal": 0, "hang": 0, "silent acceptance": 0,
+                         "reached solver": 6, "drawn pose": 5, "code:usage": 2, "seconds": 9})
+    assert row == ["x", "7", "2", "5", "0", "0", "0", "6", "drawn pose 5", "usage 2"]
+    assert fuzz_row("old", {"success": 1, "refusal": 3})[1:8] == ["4", "3", "1", "0", "0", "—", "—"]

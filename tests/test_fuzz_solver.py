@@ -1,0 +1,425 @@
+"""Fuzz of the resection *solvers* (issue 9): valid geometry, hostile everything else.
+
+The mutation fuzz (tests/test_fuzz_inputs.py) has most inputs refused before any solver runs.
+Here every input is a well-formed case whose true pose is known: Hypothesis draws a pose, a camera
+(f from 10^-6 to 10^6, a field of view from telephoto to ultra-wide, an offset principal point), a
+configuration of control points in front of it (a cloud, a tilted plane, a near line, points on the
+danger cylinder through the centre), a scale and an offset of the object (up to the stated limits),
+weights (uniform at 10^±300, one point at 10^±12 of the rest, random) and a start (none, the truth,
+near it, 10^6 away, on a control point, turned by 180°, mirrored through the points, behind them).
+The control points are built in the camera frame and carried into the object by the drawn pose,
+their image coordinates projected there by the pinhole model written out below — not by the
+reference's collinearity code — and written to 15 significant digits (a measurement's rounding) or
+to 40 (exact to the working precision), so the least-squares optimum is the drawn pose to about
+10^-15 (or 10^-40) times the configuration's conditioning, whatever the weights and the start.
+
+A run must end in one of:
+
+* exit 0 with the drawn pose (centre within 10^-9 of the scene's size, rotation matrix entries
+  within 10^-9, f, x0, y0 too when solved for); or, for a configuration drawn near-degenerate,
+  exit 0 with an ``ill-conditioned`` warning and a pose that fits the data (σ0 at most 10^-12 of
+  the image extent) — a warned answer;
+* exit 2 with ``uncertified`` (the two precisions agree on too few digits — of a residual of exact
+  data, say — and the message says to raise ``--digits``: honest, counted);
+* exit 2 with ``out-of-range`` when the drawn case breaks a stated limit (docs/limits.md, checked
+  here from the thresholds' definitions), or with ``degenerate-geometry`` / ``not-converged`` for a
+  configuration drawn near-degenerate (near a line, on or near the danger cylinder, a telephoto
+  view, interior orientation from a plane).
+
+Anything else — ``internal``, an unknown code, a hang past 60 s, a refusal of a well-posed case, a
+pose other than the drawn one without a warning (a *silent acceptance*) — fails the run.  Each
+input's trip through the solver is counted (``reached solver``: Gauss–Newton iterated at least
+once; ``reached separate``: the equal-angle iteration ran).
+
+CI tier: a few inputs per method (about a second each); slow tier (``-m slow``): SOLVER_N per
+method (default 10,000; ``EO_FUZZ_SOLVER_N`` overrides), figures into docs/fuzz-results.json.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import os
+import time
+from fractions import Fraction
+
+import mpmath
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from eo_reference import resection, rotation
+from eo_reference.precision import to_mpf
+
+from . import fuzz_inputs as fz
+
+SOLVER_N = int(os.environ.get("EO_FUZZ_SOLVER_N", "10000"))
+CI_N = 3
+METHODS = {"resect (solver)": [], "resect --method separate (solver)": ["--method", "separate"]}
+TOL = Fraction(1, 10**9)          # the drawn pose, relative to the scene (centre) or absolute (matrix entries)
+FIT = Fraction(1, 10**12)         # a warned answer must fit the data: σ0 at most this of the image extent
+DIGITS = 60                       # the truth and the data are computed at this precision, written to 40 digits
+_SETTINGS = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck), phases=(Phase.explicit, Phase.generate))
+
+STATS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+
+
+def _dec(x, digits: int = 40) -> str:
+    """``digits`` significant digits as plain decimal text."""
+    with mpmath.workdps(DIGITS):
+        x = to_mpf(x) if isinstance(x, Fraction) else mpmath.mpf(x)
+        return mpmath.nstr(x, digits, min_fixed=-mpmath.inf, max_fixed=mpmath.inf) if x else "0"
+
+
+def _q(text: str) -> Fraction:
+    return Fraction(text)
+
+
+def _num(draw, lo: int, hi: int, den: int = 1000) -> Fraction:
+    return Fraction(draw(st.integers(lo * den, hi * den)), den)
+
+
+@st.composite
+def solver_case(draw, method: str):
+    """(case dict, truth, hard, info): a valid resection case whose least-squares pose is ``truth``."""
+    conv_name = draw(st.sampled_from(["lecture-first-system", "wolf-opk", "photo-theodolite"]))
+    conv = rotation.convention(conv_name)
+    cam = conv["camera"]
+    kind = draw(st.sampled_from(["cloud"] * 4 + ["plane"] * 3 + ["near-line", "cylinder"]))
+    hard = kind in ("near-line", "cylinder")
+    n = draw(st.sampled_from([4, 4, 5, 5, 6])) if kind != "cylinder" else draw(st.sampled_from([4, 5]))
+    ratio = draw(st.sampled_from([Fraction(1, 1000), Fraction(1, 20), Fraction(3, 10), Fraction(7, 10), Fraction(3, 2),
+                                  Fraction(10)]))
+    hard |= ratio in (Fraction(1, 1000), Fraction(10))
+    interior = method == "gauss-newton" and n >= 5 and draw(st.integers(0, 7)) == 0
+    hard |= interior and kind != "cloud"
+    with mpmath.workdps(DIGITS):
+        m = to_mpf
+        r = m(ratio)
+        pts = []          # camera frame: (lateral A, lateral B, forward distance d > 0), d about 1
+        if kind == "cloud":
+            relief = m(draw(st.sampled_from([Fraction(1, 20), Fraction(3, 10), Fraction(6, 10)])))
+            for _ in range(n):
+                d = 1 + relief * m(_num(draw, -1, 1))
+                pts.append((r * d * m(_num(draw, -1, 1)), r * d * m(_num(draw, -1, 1)), d))
+        elif kind == "plane":     # d = 1 + ta·A + tb·B, |ta·A| and |tb·B| at most 0.4
+            ta, tb = (m(_num(draw, -2, 2, 10)) / 5 / r for _ in range(2))
+            for _ in range(n):
+                A, B = r * m(_num(draw, -1, 1)), r * m(_num(draw, -1, 1))
+                pts.append((A, B, 1 + ta * A + tb * B))
+        elif kind == "near-line":
+            eps = m(draw(st.sampled_from([Fraction(1, 100), Fraction(1, 10**5), Fraction(1, 10**9)])))
+            for _ in range(n):
+                t = m(_num(draw, -1, 1))
+                pts.append((r * t + eps * r * m(_num(draw, -1, 1)), r * t / 2 + eps * r * m(_num(draw, -1, 1)),
+                            1 + t / 4 + eps * m(_num(draw, -1, 1))))
+        else:   # the danger cylinder: a circle in the (A, d) plane at height B = h, the centre on its cylinder ± eps
+            eps = m(draw(st.sampled_from([Fraction(0), Fraction(1, 10**9), Fraction(1, 10**4), Fraction(1, 100)])))
+            rho, h = mpmath.mpf(1) / 2, r * m(_num(draw, -1, 1)) / 2
+            for k in range(n):
+                theta = mpmath.radians(10 + mpmath.mpf(160) * k / (n - 1) + m(_num(draw, -3, 3)))
+                pts.append((rho * mpmath.cos(theta), h, rho * (1 + eps) + rho * mpmath.sin(theta)))
+        scale = Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 0, 2, 3, 6, 9]))
+        offset = Fraction(10) ** draw(st.sampled_from([0, 0, 3, 6, 9, 12])) * scale
+        S = [offset * _num(draw, -1, 1) + scale * _num(draw, -5, 5) for _ in range(3)]
+        angles = [_num(draw, -180, 180, 10), _num(draw, -85, 85, 10), _num(draw, -180, 180, 10)]
+        published = rotation.matrix_from_angles(conv_name, [mpmath.radians(m(a)) for a in angles])
+        R = [[published[j][i] for j in range(3)] for i in range(3)] if conv["transpose"] else published   # object ← camera
+        f = Fraction(draw(st.sampled_from([15324, 3500, 100])), 100) * Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 3, 6]))
+        x0, y0 = (f * ratio * draw(st.sampled_from([Fraction(0), Fraction(0), Fraction(1, 100), Fraction(-3, 100)]))
+                  for _ in range(2))
+        # image coordinates to 15 digits (a measurement's rounding: residuals, σ0 and standard deviations then
+        # have digits to certify) or to 40 (data exact to the working precision: those are rounding noise)
+        image_digits = draw(st.sampled_from([15, 15, 15, 40]))
+        points = []
+        for k, (A, B, d) in enumerate(pts):
+            c = [mpmath.mpf(0)] * 3
+            c[cam["xi"]], c[cam["eta"]], c[cam["depth"]] = A, B, cam["depth_sign"] * d
+            P = [m(S[i]) + m(scale) * mpmath.fsum(R[i][j] * c[j] for j in range(3)) for i in range(3)]
+            x, y = m(x0) + m(f) * A / d, m(y0) + m(f) * B / d          # the pinhole: image ray ∝ (x − x0, y − y0, ±f)
+            points.append({"id": f"p{k}", "image": [_dec(x, image_digits), _dec(y, image_digits)], "object": [_dec(v) for v in P]})
+        weights = draw(st.sampled_from(["none", "none", "uniform", "one", "random"]))
+        if weights == "uniform":
+            w = draw(st.sampled_from(["1e-300", "1e-12", "1e12", "1e300"]))
+            for p in points:
+                p["weight"] = w
+        elif weights == "one":
+            points[draw(st.integers(0, n - 1))]["weight"] = draw(st.sampled_from(["1e12", "1e-12", "1e6"]))
+        elif weights == "random":
+            for p in points:
+                p["weight"] = _dec(_num(draw, 1, 100) / 10)
+        case = {"kind": "resection", "convention": conv_name,
+                "camera": {"f": _dec(f), "x0": _dec(x0), "y0": _dec(y0)}, "points": points}
+        if interior:
+            case["unknowns"] = "exterior+interior"
+        start = draw(st.sampled_from(["none", "none", "truth", "near", "far", "on-point", "turned", "mirrored", "zero",
+                                      "behind"]))
+        centroid = [sum(_q(p["object"][i]) for p in points) / n for i in range(3)]
+        size = max(mpmath.sqrt(m(sum((_q(p["object"][i]) - S[i]) ** 2 for i in range(3)))) for p in points)
+        pos, ang = list(S), list(angles)
+        if start == "near":
+            pos = [v + Fraction(mpmath.nstr(size, 20)) * _num(draw, -1, 1) / 10 for v in S]
+            ang = [a + _num(draw, -5, 5) for a in angles]
+        elif start == "far":
+            pos = [v + Fraction(mpmath.nstr(size, 20)) * 10**6 * _num(draw, -1, 1) for v in S]
+        elif start == "on-point":
+            pos = [_q(v) for v in points[draw(st.integers(0, n - 1))]["object"]]
+        elif start == "turned":
+            ang[draw(st.integers(0, 2))] += 180
+        elif start == "mirrored":
+            pos = [2 * c - v for c, v in zip(centroid, S)]
+        elif start == "zero":
+            ang = [0, 0, 0]
+        elif start == "behind":
+            pos = [2 * c - v for c, v in zip(centroid, S)]
+            ang = [a + 180 for a in angles]
+        if start != "none":
+            case["initial"] = {"position": [_dec(v) for v in pos], "angles": [_dec(a) for a in ang]}
+        truth = {"S": [Fraction(v) for v in S], "R": [[Fraction(mpmath.nstr(v, 50)) for v in row] for row in published],
+                 "interior": (f, x0, y0), "size": Fraction(mpmath.nstr(size, 20)),
+                 "extent": max(max(abs(_q(p["image"][0]) - x0), abs(_q(p["image"][1]) - y0)) for p in points)}
+    info = dict(kind=kind, start=start, weights=weights, ratio=str(ratio), interior=interior, image_digits=image_digits)
+    return case, truth, hard, info
+
+
+def breaks_a_limit(case: dict) -> bool:
+    """Whether the case breaks a stated limit (docs/limits.md), from the thresholds' definitions."""
+    f, x0, y0 = (Fraction(case["camera"][k]) for k in ("f", "x0", "y0"))
+    pts = case["points"]
+    extent = max(max(abs(Fraction(p["image"][0]) - x0), abs(Fraction(p["image"][1]) - y0)) for p in pts)
+    w = [Fraction(p.get("weight", "1")) for p in pts]
+    obj = [[Fraction(v) for v in p["object"]] for p in pts]
+    big = max(abs(v) for P in obj for v in P)
+    c = [sum(P[i] for P in obj) / len(obj) for i in range(3)]
+    spread2 = max(sum((P[i] - c[i]) ** 2 for i in range(3)) for P in obj)
+    return (extent > resection.FOCAL_RATIO * f or extent * resection.PARALLEL_RATIO < f
+            or max(w) > resection.WEIGHT_RATIO * min(w) or big > resection.OBJECT_MAX
+            or spread2 < resection.OBJECT_SPREAD_MIN ** 2 or big ** 2 > resection.OBJECT_OFFSET_RATIO ** 2 * spread2)
+
+
+def is_drawn_pose(out: dict, truth: dict, tol: Fraction = TOL) -> bool:
+    S = [Fraction(out["position"][k]) for k in "XYZ"]
+    R = [[Fraction(v) for v in row] for row in out["rotation_matrix"]]
+    ok = (max(abs(a - b) for a, b in zip(S, truth["S"])) <= tol * truth["size"]
+          and max(abs(R[i][j] - truth["R"][i][j]) for i in range(3) for j in range(3)) <= tol)
+    if "interior" in out:
+        f = truth["interior"][0]
+        ok &= all(abs(Fraction(out["interior"][k]) - v) <= tol * f for k, v in zip(("f", "x0", "y0"), truth["interior"]))
+    return ok
+
+
+class _Counting:
+    """Counts calls of resection.gauss_newton and resection.separate during one run."""
+
+    def __init__(self):
+        self.calls = collections.Counter()
+
+    def __enter__(self):
+        self.saved = resection.gauss_newton, resection.separate
+
+        def gn(*a, **k):
+            self.calls["gauss-newton"] += 1
+            return self.saved[0](*a, **k)
+
+        def sep(*a, **k):
+            self.calls["separate"] += 1
+            return self.saved[1](*a, **k)
+
+        resection.gauss_newton, resection.separate = gn, sep
+        return self
+
+    def __exit__(self, *exc):
+        resection.gauss_newton, resection.separate = self.saved
+
+
+def check(entry: str, drawn, folder) -> None:
+    case, truth, hard, info = drawn
+    path = folder / "case.json"
+    path.write_text(json.dumps(case), encoding="utf-8")
+    argv = ["resect", *METHODS[entry], "--input", str(path), "--json", "--digits", fz.DIGITS]
+    s = STATS[entry]
+    with _Counting() as counted:
+        outcome, code, stdout = fz.run_full(argv, folder)
+    s["inputs"] += 1
+    s[outcome] += 1
+    if os.environ.get("EO_FUZZ_PROGRESS") and s["inputs"] % 50 == 0:      # a long run's progress, to a file
+        with open(os.environ["EO_FUZZ_PROGRESS"], "a", encoding="utf-8") as log:
+            log.write(json.dumps({"entry": entry, "at": time.strftime("%H:%M:%S"), **s}) + "\n")
+    s["hard"] += hard
+    s["reached solver"] += counted.calls["gauss-newton"] > 0
+    s["reached separate"] += counted.calls["separate"] > 0
+    if outcome == "refusal":
+        s[f"code:{code}"] += 1
+        if code == "out-of-range" and breaks_a_limit(case):
+            return
+        if hard and code in ("degenerate-geometry", "not-converged", "out-of-range"):
+            return
+        if code == "uncertified":     # too few digits agree between the two precisions: honest, says "raise --digits"
+            s["uncertified: " + json.loads(stdout)["error"]["message"].split(":")[0].split(".")[0]] += 1
+            return
+        s["false refusal"] += 1
+        raise fz.Defect(f"a well-posed case refused ({code}): {info}\n{json.dumps(case)[:3000]}")
+    out = json.loads(stdout)
+    if is_drawn_pose(out, truth):
+        s["drawn pose"] += 1
+        s["start replaced"] += any(w["code"] == "start-replaced" for w in out["warnings"])
+        return
+    warned = any(w["code"] == "ill-conditioned" for w in out["warnings"])
+    if hard and warned and out.get("sigma0") is not None and Fraction(out["sigma0"]) <= FIT * truth["extent"]:
+        s["warned exact fit"] += 1
+        return
+    if hard and warned and is_drawn_pose(out, truth, 100 * Fraction(out["condition_number"]) / 10 ** info["image_digits"]):
+        s["warned, within the conditioning"] += 1      # the data's rounding times the condition number
+        return
+    s["silent acceptance"] += 1
+    raise fz.Defect(f"exit 0 with a pose that is not the drawn one: {info}\nposition {out['position']}, "
+                    f"warnings {out['warnings']}\n{json.dumps(case)[:3000]}")
+
+
+def _tier(entry: str, examples: int, folder, derandomize: bool, defects: list | None = None) -> None:
+    """``defects``: a list to collect the defects in (the run goes on) instead of failing at the first."""
+    method = "separate" if "separate" in entry else "gauss-newton"
+
+    @settings(max_examples=examples, derandomize=derandomize, **_SETTINGS)
+    @given(solver_case(method))
+    def inner(drawn):
+        try:
+            check(entry, drawn, folder)
+        except fz.Defect as exc:
+            if defects is None:
+                raise
+            text = str(exc)
+            STATS[entry]["internal"] += text.startswith("exit 3")
+            STATS[entry]["hang"] += text.startswith("hang")
+            defects.append(text[:4000])
+
+    inner()
+
+
+@pytest.mark.parametrize("entry", METHODS)
+def test_fuzz_solver_ci(entry, tmp_path):
+    _tier(entry, CI_N, tmp_path, derandomize=True)
+    assert STATS[entry]["reached solver"] >= 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("entry", METHODS)
+def test_fuzz_solver_slow(entry, tmp_path):
+    STATS.pop(entry, None)
+    start = time.monotonic()
+    defects: list[str] = []
+    _tier(entry, SOLVER_N, tmp_path, derandomize=False, defects=defects)
+    got = dict(STATS[entry])
+    for key in ("internal", "hang", "silent acceptance", "false refusal"):
+        got.setdefault(key, 0)
+    got["defects"] = len(defects)
+    got["seconds"] = round(time.monotonic() - start)
+    fz.merge_figures("fuzz-results.json", entry, got)
+    assert not defects, "\n\n".join(defects[:5])
+    assert got["inputs"] >= SOLVER_N
+
+
+@pytest.mark.parametrize("method,shift,scale", [("gauss-newton", 10**12, 1), ("separate", 10**12, 1),
+                                                ("gauss-newton", 5 * 10**8, Fraction(1, 10**6))])
+def test_a_distant_origin_is_not_coincidence(tmp_path, method, shift, scale):
+    """Found by this fuzz: object coordinates far from the origin against their spread (offset ratio 10^9 and
+    5·10^14, inside the stated 10^15) were refused as "the control points coincide" — by the coincidence test at
+    the working precision (a relative test on squared lengths against 10^(−dps/2) instead of 10^(−dps)), and by the
+    same test repeated on the 25-digit copy of the case that computes the closed-form start.  The case scaled and
+    shifted solves to the base pose scaled and shifted (an independent route: the base case's own solve)."""
+    from eo_reference import examples
+
+    base = examples.aerial_case()
+    moved = dict(base, points=[dict(p, object=[_dec(Fraction(v) * scale + shift) for v in p["object"]])
+                               for p in base["points"]])
+    got = {}
+    for name, case in (("base", base), ("moved", moved)):
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(case), encoding="utf-8")
+        outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                             "--digits", fz.DIGITS], tmp_path)
+        assert outcome == "success", (name, code, stdout[:300])
+        got[name] = json.loads(stdout)
+    for k in "XYZ":
+        moved_back = (Fraction(got["moved"]["position"][k]) - shift) / scale
+        assert abs(moved_back - Fraction(got["base"]["position"][k])) < Fraction(1, 10**4)
+    for a, b in zip(got["moved"]["rotation_matrix"], got["base"]["rotation_matrix"]):
+        assert max(abs(Fraction(x) - Fraction(y)) for x, y in zip(a, b)) < Fraction(1, 10**9)
+
+
+def test_an_angle_on_the_cut_is_certified():
+    """Found by this fuzz: κ = 180° solved from data exact to 40 digits is −π + 10⁻³¹ at 80 working digits and
+    +π at 40 (there the cut's snap of 10^(−dps/2) moves it); certify compared them as numbers and refused the
+    pose as ``uncertified``.  The two runs' angles are now compared on the circle."""
+    from mpmath import mp
+
+    from eo_reference.angles import angle_value
+    from eo_reference.precision import certify
+
+    def compute():
+        return {"kappa": angle_value(mp.pi if mp.dps < 60 else -mp.pi + mpmath.mpf(10) ** -31)}
+
+    kappa = certify(compute, 30)["kappa"]
+    assert abs(Fraction(kappa["deg"].text)) == 180 and kappa["rad"].text.startswith("-3.14159265358979323846")
+    with pytest.raises(Exception, match="uncertified|digits"):      # a real disagreement is still refused
+        certify(lambda: {"kappa": angle_value(mpmath.mpf(1) if mp.dps < 60 else mpmath.mpf(2))}, 30)
+
+
+#: found by this fuzz: f, x0, y0 solved from a plane of points (rank 8 < 9) converged, then the covariance's
+#: inverse of the singular normal matrix raised ZeroDivisionError — `internal`
+PLANE_WITH_INTERIOR = {
+    "kind": "resection", "convention": "lecture-first-system", "unknowns": "exterior+interior",
+    "camera": {"f": "0.000035", "x0": "0.000000525", "y0": "0.000000525"},
+    "points": [{"id": f"p{i}", "image": im, "object": ob} for i, (im, ob) in enumerate([
+        (["0.00001940989208633093525179856115107913669065", "-0.000001316276978417266187050359712230215827338"],
+         ["65.29336836276368318032420227335033739894", "-15.32624391985615984755203668226430389055",
+          "-49.86913274193316898851388030441973284507"]),
+        (["-0.000000690326703973589919078867909336124642699", "0.00005336529147711260517734208301461411489996"],
+         ["128.4005460652453513657597195971850358265", "116.6645475992808032396739394387318832196",
+          "-133.8412734350173396392918562956515746412"]),
+        (["-0.00001042129778586850683713644638245628889547", "0.00001513858536895135684348672791160408111426"],
+         ["37.97681487129203790517567896287416865031", "79.11458511766397612930996984082233980192",
+          "-76.05028764490606616640516767719173286087"]),
+        (["-0.00002114501338688085676037483266398929049531", "-0.000046856191432396251673360107095046854083"],
+         ["-85.83440183212152365702959406806875497306", "15.02240657219974238257929918298514471355",
+          "8.308956683837780565628652080733192820985"]),
+        (["0.00003292275660115147905499305141949573158626", "0.00001194672920389120508239031169346833432599"],
+         ["128.8048573115403005709381170338292392631", "-32.43403477957303773410169127210164835477",
+          "-72.52242405709559171410953263334024442098"])])],
+    "initial": {"position": ["24653784.6946242699066", "-38870025.3834951992688", "157100052.7124597637114"],
+                "angles": ["18.3", "-29.1", "-53.0"]},
+}
+
+
+def test_interior_orientation_from_a_plane_is_degenerate_not_internal(tmp_path):
+    """The five points lie on a plane (built so by the fuzz: d = 1 + ta·A + tb·B in the camera frame), where
+    f, x0, y0 and the pose are not separable: the answer is the rank of the design at the solution."""
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(PLANE_WITH_INTERIOR), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", fz.DIGITS], tmp_path)
+    assert (outcome, code) == ("refusal", "degenerate-geometry")
+    assert "rank 8 < 9 at the solution" in json.loads(stdout)["error"]["message"]
+    obj = [[Fraction(v) for v in p["object"]] for p in PLANE_WITH_INTERIOR["points"]]     # the points are coplanar
+    a, b, c = ([x - y for x, y in zip(obj[k], obj[0])] for k in (1, 2, 3))
+    normal = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    assert abs(sum(n * x for n, x in zip(normal, c))) < Fraction(1, 10**30) * sum(abs(n) for n in normal) * 100
+
+
+#: found by this fuzz: a start mirrored through the points and turned by 180° (the points in front of it) that
+#: Gauss–Newton refines to the best fit, from which the equal-angle iteration of the separate method meets a
+#: singular matrix — refused as degenerate-geometry although the points determine the pose
+MIRRORED_START = json.loads(r'''{"kind": "resection", "convention": "photo-theodolite", "camera": {"f": "0.001", "x0": "0", "y0": "-0.000045"}, "points": [{"id": "p0", "image": ["-0.000423833574683008", "0.000104666231059937"], "object": ["-4.061857676709460251966094744356768702063", "-0.1223488041776927306834585765770446413253", "-1.978612224096325979006288694812924541171"], "weight": "1e-12"}, {"id": "p1", "image": ["0", "-0.000288065340794718"], "object": ["-4.707083372996889904353493193029799668894", "-0.1562627191794265758405422814056494341823", "-1.944487030768569417600154273990465920732"], "weight": "1e-12"}, {"id": "p2", "image": ["-0.000388066722147845", "-0.00034758349314325"], "object": ["-4.450791789376101371624679273919386386924", "0.131926607716808967031866204984966352574", "-2.182137241010940228370156896646743278871"], "weight": "1e-12"}, {"id": "p3", "image": ["0.000190875820292781", "-0.0000733947501261989"], "object": ["-4.693611790135050321450882943149902837453", "-0.3763106137386260803145685521132883137985", "-1.765122812053520213531229160486834262632"], "weight": "1e-12"}, {"id": "p4", "image": ["-0.000571560385482879", "-0.000298742054541726"], "object": ["-4.245102683101453850350051128632373122397", "0.2429976028396214654370079404912996344303", "-2.27480047861013551940921445600726168104"], "weight": "1e-12"}], "initial": {"position": ["-4.128378924927582279898080513235292287092", "-0.3079991706157259817478781058478865609207", "-3.073063914615796543166817392777691873778"], "angles": ["338.1", "121.7", "205.9"]}}''')
+
+
+def test_separate_from_a_mirrored_start_falls_back_to_the_closed_form_start(tmp_path):
+    got = {}
+    for name, case in (("mirrored start", MIRRORED_START), ("no start", dict(MIRRORED_START, initial=None))):
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(case), encoding="utf-8")
+        outcome, code, stdout = fz.run_full(["resect", "--method", "separate", "--input", str(path), "--json",
+                                             "--digits", fz.DIGITS], tmp_path)
+        assert outcome == "success", (name, code, stdout[:400])
+        got[name] = json.loads(stdout)
+    assert any(w["code"] == "start-replaced" and "equal-angle" in w["message"] for w in got["mirrored start"]["warnings"])
+    for k in "XYZ":
+        assert abs(Fraction(got["mirrored start"]["position"][k]) - Fraction(got["no start"]["position"][k])) < Fraction(1, 10**12)
