@@ -30,11 +30,69 @@ def test_every_numeric_field_records_its_certificate():
             assert set(c["certificates"]) == set(numeric) & set(c["expected"]), c["id"]
 
 
-@pytest.mark.parametrize("family", [f for f in arb.BALL_FAMILIES if f != "rotation"])
+@pytest.mark.parametrize("family", [f for f in arb.BALL_FAMILIES if f not in ("rotation", "convert")])
 def test_closed_form_fields_are_ball_certified(family):
     for c in cases(family, "ci"):
         if c["expected"] is not None:
             assert set(c["certificates"].values()) == {"ball"}, c["id"]
+
+
+def test_convert_is_ball_certified_except_where_no_ball_decides():
+    """Every recorded convert field is `ball`, except the angles at gimbal lock and the quaternion or rotation vector
+    of a half turn (w = 0: the sign rule needs the sign of a ball around 0), which keep `two-precision`."""
+    undecided = 0
+    for c in cases("convert", "ci"):
+        if c["expected"] is None:
+            continue
+        rest = {k for k, m in c["certificates"].items() if m != "ball"}
+        if rest:
+            undecided += 1
+            assert "boundary" in c["tags"], c["id"]
+            assert rest in ({"angle1", "angle2", "angle3"}, {"q1", "q2", "q3", "q4"}, {"r1", "r2", "r3"}), (c["id"], rest)
+            assert rest != {"angle1", "angle2", "angle3"} or c["expected"]["gimbal"], c["id"]
+    assert 0 < undecided < 20
+
+
+def _convert_case(source, target, rotation):
+    return next(c for c in cases("convert", "ci") if c["inputs"]["from"] == source and c["inputs"]["to"] == target
+                and c["inputs"]["rotation"] == rotation)
+
+
+def test_convert_balls_decide_all_but_the_branch_fields():
+    """Fresh Arb evaluations (not the recorded certificates) of three convert cases: a matrix source (the polar factor's
+    series in balls) into a quaternion, a gimbal-locked Euler target and a half turn into a rotation vector."""
+    drawn = next(c for c in cases("convert", "ci") if c["inputs"]["from"] == "pix4d-calibrated" and "generic" in c["tags"])
+    pair = _convert_case("pix4d-calibrated", "colmap", ["0.36", "0.48", "-0.8", "-0.8", "0.6", "0", "0.48", "0.64", "0.6"])
+    for c in (drawn, pair):
+        assert set(arb.certificates("convert", c["inputs"], c["expected"]).values()) == {"ball"}, c["id"]
+    locked = _convert_case("wolf-opk", "wolf-opk", ["20", "90", "35"])
+    half = _convert_case("colmap", "opencv-rvec", ["0", "0.6", "0", "0.8"])
+    for c, branch in ((locked, "angle"), (half, "r")):
+        proved = arb.certificates("convert", c["inputs"], c["expected"])
+        assert {k for k, m in proved.items() if m != "ball"} == {k for k in proved if k.startswith(branch)}, c["id"]
+        assert arb.check_case("convert", c) is None
+
+
+def test_polar_factor_ball_holds_the_svd_polar_factor():
+    """The series ball of a drawn (rounded, not orthogonal) matrix contains the SVD polar factor mpmath computes at
+    100 digits (another route: reference.rotation.nearest_rotation)."""
+    from fractions import Fraction
+
+    from eo_reference import rotation
+    from eo_reference.numbers import parse_decimal
+
+    c = next(c for c in cases("convert", "ci") if c["inputs"]["from"] == "pix4d-calibrated" and "generic" in c["tags"])
+    q = [parse_decimal(t) for t in c["inputs"]["rotation"]]
+    rows = [q[0:3], q[3:6], q[6:9]]
+    assert any(sum(r[k] * r[k] for k in range(3)) != 1 for r in rows)         # not orthogonal: the series is used
+    balls = arb._polar(rows)
+    with mpmath.workdps(100):
+        R, _ = rotation.nearest_rotation([[mpmath.mpf(v.numerator) / v.denominator for v in r] for r in rows],
+                                         mpmath.mpf(Fraction(1, 10**6).numerator) / 10**6)
+        for i in range(3):
+            for j in range(3):
+                assert balls[i][j].rad() < arb._b("1e-100")
+                assert balls[i][j].overlaps(arb._b(mpmath.nstr(R[i][j], 100)) + arb._ctx().arb(0, arb._b("1e-99")))
 
 
 def test_rotation_angles_to_matrix_is_ball_certified():
@@ -166,10 +224,12 @@ def _with_wrong_last_digit(tmp_path, family, field, tier):
 
 WRONG_DIGIT = [("dms", "deg"), ("nadir", "distance"), ("direction", "rhumb"), ("jacobian", "dx_dangle1"), ("collinearity", "X"),
                ("rotation", "m12"), ("rotation", "angle1"), ("plane", "A"), ("tacheometer", "distance"),
-               ("tacheometer", "alpha"), ("resection", "X_S"), ("separate", "X_S")]
+               ("tacheometer", "alpha"), ("resection", "X_S"), ("separate", "X_S"),
+               ("convert", "m23"), ("convert", "p2"), ("convert", "angle1"), ("convert", "q2"), ("convert", "r1")]
 
 
-@pytest.mark.parametrize("family,field", [w for w in WRONG_DIGIT if w[0] != "separate"])   # separate: slow tier
+@pytest.mark.parametrize("family,field", [w for w in WRONG_DIGIT if w[0] != "separate"               # separate: slow tier
+                                          and (w[0] != "convert" or w[1] == "angle1")])       # convert: one field here
 def test_a_wrong_last_digit_is_caught_by_both_engines(tmp_path, family, field):
     """Fast twin (the smoke tier of the one family); the full-tier run is below, in the slow tier."""
     g, named = _with_wrong_last_digit(tmp_path, family, field, "smoke")

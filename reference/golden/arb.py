@@ -9,7 +9,9 @@ Conventions
   inside the last-place interval [d − u/2, d + u/2]: the exact value provably rounds to d
   (half-even decides only an exact tie, which a ball of an exact rational can hit).  A ball that straddles a
   discrete decision (a quarter, an axis, a branch) is not accepted.
-* Families: :data:`BALL_FAMILIES`, and the tacheometer chain (balls on the façade plane's Krawczyk enclosure,
+* Families: :data:`BALL_FAMILIES` (convert: the whole pose chain, with a matrix source's polar factor as a
+  series with a rigorous tail; the gimbal-lock angles and a half turn's quaternion/rotation vector are left to
+  two-precision), and the tacheometer chain (balls on the façade plane's Krawczyk enclosure,
   reference/golden/krawczyk.py).  Angles are compared on the circle (mod 360°).
 * Arb is optional (extra ``arb``); :func:`available` says whether it is installed.
 """
@@ -19,7 +21,7 @@ from __future__ import annotations
 from ..numbers import last_place, parse_decimal
 from .families import UNITS
 
-BALL_FAMILIES = ("dms", "direction", "nadir", "rotation", "collinearity", "jacobian")
+BALL_FAMILIES = ("dms", "direction", "nadir", "rotation", "collinearity", "jacobian", "convert")
 PREC_BITS = 400            # ~120 digits: balls far narrower than the published last place
 
 
@@ -92,7 +94,7 @@ def _matrix(name: str, angles):
     from .. import rotation
     from .._generated import rotation as gen_rot
 
-    fn = getattr(gen_rot, rotation.REGISTRY[name]["matrix_function"])
+    fn = getattr(gen_rot, rotation.ALL[name]["matrix_function"])   # a registry convention or a profile's own
     return _on_arb(fn, angles)
 
 
@@ -141,8 +143,181 @@ def _jacobian(inp: dict) -> dict:
     return {f"d{'xy'[r]}_d{p}": J[r][k] for r in range(2) for k, p in enumerate(gen.PARAMETERS)}
 
 
+# --- the convert family: a pose from one profile to another, in balls --------------------------------------------
+# The chain of reference/convert.py written afresh: the source's published matrix M (from its angles, a rotation
+# vector, a quaternion, or the polar factor of a drawn matrix), R_c = Pᵀ·R_src·W, C = Wᵀ·C_src, then the target's
+# matrix, position and representation.  A field whose value hangs on a decision a ball cannot make — the outer
+# angles at gimbal lock (cos of the middle angle a ball around 0), the quaternion's or rotation vector's sign at a
+# half turn (w a ball around 0), the rotation vector of the identity (no axis) — is left out: two-precision only.
+
+def _fr(q):
+    flint = _ctx()
+    return flint.arb(q.numerator) / q.denominator
+
+
+def _t(A):
+    return [[A[j][i] for j in range(3)] for i in range(3)]
+
+
+def _mm(A, B):
+    return [[A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j] for j in range(3)] for i in range(3)]
+
+
+def _mv(A, v):
+    return [A[i][0] * v[0] + A[i][1] * v[1] + A[i][2] * v[2] for i in range(3)]
+
+
+def _polar(rows):
+    """The polar factor M·(MᵀM)^(−1/2) of an exact rational matrix (what nearest_rotation's SVD gives), in balls:
+    with E = MᵀM − I (exact, symmetric, ‖E‖ ≤ e = its largest absolute row sum), (I + E)^(−1/2) = Σ c_k E^k with
+    c_k = binom(−1/2, k), |c_k| ≤ 1; the series is cut where the tail bound 2·e^(K+1)/(1 − e) (‖M‖ ≤ 2) is below
+    2^(−PREC_BITS − 20), and that bound is added to every entry's radius."""
+    from fractions import Fraction
+
+    flint = _ctx()
+    E = [[sum(rows[k][i] * rows[k][j] for k in range(3)) - (i == j) for j in range(3)] for i in range(3)]
+    M = [[_fr(v) for v in r] for r in rows]
+    if all(v == 0 for r in E for v in r):
+        return M                                   # exactly orthogonal: its own polar factor
+    e = max(sum(abs(v) for v in r) for r in E)
+    if e >= Fraction(1, 2):
+        return None
+    Eb = [[_fr(v) for v in r] for r in E]
+    S = [[flint.arb(int(i == j)) for j in range(3)] for i in range(3)]
+    P, c, k = S, Fraction(1), 0
+    while 2 * e ** (k + 1) / (1 - e) >= Fraction(1, 2 ** (PREC_BITS + 20)):
+        k += 1
+        c = c * (Fraction(1, 2) - k) / k           # binom(−1/2, k)
+        P = _mm(P, Eb)
+        S = [[S[i][j] + _fr(c) * P[i][j] for j in range(3)] for i in range(3)]
+    tail = 2 * e ** (k + 1) / (1 - e)
+    R = _mm(M, S)
+    return [[v + flint.arb(0, _fr(tail)) for v in r] for r in R]
+
+
+def _atan2(y, x):
+    """atan2 on the circle (mod 2π) of two balls, or None when both straddle 0 (no direction decided)."""
+    flint = _ctx()
+    pi = flint.arb.pi()
+    if x > 0:
+        return (y / x).atan()
+    if x < 0:
+        return (y / x).atan() + pi
+    if y > 0:
+        return pi / 2 - (x / y).atan()
+    if y < 0:
+        return -pi / 2 - (x / y).atan()
+    return None
+
+
+def _canonical_quaternion(M):
+    """The canonical Hamilton (w, x, y, z), w > 0, of a ball rotation matrix, or None when w is a ball around 0."""
+    tr = M[0][0] + M[1][1] + M[2][2]
+    piv = [tr, M[0][0], M[1][1], M[2][2]]
+    k = max(range(4), key=lambda i: piv[i].mid())   # any pivot with a positive radicand gives the rotation's ±q
+    rad = 1 + tr if k == 0 else 1 + 2 * M[k - 1][k - 1] - tr
+    if not rad > 0:
+        return None
+    s = 2 * rad.sqrt()
+    if k == 0:
+        q = (s / 4, (M[2][1] - M[1][2]) / s, (M[0][2] - M[2][0]) / s, (M[1][0] - M[0][1]) / s)
+    elif k == 1:
+        q = ((M[2][1] - M[1][2]) / s, s / 4, (M[0][1] + M[1][0]) / s, (M[0][2] + M[2][0]) / s)
+    elif k == 2:
+        q = ((M[0][2] - M[2][0]) / s, (M[0][1] + M[1][0]) / s, s / 4, (M[1][2] + M[2][1]) / s)
+    else:
+        q = ((M[1][0] - M[0][1]) / s, (M[0][2] + M[2][0]) / s, (M[1][2] + M[2][1]) / s, s / 4)
+    if q[0] > 0:
+        return q
+    if q[0] < 0:
+        return tuple(-v for v in q)
+    return None                                    # a half turn (or near one): the sign rule needs w's sign
+
+
+def _source_matrix(p: dict, texts):
+    from .. import convert as cv
+    from .._generated import rotation as gen_rot
+
+    flint = _ctx()
+    values = cv.parse_rotation(p, texts)
+    kind = p["representation"]
+    if kind == "euler":
+        per = {"deg": flint.arb.pi() / 180, "gon": flint.arb.pi() / 200, "rad": flint.arb(1)}
+        return _matrix(cv.convention_name(p), [_fr(a.value) * per[a.unit] for a in values])
+    if kind == "matrix":
+        return _polar([values[0:3], values[3:6], values[6:9]])
+    if kind == "rotation-vector":
+        theta = sum((_fr(v) ** 2 for v in values), flint.arb(0)).sqrt()
+        if all(v == 0 for v in values):
+            q = (flint.arb(1), flint.arb(0), flint.arb(0), flint.arb(0))
+        else:
+            s = (theta / 2).sin() / theta
+            q = ((theta / 2).cos(), *(_fr(v) * s for v in values))
+    else:
+        q = _reorder_exact(values, p["quaternion"])
+    return _on_arb(gen_rot.matrix_from_quaternion, list(q))
+
+
+def _reorder_exact(v, order: str):
+    if order == "hamilton-wxyz":
+        return [_fr(x) for x in v]
+    if order == "hamilton-xyzw":
+        return [_fr(v[3]), _fr(v[0]), _fr(v[1]), _fr(v[2])]
+    return [_fr(v[3]), -_fr(v[0]), -_fr(v[1]), -_fr(v[2])]
+
+
+def _convert(inp: dict) -> dict:
+    from .. import convert as cv
+    from .. import rotation
+
+    flint = _ctx()
+    src, dst = cv.profile(inp["from"]), cv.profile(inp["to"])
+    M = _source_matrix(src, inp["rotation"])
+    if M is None:
+        return {}
+    ints = lambda m: [[flint.arb(v) for v in r] for r in m]  # noqa: E731
+    P, W = ints(src["camera_from_photogrammetric"]), ints(src["world_from_object"])
+    R_src = M if src["maps"] == "camera ← world" else _t(M)
+    pos = [_b(t) for t in inp["position"]]
+    C_src = pos if src["position"] == "centre" else [-v for v in _mv(_t(R_src), pos)]
+    R_c, C = _mm(_mm(_t(P), R_src), W), _mv(_t(W), C_src)
+    P, W = ints(dst["camera_from_photogrammetric"]), ints(dst["world_from_object"])
+    R_dst = _mm(_mm(P, R_c), _t(W))
+    M_dst = R_dst if dst["maps"] == "camera ← world" else _t(R_dst)
+    C_dst = _mv(W, C)
+    p_dst = C_dst if dst["position"] == "centre" else [-v for v in _mv(R_dst, C_dst)]
+    out = {f"m{i + 1}{j + 1}": M_dst[i][j] for i in range(3) for j in range(3)}
+    out.update({f"p{i + 1}": v for i, v in enumerate(p_dst)})
+    kind = dst["representation"]
+    if kind == "euler":
+        e = rotation.ALL[cv.convention_name(dst)]["extraction"]
+        entry = lambda spec: spec[2] * M_dst[spec[0]][spec[1]]  # noqa: E731
+        m, s1, c1 = entry(e["middle"]), entry(e["first"][0]), entry(e["first"][1])
+        g = (s1 * s1 + c1 * c1).sqrt()
+        if g > 0:                                  # off gimbal lock: the principal solution
+            t2 = _atan2(g, m) if e["proper"] else _atan2(m, g)
+            angles = (_atan2(s1, c1), t2, _atan2(*(entry(x) for x in e["third"])))
+            if all(a is not None for a in angles):
+                out.update({f"angle{i + 1}": _deg(a) for i, a in enumerate(angles)})
+    elif kind in ("quaternion", "rotation-vector"):
+        q = _canonical_quaternion(M_dst)
+        if q is not None and kind == "quaternion":
+            out.update({f"q{i + 1}": v for i, v in enumerate(_from_wxyz(q, dst["quaternion"]))})
+        elif q is not None:
+            s = (q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt()
+            if s > 0:                              # not the identity (which has no axis)
+                theta = 2 * (s / q[0]).atan()
+                out.update({f"r{i + 1}": theta * q[i + 1] / s for i in range(3)})
+    return out
+
+
+def _from_wxyz(q, order: str):
+    w, x, y, z = q
+    return {"hamilton-wxyz": (w, x, y, z), "hamilton-xyzw": (x, y, z, w), "jpl-xyzw": (-x, -y, -z, w)}[order]
+
+
 EVALUATE = {"dms": _dms, "direction": _direction, "nadir": _nadir, "rotation": _rotation,
-            "collinearity": _collinearity, "jacobian": _jacobian}
+            "collinearity": _collinearity, "jacobian": _jacobian, "convert": _convert}
 
 
 def _inside(ball, text: str, unit: str) -> bool:

@@ -199,7 +199,10 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "on an inverse-iteration start), four times the Newton step wide (at least 1e−90 relative) — and the enclosure of the optimum lies inside the "
         "last-place interval). In the tacheometer family S, ν, ω and κ are `ball` (closed forms), N, the distance "
         "and the angles that follow from the plane `krawczyk`; a direction on an axis (a ball cannot decide it) "
-        "keeps `two-precision`. `eo-reference golden verify --engine arb` proves every recorded ball and krawczyk "
+        "keeps `two-precision`. In the convert family every field is `ball` (the whole chain in balls; a drawn "
+        "matrix's polar factor by its (I + E)^(−1/2) series with a rigorous tail) except the Euler angles at gimbal lock "
+        "and the quaternion or rotation vector of a half turn, branches a ball cannot decide (`two-precision`). "
+        "`eo-reference golden verify --engine arb` proves every recorded ball and krawczyk "
         "field again, and that every field the engine encloses lies inside its last-place interval.",
         "- `tags` — categories: `generic` (drawn, see The mix), boundary (axis, quarter-edge, azimuth-wrap, dms-carry, "
         "half-even, gimbal-lock, kappa-near-180, omega-near-90, noise-free, camera-near-plane, …), near-degenerate, "
