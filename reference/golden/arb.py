@@ -45,8 +45,12 @@ def _ctx():
 
 def _b(text: str):
     """The ball of a decimal string: exact numerator over exact denominator (a rigorous enclosure)."""
+    return _fr(parse_decimal(text))
+
+
+def _fr(q):
+    """The ball of an exact rational (a Fraction or an int)."""
     flint = _ctx()
-    q = parse_decimal(text)
     return flint.arb(q.numerator) / q.denominator
 
 
@@ -149,11 +153,6 @@ def _jacobian(inp: dict) -> dict:
 # matrix, position and representation.  A field whose value hangs on a decision a ball cannot make — the outer
 # angles at gimbal lock (cos of the middle angle a ball around 0), the quaternion's or rotation vector's sign at a
 # half turn (w a ball around 0), the rotation vector of the identity (no axis) — is left out: two-precision only.
-
-def _fr(q):
-    flint = _ctx()
-    return flint.arb(q.numerator) / q.denominator
-
 
 def _t(A):
     return [[A[j][i] for j in range(3)] for i in range(3)]
