@@ -398,7 +398,8 @@ def test_interior_orientation_from_a_plane_is_degenerate_not_internal(tmp_path):
     path.write_text(json.dumps(PLANE_WITH_INTERIOR), encoding="utf-8")
     outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", fz.DIGITS], tmp_path)
     assert (outcome, code) == ("refusal", "degenerate-geometry")
-    assert "rank 8 < 9 at the solution" in json.loads(stdout)["error"]["message"]
+    # proved by the rank of the design (at the closed-form start, or at the solution when the start passes)
+    assert "the design matrix has rank 8 < 9 at the" in json.loads(stdout)["error"]["message"]
     obj = [[Fraction(v) for v in p["object"]] for p in PLANE_WITH_INTERIOR["points"]]     # the points are coplanar
     a, b, c = ([x - y for x, y in zip(obj[k], obj[0])] for k in (1, 2, 3))
     normal = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
