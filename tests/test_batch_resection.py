@@ -67,8 +67,13 @@ def test_image_from_the_f_column_of_the_jacobian(name):
 @pytest.mark.parametrize("name", CAMERAS)
 def test_camera_frame_increment_is_the_derivative_of_the_collinearity(name):
     """The refinement's generated increment Jacobian, against central differences of the forward collinearity
-    (in the published angles) at poses moved by (S + R·t, R·exp([w]×)), the exponential by scipy's rotation."""
-    from scipy.spatial.transform import Rotation
+    (in the published angles) at poses moved by (S + R·t, R·exp([w]×)), the exponential by transforms3d's
+    axis–angle matrix (the test extra's peer)."""
+    from transforms3d.axangles import axangle2mat
+
+    def exp(w):
+        t = np.linalg.norm(w)
+        return np.eye(3) if t == 0 else axangle2mat(w / t, t)
 
     n = name.replace("-", "_")
     g = batch._Group(name, np.array([150.0]), np.zeros(1), np.zeros(1), np.zeros((1, 1, 2)), np.zeros((1, 1, 3)), np.ones((1, 1), bool))
@@ -77,7 +82,7 @@ def test_camera_frame_increment_is_the_derivative_of_the_collinearity(name):
     fwd = getattr(COL, "image_from_object_" + n)
 
     def image(delta):
-        Rm = R @ Rotation.from_rotvec(delta[3:]).as_matrix()
+        Rm = R @ exp(delta[3:])
         published = Rm.T if batch.REG[name]["transpose"] else Rm
         ang = batch.angles_of_batch(name, published)
         x, y = fwd(*(truth[:3] + R @ delta[:3]), *ang, 150.0, 0.0, 0.0, P[:, 0], P[:, 1], P[:, 2])
