@@ -882,6 +882,9 @@ def _refine(prob: _Problem):
                     reason = f"no convergence in {MAX_ITERATIONS} iterations from the initial pose"
                 elif not all(prob.in_front(p)):
                     reason = "the iteration from the initial pose ended at the mirror pose (points behind the camera)"
+                elif prob.interior(p)[0] <= 0:
+                    reason = ("the iteration from the initial pose ended at a principal distance ≤ 0 (the mirror "
+                              "solution: the camera turned round and f negated fits the same images)")
             if reason is None:
                 try:
                     closed = prob.closed_form_starts()
@@ -908,6 +911,10 @@ def _refine(prob: _Problem):
         raise EOError("degenerate-geometry", f"{behind} of {len(prob.P)} control points lie behind the camera at the "
                       "solution reached from the closed-form start (the collinearity equations also fit the mirror "
                       "image through S)")
+    if prob.interior(p)[0] <= 0:
+        raise EOError("degenerate-geometry", f"the solution reached from the closed-form start has the principal "
+                      f"distance f = {brief(prob.interior(p)[0], 6)} ≤ 0: the camera turned round with f negated fits "
+                      "the same images, and the points do not tell the two apart")
     return start, p, it, hist, [_start_warning(reason)] if reason else []
 
 

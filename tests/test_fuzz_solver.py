@@ -424,3 +424,21 @@ def test_separate_from_a_mirrored_start_falls_back_to_the_closed_form_start(tmp_
     assert any(w["code"] == "start-replaced" and "equal-angle" in w["message"] for w in got["mirrored start"]["warnings"])
     for k in "XYZ":
         assert abs(Fraction(got["mirrored start"]["position"][k]) - Fraction(got["no start"]["position"][k])) < Fraction(1, 10**12)
+
+
+#: found by this fuzz's slow tier (16 of 10,000 inputs, all of this kind): interior orientation unknown, five
+#: points (redundancy 1), a start turned by 180°: Gauss–Newton reached an exact fit with f = −153.24 and the
+#: angles turned — the mirror solution, published without a warning
+MIRROR_F_CASE = json.loads('{"kind": "resection", "convention": "wolf-opk", "camera": {"f": "153.24", "x0": "0.45972", "y0": "0"}, "points": [{"id": "p0", "image": ["4.36734", "12.688272"], "object": ["2.859936915723715249101905220974811939236", "0.1207712679967212944184212245160803127518", "-0.5752805787387526913348679474423277183226"]}, {"id": "p1", "image": ["37.834956", "-12.734244"], "object": ["2.864076270550491054398412333504974962843", "-0.09636404270626124291694372125187820529258", "-0.4174860056998311816279855778867430324091"]}, {"id": "p2", "image": ["24.640992", "26.066124"], "object": ["2.79708276187493668191972026403591654417", "0.1534561296469306396139800687704271331059", "-0.4379550144444565114066459588796013672186"]}, {"id": "p3", "image": ["14.113404", "38.662452"], "object": ["2.802710584449828095176798199166565088814", "0.2587702791987680372800274887390597481927", "-0.4738262509322832787582519138898555635047"]}, {"id": "p4", "image": ["-8.642736", "0.551664"], "object": ["2.860698187770483860740404098012634773225", "0.06231733876992839335485415116477533548059", "-0.6789317789958645016095445502736814604598"]}], "unknowns": "exterior+interior", "initial": {"position": ["1.939", "-0.216", "-0.783"], "angles": ["301.4", "-71.7", "105.9"]}}')
+
+
+def test_a_solution_with_negative_principal_distance_is_not_published(tmp_path):
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(MIRROR_F_CASE), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (outcome, code)
+    out = json.loads(stdout)
+    assert Fraction(out["interior"]["f"]) > 0
+    assert abs(Fraction(out["interior"]["f"]) - Fraction(MIRROR_F_CASE["camera"]["f"])) < Fraction(1, 10**4)
+    assert [w["code"] for w in out["warnings"]] == ["start-replaced"]
+    assert "principal distance" in out["warnings"][0]["message"]
