@@ -220,7 +220,7 @@ def _floor_log10(x: mpmath.mpf) -> int:
     return floor_log10_rational(abs(fraction_of(x)))
 
 
-def brief(x: mpmath.mpf, digits: int = 3) -> str:
+def short_text(x: mpmath.mpf, digits: int = 3) -> str:
     """``mpmath.nstr(x, digits)`` at any working precision: x is rounded to a few words first (at
     thousands of digits, nstr converts the full mantissa to decimal and meets Python's limit on
     integer-to-string conversion)."""

@@ -49,7 +49,7 @@ from ._generated import newton as newton_gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
-from .precision import Info, brief, fraction_of, to_mpf
+from .precision import Info, fraction_of, short_text, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
@@ -729,7 +729,7 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
                 solutions.append((p, it, hist))
         if not solutions:
             raise EOError("not-converged", "no P3P pose refines to a fit of the three points")
-        solutions.sort(key=lambda s: [brief(v, 20) for v in s[0][:3]])
+        solutions.sort(key=lambda s: [short_text(v, 20) for v in s[0][:3]])
         p, it, hist = solutions[0]
         out = _assemble(prob, p, it, hist, method="gauss-newton")
         out["ambiguous"] = len(solutions) > 1
@@ -838,7 +838,7 @@ def validate_case(case: ResectionCase, method: str = "gauss-newton", digits: int
 def _brief(q: Fraction, sqrt: bool = False) -> str:
     with mp.workdps(15):
         v = to_mpf(q)
-        return brief(mpmath.sqrt(v) if sqrt else v, 6)
+        return short_text(mpmath.sqrt(v) if sqrt else v, 6)
 
 
 def _start_problem(prob: _Problem, p) -> str | None:
@@ -905,7 +905,7 @@ def _refine(prob: _Problem):
         raise _rank_verdict(prob, start) from None
     if not ok:
         raise EOError("not-converged", f"no convergence in {MAX_ITERATIONS} iterations; last corrections "
-                      + ", ".join(brief(h, 3) for h in hist[-5:]))
+                      + ", ".join(short_text(h, 3) for h in hist[-5:]))
     behind = sum(1 for ok in prob.in_front(p) if not ok)
     if behind:
         raise EOError("degenerate-geometry", f"{behind} of {len(prob.P)} control points lie behind the camera at the "
@@ -913,7 +913,7 @@ def _refine(prob: _Problem):
                       "image through S)")
     if prob.interior(p)[0] <= 0:
         raise EOError("degenerate-geometry", f"the solution reached from the closed-form start has the principal "
-                      f"distance f = {brief(prob.interior(p)[0], 6)} ≤ 0: the camera turned round with f negated fits "
+                      f"distance f = {short_text(prob.interior(p)[0], 6)} ≤ 0: the camera turned round with f negated fits "
                       "the same images, and the points do not tell the two apart")
     return start, p, it, hist, [_start_warning(reason)] if reason else []
 
@@ -944,13 +944,13 @@ def _rank_verdict(prob: _Problem, start, where: str = "at the closed-form start"
                        "the points do not determine the pose" + (" and the interior orientation" if prob.case.interior else ""))
     return EOError("not-converged", f"the normal matrix became numerically singular during the iteration although the "
                    f"design has full rank {prob.u} {where} (scaled condition number "
-                   f"{brief(cond, 3)}): raise --digits")
+                   f"{short_text(cond, 3)}): raise --digits")
 
 
 def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
-           "history": Info([brief(h) for h in history])}
+           "history": Info([short_text(h) for h in history])}
     if full:
         out.update(_statistics(prob, p))
     else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
@@ -1031,7 +1031,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
             break
     if not converged:
         raise EOError("not-converged", "the equal-angle equations (9.1) did not converge; last corrections "
-                      + ", ".join(brief(h, 3) for h in history[-5:]))
+                      + ", ".join(short_text(h, 3) for h in history[-5:]))
     # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
     H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
           for k in range(3)] for i in range(3)]
@@ -1071,7 +1071,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     cond = result["condition_number"]
     if cond.value > ILL_CONDITIONED or fewest < MIN_CERTIFIED_DIGITS:
         warnings.append({"code": "ill-conditioned", "message":
-                         f"scaled condition number {brief(cond.value, 3)}; the fewest certified significant digits "
+                         f"scaled condition number {short_text(cond.value, 3)}; the fewest certified significant digits "
                          f"of a published value: {fewest} (points near the critical cylinder, or too little spread)"})
     warnings = list(result.pop("start", None) or []) + warnings
     out = render(result)
