@@ -96,10 +96,15 @@ def _non_ascii_digit(text: str) -> bool:
     return any(unicodedata.category(ch) == "Nd" and not "0" <= ch <= "9" for ch in text)
 
 
+#: keys whose string values are labels, never read as numbers (DESIGN.md, the case formats)
+LABEL_KEYS = frozenset({"id", "length_unit", "image_unit", "object_unit"})
+
+
 def refusal_deserved(data: bytes) -> str | None:
     """Why a case file must be refused whatever its content means (or None), judged without the reading
     layer: not UTF-8 (BOM allowed) nor UTF-16 with its BOM (the documented encodings), not strict JSON,
-    a duplicate key, or a digit of another script in any string."""
+    a duplicate key, or a digit of another script in any string but a label (DESIGN.md: point ids and unit
+    names are labels, free text in any script; numbers are ASCII decimals)."""
     import codecs
 
     if data.startswith((codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
@@ -130,7 +135,7 @@ def refusal_deserved(data: bytes) -> str | None:
     while stack:
         node = stack.pop()
         if isinstance(node, dict):
-            stack += [*node.keys(), *node.values()]
+            stack += [*node.keys(), *(v for k, v in node.items() if k not in LABEL_KEYS or not isinstance(v, str))]
         elif isinstance(node, list):
             stack += node
         elif isinstance(node, str) and _non_ascii_digit(node):
