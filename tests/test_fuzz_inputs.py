@@ -129,3 +129,21 @@ def test_report_section_shows_the_recorded_figures():
                          "reached solver": 6, "drawn pose": 5, "code:usage": 2, "seconds": 9})
     assert row == ["x", "7", "2", "5", "0", "0", "0", "6", "drawn pose 5", "usage 2"]
     assert fuzz_row("old", {"success": 1, "refusal": 3})[1:8] == ["4", "3", "1", "0", "0", "—", "—"]
+
+
+def test_labels_in_any_script_are_accepted_and_numbers_in_them_refused(tmp_path):
+    """A point id is a label (DESIGN.md): "١٢٣" or "Пункт 3" solves and is echoed; the same digits in a
+    number are refused.  The fuzz judge follows the same rule (its LABEL_KEYS)."""
+    case = fz.BASES["resect"]()
+    for label in ("١٢٣", "Пункт 3"):
+        case["points"][2]["id"] = label
+        data = json.dumps(case, ensure_ascii=False).encode()
+        assert fz.refusal_deserved(data) is None
+        (tmp_path / "case.json").write_bytes(data)
+        outcome, code, out = fz.run_full(["resect", "--input", str(tmp_path / "case.json"), "--json"], tmp_path)
+        assert outcome == "success" and label in json.loads(out)["residuals"], (code, out[:200])
+    case["points"][2]["image"][0] = "١٢٣"
+    data = json.dumps(case, ensure_ascii=False).encode()
+    assert fz.refusal_deserved(data)
+    (tmp_path / "case.json").write_bytes(data)
+    assert fz.run(["resect", "--input", str(tmp_path / "case.json")], tmp_path) == ("refusal", "number-syntax")
