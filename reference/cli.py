@@ -499,8 +499,8 @@ def _run(argv: list[str], want_json: bool) -> int:
     except Exception as exc:  # a bug, not bad input: still one line, and a distinct status
         if os.environ.get("EO_DEBUG") == "1":
             traceback.print_exc()
-        return _refuse("internal", f"{type(exc).__name__}: {exc} (please report this case; EO_DEBUG=1 shows where)",
-                       want_json, 3)
+        what = f"{type(exc).__name__}: {exc}" if str(exc) else f"{type(exc).__name__} (an exception without a message)"
+        return _refuse("internal", f"{what} (please report this case; EO_DEBUG=1 shows where)", want_json, 3)
     _emit(dumps(data) if args.json else text)
     return 0
 

@@ -1007,6 +1007,21 @@ def q9_normal(P, rays, S) -> tuple[list, list]:
     return N, g
 
 
+def separate_floor(P, S, N) -> mpmath.mpf:
+    """The rounding floor of a (9.1) correction δ = N⁻¹·g at the centre S (N the matrix of :func:`q9_normal`).
+
+    g = Σ_a J_a·w_a with ‖J_a‖ = 1/|P_a − S| and w_a = M·r_a − U·u_a, whose sums over the n points
+    (|entries| ≤ n) carry rounding errors of about n·10^(−dps); through N⁻¹ that is
+
+        β = 10^(−dps) · ‖N⁻¹‖∞ · n · Σ_a 1/|P_a − S|
+
+    — far above 10^(−dps)·|S| when the pair angles are small (a narrow field of view: the cosines of
+    (9.1) hold the geometry in their last digits).  A correction below β is rounding noise."""
+    Ni = mpmath.inverse(N)
+    norm = max(mpmath.fsum(abs(Ni[i, j]) for j in range(3)) for i in range(3))
+    return mpmath.mpf(10) ** (-mp.dps) * norm * len(P) * mpmath.fsum(1 / _norm(_sub(A, S)) for A in P)
+
+
 def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
     """Lecture Q9: centre from (9.1) over all pairs (summed per point, :func:`q9_normal`), then the
     rotation by SVD (9.3), then the angles."""
@@ -1017,21 +1032,33 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
     S = list(start[:3])
     history = []
     converged = False
+    floor = None        # the rounding floor of the previous correction (:func:`separate_floor`)
     for it in range(1, MAX_ITERATIONS + 1):
         N, g = q9_normal(prob.P, rays, S)
         try:
-            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
+            Nm = mpmath.matrix(N)
+            delta = mpmath.lu_solve(Nm, mpmath.matrix(g))
+            below = separate_floor(prob.P, S, Nm)
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]
         step = max(abs(delta[i]) for i in range(3))
         history.append(step)
-        if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(v) for v in S)):
+        scale = 1 + max(abs(v) for v in S)
+        if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
             converged = True
             break
+        # or two successive corrections at the rounding floor of (9.1), a floor below 10^(-dps/2) of the
+        # scale (DESIGN.md, "Space resection"; docs/fuzz-solver.md, finding 7)
+        if (floor is not None and history[-2] <= floor and step <= below
+                and below <= mpmath.mpf(10) ** (-(mp.dps // 2)) * scale):
+            converged = True
+            break
+        floor = below
     if not converged:
         raise EOError("not-converged", "the equal-angle equations (9.1) did not converge; last corrections "
-                      + ", ".join(short_text(h, 3) for h in history[-5:]))
+                      + ", ".join(short_text(h, 3) for h in history[-5:])
+                      + (f" (their rounding floor {short_text(floor, 3)})" if floor is not None else ""))
     # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
     H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
           for k in range(3)] for i in range(3)]

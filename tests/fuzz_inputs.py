@@ -32,7 +32,11 @@ DIGITS = "30"          # the fewest certified digits: the cheapest honest run
 
 
 class Defect(AssertionError):
-    """A run that broke the contract."""
+    """A run that broke the contract; ``details``: what the run gave (argv, exit, stdout, stderr) where known."""
+
+    def __init__(self, message: str = "", **details):
+        super().__init__(message)
+        self.details = details
 
 
 class _Hang(BaseException):   # not an Exception: the CLI's last-resort handler must not swallow it
@@ -62,30 +66,32 @@ def run_full(argv: list[str], folder: Path) -> tuple[str, str | None, str]:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             rc = main(argv)
     except _Hang:
-        raise Defect(f"hang: no answer within {HANG_SECONDS} s: {argv}") from None
+        raise Defect(f"hang: no answer within {HANG_SECONDS} s: {argv}", argv=argv, exit=None,
+                     stdout=out.getvalue(), stderr=err.getvalue()) from None
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
-    if _snapshot(folder) != before:
-        raise Defect(f"a file changed or appeared in {folder}: {argv}")
     stderr = err.getvalue()
+    details = dict(argv=argv, exit=rc, stdout=out.getvalue(), stderr=stderr)
+    if _snapshot(folder) != before:
+        raise Defect(f"a file changed or appeared in {folder}: {argv}", **details)
     if "Traceback" in stderr:
-        raise Defect(f"traceback: {stderr[-500:]}")
+        raise Defect(f"traceback: {stderr[-500:]}", **details)
     if rc == 0:
         return "success", None, out.getvalue()
-    if rc != 2:
-        raise Defect(f"exit {rc}: {stderr[:500]} for {argv}")
+    if rc != 2:     # with --json the error object is on stdout, stderr is empty
+        raise Defect(f"exit {rc}: {(stderr or out.getvalue())[:500]} for {argv}", **details)
     if "--json" in argv:
         try:
             code = json.loads(out.getvalue())["error"]["code"]
         except (ValueError, KeyError, TypeError):
-            raise Defect(f"exit 2 with --json but no JSON error object: {out.getvalue()[:300]!r}") from None
+            raise Defect(f"exit 2 with --json but no JSON error object: {out.getvalue()[:300]!r}", **details) from None
     elif not stderr.startswith("error: ") or stderr.count("\n") != 1:
-        raise Defect(f"exit 2 without one error line: {stderr[:500]!r}")
+        raise Defect(f"exit 2 without one error line: {stderr[:500]!r}", **details)
     else:
         code = stderr[len("error: "):].split(":", 1)[0]
     if code not in CODES or code == "internal":
-        raise Defect(f"unknown code {code!r}: {stderr[:300]}")
+        raise Defect(f"unknown code {code!r}: {(stderr or out.getvalue())[:300]}", **details)
     return "refusal", code, out.getvalue()
 
 

@@ -233,6 +233,25 @@ class _Counting:
 
 
 def check(entry: str, drawn, folder) -> None:
+    """Judge one run; every defect's message carries the case JSON, and with ``EO_FUZZ_DEFECTS=path.jsonl``
+    every defect is appended there as one JSON object (entry, info, case, argv, exit, stdout, stderr, message)."""
+    case, _, _, info = drawn
+    try:
+        _check(entry, drawn, folder)
+    except fz.Defect as exc:
+        message = str(exc)
+        record = {"entry": entry, "info": info, "case": case, "argv": None, "exit": None, "stdout": None,
+                  "stderr": None, **exc.details, "message": message}
+        if os.environ.get("EO_FUZZ_DEFECTS"):
+            with open(os.environ["EO_FUZZ_DEFECTS"], "a", encoding="utf-8") as log:
+                log.write(json.dumps(record, ensure_ascii=False) + "\n")
+        case_text = json.dumps(case)
+        if case_text[:3000] in message:
+            raise
+        raise fz.Defect(f"{message}\n{case_text}", **exc.details) from None
+
+
+def _check(entry: str, drawn, folder) -> None:
     case, truth, hard, info = drawn
     path = folder / "case.json"
     path.write_text(json.dumps(case), encoding="utf-8")
@@ -291,7 +310,7 @@ def _tier(entry: str, examples: int, folder, derandomize: bool, defects: list | 
             text = str(exc)
             STATS[entry]["internal"] += text.startswith("exit 3")
             STATS[entry]["hang"] += text.startswith("hang")
-            defects.append(text[:4000])
+            defects.append(text[:8000])
 
     inner()
 
