@@ -1007,6 +1007,22 @@ def q9_normal(P, rays, S) -> tuple[list, list]:
     return N, g
 
 
+def separate_converged(history: list, floors: list, scale) -> bool:
+    """Whether the (9.1) iteration stops after the corrections ``history`` (``floors``: the rounding floors of
+    the last two, :func:`separate_floor`, the first None at the first step; ``scale`` = 1 + max|S|).
+
+    It stops when the last correction is at most 10^(8 − dps)·scale (the threshold of Gauss–Newton), or when
+    the last two corrections are each at most their rounding floor and that floor is at most 10^(−dps/2)·scale
+    (the centre then changes by rounding noise only, and it is known to at least half the working digits;
+    a coarser floor is ``not-converged``).  DESIGN.md, "Space resection"; docs/fuzz-solver.md, finding 7."""
+    step = history[-1]
+    if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
+        return True
+    previous, last = floors
+    return (len(history) >= 2 and previous is not None and history[-2] <= previous and step <= last
+            and last <= mpmath.mpf(10) ** (-(mp.dps // 2)) * scale)
+
+
 def separate_floor(P, S, N) -> mpmath.mpf:
     """The rounding floor of a (9.1) correction δ = N⁻¹·g at the centre S (N the matrix of :func:`q9_normal`).
 
@@ -1044,14 +1060,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
         S = [S[i] + delta[i] for i in range(3)]
         step = max(abs(delta[i]) for i in range(3))
         history.append(step)
-        scale = 1 + max(abs(v) for v in S)
-        if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
-            converged = True
-            break
-        # or two successive corrections at the rounding floor of (9.1), a floor below 10^(-dps/2) of the
-        # scale (DESIGN.md, "Space resection"; docs/fuzz-solver.md, finding 7)
-        if (floor is not None and history[-2] <= floor and step <= below
-                and below <= mpmath.mpf(10) ** (-(mp.dps // 2)) * scale):
+        if separate_converged(history, [floor, below], 1 + max(abs(v) for v in S)):
             converged = True
             break
         floor = below

@@ -461,3 +461,93 @@ def test_a_solution_with_negative_principal_distance_is_not_published(tmp_path):
     assert abs(Fraction(out["interior"]["f"]) - Fraction(MIRROR_F_CASE["camera"]["f"])) < Fraction(1, 10**4)
     assert [w["code"] for w in out["warnings"]] == ["start-replaced"]
     assert "principal distance" in out["warnings"][0]["message"]
+
+
+#: found by this fuzz's slow tier (2 of 9,999 separate inputs): points on a tilted plane seen in a narrow field
+#: of view (image extent 0.027·f), refused as not-converged by the separate method although Gauss–Newton solves
+#: it.  The corrections of the equal-angle iteration (9.1) stall at ~10^(11−dps) of the centre, a hundred times
+#: the fixed threshold 10^(8−dps)·(1 + |S|): the pair cosines hold the geometry in their last digits.  (Its
+#: uniform weights 1e-300, f = 0.00015324 and the mirrored start play no part: (9.1) is unweighted, its rays are
+#: unit vectors, the start is replaced.)  The drawn pose: S = (−244, −621, −84), angles (−180°, −31°, −49.5°).
+NARROW_PLANE = json.loads(r'''{"kind": "resection", "convention": "photo-theodolite", "camera": {"f": "0.00015324", "x0": "-0.00000022986", "y0": "0"}, "points": [{"id": "p0", "image": ["-0.000000200512673510035", "0.0000040792783821051"], "object": ["-265.2691754533468968123989874968670281728", "-1525.377463001632087778775912822297915105", "-606.5190608870324550745596802221764193005"], "weight": "1e-300"}, {"id": "p1", "image": ["-0.00000160736699161007", "-0.000000573961246504195"], "object": ["-235.3034451940282310803083841937877515869", "-1481.466304412886908624392369840490397649", "-595.8775355537062135218913684627690187316"], "weight": "1e-300"}, {"id": "p2", "image": ["-0.000000847259324298086", "0.0000024844743893441"], "object": ["-254.0035702249502544962514946937007474491", "-1511.127895109449060996238603153411719942", "-602.5082188652134944613981223689013217101"], "weight": "1e-300"}, {"id": "p3", "image": ["-0.00000112050698167945", "0.000000175084449389977"], "object": ["-241.0751957777084611929018070098431244561", "-1486.431777990476690570478123889690198334", "-597.9429331788730129098131576238925141872"], "weight": "1e-300"}], "initial": {"position": ["-253.8256933250169217909303366970993258324", "-2381.201720257222373984942504852945115515", "-1117.423874242412587983831164338869636965"], "angles": ["-180.0", "-31.0", "-49.5"]}}''')
+
+
+def _separate_of(case: dict, dps: int, extra: int = 0):
+    """The (9.1) corrections from the case's Gauss–Newton start at ``dps``, ``extra`` steps past convergence,
+    with the rounding floor and the fixed threshold at the last one."""
+    from eo_reference.casefile import resection_case
+    from eo_reference.precision import working_precision
+
+    with working_precision(dps):
+        prob = resection._Problem(resection_case(case))
+        start, p, *_ = resection._refine(prob)
+        out = resection.separate(prob, start, p)
+        S = [mpmath.mpf(out["position"][k]) for k in "XYZ"]
+        rays, steps = prob.bearings(), []
+        for _ in range(extra):
+            N, g = resection.q9_normal(prob.P, rays, S)
+            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
+            steps.append(max(abs(d) for d in delta))
+            floor = resection.separate_floor(prob.P, S, mpmath.matrix(N))
+            S = [S[i] + delta[i] for i in range(3)]
+        fixed = mpmath.mpf(10) ** (8 - dps) * (1 + max(abs(v) for v in S))
+        return out, steps, (floor if extra else None), fixed
+
+
+def test_separate_converges_at_the_rounding_floor_of_a_narrow_view(tmp_path):
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(NARROW_PLANE), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", "separate", "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:400])
+    out = json.loads(stdout)
+    for k, t in zip("XYZ", (-244, -621, -84)):      # the drawn pose, to 10^-9 of the scene (size about 1000)
+        assert abs(Fraction(out["position"][k]) - t) < Fraction(1000, 10**9)
+    drawn = rotation.matrix_from_angles("photo-theodolite", [mpmath.radians(a) for a in (-180, -31, Fraction(-99, 2))])
+    assert max(abs(Fraction(v) - Fraction(mpmath.nstr(w, 40))) for row, wrow in zip(out["rotation_matrix"], drawn)
+               for v, w in zip(row, wrow)) < Fraction(1, 10**9)
+    assert int(out["iterations"]) < 10
+
+
+def test_the_rounding_floor_bounds_the_stalled_corrections():
+    """The cause, shown: past convergence the (9.1) corrections of NARROW_PLANE stay above the fixed threshold
+    (so it could stop only by luck) and below the rounding floor :func:`resection.separate_floor`."""
+    _, steps, floor, fixed = _separate_of(NARROW_PLANE, 40, extra=6)
+    assert max(steps) <= floor
+    assert sum(s > fixed for s in steps) >= 4
+
+
+def test_the_floor_rule_stops_only_in_the_noise_and_below_half_the_digits():
+    """:func:`resection.separate_converged` on made-up corrections at 40 digits, scale 10^3."""
+    with mpmath.workdps(40):
+        e = lambda k: mpmath.mpf(10) ** k      # noqa: E731
+        scale = e(3)
+        assert resection.separate_converged([e(-20), e(-30)], [e(-26), e(-26)], scale)        # the fixed threshold
+        assert resection.separate_converged([e(-28), e(-28)], [e(-26), e(-26)], scale)        # twice in the noise
+        assert not resection.separate_converged([e(-28)], [None, e(-26)], scale)              # the first step
+        assert not resection.separate_converged([e(-20), e(-28)], [e(-26), e(-26)], scale)    # once only
+        assert not resection.separate_converged([e(-28), e(-25)], [e(-26), e(-26)], scale)   # above the floor
+        assert not resection.separate_converged([e(-18), e(-18)], [e(-16), e(-16)], scale)   # a floor too coarse
+
+
+def test_every_defect_carries_its_case_and_is_logged(tmp_path, monkeypatch):
+    """A defect of kind ``exit 3`` (here: an exception without a message, planted in the solver) names the
+    exception, carries the case JSON in its message, and is appended to EO_FUZZ_DEFECTS with argv, exit, stdout."""
+    def planted(*args, **kwargs):
+        raise ZeroDivisionError()
+
+    log = tmp_path / "defects.jsonl"
+    monkeypatch.setenv("EO_FUZZ_DEFECTS", str(log))
+    monkeypatch.setattr(resection, "resect_certified", planted)
+    folder = tmp_path / "run"
+    folder.mkdir()
+    drawn = (NARROW_PLANE, {}, False, {"kind": "plane"})
+    with pytest.raises(fz.Defect) as caught:
+        check("resect --method separate (solver)", drawn, folder)
+    assert str(caught.value).startswith("exit 3") and json.dumps(NARROW_PLANE) in str(caught.value)
+    records = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+    assert len(records) == 1 and records[0]["case"] == NARROW_PLANE and records[0]["exit"] == 3
+    assert records[0]["argv"][:3] == ["resect", "--method", "separate"]
+    error = json.loads(records[0]["stdout"])["error"]
+    assert error["code"] == "internal"
+    assert error["message"].startswith("ZeroDivisionError (an exception without a message)")
