@@ -1023,7 +1023,7 @@ def separate_converged(history: list, floors: list, scale) -> bool:
             and last <= mpmath.mpf(10) ** (-(mp.dps // 2)) * scale)
 
 
-def separate_floor(P, S, N) -> mpmath.mpf:
+def separate_floor(P, S, N, dist: list | None = None) -> mpmath.mpf:
     """The rounding floor of a (9.1) correction δ = N⁻¹·g at the centre S (N the matrix of :func:`q9_normal`).
 
     g = Σ_a J_a·w_a with ‖J_a‖ = 1/|P_a − S| and w_a = M·r_a − U·u_a, whose sums over the n points
@@ -1032,10 +1032,12 @@ def separate_floor(P, S, N) -> mpmath.mpf:
         β = 10^(−dps) · ‖N⁻¹‖∞ · n · Σ_a 1/|P_a − S|
 
     — far above 10^(−dps)·|S| when the pair angles are small (a narrow field of view: the cosines of
-    (9.1) hold the geometry in their last digits).  A correction below β is rounding noise."""
+    (9.1) hold the geometry in their last digits).  A correction below β is rounding noise.
+    ``dist``: the distances |P_a − S|, if known."""
     Ni = mpmath.inverse(N)
     norm = max(mpmath.fsum(abs(Ni[i, j]) for j in range(3)) for i in range(3))
-    return mpmath.mpf(10) ** (-mp.dps) * norm * len(P) * mpmath.fsum(1 / _norm(_sub(A, S)) for A in P)
+    dist = dist if dist is not None else [_norm(_sub(A, S)) for A in P]
+    return mpmath.mpf(10) ** (-mp.dps) * norm * len(P) * mpmath.fsum(1 / d for d in dist)
 
 
 def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
@@ -1049,12 +1051,18 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
     history = []
     converged = False
     floor = None        # the rounding floor of the previous correction (:func:`separate_floor`)
+    spread = max(_norm(_sub(P, prob.P[0])) for P in prob.P)
     for it in range(1, MAX_ITERATIONS + 1):
+        dist = [_norm(_sub(P, S)) for P in prob.P]
+        near = min(range(n), key=dist.__getitem__)
+        if dist[near] <= mpmath.mpf(10) ** (-(mp.dps // 2)) * spread:    # u_a = (P_a − S)/|P_a − S| undefined
+            raise EOError("not-converged", f"the equal-angle iteration (9.1) reached control point {prob.ids[near]!r} "
+                          f"(iteration {it}), where its ray is undefined")
         N, g = q9_normal(prob.P, rays, S)
         try:
             Nm = mpmath.matrix(N)
             delta = mpmath.lu_solve(Nm, mpmath.matrix(g))
-            below = separate_floor(prob.P, S, Nm)
+            below = separate_floor(prob.P, S, Nm, dist)
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]

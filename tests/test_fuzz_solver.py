@@ -551,3 +551,19 @@ def test_every_defect_carries_its_case_and_is_logged(tmp_path, monkeypatch):
     error = json.loads(records[0]["stdout"])["error"]
     assert error["code"] == "internal"
     assert error["message"].startswith("ZeroDivisionError (an exception without a message)")
+
+
+def test_the_equal_angle_iteration_on_a_control_point_is_refused_not_divided_by():
+    """An audit of the separate path for exceptions (the slow tier's one `internal` left no input): a centre on
+    a control point made q9_normal divide by |P_a − S| = 0 (ZeroDivisionError, whose text is empty).  It is now
+    ``not-converged`` naming the point, from which :func:`resection.solve` falls back to the closed-form start."""
+    from eo_reference.casefile import resection_case
+    from eo_reference.errors import EOError
+    from eo_reference.precision import working_precision
+
+    with working_precision(40):
+        prob = resection._Problem(resection_case(NARROW_PLANE))
+        on_point = [to_mpf(v) for v in prob.case.points[2].object] + [mpmath.mpf(0)] * 3
+        with pytest.raises(EOError, match="reached control point 'p2'") as caught:
+            resection.separate(prob, on_point, on_point)
+        assert caught.value.code == "not-converged"
