@@ -487,8 +487,12 @@ class _Problem:
         b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
         c2 = _dot(_sub(P[0], P[1]), _sub(P[0], P[1]))
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
-        coeffs = closed.p3p_quartic(a2, b2, c2, ca, cb, cg)
+        coeffs = list(closed.p3p_quartic(a2, b2, c2, ca, cb, cg))
         poses = []
+        while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
+            coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
+        if len(coeffs) < 2:
+            return poses
         try:
             roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
         except mpmath.libmp.NoConvergence:

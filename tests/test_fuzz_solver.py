@@ -567,3 +567,38 @@ def test_the_equal_angle_iteration_on_a_control_point_is_refused_not_divided_by(
         with pytest.raises(EOError, match="reached control point 'p2'") as caught:
             resection.separate(prob, on_point, on_point)
         assert caught.value.code == "not-converged"
+
+
+
+#: found by the audit of the separate path: the camera on the circle over a right angle (Thales), S = (0, 0, 10),
+#: angles 0, f = 1: the image angle between b and c is 90° as is the object angle at a, so the leading coefficient
+#: of Grunert's quartic for the triple (a, b, c), A₄ = (a² − b² − c²)² − 4b²c²·cos²α, is exactly 0 and
+#: mpmath.polyroots divided by it — `internal` (ZeroDivisionError, an empty text) from both methods
+THALES = {"kind": "resection", "convention": "wolf-opk", "camera": {"f": "1", "x0": "0", "y0": "0"},
+          "points": [{"id": "a", "image": ["0", "1"], "object": ["0", "5", "5"]},
+                     {"id": "b", "image": ["1", "0"], "object": ["5", "0", "5"]},
+                     {"id": "c", "image": ["-1", "0"], "object": ["-5", "0", "5"]},
+                     {"id": "d", "image": ["0.3", "-0.2"], "object": ["1.8", "-1.2", "4"]}]}
+
+
+@pytest.mark.parametrize("method", ["separate", "gauss-newton"])
+def test_a_vanishing_leading_coefficient_of_the_p3p_quartic_is_a_cubic(tmp_path, method):
+    from eo_reference._generated import resection as closed
+    from eo_reference.casefile import resection_case
+    from eo_reference.precision import working_precision
+
+    with working_precision(25):       # the cause: the quartic of (a, b, c) at the start's precision
+        prob = resection._Problem(resection_case(THALES))
+        j = prob.bearings()
+        d2 = lambda u, v: sum((x - y) ** 2 for x, y in zip(prob.P[u], prob.P[v]))     # noqa: E731
+        assert closed.p3p_quartic(d2(1, 2), d2(0, 2), d2(0, 1), resection._dot(j[1], j[2]), resection._dot(j[0], j[2]),
+                                  resection._dot(j[0], j[1]))[0] == 0
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(THALES), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:300])
+    out = json.loads(stdout)          # the pose the case was built from (each image ray ∝ (x, y, −f), R = I)
+    assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
+    assert all(abs(Fraction(v) - (i == k)) < Fraction(1, 10**30) for i, row in enumerate(out["rotation_matrix"])
+               for k, v in enumerate(row))
