@@ -1011,6 +1011,17 @@ def q9_normal(P, rays, S) -> tuple[list, list]:
     return N, g
 
 
+def _off_the_points(prob: _Problem, S, spread, it: int) -> list:
+    """The distances |P_a − S|; ``not-converged`` when S is within 10^(−dps/2) of the points' spread of one of
+    them, where u_a = (P_a − S)/|P_a − S| is undefined (and mpmath would divide by an exact zero)."""
+    dist = [_norm(_sub(P, S)) for P in prob.P]
+    near = min(range(len(dist)), key=dist.__getitem__)
+    if dist[near] <= mpmath.mpf(10) ** (-(mp.dps // 2)) * spread:
+        raise EOError("not-converged", f"the equal-angle iteration (9.1) reached control point {prob.ids[near]!r} "
+                      f"(iteration {it}), where its ray is undefined")
+    return dist
+
+
 def separate_converged(history: list, floors: list, scale) -> bool:
     """Whether the (9.1) iteration stops after the corrections ``history`` (``floors``: the rounding floors of
     the last two, :func:`separate_floor`, the first None at the first step; ``scale`` = 1 + max|S|).
@@ -1057,11 +1068,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
     floor = None        # the rounding floor of the previous correction (:func:`separate_floor`)
     spread = max(_norm(_sub(P, prob.P[0])) for P in prob.P)
     for it in range(1, MAX_ITERATIONS + 1):
-        dist = [_norm(_sub(P, S)) for P in prob.P]
-        near = min(range(n), key=dist.__getitem__)
-        if dist[near] <= mpmath.mpf(10) ** (-(mp.dps // 2)) * spread:    # u_a = (P_a − S)/|P_a − S| undefined
-            raise EOError("not-converged", f"the equal-angle iteration (9.1) reached control point {prob.ids[near]!r} "
-                          f"(iteration {it}), where its ray is undefined")
+        dist = _off_the_points(prob, S, spread, it)
         N, g = q9_normal(prob.P, rays, S)
         try:
             Nm = mpmath.matrix(N)
@@ -1081,7 +1088,8 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
                       + ", ".join(short_text(h, 3) for h in history[-5:])
                       + (f" (their rounding floor {short_text(floor, 3)})" if floor is not None else ""))
     # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
-    H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
+    dist = _off_the_points(prob, S, spread, it)
+    H = [[mpmath.fsum(w * (P[i] - S[i]) / d * r[k] for w, P, d, r in zip(prob.w, prob.P, dist, rays))
           for k in range(3)] for i in range(3)]
     R = _svd_rotation(H)
     p = prob.pose_from_rotation(R, S)
