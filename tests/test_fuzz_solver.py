@@ -570,10 +570,10 @@ def test_the_equal_angle_iteration_on_a_control_point_is_refused_not_divided_by(
 
 
 
-#: found by the audit of the separate path: the camera on the circle over a right angle (Thales), S = (0, 0, 10),
+#: found by the audit of the separate path: the camera on the sphere over b and c (Thales), S = (0, 0, 10),
 #: angles 0, f = 1: the image angle between b and c is 90° as is the object angle at a, so the leading coefficient
-#: of Grunert's quartic for the triple (a, b, c), A₄ = (a² − b² − c²)² − 4b²c²·cos²α, is exactly 0 and
-#: mpmath.polyroots divided by it — `internal` (ZeroDivisionError, an empty text) from both methods
+#: of Grunert's quartic for the triple (a, b, c), A₄ = (a² − b² − c²)² − 4b²c²·cos²α = 4b²c²(cos²A − cos²α), is
+#: exactly 0 and mpmath.polyroots divided by it — `internal` (ZeroDivisionError, an empty text) from both methods
 THALES = {"kind": "resection", "convention": "wolf-opk", "camera": {"f": "1", "x0": "0", "y0": "0"},
           "points": [{"id": "a", "image": ["0", "1"], "object": ["0", "5", "5"]},
                      {"id": "b", "image": ["1", "0"], "object": ["5", "0", "5"]},
