@@ -852,6 +852,11 @@ def _start_problem(prob: _Problem, p) -> str | None:
     near = min(range(len(prob.P)), key=lambda i: _norm(_sub(prob.P[i], p[:3])))
     if _norm(_sub(prob.P[near], p[:3])) <= tiny * spread:
         return f"the initial position lies on control point {prob.ids[near]!r}"
+    Md = prob.camera_rotation(p)[prob.layout[2]]        # the depths, before project() divides by them
+    depth = [abs(_dot(Md, _sub(P, p[:3]))) for P in prob.P]
+    flat = min(range(len(prob.P)), key=depth.__getitem__)
+    if depth[flat] <= tiny * spread:
+        return f"control point {prob.ids[flat]!r} lies in the camera's principal plane (depth 0) at the initial pose"
     behind = sum(1 for ok in prob.in_front(p) if not ok)
     if behind:
         return f"{behind} of {len(prob.P)} control points lie behind the camera at the initial pose (upside down?)"

@@ -602,3 +602,19 @@ def test_a_vanishing_leading_coefficient_of_the_p3p_quartic_is_a_cubic(tmp_path,
     assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
     assert all(abs(Fraction(v) - (i == k)) < Fraction(1, 10**30) for i, row in enumerate(out["rotation_matrix"])
                for k, v in enumerate(row))
+
+
+@pytest.mark.parametrize("method", ["separate", "gauss-newton"])
+def test_a_start_with_a_point_in_its_principal_plane_is_replaced_not_divided_by(tmp_path, method):
+    """Found by the same audit: a start whose principal plane contains a control point (THALES from (1, 1, 5),
+    angles 0: the points a, b, c at depth 0) made the start check divide by that depth — `internal`
+    (ZeroDivisionError, an empty text).  The start is now replaced, with a warning that names the point."""
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(dict(THALES, initial={"position": ["1", "1", "5"], "angles": ["0", "0", "0"]})),
+                    encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:300])
+    out = json.loads(stdout)
+    assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
+    assert [w["code"] for w in out["warnings"]] == ["start-replaced"] and "principal plane" in out["warnings"][0]["message"]
