@@ -1032,15 +1032,18 @@ def separate_converged(history: list, floors: list, scale) -> bool:
     the last two, :func:`separate_floor`, the first None at the first step; ``scale`` = 1 + max|S|).
 
     It stops when the last correction is at most 10^(8 − dps)·scale (the threshold of Gauss–Newton), or when
-    the last two corrections are each at most their rounding floor and that floor is at most 10^(−dps/2)·scale
-    (the centre then changes by rounding noise only, and it is known to at least half the working digits;
-    a coarser floor is ``not-converged``).  DESIGN.md, "Space resection"; docs/fuzz-solver.md, finding 7."""
+    the last two corrections are each at most their rounding floor and both floors are at most
+    10^(−dps/2)·scale (the centre then changes by rounding noise only, and it is known to at least half the
+    working digits; a coarser floor is ``not-converged``).  A floor may be None where it was not computed (a
+    correction above 10^(−dps/2)·scale, which cannot pass).  DESIGN.md, "Space resection";
+    docs/fuzz-solver.md, finding 7."""
     step = history[-1]
     if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
         return True
+    half = mpmath.mpf(10) ** (-(mp.dps // 2)) * scale
     previous, last = floors
-    return (len(history) >= 2 and previous is not None and history[-2] <= previous and step <= last
-            and last <= mpmath.mpf(10) ** (-(mp.dps // 2)) * scale)
+    return (len(history) >= 2 and previous is not None and last is not None
+            and history[-2] <= previous <= half and step <= last <= half)
 
 
 def separate_floor(P, S, N, dist: list | None = None) -> mpmath.mpf:
@@ -1078,11 +1081,13 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
         try:
             Nm = mpmath.matrix(N)
             delta = mpmath.lu_solve(Nm, mpmath.matrix(g))
-            below = separate_floor(prob.P, S, Nm, dist)
+            step = max(abs(delta[i]) for i in range(3))
+            # the floor matters only for a correction within 10^(-dps/2) of the scale (separate_converged)
+            below = (separate_floor(prob.P, S, Nm, dist)
+                     if step <= mpmath.mpf(10) ** (-(mp.dps // 2)) * (1 + max(abs(v) for v in S)) else None)
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]
-        step = max(abs(delta[i]) for i in range(3))
         history.append(step)
         if separate_converged(history, [floor, below], 1 + max(abs(v) for v in S)):
             converged = True

@@ -528,6 +528,8 @@ def test_the_floor_rule_stops_only_in_the_noise_and_below_half_the_digits():
         assert not resection.separate_converged([e(-20), e(-28)], [e(-26), e(-26)], scale)    # once only
         assert not resection.separate_converged([e(-28), e(-25)], [e(-26), e(-26)], scale)   # above the floor
         assert not resection.separate_converged([e(-18), e(-18)], [e(-16), e(-16)], scale)   # a floor too coarse
+        assert not resection.separate_converged([e(-18), e(-28)], [e(-16), e(-26)], scale)   # the first one
+        assert not resection.separate_converged([e(-10), e(-28)], [None, e(-26)], scale)     # not computed
 
 
 def test_every_defect_carries_its_case_and_is_logged(tmp_path, monkeypatch):
