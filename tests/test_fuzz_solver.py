@@ -33,6 +33,9 @@ once; ``reached separate``: the equal-angle iteration ran).
 
 CI tier: a few inputs per method (about a second each); slow tier (``-m slow``): SOLVER_N per
 method (default 10,000; ``EO_FUZZ_SOLVER_N`` overrides), figures into docs/fuzz-results.json.
+Every defect's message carries the case JSON, and ``EO_FUZZ_DEFECTS=path.jsonl`` appends every defect
+there (one JSON object a line: entry, info, case, argv, exit, stdout, stderr, message) — a defect can
+always be replayed, also one of a run that was not derandomized.
 """
 
 from __future__ import annotations
