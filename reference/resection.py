@@ -487,8 +487,12 @@ class _Problem:
         b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
         c2 = _dot(_sub(P[0], P[1]), _sub(P[0], P[1]))
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
-        coeffs = closed.p3p_quartic(a2, b2, c2, ca, cb, cg)
+        coeffs = list(closed.p3p_quartic(a2, b2, c2, ca, cb, cg))
         poses = []
+        while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
+            coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
+        if len(coeffs) < 2:
+            return poses
         try:
             roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
         except mpmath.libmp.NoConvergence:
@@ -848,6 +852,11 @@ def _start_problem(prob: _Problem, p) -> str | None:
     near = min(range(len(prob.P)), key=lambda i: _norm(_sub(prob.P[i], p[:3])))
     if _norm(_sub(prob.P[near], p[:3])) <= tiny * spread:
         return f"the initial position lies on control point {prob.ids[near]!r}"
+    Md = prob.camera_rotation(p)[prob.layout[2]]        # the depths, before project() divides by them
+    depth = [abs(_dot(Md, _sub(P, p[:3]))) for P in prob.P]
+    flat = min(range(len(prob.P)), key=depth.__getitem__)
+    if depth[flat] <= tiny * spread:
+        return f"control point {prob.ids[flat]!r} lies in the camera's principal plane (depth 0) at the initial pose"
     behind = sum(1 for ok in prob.in_front(p) if not ok)
     if behind:
         return f"{behind} of {len(prob.P)} control points lie behind the camera at the initial pose (upside down?)"
@@ -1007,6 +1016,53 @@ def q9_normal(P, rays, S) -> tuple[list, list]:
     return N, g
 
 
+def _off_the_points(prob: _Problem, S, spread, it: int) -> list:
+    """The distances |P_a − S|; ``not-converged`` when S is within 10^(−dps/2) of the points' spread of one of
+    them, where u_a = (P_a − S)/|P_a − S| is undefined (and mpmath would divide by an exact zero)."""
+    dist = [_norm(_sub(P, S)) for P in prob.P]
+    near = min(range(len(dist)), key=dist.__getitem__)
+    if dist[near] <= mpmath.mpf(10) ** (-(mp.dps // 2)) * spread:
+        raise EOError("not-converged", f"the equal-angle iteration (9.1) reached control point {prob.ids[near]!r} "
+                      f"(iteration {it}), where its ray is undefined")
+    return dist
+
+
+def separate_converged(history: list, floors: list, scale) -> bool:
+    """Whether the (9.1) iteration stops after the corrections ``history`` (``floors``: the rounding floors of
+    the last two, :func:`separate_floor`, the first None at the first step; ``scale`` = 1 + max|S|).
+
+    It stops when the last correction is at most 10^(8 − dps)·scale (the threshold of Gauss–Newton), or when
+    the last two corrections are each at most their rounding floor and both floors are at most
+    10^(−dps/2)·scale (the centre then changes by rounding noise only, and it is known to at least half the
+    working digits; a coarser floor is ``not-converged``).  A floor may be None where it was not computed (a
+    correction above 10^(−dps/2)·scale, which cannot pass).  DESIGN.md, "Space resection";
+    docs/fuzz-solver.md, finding 7."""
+    step = history[-1]
+    if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
+        return True
+    half = mpmath.mpf(10) ** (-(mp.dps // 2)) * scale
+    previous, last = floors
+    return (len(history) >= 2 and previous is not None and last is not None
+            and history[-2] <= previous <= half and step <= last <= half)
+
+
+def separate_floor(P, S, N, dist: list | None = None) -> mpmath.mpf:
+    """The rounding floor of a (9.1) correction δ = N⁻¹·g at the centre S (N the matrix of :func:`q9_normal`).
+
+    g = Σ_a J_a·w_a with ‖J_a‖ = 1/|P_a − S| and w_a = M·r_a − U·u_a, whose sums over the n points
+    (|entries| ≤ n) carry rounding errors of about n·10^(−dps); through N⁻¹ that is
+
+        β = 10^(−dps) · ‖N⁻¹‖∞ · n · Σ_a 1/|P_a − S|
+
+    — far above 10^(−dps)·|S| when the pair angles are small (a narrow field of view: the cosines of
+    (9.1) hold the geometry in their last digits).  A correction below β is rounding noise.
+    ``dist``: the distances |P_a − S|, if known."""
+    Ni = mpmath.inverse(N)
+    norm = max(mpmath.fsum(abs(Ni[i, j]) for j in range(3)) for i in range(3))
+    dist = dist if dist is not None else [_norm(_sub(A, S)) for A in P]
+    return mpmath.mpf(10) ** (-mp.dps) * norm * len(P) * mpmath.fsum(1 / d for d in dist)
+
+
 def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
     """Lecture Q9: centre from (9.1) over all pairs (summed per point, :func:`q9_normal`), then the
     rotation by SVD (9.3), then the angles."""
@@ -1017,23 +1073,33 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
     S = list(start[:3])
     history = []
     converged = False
+    floor = None        # the rounding floor of the previous correction (:func:`separate_floor`)
+    spread = max(_norm(_sub(P, prob.P[0])) for P in prob.P)
     for it in range(1, MAX_ITERATIONS + 1):
+        dist = _off_the_points(prob, S, spread, it)
         N, g = q9_normal(prob.P, rays, S)
         try:
-            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
+            Nm = mpmath.matrix(N)
+            delta = mpmath.lu_solve(Nm, mpmath.matrix(g))
+            step = max(abs(delta[i]) for i in range(3))
+            # the floor matters only for a correction within 10^(-dps/2) of the scale (separate_converged)
+            below = (separate_floor(prob.P, S, Nm, dist)
+                     if step <= mpmath.mpf(10) ** (-(mp.dps // 2)) * (1 + max(abs(v) for v in S)) else None)
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]
-        step = max(abs(delta[i]) for i in range(3))
         history.append(step)
-        if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(v) for v in S)):
+        if separate_converged(history, [floor, below], 1 + max(abs(v) for v in S)):
             converged = True
             break
+        floor = below
     if not converged:
         raise EOError("not-converged", "the equal-angle equations (9.1) did not converge; last corrections "
-                      + ", ".join(short_text(h, 3) for h in history[-5:]))
+                      + ", ".join(short_text(h, 3) for h in history[-5:])
+                      + (f" (their rounding floor {short_text(floor, 3)})" if floor is not None else ""))
     # (9.3): rotation as the orthogonal best fit of unit rays, object ← camera
-    H = [[mpmath.fsum(w * (P[i] - S[i]) / _norm(_sub(P, S)) * r[k] for w, P, r in zip(prob.w, prob.P, rays))
+    dist = _off_the_points(prob, S, spread, it)
+    H = [[mpmath.fsum(w * (P[i] - S[i]) / d * r[k] for w, P, d, r in zip(prob.w, prob.P, dist, rays))
           for k in range(3)] for i in range(3)]
     R = _svd_rotation(H)
     p = prob.pose_from_rotation(R, S)

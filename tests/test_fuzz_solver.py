@@ -33,6 +33,9 @@ once; ``reached separate``: the equal-angle iteration ran).
 
 CI tier: a few inputs per method (about a second each); slow tier (``-m slow``): SOLVER_N per
 method (default 10,000; ``EO_FUZZ_SOLVER_N`` overrides), figures into docs/fuzz-results.json.
+Every defect's message carries the case JSON, and ``EO_FUZZ_DEFECTS=path.jsonl`` appends every defect
+there (one JSON object a line: entry, info, case, argv, exit, stdout, stderr, message) — a defect can
+always be replayed, also one of a run that was not derandomized.
 """
 
 from __future__ import annotations
@@ -233,6 +236,25 @@ class _Counting:
 
 
 def check(entry: str, drawn, folder) -> None:
+    """Judge one run; every defect's message carries the case JSON, and with ``EO_FUZZ_DEFECTS=path.jsonl``
+    every defect is appended there as one JSON object (entry, info, case, argv, exit, stdout, stderr, message)."""
+    case, _, _, info = drawn
+    try:
+        _check(entry, drawn, folder)
+    except fz.Defect as exc:
+        message = str(exc)
+        record = {"entry": entry, "info": info, "case": case, "argv": None, "exit": None, "stdout": None,
+                  "stderr": None, **exc.details, "message": message}
+        if os.environ.get("EO_FUZZ_DEFECTS"):
+            with open(os.environ["EO_FUZZ_DEFECTS"], "a", encoding="utf-8") as log:
+                log.write(json.dumps(record, ensure_ascii=False) + "\n")
+        case_text = json.dumps(case)
+        if case_text[:3000] in message:
+            raise
+        raise fz.Defect(f"{message}\n{case_text}", **exc.details) from None
+
+
+def _check(entry: str, drawn, folder) -> None:
     case, truth, hard, info = drawn
     path = folder / "case.json"
     path.write_text(json.dumps(case), encoding="utf-8")
@@ -291,7 +313,7 @@ def _tier(entry: str, examples: int, folder, derandomize: bool, defects: list | 
             text = str(exc)
             STATS[entry]["internal"] += text.startswith("exit 3")
             STATS[entry]["hang"] += text.startswith("hang")
-            defects.append(text[:4000])
+            defects.append(text[:8000])
 
     inner()
 
@@ -442,3 +464,162 @@ def test_a_solution_with_negative_principal_distance_is_not_published(tmp_path):
     assert abs(Fraction(out["interior"]["f"]) - Fraction(MIRROR_F_CASE["camera"]["f"])) < Fraction(1, 10**4)
     assert [w["code"] for w in out["warnings"]] == ["start-replaced"]
     assert "principal distance" in out["warnings"][0]["message"]
+
+
+#: found by this fuzz's slow tier (2 of 9,999 separate inputs): points on a tilted plane seen in a narrow field
+#: of view (image extent 0.027·f), refused as not-converged by the separate method although Gauss–Newton solves
+#: it.  The corrections of the equal-angle iteration (9.1) stall at ~10^(11−dps) of the centre, a hundred times
+#: the fixed threshold 10^(8−dps)·(1 + |S|): the pair cosines hold the geometry in their last digits.  (Its
+#: uniform weights 1e-300, f = 0.00015324 and the mirrored start play no part: (9.1) is unweighted, its rays are
+#: unit vectors, the start is replaced.)  The drawn pose: S = (−244, −621, −84), angles (−180°, −31°, −49.5°).
+NARROW_PLANE = json.loads(r'''{"kind": "resection", "convention": "photo-theodolite", "camera": {"f": "0.00015324", "x0": "-0.00000022986", "y0": "0"}, "points": [{"id": "p0", "image": ["-0.000000200512673510035", "0.0000040792783821051"], "object": ["-265.2691754533468968123989874968670281728", "-1525.377463001632087778775912822297915105", "-606.5190608870324550745596802221764193005"], "weight": "1e-300"}, {"id": "p1", "image": ["-0.00000160736699161007", "-0.000000573961246504195"], "object": ["-235.3034451940282310803083841937877515869", "-1481.466304412886908624392369840490397649", "-595.8775355537062135218913684627690187316"], "weight": "1e-300"}, {"id": "p2", "image": ["-0.000000847259324298086", "0.0000024844743893441"], "object": ["-254.0035702249502544962514946937007474491", "-1511.127895109449060996238603153411719942", "-602.5082188652134944613981223689013217101"], "weight": "1e-300"}, {"id": "p3", "image": ["-0.00000112050698167945", "0.000000175084449389977"], "object": ["-241.0751957777084611929018070098431244561", "-1486.431777990476690570478123889690198334", "-597.9429331788730129098131576238925141872"], "weight": "1e-300"}], "initial": {"position": ["-253.8256933250169217909303366970993258324", "-2381.201720257222373984942504852945115515", "-1117.423874242412587983831164338869636965"], "angles": ["-180.0", "-31.0", "-49.5"]}}''')
+
+
+def _separate_of(case: dict, dps: int, extra: int = 0):
+    """The (9.1) corrections from the case's Gauss–Newton start at ``dps``, ``extra`` steps past convergence,
+    with the rounding floor and the fixed threshold at the last one."""
+    from eo_reference.casefile import resection_case
+    from eo_reference.precision import working_precision
+
+    with working_precision(dps):
+        prob = resection._Problem(resection_case(case))
+        start, p, *_ = resection._refine(prob)
+        out = resection.separate(prob, start, p)
+        S = [mpmath.mpf(out["position"][k]) for k in "XYZ"]
+        rays, steps = prob.bearings(), []
+        for _ in range(extra):
+            N, g = resection.q9_normal(prob.P, rays, S)
+            delta = mpmath.lu_solve(mpmath.matrix(N), mpmath.matrix(g))
+            steps.append(max(abs(d) for d in delta))
+            floor = resection.separate_floor(prob.P, S, mpmath.matrix(N))
+            S = [S[i] + delta[i] for i in range(3)]
+        fixed = mpmath.mpf(10) ** (8 - dps) * (1 + max(abs(v) for v in S))
+        return out, steps, (floor if extra else None), fixed
+
+
+def test_separate_converges_at_the_rounding_floor_of_a_narrow_view(tmp_path):
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(NARROW_PLANE), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", "separate", "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:400])
+    out = json.loads(stdout)
+    for k, t in zip("XYZ", (-244, -621, -84)):      # the drawn pose, to 10^-9 of the scene (size about 1000)
+        assert abs(Fraction(out["position"][k]) - t) < Fraction(1000, 10**9)
+    drawn = rotation.matrix_from_angles("photo-theodolite", [mpmath.radians(a) for a in (-180, -31, Fraction(-99, 2))])
+    assert max(abs(Fraction(v) - Fraction(mpmath.nstr(w, 40))) for row, wrow in zip(out["rotation_matrix"], drawn)
+               for v, w in zip(row, wrow)) < Fraction(1, 10**9)
+    assert int(out["iterations"]) < 10
+
+
+def test_the_rounding_floor_bounds_the_stalled_corrections():
+    """The cause, shown: past convergence the (9.1) corrections of NARROW_PLANE stay above the fixed threshold
+    (so it could stop only by luck) and below the rounding floor :func:`resection.separate_floor`."""
+    _, steps, floor, fixed = _separate_of(NARROW_PLANE, 40, extra=6)
+    assert max(steps) <= floor
+    assert sum(s > fixed for s in steps) >= 4
+
+
+def test_the_floor_rule_stops_only_in_the_noise_and_below_half_the_digits():
+    """:func:`resection.separate_converged` on made-up corrections at 40 digits, scale 10^3."""
+    with mpmath.workdps(40):
+        e = lambda k: mpmath.mpf(10) ** k      # noqa: E731
+        scale = e(3)
+        assert resection.separate_converged([e(-20), e(-30)], [e(-26), e(-26)], scale)        # the fixed threshold
+        assert resection.separate_converged([e(-28), e(-28)], [e(-26), e(-26)], scale)        # twice in the noise
+        assert not resection.separate_converged([e(-28)], [None, e(-26)], scale)              # the first step
+        assert not resection.separate_converged([e(-20), e(-28)], [e(-26), e(-26)], scale)    # once only
+        assert not resection.separate_converged([e(-28), e(-25)], [e(-26), e(-26)], scale)   # above the floor
+        assert not resection.separate_converged([e(-18), e(-18)], [e(-16), e(-16)], scale)   # a floor too coarse
+        assert not resection.separate_converged([e(-18), e(-28)], [e(-16), e(-26)], scale)   # the first one
+        assert not resection.separate_converged([e(-10), e(-28)], [None, e(-26)], scale)     # not computed
+
+
+def test_every_defect_carries_its_case_and_is_logged(tmp_path, monkeypatch):
+    """A defect of kind ``exit 3`` (here: an exception without a message, planted in the solver) names the
+    exception, carries the case JSON in its message, and is appended to EO_FUZZ_DEFECTS with argv, exit, stdout."""
+    def planted(*args, **kwargs):
+        raise ZeroDivisionError()
+
+    log = tmp_path / "defects.jsonl"
+    monkeypatch.setenv("EO_FUZZ_DEFECTS", str(log))
+    monkeypatch.setattr(resection, "resect_certified", planted)
+    folder = tmp_path / "run"
+    folder.mkdir()
+    drawn = (NARROW_PLANE, {}, False, {"kind": "plane"})
+    with pytest.raises(fz.Defect) as caught:
+        check("resect --method separate (solver)", drawn, folder)
+    assert str(caught.value).startswith("exit 3") and json.dumps(NARROW_PLANE) in str(caught.value)
+    records = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+    assert len(records) == 1 and records[0]["case"] == NARROW_PLANE and records[0]["exit"] == 3
+    assert records[0]["argv"][:3] == ["resect", "--method", "separate"]
+    error = json.loads(records[0]["stdout"])["error"]
+    assert error["code"] == "internal"
+    assert error["message"].startswith("ZeroDivisionError (an exception without a message)")
+
+
+def test_the_equal_angle_iteration_on_a_control_point_is_refused_not_divided_by():
+    """An audit of the separate path for exceptions (the slow tier's one `internal` left no input): a centre on
+    a control point made q9_normal divide by |P_a − S| = 0 (ZeroDivisionError, whose text is empty).  It is now
+    ``not-converged`` naming the point, from which :func:`resection.solve` falls back to the closed-form start."""
+    from eo_reference.casefile import resection_case
+    from eo_reference.errors import EOError
+    from eo_reference.precision import working_precision
+
+    with working_precision(40):
+        prob = resection._Problem(resection_case(NARROW_PLANE))
+        on_point = [to_mpf(v) for v in prob.case.points[2].object] + [mpmath.mpf(0)] * 3
+        with pytest.raises(EOError, match="reached control point 'p2'") as caught:
+            resection.separate(prob, on_point, on_point)
+        assert caught.value.code == "not-converged"
+
+
+
+#: found by the audit of the separate path: the camera on the sphere over b and c (Thales), S = (0, 0, 10),
+#: angles 0, f = 1: the image angle between b and c is 90° as is the object angle at a, so the leading coefficient
+#: of Grunert's quartic for the triple (a, b, c), A₄ = (a² − b² − c²)² − 4b²c²·cos²α = 4b²c²(cos²A − cos²α), is
+#: exactly 0 and mpmath.polyroots divided by it — `internal` (ZeroDivisionError, an empty text) from both methods
+THALES = {"kind": "resection", "convention": "wolf-opk", "camera": {"f": "1", "x0": "0", "y0": "0"},
+          "points": [{"id": "a", "image": ["0", "1"], "object": ["0", "5", "5"]},
+                     {"id": "b", "image": ["1", "0"], "object": ["5", "0", "5"]},
+                     {"id": "c", "image": ["-1", "0"], "object": ["-5", "0", "5"]},
+                     {"id": "d", "image": ["0.3", "-0.2"], "object": ["1.8", "-1.2", "4"]}]}
+
+
+@pytest.mark.parametrize("method", ["separate", "gauss-newton"])
+def test_a_vanishing_leading_coefficient_of_the_p3p_quartic_is_a_cubic(tmp_path, method):
+    from eo_reference._generated import resection as closed
+    from eo_reference.casefile import resection_case
+    from eo_reference.precision import working_precision
+
+    with working_precision(25):       # the cause: the quartic of (a, b, c) at the start's precision
+        prob = resection._Problem(resection_case(THALES))
+        j = prob.bearings()
+        d2 = lambda u, v: sum((x - y) ** 2 for x, y in zip(prob.P[u], prob.P[v]))     # noqa: E731
+        assert closed.p3p_quartic(d2(1, 2), d2(0, 2), d2(0, 1), resection._dot(j[1], j[2]), resection._dot(j[0], j[2]),
+                                  resection._dot(j[0], j[1]))[0] == 0
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(THALES), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:300])
+    out = json.loads(stdout)          # the pose the case was built from (each image ray ∝ (x, y, −f), R = I)
+    assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
+    assert all(abs(Fraction(v) - (i == k)) < Fraction(1, 10**30) for i, row in enumerate(out["rotation_matrix"])
+               for k, v in enumerate(row))
+
+
+@pytest.mark.parametrize("method", ["separate", "gauss-newton"])
+def test_a_start_with_a_point_in_its_principal_plane_is_replaced_not_divided_by(tmp_path, method):
+    """Found by the same audit: a start whose principal plane contains a control point (THALES from (1, 1, 5),
+    angles 0: the points a, b, c at depth 0) made the start check divide by that depth — `internal`
+    (ZeroDivisionError, an empty text).  The start is now replaced, with a warning that names the point."""
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(dict(THALES, initial={"position": ["1", "1", "5"], "angles": ["0", "0", "0"]})),
+                    encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--method", method, "--input", str(path), "--json",
+                                         "--digits", fz.DIGITS], tmp_path)
+    assert outcome == "success", (code, stdout[:300])
+    out = json.loads(stdout)
+    assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
+    assert [w["code"] for w in out["warnings"]] == ["start-replaced"] and "principal plane" in out["warnings"][0]["message"]
