@@ -120,7 +120,29 @@ def _magnitudes_differ(V, T, tol) -> bool:
     return False
 
 
-def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given_unit):
+#: the most compositions × pairs one run evaluates (a matrix or an entry comparison each; screening and
+#: confirmation together): about 9 s of CPU.  Generic pairs need far fewer (100 identical pairs: 34,360);
+#: pairs that do not discriminate within the tolerance (small angles, a loose tolerance) could need
+#: millions, and are refused ``too-large`` (docs/limits.md)
+MAX_WORK = 50_000
+
+
+class _Work:
+    """The evaluations counted against :data:`MAX_WORK`."""
+
+    def __init__(self, tol) -> None:
+        self.done = 0
+        self.tol = tol
+
+    def spend(self, n: int = 1) -> None:
+        self.done += n
+        if self.done > MAX_WORK:
+            raise EOError("too-large", f"the pairs do not discriminate the compositions within the tolerance "
+                          f"{mpmath.nstr(self.tol, 3)}: more than {MAX_WORK:,} compositions × pairs would be "
+                          "evaluated; tighten the tolerance, or add pairs with larger angles (docs/limits.md)")
+
+
+def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given_unit, work: _Work):
     """Compositions of one convention explaining every pair (at the current precision)."""
     out = []
     fn = rotation.matrix_from_angles
@@ -131,6 +153,7 @@ def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given
                 alive = None
                 for p_index, (angles, tgts) in enumerate(zip(pairs_rad, targets)):
                     a = angles[unit]
+                    work.spend()
                     R = fn(conv, [s * a[k] for k, s in zip(order, signs)])
                     found = {}
                     for t_index, (label, T) in enumerate(tgts):
@@ -142,6 +165,7 @@ def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given
                                 key = (t_index, transposed, flip)
                                 if alive is not None and key not in alive:
                                     continue
+                                work.spend()
                                 d = _deviation(_variant_matrix(V, flip, False), T)
                                 if d <= tol:
                                     found[key] = max(d, worst_by.get(key, 0))
@@ -223,10 +247,11 @@ def identify(pairs: Sequence[dict], tolerance: Fraction, given_unit: str = "deg"
         if any(p is None for p in pairs_rad):
             return _identify_rvec(pairs, targets, tol)
         with working_precision(20):
-            screened = [e for c in names for e in _explanations(c, pairs_rad, targets, tol * 2 + mpmath.mpf("1e-15"), orders, signs_all, flips, given_unit)]
+            work = _Work(tol)
+            screened = [e for c in names for e in _explanations(c, pairs_rad, targets, tol * 2 + mpmath.mpf("1e-15"), orders, signs_all, flips, given_unit, work)]
         confirmed = []
         for e in screened:
-            got = _explanations(e["convention"], pairs_rad, targets, tol, (e["order"],), (e["signs"],), (e["flip"],), given_unit)
+            got = _explanations(e["convention"], pairs_rad, targets, tol, (e["order"],), (e["signs"],), (e["flip"],), given_unit, work)
             confirmed += [g for g in got if g["unit"] == e["unit"] and g["transposed"] == e["transposed"] and g["target"] == e["target"]]
         confirmed.sort(key=lambda e: (e["changes"], e["residual"], e["convention"]))
         flags = _flags(pairs_rad, confirmed, tol, given_unit)

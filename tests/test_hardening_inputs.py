@@ -324,3 +324,21 @@ def test_no_reader_outside_the_reading_layer():
         text = (ROOT / "reference" / f"{name}.py").read_text(encoding="utf-8")
         assert "json.load" not in text and ("read_text(" not in text or name == "reading"), name
         assert "\\d" not in text.replace("\\\\d", "") and "\\s" not in text.replace("\\\\s", ""), name
+
+
+def test_identify_of_pairs_that_do_not_discriminate_is_refused_not_run_for_minutes(tmp_path, monkeypatch):
+    """Found by the slow fuzz tier: tolerance ",5" (0.5, the decimal comma) made every one of thousands of
+    compositions agree and identify ran > 60 s; 10 pairs of angles below 1° at tolerance 1e-3 took 285 s.
+    A stated work limit (identify.MAX_WORK) refuses them; generic pairs, even 100 of them, still answer."""
+    from eo_reference import identify
+
+    loose = dict(identify_base(), tolerance=",5")
+    with monkeypatch.context() as m:          # the same refusal, met sooner (the real limit costs ~9 s of CPU)
+        m.setattr(identify, "MAX_WORK", 5_000)
+        assert code_of(run_file(tmp_path, "identify", loose)) == "too-large"
+    work = identify._Work(1)
+    with pytest.raises(EOError, match="too-large"):
+        work.spend(identify.MAX_WORK + 1)
+    pairs = identify_base()["pairs"][:1] * 30
+    out = identify.identify_file(_write(tmp_path, dict(identify_base(), pairs=pairs)), 30)
+    assert out["explanations"] and out["explanations"][0]["convention"] == "sxyz"
