@@ -92,7 +92,23 @@ def decimal_text(x: mpmath.mpf, q: int) -> str:
     >>> decimal_text(mpmath.mpf(2) ** -3, -2)   # 0.125 -> half-even
     '0.12'
     """
-    return fraction_text(fraction_of(x), q)
+    sign, man, exp, _ = x._mpf_
+    if not man:
+        if exp:
+            raise ValueError(f"not a finite number: {x}")
+        return _place_point(0, q)
+    # x·10^(−q) = num/den exactly, den a power of two times a power of ten (integers only, no Fraction)
+    num, den = int(man), 1
+    if exp >= 0:
+        num <<= exp
+    else:
+        den <<= -exp
+    if q <= 0:
+        num *= 10 ** -q
+    else:
+        den *= 10 ** q
+    n = _round_half_even(num, den)
+    return _place_point(-n if sign else n, q)
 
 
 def fraction_text(value: Fraction, q: int) -> str:
@@ -217,7 +233,31 @@ def _floor_log10(x: mpmath.mpf) -> int:
     ``abs`` rounds to the working precision, so 0.99999999999999999999995 was taken for 1 and
     given one significant digit too few (found by the enclosure property test).
     """
-    return floor_log10_rational(abs(fraction_of(x)))
+    sign, man, exp, _ = x._mpf_
+    if not man:
+        raise ValueError(f"floor_log10 of {x}")
+    man = int(man)
+    # |x| = man·2^exp: estimate from the bit length (log10 2 < 0.30103), then correct by exact integer tests
+    e = ((man.bit_length() + exp - 1) * 30103) // 100000
+    while not _at_least_pow10(man, exp, e):
+        e -= 1
+    while _at_least_pow10(man, exp, e + 1):
+        e += 1
+    return e
+
+
+def _at_least_pow10(man: int, exp: int, e: int) -> bool:
+    """man·2^exp ≥ 10^e, exactly, in integers."""
+    left, right = man, 1
+    if exp >= 0:
+        left <<= exp
+    else:
+        right <<= -exp
+    if e >= 0:
+        right *= 10 ** e
+    else:
+        left *= 10 ** -e
+    return left >= right
 
 
 def short_text(x: mpmath.mpf, digits: int = 3) -> str:

@@ -43,7 +43,7 @@ import mpmath
 from mpmath import mp
 from mpmath.libmp import from_man_exp
 
-from . import rotation
+from . import rotation, symmetric
 from ._generated import collinearity as gen
 from ._generated import newton as newton_gen
 from ._generated import resection as closed
@@ -248,8 +248,9 @@ def _check_geometry(P):
     n = len(P)
     c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
     cols = [[p[i] - c[i] for p in P] for i in range(3)]
-    M = mpmath.matrix([[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)])
-    ev = sorted(mp.eigsy(M, eigvals_only=True))
+    M = [[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)]
+    smallest, largest = symmetric.extreme_eigenvalues(M, semidefinite=True)
+    ev = [smallest, M[0][0] + M[1][1] + M[2][2] - smallest - largest, largest]   # the middle one from the trace
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
@@ -658,22 +659,21 @@ def _unknown_names(prob: _Problem) -> list[str]:
 def _statistics(prob: _Problem, p) -> dict:
     res = []
     N, _, vtpv = prob.sums(p, residuals=res)
-    N = mpmath.matrix(N)
     n = len(prob.P)
     r = 2 * n - prob.u
     try:
-        Q = mpmath.inverse(N)
+        Q = symmetric.spd_inverse(N)
     except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
         raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
-    std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
+    std = {k: sigma0 * mpmath.sqrt(Q[i][i]) for i, k in enumerate(names)} if sigma0 is not None else None
     std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
-    corr = {a: {b: Q[i, j] / mpmath.sqrt(Q[i, i] * Q[j, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
-    d = [1 / mpmath.sqrt(N[i, i]) for i in range(prob.u)]
-    scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
-    ev = mp.eigsy(scaled, eigvals_only=True)
-    cond = max(ev) / min(ev)
+    corr = {a: {b: Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
+    d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
+    scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
+    smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True)
+    cond = largest / smallest
     return {
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},

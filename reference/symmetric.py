@@ -1,0 +1,141 @@
+"""Small symmetric matrices as lists of mpf rows: Cholesky, the inverse of a positive definite matrix,
+the extreme eigenvalues (the resection's covariance, condition number and geometry check).
+
+Plain lists at the working precision (no mpmath matrix objects: for 3×3 to 9×9 their element access
+costs more than the arithmetic).  The extreme eigenvalues come from the tridiagonal form (Householder
+reflections, backward stable like mpmath's ``eigsy``) by Laguerre's iteration on its characteristic
+polynomial, which converges cubically and, from outside the spectrum (Gershgorin's bounds), monotonically
+to the largest or the smallest eigenvalue: the absolute error is of the order of the working precision
+times the matrix's norm, as with ``eigsy``.  tests/test_symmetric.py confirms them against ``eigsy`` and
+the inverse against mpmath's LU inverse.
+"""
+
+from __future__ import annotations
+
+import mpmath
+from mpmath import mp
+
+
+def cholesky(A):
+    """The lower triangular L with L·Lᵀ = A (lists), or None when a pivot is ≤ ``floor`` = ‖A‖₁·eps (A not
+    numerically positive definite: mpmath's LU refuses a pivot below the same bound)."""
+    n = len(A)
+    floor = max(mpmath.fsum(abs(A[i][j]) for i in range(n)) for j in range(n)) * mp.eps
+    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    for j in range(n):
+        Lj = L[j]
+        s = A[j][j] - mpmath.fdot(Lj[:j], Lj[:j])
+        if not s > floor:
+            return None
+        d = Lj[j] = mpmath.sqrt(s)
+        for i in range(j + 1, n):
+            L[i][j] = (A[i][j] - mpmath.fdot(L[i][:j], Lj[:j])) / d
+    return L
+
+
+def spd_inverse(A):
+    """A⁻¹ of a symmetric positive definite A (lists) from its Cholesky factor: A⁻¹ = L⁻ᵀ·L⁻¹ (exactly
+    symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse)."""
+    L = cholesky(A)
+    if L is None:
+        raise ZeroDivisionError("matrix is numerically singular")
+    n = len(A)
+    K = [[mpmath.mpf(0)] * n for _ in range(n)]   # K = L⁻¹, lower triangular
+    for j in range(n):
+        K[j][j] = 1 / L[j][j]
+        for i in range(j + 1, n):
+            K[i][j] = -mpmath.fdot(L[i][j:i], [K[k][j] for k in range(j, i)]) / L[i][i]
+    Q = [[None] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i, n):
+            m = max(i, j)
+            Q[i][j] = Q[j][i] = mpmath.fdot([K[k][i] for k in range(m, n)], [K[k][j] for k in range(m, n)])
+    return Q
+
+
+def tridiagonal(A):
+    """(d, e): the diagonal and off-diagonal of a tridiagonal matrix similar to the symmetric A
+    (Householder reflections)."""
+    n = len(A)
+    B = [list(r) for r in A]
+    d, e = [], []
+    for k in range(n - 2):
+        x = [B[i][k] for i in range(k + 1, n)]
+        norm = mpmath.sqrt(mpmath.fdot(x, x))
+        d.append(B[k][k])
+        if norm == 0:
+            e.append(mpmath.mpf(0))
+            continue
+        alpha = -norm if x[0] > 0 else norm
+        v = list(x)
+        v[0] -= alpha
+        vv = mpmath.fdot(v, v)
+        e.append(alpha)
+        if vv == 0:
+            continue
+        m = n - k - 1
+        sub = [B[k + 1 + i][k + 1:] for i in range(m)]
+        p = [2 * mpmath.fdot(sub[i], v) / vv for i in range(m)]
+        c = mpmath.fdot(v, p) / vv
+        q = [p[i] - c * v[i] for i in range(m)]
+        for i in range(m):
+            row = B[k + 1 + i]
+            for j in range(i, m):
+                row[k + 1 + j] = B[k + 1 + j][k + 1 + i] = sub[i][j] - v[i] * q[j] - q[i] * v[j]
+    d.extend([B[n - 2][n - 2], B[n - 1][n - 1]] if n >= 2 else [B[0][0]])
+    if n >= 2:
+        e.append(B[n - 1][n - 2])
+    return d, e
+
+
+def _laguerre(d, e2, x, sign):
+    """The eigenvalue of the tridiagonal (d, e² = e2) nearest to x, x outside the spectrum on the side
+    ``sign`` (+1 above, −1 below): Laguerre's iteration, monotone from there.  None when the first step
+    leaves the side (x was not outside)."""
+    n = len(d)
+    big = max(abs(x), max(abs(v) for v in d))
+    for it in range(200):
+        p0, p1 = mpmath.mpf(1), d[0] - x            # p_i = det of the leading i×i block of T − x·I
+        q0, q1 = mpmath.mpf(0), mpmath.mpf(-1)      # p_i'
+        r0, r1 = mpmath.mpf(0), mpmath.mpf(0)       # p_i''
+        for i in range(1, n):
+            t, s = d[i] - x, e2[i - 1]
+            p0, p1 = p1, t * p1 - s * p0
+            q0, q1 = q1, t * q1 - p0 - s * q0
+            r0, r1 = r1, t * r1 - 2 * q0 - s * r0
+        if p1 == 0:
+            return x
+        G = q1 / p1
+        H = G * G - r1 / p1
+        disc = (n - 1) * (n * H - G * G)
+        root = mpmath.sqrt(disc) if disc > 0 else mpmath.mpf(0)
+        den = G + root if G > 0 else G - root
+        if den == 0:
+            return x
+        step = n / den
+        if step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
+            return None if it == 0 else x
+        x = x - step
+        if abs(step) <= big * mp.eps:
+            return x
+    return x
+
+
+def extreme_eigenvalues(A, semidefinite: bool = False):
+    """(smallest, largest) eigenvalue of the symmetric A (lists).  ``semidefinite``: A is known to be
+    positive semidefinite (a scatter or normal matrix), so that 0 lies below the spectrum — the
+    iteration for the smallest starts there (else at Gershgorin's bound, also when 0 proves inside)."""
+    d, e = tridiagonal(A)
+    e2 = [v * v for v in e]
+    n = len(d)
+    if n == 1:
+        return d[0], d[0]
+    a = [abs(v) for v in e]
+    rad = [(a[i - 1] if i > 0 else 0) + (a[i] if i < n - 1 else 0) for i in range(n)]
+    # above the spectrum: Gershgorin's bound and the Frobenius norm (≥ the largest |eigenvalue|)
+    frobenius = mpmath.sqrt(mpmath.fdot(d, d) + 2 * mpmath.fsum(e2))
+    upper = min(max(d[i] + rad[i] for i in range(n)), frobenius)
+    low = _laguerre(d, e2, mpmath.mpf(0), -1) if semidefinite else None
+    if low is None:
+        low = _laguerre(d, e2, min(d[i] - rad[i] for i in range(n)), -1)
+    return low, _laguerre(d, e2, upper, 1)
