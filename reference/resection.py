@@ -172,15 +172,21 @@ class _Rotation:
 
 def _congruence(W, X):
     """T·X·Tᵀ, T the identity but for its angle block (rows and columns 3–5), whose rows are W = (a_1, a_2,
-    a_3): sums over reduced design rows → the normal matrix of the unknowns; exactly symmetric."""
+    a_3): sums over reduced design rows → the normal matrix of the unknowns; exactly symmetric.  Only the
+    upper triangle is computed (then mirrored), each entry as the rows-then-columns product would give it."""
     u = len(X)
     Y = [list(r) for r in X]
+    X3, X4, X5 = X[3], X[4], X[5]
     for k in range(3):
-        Y[3 + k] = [W[k][0] * X[3][j] + W[k][1] * X[4][j] + W[k][2] * X[5][j] for j in range(u)]
-    for i in range(u):
-        Yi = list(Y[i])
-        for k in range(3):
-            Y[i][3 + k] = Yi[3] * W[k][0] + Yi[4] * W[k][1] + Yi[5] * W[k][2]
+        w0, w1, w2 = W[k]
+        for i in range(3):                       # positions × angles
+            Xi = X[i]
+            Y[i][3 + k] = Xi[3] * w0 + Xi[4] * w1 + Xi[5] * w2
+        A = [w0 * X3[j] + w1 * X4[j] + w2 * X5[j] for j in range(3, u)]   # row 3+k of T·X, columns 3…
+        for l in range(k, 3):                   # angles × angles
+            v0, v1, v2 = W[l]
+            Y[3 + k][3 + l] = A[0] * v0 + A[1] * v1 + A[2] * v2
+        Y[3 + k][6:] = A[3:]                     # angles × interior
     for i in range(u):
         for j in range(i):
             Y[i][j] = Y[j][i]
@@ -622,6 +628,12 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
     :meth:`_Problem.normal`) where H is positive definite and that step is at most
     :data:`NEWTON_TRUST` times as long as the Gauss–Newton one.  Gauss–Newton converges only linearly
     where the residuals are not small (its rate grows with them); Newton's step quadratically."""
+    N, g, vtpv, delta, nxt = _step(prob, p, newton)
+    return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), nxt
+
+
+def _step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
+    """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form."""
     out = prob.sums(p, newton=newton)
     N, g, vtpv = out[:3]
     delta = _cholesky_solve(N, g)
@@ -631,7 +643,7 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
         step = _cholesky_solve(out[3], g)
         if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(x) for x in delta):
             delta = step
-    return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), [a + d for a, d in zip(p, delta)]
+    return N, g, vtpv, delta, [a + d for a, d in zip(p, delta)]
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
@@ -643,7 +655,7 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tu
     fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
-        _, _, _, delta, p = linearised_step(prob, p, newton)
+        _, _, _, delta, p = _step(prob, p, newton)
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
@@ -703,7 +715,7 @@ def _same_pose(a, b, scale) -> bool:
 
 
 def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True,
-          checked: bool = False) -> dict:
+          checked: bool = False, geometry_checked: bool = False) -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
 
     ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
@@ -713,12 +725,14 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
     Not used with three points (every P3P pose is followed there).
 
-    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits)."""
+    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits);
+    ``geometry_checked``: and the points' geometry passed :func:`_check_geometry` at a lower precision (whose
+    thresholds are the looser: the certification's second run)."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
     if not checked:
         validate_case(case, method)
-    prob = _Problem(case, checked=True)
+    prob = _Problem(case, checked=True, geometry_checked=geometry_checked)
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
         starts = prob.closed_form_starts()
@@ -1059,7 +1073,7 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
     warm: list = []
 
     def compute():   # the higher-precision run starts from the lower one's pose
-        out = solve(case, method, warm[-1] if warm else None, checked=True)
+        out = solve(case, method, warm[-1] if warm else None, checked=True, geometry_checked=bool(warm))
         pose = out.pop(POSE_KEY, None)
         if pose is not None:
             warm.append(pose.value)
