@@ -54,6 +54,7 @@ from .precision import Info, fraction_of, short_text, to_mpf
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
 START_DIGITS = 25            # the closed-form start is computed at this precision (then refined)
+EXACT_START = 17             # … and recomputed at the working precision where it fits every point to 10^-17
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 # --- stated limits and thresholds (docs/limits.md) ------------------------------------------
@@ -487,14 +488,36 @@ class _Problem:
             p += [self.f, self.x0, self.y0]
         return p
 
-    def p3p(self, idx) -> list[list[mpmath.mpf]]:
+    def _p3p_setup(self, idx):
+        """The triple's bearings j, points P and the quartic's inputs (a², b², c², cos α, cos β, cos γ)."""
         j = [self.bearing(i) for i in idx]
         P = [self.P[i] for i in idx]
         a2 = _dot(_sub(P[1], P[2]), _sub(P[1], P[2]))
         b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
         c2 = _dot(_sub(P[0], P[1]), _sub(P[0], P[1]))
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
-        coeffs = closed.p3p_quartic(a2, b2, c2, ca, cb, cg)
+        return j, P, (a2, b2, c2, ca, cb, cg)
+
+    def _p3p_pose(self, j, P, quartic, v, tiny):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+        a2, b2, c2, ca, cb, cg = quartic
+        if v <= 0 or abs(ca * v - cg) <= tiny:
+            return None
+        u = closed.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
+        den = 1 + u * u - 2 * u * cg
+        if u <= 0 or den <= 0:
+            return None
+        s1 = mpmath.sqrt(c2 / den)
+        s = [s1, u * s1, v * s1]
+        Q = [[s[k] * c for c in j[k]] for k in range(3)]
+        R = _triad_rotation(Q, P)
+        S = _sub(P[0], _mat_vec(R, Q[0]))
+        return self.pose_from_rotation(R, S)
+
+    def p3p(self, idx, roots_out: list | None = None) -> list[list[mpmath.mpf]]:
+        """The P3P poses of the triple ``idx``; ``roots_out`` receives the quartic's root of each."""
+        j, P, k = self._p3p_setup(idx)
+        coeffs = closed.p3p_quartic(*k)
         poses = []
         try:
             roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
@@ -505,19 +528,32 @@ class _Problem:
             if abs(mpmath.im(root)) > tiny * (1 + abs(root)):
                 continue
             v = mpmath.re(root)
-            if v <= 0 or abs(ca * v - cg) <= tiny:
-                continue
-            u = closed.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
-            den = 1 + u * u - 2 * u * cg
-            if u <= 0 or den <= 0:
-                continue
-            s1 = mpmath.sqrt(c2 / den)
-            s = [s1, u * s1, v * s1]
-            Q = [[s[k] * c for c in j[k]] for k in range(3)]
-            R = _triad_rotation(Q, P)
-            S = _sub(P[0], _mat_vec(R, Q[0]))
-            poses.append(self.pose_from_rotation(R, S))
+            pose = self._p3p_pose(j, P, k, v, tiny)
+            if pose is not None:
+                poses.append(pose)
+                if roots_out is not None:
+                    roots_out.append(v)
         return poses
+
+    def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
+        """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
+        working precision: the root refined by Newton's iteration on the quartic (quadratic from there)."""
+        j, P, k = self._p3p_setup(idx)
+        coeffs = closed.p3p_quartic(*k)
+        v = mpmath.mpf(v)
+        last = None
+        for _ in range(12):
+            q, dq = mpmath.polyval(coeffs, v, derivative=True)
+            if dq == 0:
+                return None
+            step = abs(q / dq)
+            if last is not None and step >= last:     # rounding noise: v is the root to the working precision
+                break
+            v -= q / dq
+            last = step
+            if step <= abs(v) * mp.eps:
+                break
+        return self._p3p_pose(j, P, k, v, mpmath.mpf(10) ** (-(mp.dps // 2)))
 
     def rms(self, p):
         res = self.residuals(p)
@@ -573,12 +609,15 @@ class _Problem:
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
-            coarse = _Problem(self.case, checked=True, geometry_checked=True)   # checked at the working precision
-            candidates, fits = [], []
+            # checked at the working precision
+            coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
+            candidates, fits, origins = [], [], []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
             for t in coarse.triples():
-                new = coarse.p3p(t)
+                roots = []
+                new = coarse.p3p(t, roots)
                 candidates.extend(new)
+                origins.extend((t, v) for v in roots)
                 fits.extend(coarse.fit(c) for c in new)
                 # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
                 # start; other triples are tried only when no pose of those so far does
@@ -591,7 +630,20 @@ class _Problem:
             if scored[0][0][0] == len(coarse.P):
                 raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
             ordered = [candidates[k] for _, k in scored]
-        return [[mpmath.mpf(v) for v in c] for c in ordered]
+            best = scored[0][1]
+            # error-free data (the best pose fits every point to 10^-EXACT_START of the extent: the start's own
+            # precision limits it, not the data): its quartic root is refined at the working precision, where
+            # the pose is the solution already and one iteration confirms it (noisy data keep the start)
+            exact = (outer > START_DIGITS and len(coarse.P) > 3 and fits[best][0][0] == 0
+                     and fits[best][1] <= extent / 10**EXACT_START)
+        out = [[mpmath.mpf(v) for v in c] for c in ordered]
+        if exact:
+            refined = self.p3p_refined(*origins[best])
+            if refined is not None:
+                got, had = self.cost(refined), self.cost(out[0])
+                if got[0] == 0 and got[1] <= had[1]:
+                    out[0] = refined
+        return out
 
 
 #: Newton's step is taken where H is positive definite and the step is at most this many times as long
