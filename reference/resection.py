@@ -684,9 +684,10 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
     return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), nxt
 
 
-def _step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
-    """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form."""
-    out = prob.sums(p, newton=newton)
+def _step(prob: "_Problem", p: list, newton: bool = False, residuals: list | None = None) -> tuple:
+    """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form (``residuals``: as
+    :meth:`_Problem.sums`)."""
+    out = prob.sums(p, newton=newton, residuals=residuals)
     N, g, vtpv = out[:3]
     delta = _cholesky_solve(N, g)
     if delta is None:
@@ -698,16 +699,25 @@ def _step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
     return N, g, vtpv, delta, [a + d for a, d in zip(p, delta)]
 
 
-def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
+                 confirm: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
     Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
     Newton's where the quadratic model is trusted (:func:`linearised_step`), so that noisy data
     converge quadratically too (Gauss–Newton alone: linearly, 11–17 iterations at 60 digits); the
-    fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose."""
+    fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose.
+
+    ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
+    the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
+    error, far below what the lower run can certify, where the two steps differ by less than that — and the
+    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`)."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
-        _, _, _, delta, p = _step(prob, p, newton)
+        res = [] if confirm is not None else None
+        N, _, vtpv, delta, p = _step(prob, p, newton and (confirm is None or it == 1), res)
+        if confirm is not None:
+            confirm[:] = [(N, vtpv, res)]
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
@@ -720,9 +730,16 @@ def _unknown_names(prob: _Problem) -> list[str]:
     return names + (["f", "x0", "y0"] if prob.case.interior else [])
 
 
-def _statistics(prob: _Problem, p) -> dict:
-    res = []
-    N, _, vtpv = prob.sums(p, residuals=res)
+def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None = None) -> dict:
+    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals) already
+    computed (at p, or at a pose closer to it than the working precision resolves in what is published);
+    ``carry`` (:func:`solve`'s): receives the extreme eigenvalues of the scaled N under ``"spectrum"``, and
+    where it holds them (the lower run's) the iteration for them starts beside them."""
+    if sums is None:
+        res = []
+        N, _, vtpv = prob.sums(p, residuals=res)
+    else:
+        N, vtpv, res = sums
     n = len(prob.P)
     r = 2 * n - prob.u
     try:
@@ -736,7 +753,10 @@ def _statistics(prob: _Problem, p) -> dict:
     corr = {a: {b: Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
     d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
     scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
-    smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True)
+    smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True,
+                                                      near=carry.get("spectrum") if carry else None)
+    if carry is not None:
+        carry["spectrum"] = (smallest, largest)
     cond = largest / smallest
     return {
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
@@ -767,7 +787,7 @@ def _same_pose(a, b, scale) -> bool:
 
 
 def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True,
-          checked: bool = False, geometry_checked: bool = False) -> dict:
+          checked: bool = False, carry: dict | None = None) -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
 
     ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
@@ -777,14 +797,20 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
     Not used with three points (every P3P pose is followed there).
 
-    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits);
-    ``geometry_checked``: and the points' geometry passed :func:`_check_geometry` at a lower precision (whose
-    thresholds are the looser: the certification's second run)."""
+    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits).
+
+    ``carry``: what the certification's two runs pass on (:func:`resect_certified`): the first run leaves the
+    extreme eigenvalues of its scaled normal matrix there; with ``carry["confirm"]`` (the second run, ``warm``
+    the first run's pose) the geometry is not checked again (it passed at the first run's looser thresholds),
+    the corrections after the first are Gauss–Newton's (:func:`gauss_newton`), the statistics reuse the last
+    correction's sums and start the eigenvalues beside the first run's: all of it moves the second run's
+    values by far less than the first run's error, which decides the certified digits."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
     if not checked:
         validate_case(case, method)
-    prob = _Problem(case, checked=True, geometry_checked=geometry_checked)
+    confirm = bool(carry and carry.get("confirm"))
+    prob = _Problem(case, checked=True, geometry_checked=confirm)
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
         starts = prob.closed_form_starts()
@@ -801,11 +827,11 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
         out["ambiguous"] = len(solutions) > 1
         out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
         return out
-    start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
+    start, p, it, hist, notes = _warm(prob, warm, carry if confirm else None) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
     if method == "gauss-newton":
-        out = _assemble(prob, p, it, hist, method, full)
+        out = _assemble(prob, p, it, hist, method, full, carry)
     else:
         try:
             out = separate(prob, start, p, full)
@@ -827,16 +853,20 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
 POSE_KEY = "_pose"
 
 
-def _warm(prob: _Problem, warm: list):
+def _warm(prob: _Problem, warm: list, carry: dict | None = None):
     """Gauss–Newton (Newton's step where it converges only linearly) from a lower precision's solution;
-    (None, …) when that does not end at a pose facing every point (then the cold route is taken)."""
+    (None, …) when that does not end at a pose facing every point (then the cold route is taken).
+    ``carry``: the certification's second run (:func:`solve`); it receives the last correction's sums."""
     start = [to_mpf(v) for v in warm]
+    last = [] if carry is not None else None
     try:
-        p, it, hist, ok = gauss_newton(prob, start)
+        p, it, hist, ok = gauss_newton(prob, start, confirm=last)
     except EOError:
         return (None,) * 5
     if not ok or not all(prob.in_front(p)):
         return (None,) * 5
+    if last:
+        carry["sums"] = last[0]
     return start, p, it, hist, []
 
 
@@ -1013,14 +1043,16 @@ def _rank_verdict(prob: _Problem, start, where: str = "at the closed-form start"
                    f"{short_text(cond, 3)}): raise --digits")
 
 
-def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
+def _assemble(prob, p, iterations, history, method, full: bool = True, carry: dict | None = None) -> dict:
+    """The published result at p.  ``carry``: :func:`solve`'s (the certification's runs)."""
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
            "history": Info([short_text(h) for h in history])}
+    sums = carry.get("sums") if carry else None
     if full:
-        out.update(_statistics(prob, p))
+        out.update(_statistics(prob, p, sums, carry))
     else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
-        _, _, vtpv = prob.normal(p)
+        vtpv = sums[1] if sums else prob.normal(p)[2]
         r = 2 * len(prob.P) - prob.u
         out.update(sigma0=mpmath.sqrt(vtpv / r) if r > 0 else None, redundancy=str(r))
     out["unknowns"] = _unknown_names(prob)
@@ -1123,12 +1155,14 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
 
     validate_case(case, method, digits)
     warm: list = []
+    carry: dict = {}
 
-    def compute():   # the higher-precision run starts from the lower one's pose
-        out = solve(case, method, warm[-1] if warm else None, checked=True, geometry_checked=bool(warm))
+    def compute():   # the higher-precision run starts from the lower one's pose (and what else it carries)
+        out = solve(case, method, warm[-1] if warm else None, checked=True, carry=carry)
         pose = out.pop(POSE_KEY, None)
         if pose is not None:
             warm.append(pose.value)
+            carry["confirm"] = True
         return out
 
     result = certify(compute, digits, minimum=1)

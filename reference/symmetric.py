@@ -121,10 +121,12 @@ def _laguerre(d, e2, x, sign):
     return x
 
 
-def extreme_eigenvalues(A, semidefinite: bool = False):
+def extreme_eigenvalues(A, semidefinite: bool = False, near: tuple | None = None):
     """(smallest, largest) eigenvalue of the symmetric A (lists).  ``semidefinite``: A is known to be
     positive semidefinite (a scatter or normal matrix), so that 0 lies below the spectrum — the
-    iteration for the smallest starts there (else at Gershgorin's bound, also when 0 proves inside)."""
+    iteration for the smallest starts there (else at Gershgorin's bound, also when 0 proves inside).
+    ``near``: (smallest, largest) of nearly the same matrix at a lower precision: each iteration starts
+    just outside it (10^−(dps/3) of the largest away; where that proves inside, as without ``near``)."""
     d, e = tridiagonal(A)
     e2 = [v * v for v in e]
     n = len(d)
@@ -135,7 +137,14 @@ def extreme_eigenvalues(A, semidefinite: bool = False):
     # above the spectrum: Gershgorin's bound and the Frobenius norm (≥ the largest |eigenvalue|)
     frobenius = mpmath.sqrt(mpmath.fdot(d, d) + 2 * mpmath.fsum(e2))
     upper = min(max(d[i] + rad[i] for i in range(n)), frobenius)
-    low = _laguerre(d, e2, mpmath.mpf(0), -1) if semidefinite else None
+    low = high = None
+    if near is not None:
+        gap = abs(near[1]) * mpmath.mpf(10) ** (-(mp.dps // 3))
+        low, high = _laguerre(d, e2, near[0] - gap, -1), _laguerre(d, e2, near[1] + gap, 1)
+    if low is None and semidefinite:
+        low = _laguerre(d, e2, mpmath.mpf(0), -1)
     if low is None:
         low = _laguerre(d, e2, min(d[i] - rad[i] for i in range(n)), -1)
-    return low, _laguerre(d, e2, upper, 1)
+    if high is None:
+        high = _laguerre(d, e2, upper, 1)
+    return low, high
