@@ -640,8 +640,8 @@ class _Problem:
         if exact:
             refined = self.p3p_refined(*origins[best])
             if refined is not None:
-                got, had = self.cost(refined), self.cost(out[0])
-                if got[0] == 0 and got[1] <= had[1]:
+                got = self.cost(refined)
+                if got[0] == 0 and got[1] <= fits[best][0][1]:   # it fits at least as well as the coarse pose
                     out[0] = refined
         return out
 

@@ -1,0 +1,71 @@
+"""reference/symmetric.py (the resection's covariance, condition number and geometry check on lists) against
+mpmath's own routes (eigsy, LU inverse), and precision.decimal_text/_floor_log10 (integers on the mantissa)
+against the exact Fraction route."""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction
+
+import mpmath
+import pytest
+from mpmath import mp
+
+from eo_reference import precision, symmetric
+
+
+def _spd(rng, n, cond_exp=None, shift=0):
+    B = [[mpmath.mpf(rng.randint(-1000, 1000)) / 1000 for _ in range(n)] for _ in range(n)]
+    A = [[mpmath.fsum(B[k][i] * B[k][j] for k in range(n)) for j in range(n)] for i in range(n)]
+    for i in range(n):
+        A[i][i] += (mpmath.mpf(10) ** -cond_exp if cond_exp is not None else 0) - shift
+    return A
+
+
+@pytest.mark.parametrize("dps", [25, 120])
+def test_extreme_eigenvalues_and_inverse_agree_with_mpmath(dps):
+    rng = random.Random(dps)
+    with mp.workdps(dps):
+        for trial in range(12):
+            n = rng.choice([1, 2, 3, 6, 9])
+            indefinite = trial % 5 == 1
+            A = _spd(rng, n, rng.randint(0, 20) if trial % 3 == 0 else None, 1 if indefinite else 0)
+            ev = sorted(mp.eigsy(mpmath.matrix(A), eigvals_only=True))
+            scale = max(abs(v) for v in ev)
+            lo, hi = symmetric.extreme_eigenvalues(A, semidefinite=not indefinite)
+            assert abs(lo - ev[0]) <= 100 * mp.eps * scale and abs(hi - ev[-1]) <= 100 * mp.eps * scale
+            # started beside a lower precision's values (the certification's second run): the same values
+            with mp.workdps(dps // 2):
+                near = tuple(+v for v in symmetric.extreme_eigenvalues(A, semidefinite=not indefinite))
+            lo2, hi2 = symmetric.extreme_eigenvalues(A, semidefinite=not indefinite, near=near)
+            assert abs(lo2 - ev[0]) <= 100 * mp.eps * scale and abs(hi2 - ev[-1]) <= 100 * mp.eps * scale
+            if indefinite or ev[0] <= 1000 * mp.eps * scale:
+                continue
+            Q, R = symmetric.spd_inverse(A), mpmath.inverse(mpmath.matrix(A))
+            big = max(abs(R[i, j]) for i in range(n) for j in range(n))
+            assert max(abs(Q[i][j] - R[i, j]) for i in range(n) for j in range(n)) <= 100 * mp.eps * big * ev[-1] / ev[0]
+            assert all(Q[i][j] == Q[j][i] for i in range(n) for j in range(n))
+
+
+def test_spd_inverse_refuses_a_singular_matrix():
+    with mp.workdps(30):
+        A = [[mpmath.mpf(1), mpmath.mpf(2)], [mpmath.mpf(2), mpmath.mpf(4)]]
+        with pytest.raises(ZeroDivisionError):
+            symmetric.spd_inverse(A)
+        lo, hi = symmetric.extreme_eigenvalues(A, semidefinite=True)
+        assert abs(lo) <= 10 * mp.eps * 5 and abs(hi - 5) <= 10 * mp.eps * 5
+
+
+def test_decimal_text_and_floor_log10_are_the_fraction_route():
+    rng = random.Random(11)
+    for dps in (15, 60, 500):
+        with mp.workdps(dps):
+            for _ in range(150):
+                x = mpmath.mpf(rng.randint(-10**30, 10**30)) / mpmath.mpf(10) ** rng.randint(-60, 60)
+                if rng.random() < 0.1:
+                    x = mpmath.mpf(10) ** rng.randint(-40, 40)        # near a power of ten
+                q = rng.randint(-130, 60)
+                assert precision.decimal_text(x, q) == precision.fraction_text(precision.fraction_of(x), q)
+                if x:
+                    assert precision._floor_log10(x) == precision.floor_log10_rational(abs(precision.fraction_of(x)))
+    assert precision.decimal_text(mpmath.mpf(0), -3) == "0.000" == precision.fraction_text(Fraction(0), -3)
