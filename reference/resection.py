@@ -514,15 +514,14 @@ class _Problem:
         S = _sub(P[0], _mat_vec(R, Q[0]))
         return self.pose_from_rotation(R, S)
 
-    def p3p(self, idx, roots_out: list | None = None) -> list[list[mpmath.mpf]]:
-        """The P3P poses of the triple ``idx``; ``roots_out`` receives the quartic's root of each."""
+    def p3p_poses(self, idx):
+        """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v)."""
         j, P, k = self._p3p_setup(idx)
         coeffs = closed.p3p_quartic(*k)
-        poses = []
         try:
             roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
         except mpmath.libmp.NoConvergence:
-            return poses
+            return
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
         for root in roots:
             if abs(mpmath.im(root)) > tiny * (1 + abs(root)):
@@ -530,10 +529,7 @@ class _Problem:
             v = mpmath.re(root)
             pose = self._p3p_pose(j, P, k, v, tiny)
             if pose is not None:
-                poses.append(pose)
-                if roots_out is not None:
-                    roots_out.append(v)
-        return poses
+                yield pose, v
 
     def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
         """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
@@ -613,15 +609,24 @@ class _Problem:
             coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
             candidates, fits, origins = [], [], []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
+            # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
+            # precision limits it, not the data): its quartic root is refined at the working precision, where
+            # the pose is the solution already and one iteration confirms it; the other poses are not needed
+            # (only the best start is iterated from with more than three points).  Noisy data keep the start.
+            refine = outer > START_DIGITS and len(coarse.P) > 3
+            exact = None
             for t in coarse.triples():
-                roots = []
-                new = coarse.p3p(t, roots)
-                candidates.extend(new)
-                origins.extend((t, v) for v in roots)
-                fits.extend(coarse.fit(c) for c in new)
+                for pose, v in coarse.p3p_poses(t):
+                    candidates.append(pose)
+                    origins.append((t, v))
+                    fits.append(coarse.fit(pose))
+                    (behind, _), rms = fits[-1]
+                    if refine and behind == 0 and rms <= extent / 10**EXACT_START:
+                        exact = len(fits) - 1
+                        break
                 # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
                 # start; other triples are tried only when no pose of those so far does
-                if any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
+                if exact is not None or any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
                     break
             if not candidates:
                 raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
@@ -629,19 +634,15 @@ class _Problem:
             scored = sorted(((fit[0], k) for k, fit in enumerate(fits)), key=lambda t: (t[0], t[1]))
             if scored[0][0][0] == len(coarse.P):
                 raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
+            if exact is not None:   # first: the pose refined below
+                scored = [(fits[exact][0], exact)] + [t for t in scored if t[1] != exact]
             ordered = [candidates[k] for _, k in scored]
-            best = scored[0][1]
-            # error-free data (the best pose fits every point to 10^-EXACT_START of the extent: the start's own
-            # precision limits it, not the data): its quartic root is refined at the working precision, where
-            # the pose is the solution already and one iteration confirms it (noisy data keep the start)
-            exact = (outer > START_DIGITS and len(coarse.P) > 3 and fits[best][0][0] == 0
-                     and fits[best][1] <= extent / 10**EXACT_START)
         out = [[mpmath.mpf(v) for v in c] for c in ordered]
-        if exact:
-            refined = self.p3p_refined(*origins[best])
+        if exact is not None:
+            refined = self.p3p_refined(*origins[exact])
             if refined is not None:
                 got = self.cost(refined)
-                if got[0] == 0 and got[1] <= fits[best][0][1]:   # it fits at least as well as the coarse pose
+                if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
                     out[0] = refined
         return out
 
