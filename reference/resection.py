@@ -252,19 +252,31 @@ def _triad_rotation(Q, P):
 
 
 def _check_geometry(P):
+    """``degenerate-geometry`` when the points coincide or are collinear, judged on the eigenvalues
+    λ1 ≤ λ2 ≤ λ3 of their scatter matrix.  Decided first from its invariants — the trace t (λ3 ≤ t ≤ 3·λ3)
+    and the sum c2 of its principal 2×2 minors (λ2·λ3 ≤ c2 ≤ 3·λ2·λ3, so λ2/λ3 lies within c2/(3t²) and
+    9·c2/t²) — and from the eigenvalues themselves only where those bounds straddle a threshold."""
     n = len(P)
     c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
     cols = [[p[i] - c[i] for p in P] for i in range(3)]
     M = [[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)]
-    smallest, largest = symmetric.extreme_eigenvalues(M, semidefinite=True)
-    ev = [smallest, M[0][0] + M[1][1] + M[2][2] - smallest - largest, largest]   # the middle one from the trace
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
     # at 30 digits); the scatter's eigenvalues are squares of lengths, hence tiny²
-    if ev[2] <= scale * tiny ** 2:
+    t = M[0][0] + M[1][1] + M[2][2]
+    c2 = (M[0][0] * M[1][1] - M[0][1] ** 2) + (M[0][0] * M[2][2] - M[0][2] ** 2) + (M[1][1] * M[2][2] - M[1][2] ** 2)
+    coincident = True if t <= scale * tiny ** 2 else (False if t > 3 * scale * tiny ** 2 else None)
+    collinear = None
+    if coincident is False:
+        collinear = True if 9 * c2 <= tiny * t * t else (False if c2 > 3 * tiny * t * t else None)
+    if coincident is None or (coincident is False and collinear is None):    # near a threshold: the eigenvalues
+        smallest, largest = symmetric.extreme_eigenvalues(M, semidefinite=True)
+        middle = t - smallest - largest             # the middle one from the trace
+        coincident, collinear = largest <= scale * tiny ** 2, middle <= largest * tiny
+    if coincident:
         raise EOError("degenerate-geometry", "the control points coincide")
-    if ev[1] <= ev[2] * tiny:
+    if collinear:
         raise EOError("degenerate-geometry", "the control points are collinear: the pose is not determined")
 
 

@@ -143,8 +143,11 @@ def extreme_eigenvalues(A, semidefinite: bool = False, near: tuple | None = None
         low, high = _laguerre(d, e2, near[0] - gap, -1), _laguerre(d, e2, near[1] + gap, 1)
     if low is None and semidefinite:
         low = _laguerre(d, e2, mpmath.mpf(0), -1)
-    if low is None:
-        low = _laguerre(d, e2, min(d[i] - rad[i] for i in range(n)), -1)
+    if low is None:   # from Gershgorin's bound, a first step back means the bound is the eigenvalue (to rounding)
+        bound = min(d[i] - rad[i] for i in range(n))
+        low = _laguerre(d, e2, bound, -1)
+        low = bound if low is None else low
     if high is None:
         high = _laguerre(d, e2, upper, 1)
+        high = upper if high is None else high
     return low, high

@@ -69,3 +69,45 @@ def test_decimal_text_and_floor_log10_are_the_fraction_route():
                 if x:
                     assert precision._floor_log10(x) == precision.floor_log10_rational(abs(precision.fraction_of(x)))
     assert precision.decimal_text(mpmath.mpf(0), -3) == "0.000" == precision.fraction_text(Fraction(0), -3)
+
+
+def _geometry_by_eigsy(P):
+    """The geometry check as it was: the scatter's eigenvalues by mpmath's eigsy."""
+    n = len(P)
+    c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
+    cols = [[p[i] - c[i] for p in P] for i in range(3)]
+    ev = sorted(mp.eigsy(mpmath.matrix([[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)]),
+                         eigvals_only=True))
+    scale = max(abs(x) for p in P for x in p) ** 2
+    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    if ev[2] <= scale * tiny ** 2:
+        return "coincide"
+    if ev[1] <= ev[2] * tiny:
+        return "collinear"
+    return None
+
+
+def test_geometry_check_decides_as_the_eigenvalues_do():
+    """resection._check_geometry (invariant bounds first) against the eigenvalue test, also near both
+    thresholds (widths around 10^−15 of the extent at 60 digits: λ2/λ3 around 10^−30)."""
+    from eo_reference import resection
+    from eo_reference.errors import EOError
+
+    rng = random.Random(5)
+    with mp.workdps(60):
+        for trial in range(80):
+            n = rng.choice([4, 6, 9])
+            base = [mpmath.mpf(rng.randint(-1000, 1000)) for _ in range(3)]
+            axis = [mpmath.mpf(rng.randint(-1000, 1000)) for _ in range(3)]
+            width = mpmath.mpf(10) ** -rng.choice([0, 13, 14, 15, 16, 17, 40])
+            spread = mpmath.mpf(10) ** -rng.choice([0, 0, 0, 29, 30, 31])
+            P = []
+            for _ in range(n):   # on the line base + k·axis, off it by about width
+                k = rng.randint(-9, 9)
+                P.append([base[i] + spread * (k * axis[i] + width * rng.randint(-99, 99)) for i in range(3)])
+            try:
+                resection._check_geometry(P)
+                got = None
+            except EOError as exc:
+                got = "coincide" if "coincide" in exc.message else "collinear"
+            assert got == _geometry_by_eigsy(P), (trial, width, spread)
