@@ -43,7 +43,7 @@ import mpmath
 from mpmath import mp
 from mpmath.libmp import from_man_exp
 
-from . import rotation
+from . import rotation, symmetric
 from ._generated import collinearity as gen
 from ._generated import newton as newton_gen
 from ._generated import resection as closed
@@ -54,6 +54,7 @@ from .precision import Info, fraction_of, short_text, to_mpf
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
 START_DIGITS = 25            # the closed-form start is computed at this precision (then refined)
+EXACT_START = 17             # … and recomputed at the working precision where it fits every point to 10^-17
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
 # --- stated limits and thresholds (docs/limits.md) ------------------------------------------
@@ -172,15 +173,21 @@ class _Rotation:
 
 def _congruence(W, X):
     """T·X·Tᵀ, T the identity but for its angle block (rows and columns 3–5), whose rows are W = (a_1, a_2,
-    a_3): sums over reduced design rows → the normal matrix of the unknowns; exactly symmetric."""
+    a_3): sums over reduced design rows → the normal matrix of the unknowns; exactly symmetric.  Only the
+    upper triangle is computed (then mirrored), each entry as the rows-then-columns product would give it."""
     u = len(X)
     Y = [list(r) for r in X]
+    X3, X4, X5 = X[3], X[4], X[5]
     for k in range(3):
-        Y[3 + k] = [W[k][0] * X[3][j] + W[k][1] * X[4][j] + W[k][2] * X[5][j] for j in range(u)]
-    for i in range(u):
-        Yi = list(Y[i])
-        for k in range(3):
-            Y[i][3 + k] = Yi[3] * W[k][0] + Yi[4] * W[k][1] + Yi[5] * W[k][2]
+        w0, w1, w2 = W[k]
+        for i in range(3):                       # positions × angles
+            Xi = X[i]
+            Y[i][3 + k] = Xi[3] * w0 + Xi[4] * w1 + Xi[5] * w2
+        A = [w0 * X3[j] + w1 * X4[j] + w2 * X5[j] for j in range(3, u)]   # row 3+k of T·X, columns 3…
+        for l in range(k, 3):                   # angles × angles
+            v0, v1, v2 = W[l]
+            Y[3 + k][3 + l] = A[0] * v0 + A[1] * v1 + A[2] * v2
+        Y[3 + k][6:] = A[3:]                     # angles × interior
     for i in range(u):
         for j in range(i):
             Y[i][j] = Y[j][i]
@@ -245,18 +252,31 @@ def _triad_rotation(Q, P):
 
 
 def _check_geometry(P):
+    """``degenerate-geometry`` when the points coincide or are collinear, judged on the eigenvalues
+    λ1 ≤ λ2 ≤ λ3 of their scatter matrix.  Decided first from its invariants — the trace t (λ3 ≤ t ≤ 3·λ3)
+    and the sum c2 of its principal 2×2 minors (λ2·λ3 ≤ c2 ≤ 3·λ2·λ3, so λ2/λ3 lies within c2/(3t²) and
+    9·c2/t²) — and from the eigenvalues themselves only where those bounds straddle a threshold."""
     n = len(P)
     c = [mpmath.fsum(p[i] for p in P) / n for i in range(3)]
     cols = [[p[i] - c[i] for p in P] for i in range(3)]
-    M = mpmath.matrix([[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)])
-    ev = sorted(mp.eigsy(M, eigvals_only=True))
+    M = [[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)]
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
     tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
     # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
     # at 30 digits); the scatter's eigenvalues are squares of lengths, hence tiny²
-    if ev[2] <= scale * tiny ** 2:
+    t = M[0][0] + M[1][1] + M[2][2]
+    c2 = (M[0][0] * M[1][1] - M[0][1] ** 2) + (M[0][0] * M[2][2] - M[0][2] ** 2) + (M[1][1] * M[2][2] - M[1][2] ** 2)
+    coincident = True if t <= scale * tiny ** 2 else (False if t > 3 * scale * tiny ** 2 else None)
+    collinear = None
+    if coincident is False:
+        collinear = True if 9 * c2 <= tiny * t * t else (False if c2 > 3 * tiny * t * t else None)
+    if coincident is None or (coincident is False and collinear is None):    # near a threshold: the eigenvalues
+        smallest, largest = symmetric.extreme_eigenvalues(M, semidefinite=True)
+        middle = t - smallest - largest             # the middle one from the trace
+        coincident, collinear = largest <= scale * tiny ** 2, middle <= largest * tiny
+    if coincident:
         raise EOError("degenerate-geometry", "the control points coincide")
-    if ev[1] <= ev[2] * tiny:
+    if collinear:
         raise EOError("degenerate-geometry", "the control points are collinear: the pose is not determined")
 
 
@@ -480,41 +500,72 @@ class _Problem:
             p += [self.f, self.x0, self.y0]
         return p
 
-    def p3p(self, idx) -> list[list[mpmath.mpf]]:
+    def _p3p_setup(self, idx):
+        """The triple's bearings j, points P and the quartic's inputs (a², b², c², cos α, cos β, cos γ)."""
         j = [self.bearing(i) for i in idx]
         P = [self.P[i] for i in idx]
         a2 = _dot(_sub(P[1], P[2]), _sub(P[1], P[2]))
         b2 = _dot(_sub(P[0], P[2]), _sub(P[0], P[2]))
         c2 = _dot(_sub(P[0], P[1]), _sub(P[0], P[1]))
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
-        coeffs = list(closed.p3p_quartic(a2, b2, c2, ca, cb, cg))
-        poses = []
+        return j, P, (a2, b2, c2, ca, cb, cg)
+
+    def _p3p_pose(self, j, P, quartic, v, tiny):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+        a2, b2, c2, ca, cb, cg = quartic
+        if v <= 0 or abs(ca * v - cg) <= tiny:
+            return None
+        u = closed.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
+        den = 1 + u * u - 2 * u * cg
+        if u <= 0 or den <= 0:
+            return None
+        s1 = mpmath.sqrt(c2 / den)
+        s = [s1, u * s1, v * s1]
+        Q = [[s[k] * c for c in j[k]] for k in range(3)]
+        R = _triad_rotation(Q, P)
+        S = _sub(P[0], _mat_vec(R, Q[0]))
+        return self.pose_from_rotation(R, S)
+
+    def p3p_poses(self, idx):
+        """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v)."""
+        j, P, k = self._p3p_setup(idx)
+        coeffs = list(closed.p3p_quartic(*k))
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
             coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
         if len(coeffs) < 2:
-            return poses
+            return
         try:
             roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
         except mpmath.libmp.NoConvergence:
-            return poses
+            return
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
         for root in roots:
             if abs(mpmath.im(root)) > tiny * (1 + abs(root)):
                 continue
             v = mpmath.re(root)
-            if v <= 0 or abs(ca * v - cg) <= tiny:
-                continue
-            u = closed.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
-            den = 1 + u * u - 2 * u * cg
-            if u <= 0 or den <= 0:
-                continue
-            s1 = mpmath.sqrt(c2 / den)
-            s = [s1, u * s1, v * s1]
-            Q = [[s[k] * c for c in j[k]] for k in range(3)]
-            R = _triad_rotation(Q, P)
-            S = _sub(P[0], _mat_vec(R, Q[0]))
-            poses.append(self.pose_from_rotation(R, S))
-        return poses
+            pose = self._p3p_pose(j, P, k, v, tiny)
+            if pose is not None:
+                yield pose, v
+
+    def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
+        """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
+        working precision: the root refined by Newton's iteration on the quartic (quadratic from there)."""
+        j, P, k = self._p3p_setup(idx)
+        coeffs = closed.p3p_quartic(*k)
+        v = mpmath.mpf(v)
+        last = None
+        for _ in range(12):
+            q, dq = mpmath.polyval(coeffs, v, derivative=True)
+            if dq == 0:
+                return None
+            step = abs(q / dq)
+            if last is not None and step >= last:     # rounding noise: v is the root to the working precision
+                break
+            v -= q / dq
+            last = step
+            if step <= abs(v) * mp.eps:
+                break
+        return self._p3p_pose(j, P, k, v, mpmath.mpf(10) ** (-(mp.dps // 2)))
 
     def rms(self, p):
         res = self.residuals(p)
@@ -570,16 +621,28 @@ class _Problem:
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
         with mp.workdps(min(outer, START_DIGITS)):
-            coarse = _Problem(self.case, checked=True, geometry_checked=True)   # checked at the working precision
-            candidates, fits = [], []
+            # checked at the working precision
+            coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
+            candidates, fits, origins = [], [], []
             extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
+            # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
+            # precision limits it, not the data): its quartic root is refined at the working precision, where
+            # the pose is the solution already and one iteration confirms it; the other poses are not needed
+            # (only the best start is iterated from with more than three points).  Noisy data keep the start.
+            refine = outer > START_DIGITS and len(coarse.P) > 3
+            exact = None
             for t in coarse.triples():
-                new = coarse.p3p(t)
-                candidates.extend(new)
-                fits.extend(coarse.fit(c) for c in new)
+                for pose, v in coarse.p3p_poses(t):
+                    candidates.append(pose)
+                    origins.append((t, v))
+                    fits.append(coarse.fit(pose))
+                    (behind, _), rms = fits[-1]
+                    if refine and behind == 0 and rms <= extent / 10**EXACT_START:
+                        exact = len(fits) - 1
+                        break
                 # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
                 # start; other triples are tried only when no pose of those so far does
-                if any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
+                if exact is not None or any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
                     break
             if not candidates:
                 raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
@@ -587,8 +650,17 @@ class _Problem:
             scored = sorted(((fit[0], k) for k, fit in enumerate(fits)), key=lambda t: (t[0], t[1]))
             if scored[0][0][0] == len(coarse.P):
                 raise EOError("degenerate-geometry", "every closed-form pose puts the control points behind the camera")
+            if exact is not None:   # first: the pose refined below
+                scored = [(fits[exact][0], exact)] + [t for t in scored if t[1] != exact]
             ordered = [candidates[k] for _, k in scored]
-        return [[mpmath.mpf(v) for v in c] for c in ordered]
+        out = [[mpmath.mpf(v) for v in c] for c in ordered]
+        if exact is not None:
+            refined = self.p3p_refined(*origins[exact])
+            if refined is not None:
+                got = self.cost(refined)
+                if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
+                    out[0] = refined
+        return out
 
 
 #: Newton's step is taken where H is positive definite and the step is at most this many times as long
@@ -625,7 +697,14 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
     :meth:`_Problem.normal`) where H is positive definite and that step is at most
     :data:`NEWTON_TRUST` times as long as the Gauss–Newton one.  Gauss–Newton converges only linearly
     where the residuals are not small (its rate grows with them); Newton's step quadratically."""
-    out = prob.sums(p, newton=newton)
+    N, g, vtpv, delta, nxt = _step(prob, p, newton)
+    return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), nxt
+
+
+def _step(prob: "_Problem", p: list, newton: bool = False, residuals: list | None = None) -> tuple:
+    """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form (``residuals``: as
+    :meth:`_Problem.sums`)."""
+    out = prob.sums(p, newton=newton, residuals=residuals)
     N, g, vtpv = out[:3]
     delta = _cholesky_solve(N, g)
     if delta is None:
@@ -634,19 +713,28 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
         step = _cholesky_solve(out[3], g)
         if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(x) for x in delta):
             delta = step
-    return mpmath.matrix(N), mpmath.matrix(g), vtpv, mpmath.matrix(delta), [a + d for a, d in zip(p, delta)]
+    return N, g, vtpv, delta, [a + d for a, d in zip(p, delta)]
 
 
-def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
+                 confirm: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
     Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
     Newton's where the quadratic model is trusted (:func:`linearised_step`), so that noisy data
     converge quadratically too (Gauss–Newton alone: linearly, 11–17 iterations at 60 digits); the
-    fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose."""
+    fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose.
+
+    ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
+    the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
+    error, far below what the lower run can certify, where the two steps differ by less than that — and the
+    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`)."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
-        _, _, _, delta, p = linearised_step(prob, p, newton)
+        res = [] if confirm is not None else None
+        N, _, vtpv, delta, p = _step(prob, p, newton and (confirm is None or it == 1), res)
+        if confirm is not None:
+            confirm[:] = [(N, vtpv, res)]
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
@@ -659,25 +747,34 @@ def _unknown_names(prob: _Problem) -> list[str]:
     return names + (["f", "x0", "y0"] if prob.case.interior else [])
 
 
-def _statistics(prob: _Problem, p) -> dict:
-    res = []
-    N, _, vtpv = prob.sums(p, residuals=res)
-    N = mpmath.matrix(N)
+def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None = None) -> dict:
+    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals) already
+    computed (at p, or at a pose closer to it than the working precision resolves in what is published);
+    ``carry`` (:func:`solve`'s): receives the extreme eigenvalues of the scaled N under ``"spectrum"``, and
+    where it holds them (the lower run's) the iteration for them starts beside them."""
+    if sums is None:
+        res = []
+        N, _, vtpv = prob.sums(p, residuals=res)
+    else:
+        N, vtpv, res = sums
     n = len(prob.P)
     r = 2 * n - prob.u
     try:
-        Q = mpmath.inverse(N)
+        Q = symmetric.spd_inverse(N)
     except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
         raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
-    std = {k: sigma0 * mpmath.sqrt(Q[i, i]) for i, k in enumerate(names)} if sigma0 is not None else None
+    std = {k: sigma0 * mpmath.sqrt(Q[i][i]) for i, k in enumerate(names)} if sigma0 is not None else None
     std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
-    corr = {a: {b: Q[i, j] / mpmath.sqrt(Q[i, i] * Q[j, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
-    d = [1 / mpmath.sqrt(N[i, i]) for i in range(prob.u)]
-    scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)])
-    ev = mp.eigsy(scaled, eigvals_only=True)
-    cond = max(ev) / min(ev)
+    corr = {a: {b: Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
+    d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
+    scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
+    smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True,
+                                                      near=carry.get("spectrum") if carry else None)
+    if carry is not None:
+        carry["spectrum"] = (smallest, largest)
+    cond = largest / smallest
     return {
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
@@ -707,7 +804,7 @@ def _same_pose(a, b, scale) -> bool:
 
 
 def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None = None, full: bool = True,
-          checked: bool = False) -> dict:
+          checked: bool = False, carry: dict | None = None) -> dict:
     """Resection at the working precision (certify the result). ``method``: gauss-newton | separate.
 
     ``full=False``: the pose and σ0 only, no covariance, correlations, condition number or residuals
@@ -717,12 +814,20 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     instead of the closed-form start; the answer is the same fixed point, reached in fewer iterations.
     Not used with three points (every P3P pose is followed there).
 
-    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits)."""
+    ``checked``: the caller has run :func:`validate_case` on ``case`` (with its digits).
+
+    ``carry``: what the certification's two runs pass on (:func:`resect_certified`): the first run leaves the
+    extreme eigenvalues of its scaled normal matrix there; with ``carry["confirm"]`` (the second run, ``warm``
+    the first run's pose) the geometry is not checked again (it passed at the first run's looser thresholds),
+    the corrections after the first are Gauss–Newton's (:func:`gauss_newton`), the statistics reuse the last
+    correction's sums and start the eigenvalues beside the first run's: all of it moves the second run's
+    values by far less than the first run's error, which decides the certified digits."""
     if method not in ("gauss-newton", "separate"):
         raise EOError("usage", f"unknown method {method!r}; use gauss-newton or separate")
     if not checked:
         validate_case(case, method)
-    prob = _Problem(case, checked=True)
+    confirm = bool(carry and carry.get("confirm"))
+    prob = _Problem(case, checked=True, geometry_checked=confirm)
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     if len(prob.P) == 3 and not case.interior and case.initial_position is None:
         starts = prob.closed_form_starts()
@@ -739,11 +844,11 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
         out["ambiguous"] = len(solutions) > 1
         out["solutions"] = [_pose_result(prob, s[0]) for s in solutions]
         return out
-    start, p, it, hist, notes = _warm(prob, warm) if warm is not None else (None,) * 5
+    start, p, it, hist, notes = _warm(prob, warm, carry if confirm else None) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
     if method == "gauss-newton":
-        out = _assemble(prob, p, it, hist, method, full)
+        out = _assemble(prob, p, it, hist, method, full, carry)
     else:
         try:
             out = separate(prob, start, p, full)
@@ -765,16 +870,20 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
 POSE_KEY = "_pose"
 
 
-def _warm(prob: _Problem, warm: list):
+def _warm(prob: _Problem, warm: list, carry: dict | None = None):
     """Gauss–Newton (Newton's step where it converges only linearly) from a lower precision's solution;
-    (None, …) when that does not end at a pose facing every point (then the cold route is taken)."""
+    (None, …) when that does not end at a pose facing every point (then the cold route is taken).
+    ``carry``: the certification's second run (:func:`solve`); it receives the last correction's sums."""
     start = [to_mpf(v) for v in warm]
+    last = [] if carry is not None else None
     try:
-        p, it, hist, ok = gauss_newton(prob, start)
+        p, it, hist, ok = gauss_newton(prob, start, confirm=last)
     except EOError:
         return (None,) * 5
     if not ok or not all(prob.in_front(p)):
         return (None,) * 5
+    if last:
+        carry["sums"] = last[0]
     return start, p, it, hist, []
 
 
@@ -956,14 +1065,16 @@ def _rank_verdict(prob: _Problem, start, where: str = "at the closed-form start"
                    f"{short_text(cond, 3)}): raise --digits")
 
 
-def _assemble(prob, p, iterations, history, method, full: bool = True) -> dict:
+def _assemble(prob, p, iterations, history, method, full: bool = True, carry: dict | None = None) -> dict:
+    """The published result at p.  ``carry``: :func:`solve`'s (the certification's runs)."""
     out = {"convention": prob.case.convention, "method": method, **_pose_result(prob, p),
            "iterations": Info(str(iterations)), "converged": True,
            "history": Info([short_text(h) for h in history])}
+    sums = carry.get("sums") if carry else None
     if full:
-        out.update(_statistics(prob, p))
+        out.update(_statistics(prob, p, sums, carry))
     else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
-        _, _, vtpv = prob.normal(p)
+        vtpv = sums[1] if sums else prob.normal(p)[2]
         r = 2 * len(prob.P) - prob.u
         out.update(sigma0=mpmath.sqrt(vtpv / r) if r > 0 else None, redundancy=str(r))
     out["unknowns"] = _unknown_names(prob)
@@ -1123,12 +1234,14 @@ def resect_certified(case: ResectionCase, method: str = "gauss-newton", digits: 
 
     validate_case(case, method, digits)
     warm: list = []
+    carry: dict = {}
 
-    def compute():   # the higher-precision run starts from the lower one's pose
-        out = solve(case, method, warm[-1] if warm else None, checked=True)
+    def compute():   # the higher-precision run starts from the lower one's pose (and what else it carries)
+        out = solve(case, method, warm[-1] if warm else None, checked=True, carry=carry)
         pose = out.pop(POSE_KEY, None)
         if pose is not None:
             warm.append(pose.value)
+            carry["confirm"] = True
         return out
 
     result = certify(compute, digits, minimum=1)
