@@ -30,7 +30,9 @@ Nothing the candidate writes can crash or hang the runner (docs/conform-hardenin
 
 from __future__ import annotations
 
-import math
+import contextlib
+import gc
+import json
 import os
 import re
 import selectors
@@ -61,7 +63,8 @@ MAX_TIMEOUT = 7 * 24 * 3600
 #: after the candidate exits, how long its remaining output is drained (its group is killed first)
 DRAIN_SECONDS = 2
 
-_HEX = re.compile(r"([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?")
+#: C99 hex text, with the blanks decimal text may have around it too (" \t\r\n")
+_HEX = re.compile(r"[ \t\r\n]*([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?[ \t\r\n]*")
 
 
 class ConformError(Exception):
@@ -151,10 +154,13 @@ def _parts(x) -> tuple[int, int, int]:
         raise ValueError("not a number")
     if len(x) > MAX_NUMBER_CHARS:
         raise ValueError("too long")
+    m = _HEX.fullmatch(x)               # surrounding " \t\r\n" allowed, as for decimal text
+    if m is not None:
+        n, p2 = _hex_match(m)
+        return n, p2, 0
     t = x.strip(" \t\r\n")
     if t.lstrip("+-")[:2].lower() == "0x":
-        n, p2 = _hex_parts(t)
-        return n, p2, 0
+        raise ValueError("malformed hex")
     try:
         n, p10 = decimal_parts(t)     # ASCII digits, length and exponent checked before conversion
     except EOError:
@@ -168,20 +174,18 @@ def _exponent(digits: str) -> int:
     return 10**7 if len(digits) > 6 else int(digits)
 
 
-def _hex_parts(text: str) -> tuple[int, int]:
-    """Exact value ``n·2**p2`` of C99/``float.hex`` hex text as ``(n, p2)``; ValueError for what ``float.fromhex`` refuses."""
-    m = _HEX.fullmatch(text)
-    if not m:
-        raise ValueError("malformed hex")
+def _hex_match(m: re.Match) -> tuple[int, int]:
+    """``(n, p2)`` of a :data:`_HEX` match; ValueError without a hex digit or beyond :data:`MAX_BINARY_EXPONENT`."""
     sign, whole, frac, esign, exp = m.groups()
-    frac = frac or ""
     if not whole and not frac:                        # "0x", "0x.", "0xp1": no digit at all
         raise ValueError("malformed hex: no digits")
-    e = _exponent(exp) if exp is not None else 0
+    e = 0 if exp is None else _exponent(exp)
     if e > MAX_BINARY_EXPONENT:
         raise ValueError("hex exponent out of range")
-    n = int(whole + frac or "0", 16)
-    return (-n if sign == "-" else n), (-e if esign == "-" else e) - 4 * len(frac)
+    if esign == "-":
+        e = -e
+    n = int(whole + frac, 16) if frac else int(whole, 16)
+    return (-n if sign == "-" else n), e - 4 * len(frac or "")
 
 
 def _scaled(x: tuple[int, int, int], y: tuple[int, int], z: tuple[int, int]) -> tuple[int, int, int, int]:
@@ -189,17 +193,26 @@ def _scaled(x: tuple[int, int, int], y: tuple[int, int], z: tuple[int, int]) -> 
     denominator ``D = 2**a·10**b`` (``a, b ≥ 0``): ``(x·D, y·D, z·D, D)``, for exact comparisons
     without building Fractions."""
     (xn, x2, x10), (yn, yk), (zn, zk) = x, y, z
-    a = -x2 if x2 < 0 else 0
     b = -min(0, x10, yk, zk)
-    return (xn * 10 ** (x10 + b)) << (x2 + a), (yn * 10 ** (yk + b)) << a, (zn * 10 ** (zk + b)) << a, (1 << a) * 10**b
+    if x2 < 0:                            # a = -x2
+        return xn * _p10(x10 + b), (yn * _p10(yk + b)) << -x2, (zn * _p10(zk + b)) << -x2, _p10(b) << -x2
+    return (xn * _p10(x10 + b)) << x2, yn * _p10(yk + b), zn * _p10(zk + b), _p10(b)
+
+
+_POW10 = [10**k for k in range(128)]
+
+
+def _p10(k: int) -> int:
+    return _POW10[k] if k < 128 else 10**k
 
 
 # --- running the candidate ---------------------------------------------------------------------
 
 def _payload(cases: list[dict]) -> bytes:
-    import json
-    return "".join(json.dumps({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}, ensure_ascii=False) + "\n"
-                   for c in cases).encode("utf-8")
+    """The candidate's input: one ``{"id", "family", "inputs"}`` line per case (``json.dumps``' spelling)."""
+    encode = json.JSONEncoder(ensure_ascii=False).encode          # json.dumps(…, ensure_ascii=False), one encoder
+    return "".join([encode({"id": c["id"], "family": c["family"], "inputs": c["inputs"]}) + "\n"
+                    for c in cases]).encode("utf-8")
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
@@ -370,30 +383,44 @@ def judge(family: str, cases: list[dict], output_text: str | None, deadline: flo
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
         raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
-    fields: dict[str, dict] = {}
+    fields: dict[str, list] = {}
+    memo: dict[str, tuple[int, int]] = {}
     failures = []
     passed = 0
     for cid, case in by_id.items():
         _check_deadline(deadline)
-        problems = case_problems(case, answers[cid], fields)
+        problems = case_problems(case, answers[cid], fields, memo)
         if problems:
             failures.append({"id": cid, "problems": [{"field": f, "message": m} for f, m in problems]})
         else:
             passed += 1
     return {
         "family": family, "cases": len(by_id), "passed": passed, "failed": len(failures),
-        "fields": {k: {**v, "worst_error": _sci(v["worst_error"]), "worst_ulps": _sci(v["worst_ulps"])}
-                   for k, v in fields.items()},
+        "fields": {k: _field_summary(v) for k, v in fields.items()},
         "failures": failures,
     }
 
 
-def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tuple[str, str]]:
+def _field_summary(stat: list) -> dict:
+    """A field's line of the summary from what :func:`case_problems` gathered: ``[unit, cases, failed, worst
+    error times D, D, worst case, its expected text]``; the worst error also in ulps of the expected value's binary64."""
+    unit, cases, failed, err, D, worst_case, expected = stat
+    worst = Fraction(err, D)
+    ulps = worst / binary64.ulp(binary64.nearest(parse_decimal(expected)))
+    return {"unit": unit, "cases": cases, "failed": failed, "worst_error": _sci(worst), "worst_ulps": _sci(ulps),
+            "worst_case": worst_case}
+
+
+_MISSING = object()
+
+
+def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict | None = None) -> list[tuple[str, str]]:
     """What is wrong with one answer (``{"outputs": …}`` or ``{"error": …}``) to one golden case.
 
     Each problem is (field, message); a numeric message names the expected value, the value
-    got, the error in the field's unit and the tolerance.  ``fields``, when given, collects the
-    per-field statistics of :func:`judge` (cases, failures, the worst error and its case).
+    got, the error in the field's unit and the tolerance.  ``fields``, when given, gathers the
+    per-field statistics of :func:`judge` (cases, failures, the worst error and its case);
+    ``memo`` keeps the integers of the golden decimal texts already read (tolerances repeat).
     """
     units = UNITS[case["family"]]
     problems = []
@@ -406,12 +433,16 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
     if "error" in ans:
         return [("(error)", f"expected a value, got error {_show(ans['error'])}")]
     outputs = ans["outputs"]
+    tolerance = case["tolerance"]
+    if memo is None:
+        memo = {}
     for field, expected in case["expected"].items():
-        if field not in outputs:
+        got = outputs.get(field, _MISSING)
+        if got is _MISSING:
             problems.append((field, "missing"))
             continue
-        got = outputs[field]
-        if units[field] == "text":
+        unit = units[field]
+        if unit == "text":
             if not isinstance(got, str) or got != expected:
                 problems.append((field, f"got {_show(got)}, expected {expected!r}"))
             continue
@@ -420,12 +451,17 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
         except (ValueError, EOError, ZeroDivisionError, OverflowError):
             problems.append((field, f"not a number: {_show(got)}"))
             continue
-        # exact, in integers over one denominator D (no Fraction per field: 10,000 cases judge in well under a second)
-        en, ek = decimal_parts(expected)
-        tn, tk = decimal_parts(case["tolerance"][field]["abs"])
-        gi, ei, ti, D = _scaled(g, (en, ek), (tn, tk))
+        # exact, in integers over one denominator D (no Fraction per field)
+        e = memo.get(expected)
+        if e is None:
+            e = memo[expected] = decimal_parts(expected)
+        tol = tolerance[field]["abs"]
+        t = memo.get(tol)
+        if t is None:
+            t = memo[tol] = decimal_parts(tol)
+        gi, ei, ti, D = _scaled(g, e, t)
         err = abs(gi - ei)                       # families.distance, times D
-        if units[field] == "angle":
+        if unit == "angle":
             turn = 360 * D
             err %= turn
             err = min(err, turn - err)
@@ -433,17 +469,15 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None) -> list[tup
         if fields is not None:
             stat = fields.get(field)
             if stat is None:
-                stat = fields[field] = {"unit": units[field], "cases": 0, "failed": 0, "worst_error": Fraction(0),
-                                        "worst_ulps": Fraction(0), "worst_case": None}
-            stat["cases"] += 1
-            worst = stat["worst_error"]
-            if stat["worst_case"] is None or err * worst.denominator > worst.numerator * D:   # the worst case, and its error in ulps
-                stat["worst_error"], stat["worst_case"] = Fraction(err, D), case["id"]
-                stat["worst_ulps"] = stat["worst_error"] / binary64.ulp(binary64.nearest(parse_decimal(expected)))
-            stat["failed"] += failed
+                fields[field] = [unit, 1, int(failed), err, D, case["id"], expected]
+            else:
+                stat[1] += 1
+                stat[2] += failed
+                if err * stat[4] > stat[3] * D:    # a new worst case (exact: err/D > worst/D_worst)
+                    stat[3:] = err, D, case["id"], expected
         if failed:
-            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(Fraction(err, D))} {units[field]} "
-                                    f"> tolerance {case['tolerance'][field]['abs']}"))
+            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(Fraction(err, D))} {unit} "
+                                    f"> tolerance {tol}"))
     return problems
 
 
@@ -500,8 +534,26 @@ def conform(family: str, tier: str = "ci", cmd: str | None = None, outputs: Path
     summary holds each family's under ``families`` with the totals beside them.
 
     Arguments are checked before anything runs (``usage``); ``timeout`` bounds the run and the
-    judging together.
+    judging together.  The cyclic garbage collector is paused for the run: reading and judging build
+    ~10⁶ acyclic objects, over which its passes cost as much as the reading itself.
     """
+    with _gc_paused():
+        return _conform(family, tier, cmd, outputs, timeout, folder, cwd, score)
+
+
+@contextlib.contextmanager
+def _gc_paused():
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _conform(family: str, tier: str, cmd: str | None, outputs: Path | None, timeout, folder: Path | None,
+             cwd: Path | None, score: bool) -> dict:
     if (cmd is None) == (outputs is None):
         raise EOError("usage", "give exactly one of --cmd and --outputs")
     names = family_names(family)

@@ -336,7 +336,7 @@ _NOT_BRACKET = re.compile(r"[^\[\]{}]+")
 
 def needs_exact_reader(raw: str) -> bool:
     """Whether a line might nest deeper than MAX_NESTING or holds a surrogate escape (then :func:`loads` reads it)."""
-    if _SURROGATE_ESCAPE.search(raw) is not None:
+    if "\\u" in raw and _SURROGATE_ESCAPE.search(raw) is not None:     # the substring test first: most lines have no escape
         return True
     if raw.count("[") + raw.count("{") <= MAX_NESTING:
         return False
