@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import jsonschema
-
 from .angles import parse_angle
 from .errors import EOError
 from .reading import locate, parse_decimal, read_json, where
@@ -113,6 +111,8 @@ _VALIDATORS: dict[int, Any] = {}
 def _validator(key: int, schema: dict):
     """One compiled validator per schema object (they are module constants)."""
     if key not in _VALIDATORS or _VALIDATORS[key][0] is not schema:
+        import jsonschema          # here, not at the top: commands that read no case file do not pay its ~0.1 s import
+
         _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(schema))
     return _VALIDATORS[key][1]
 
@@ -122,6 +122,8 @@ def validate(data: Any, schema: dict) -> None:
     validator = _validator(id(schema), schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
+        import jsonschema.exceptions
+
         err = jsonschema.exceptions.best_match(errors)
         message = err.message if len(err.message) <= 200 else err.message[:160] + " … " + err.message[-30:]
         raise EOError("bad-case", f"{where(locate(data, err.absolute_path), _field(err.absolute_path))}: {message}")

@@ -154,10 +154,16 @@ def _parts(x) -> tuple[int, int, int]:
         raise ValueError("not a number")
     if len(x) > MAX_NUMBER_CHARS:
         raise ValueError("too long")
-    m = _HEX.fullmatch(x)               # surrounding " \t\r\n" allowed, as for decimal text
+    m = _HEX.fullmatch(x)               # C99 hex (blanks around it allowed, as around decimal text)
     if m is not None:
-        n, p2 = _hex_match(m)
-        return n, p2, 0
+        sign, whole, frac, esign, exp = m.groups()
+        if not whole and not frac:                    # "0x", "0x.", "0xp1": no digit at all
+            raise ValueError("malformed hex: no digits")
+        e = 0 if exp is None else int(exp) if len(exp) <= 6 else _exponent(exp)
+        if e > MAX_BINARY_EXPONENT:
+            raise ValueError("hex exponent out of range")
+        n = int(whole + frac, 16) if frac else int(whole, 16)
+        return (-n if sign == "-" else n), (-e if esign == "-" else e) - (4 * len(frac) if frac else 0), 0
     t = x.strip(" \t\r\n")
     if t.lstrip("+-")[:2].lower() == "0x":
         raise ValueError("malformed hex")
@@ -174,36 +180,40 @@ def _exponent(digits: str) -> int:
     return 10**7 if len(digits) > 6 else int(digits)
 
 
-def _hex_match(m: re.Match) -> tuple[int, int]:
-    """``(n, p2)`` of a :data:`_HEX` match; ValueError without a hex digit or beyond :data:`MAX_BINARY_EXPONENT`."""
-    sign, whole, frac, esign, exp = m.groups()
-    if not whole and not frac:                        # "0x", "0x.", "0xp1": no digit at all
-        raise ValueError("malformed hex: no digits")
-    e = 0 if exp is None else _exponent(exp)
-    if e > MAX_BINARY_EXPONENT:
-        raise ValueError("hex exponent out of range")
-    if esign == "-":
-        e = -e
-    n = int(whole + frac, 16) if frac else int(whole, 16)
-    return (-n if sign == "-" else n), e - 4 * len(frac or "")
+def _target(expected: str, tol: str, memo: dict) -> tuple[int, int, int, int]:
+    """A golden field as integers over ``10**b``: ``(expected·10**b, tol·10**b, b, 10**b)`` with the least
+    ``b ≥ 0`` that makes both integers (the decimals of the tolerance texts, which repeat, are read once)."""
+    t = memo.get(tol)
+    if t is None:
+        t = memo[tol] = decimal_parts(tol)
+    (en, ek), (tn, tk) = decimal_parts(expected), t
+    b = -min(0, ek, tk)
+    return en * 10 ** (ek + b), tn * 10 ** (tk + b), b, 10**b
 
 
-def _scaled(x: tuple[int, int, int], y: tuple[int, int], z: tuple[int, int]) -> tuple[int, int, int, int]:
-    """``x = n·2**p2·10**p10`` and two decimals ``y, z = n·10**k`` as integers over one common
-    denominator ``D = 2**a·10**b`` (``a, b ≥ 0``): ``(x·D, y·D, z·D, D)``, for exact comparisons
-    without building Fractions."""
-    (xn, x2, x10), (yn, yk), (zn, zk) = x, y, z
-    b = -min(0, x10, yk, zk)
-    if x2 < 0:                            # a = -x2
-        return xn * _p10(x10 + b), (yn * _p10(yk + b)) << -x2, (zn * _p10(zk + b)) << -x2, _p10(b) << -x2
-    return (xn * _p10(x10 + b)) << x2, yn * _p10(yk + b), zn * _p10(zk + b), _p10(b)
-
-
-_POW10 = [10**k for k in range(128)]
-
-
-def _p10(k: int) -> int:
-    return _POW10[k] if k < 128 else 10**k
+def _error(g: tuple[int, int, int], target: tuple[int, int, int, int], angle: bool) -> tuple[int, int, int]:
+    """The candidate's value ``g = n·2**p2·10**p10`` against a :func:`_target`, exactly, as integers over one
+    common denominator ``D = 2**a·10**b`` (``a, b ≥ 0``, no Fraction): ``(error·D, tolerance·D, D)``; the
+    error is ``|got − expected|``, for an angle its distance on the circle (mod 360, as families.distance)."""
+    gn, g2, g10 = g
+    E, T, b, D = target
+    if g10 == 0:                         # binary64 hex, or a decimal integer
+        gi = gn * D
+    elif g10 + b >= 0:
+        gi = gn * 10 ** (g10 + b)
+    else:                                # the candidate's text has more decimals: b grows to -g10
+        s = 10 ** (-g10 - b)
+        gi, E, T, D = gn, E * s, T * s, D * s
+    if g2 >= 0:
+        gi <<= g2
+    else:
+        E, T, D = E << -g2, T << -g2, D << -g2
+    err = abs(gi - E)
+    if angle:
+        turn = 360 * D
+        err %= turn
+        err = min(err, turn - err)
+    return err, T, D
 
 
 # --- running the candidate ---------------------------------------------------------------------
@@ -451,20 +461,8 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict 
         except (ValueError, EOError, ZeroDivisionError, OverflowError):
             problems.append((field, f"not a number: {_show(got)}"))
             continue
-        # exact, in integers over one denominator D (no Fraction per field)
-        e = memo.get(expected)
-        if e is None:
-            e = memo[expected] = decimal_parts(expected)
         tol = tolerance[field]["abs"]
-        t = memo.get(tol)
-        if t is None:
-            t = memo[tol] = decimal_parts(tol)
-        gi, ei, ti, D = _scaled(g, e, t)
-        err = abs(gi - ei)                       # families.distance, times D
-        if unit == "angle":
-            turn = 360 * D
-            err %= turn
-            err = min(err, turn - err)
+        err, ti, D = _error(g, _target(expected, tol, memo), unit == "angle")     # exact, in integers over D
         failed = err > ti
         if fields is not None:
             stat = fields.get(field)
