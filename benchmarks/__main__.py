@@ -404,6 +404,17 @@ def cpu_markdown(result: dict) -> str:
     return "\n".join(lines)
 
 
+def conform_stages_markdown(result: dict) -> str:
+    """The conformance runner's stages (RESULTS.md): CPU seconds per run, median (min–max) over the rounds."""
+    stages = result.get("conform", {}).get("stages (CPU s per run, in-process)")
+    if not stages:
+        return ""
+    rows = ["| stage | CPU s per run |", "|---|---|"]
+    rows += [f"| {k} | {v['median_s']} ({v['min_s']}–{v['max_s']}) |" for k, v in stages.items()]
+    return "\n".join(["", f"Conformance runner, {result['conform']['cases']} cases, by stage (each timed alone; CPU time):",
+                      "", *rows, ""])
+
+
 # --- golden verify, conform -------------------------------------------------------------------------------
 def golden_verify(rounds: int, tiers: list[str]) -> dict:
     from eo_reference.golden import golden_dir, verify
@@ -457,7 +468,40 @@ def conform_overhead(rounds: int) -> dict:
     a, b = t.values()
     over = [y - x for x, y in zip(a["per_round_s"], b["per_round_s"])]
     return {"cases": n, **t, "overhead per 10,000 cases (end to end − candidate alone), s": {
-        "median": _r(statistics.median(over) / n * 10_000), "min": _r(min(over) / n * 10_000), "max": _r(max(over) / n * 10_000)}}
+        "median": _r(statistics.median(over) / n * 10_000), "min": _r(min(over) / n * 10_000), "max": _r(max(over) / n * 10_000)},
+        **conform_stages(rounds, tmp / "answers.jsonl")}
+
+
+def conform_stages(rounds: int, answers: Path) -> dict:
+    """Where the runner's time goes: each stage of ``conform --family all --tier full`` timed alone in this process
+    (CPU time, the collector paused as the runner pauses it), and the import of the CLI and the runner in a fresh
+    interpreter (its own CPU time, interpreter start-up not included).  The candidate's run is not a stage here."""
+    from eo_reference import conform
+    from eo_reference.golden.families import UNITS
+
+    text = answers.read_text(encoding="utf-8")
+    probe = ("import time; t = time.process_time(); import eo_reference.cli, eo_reference.conform; "
+             "print(time.process_time() - t)")
+    got: dict = {}
+
+    def stage(name, fn):
+        c = time.process_time()
+        value = fn()
+        got.setdefault(name, []).append(time.process_time() - c)
+        return value
+
+    for _ in range(rounds):
+        imports = subprocess.run([PY, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT).stdout
+        got.setdefault("import eo_reference.cli and eo_reference.conform (fresh interpreter)", []).append(float(imports))
+        with conform._gc_paused():
+            per = stage("read the golden data (manifest, sha256, every line of every family's full tier)",
+                        lambda: (lambda m: {f: conform.load_cases(f, "full", None, m) for f in UNITS})(conform._manifest(None)))
+            cases = [c for f in UNITS for c in per[f]]
+            stage("write the payload (one line per case)", lambda: conform._payload(cases))
+            ans = stage("read the candidate's answer lines (reading.loads_line, ids checked)",
+                        lambda: conform.parse_answers(text, {c["id"]: c for c in cases}))
+            stage("judge every field (exact integers)", lambda: {f: conform.judge(f, per[f], None, None, ans) for f in UNITS})
+    return {"stages (CPU s per run, in-process)": {k: stats(v) for k, v in got.items()}}
 
 
 def main(argv=None) -> int:
@@ -517,7 +561,7 @@ def main(argv=None) -> int:
     result["load_average_1_5_15_min"][f"end ({', '.join(sections)})"] = load()
     path.write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     from eo_reference.report import performance_markdown
-    text = "# Benchmark results\n\n" + performance_markdown(result) + "\n" + cpu_markdown(result)
+    text = "# Benchmark results\n\n" + performance_markdown(result) + "\n" + cpu_markdown(result) + conform_stages_markdown(result)
     (HERE / "RESULTS.md").write_text(text, encoding="utf-8")
     print(text)
     return 0
