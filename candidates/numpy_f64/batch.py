@@ -85,6 +85,10 @@ def _unit(v):
     return v / np.sqrt(_dot3(v, v))[..., None]
 
 
+def _take(x, idx):
+    return x if idx is None else x[idx]
+
+
 def _dot3(a, b):
     """Σ a·b over a last axis of length 3 (added out: numpy's reductions over a short axis are slow)."""
     return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
@@ -93,6 +97,46 @@ def _dot3(a, b):
 def _cross(a, b):
     return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
                      a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
+def _ldl(A):
+    """LDLᵀ factors of symmetric matrices A (k, k, M), the batch on the last axis (every operation then runs
+    over the M problems at once; numpy's stacked LAPACK calls cost a call per matrix): L (unit, below the
+    diagonal) and D (on it) in one array, and whether every pivot is positive and finite (A positive
+    definite to float64)."""
+    F = np.array(A, dtype=float, order="C")
+    k = F.shape[0]
+    for j in range(k):
+        d = F[j, j]
+        if j + 1 < k:
+            with np.errstate(all="ignore"):
+                l = F[j + 1:, j] / d
+            F[j + 1:, j + 1:] -= l[:, None] * F[j, None, j + 1:]
+            F[j + 1:, j] = l
+    D = F[np.arange(k), np.arange(k)]
+    return F, np.isfinite(F).all(axis=(0, 1)) & (D > 0).all(axis=0)
+
+
+def _ldl_solve(F, b):
+    """x (k, M) with A·x = b (k, M), A's factors F from :func:`_ldl`."""
+    y = np.array(b, dtype=float, order="C")
+    k = len(y)
+    for j in range(k - 1):
+        y[j + 1:] -= F[j + 1:, j] * y[j]
+    y /= F[np.arange(k), np.arange(k)]
+    for j in range(k - 1, 0, -1):
+        y[:j] -= F[j, :j] * y[j]
+    return y
+
+
+def _trace_of_inverse(F):
+    """tr(A⁻¹) (M,) from A's factors F (:func:`_ldl`): A⁻¹ = L⁻ᵀD⁻¹L⁻¹, so tr = Σ_j |row j of L⁻¹|² / d_j."""
+    k = F.shape[0]
+    X = np.zeros_like(F)
+    X[np.arange(k), np.arange(k)] = 1.0
+    for j in range(k - 1):     # L⁻¹ by forward substitution on the identity
+        X[j + 1:] -= F[j + 1:, j, None] * X[j, None]
+    return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
 
 
 def _triad(A):
@@ -189,6 +233,7 @@ class _Group:
         self.n = mask.sum(axis=1)
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
         self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
         e = 4e-16 * (np.abs(obs) + f[:, None, None])
@@ -246,27 +291,41 @@ class _Group:
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def camera(self, S, R, idx):
-        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera."""
-        d = [c[idx] - S[:, k, None] for k, c in enumerate(self.XYZ)]
+        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera
+        (problems idx; None: all of the group)."""
+        d = [_take(c, idx) - S[:, k, None] for k, c in enumerate(self.XYZ)]
         return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
 
-    def lin_increment(self, S, R, idx, cost_only=False):
+    def subset(self, idx):
+        """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
+        g = object.__new__(_Group)
+        g.__dict__.update(self.__dict__)
+        g.f, g.w, g.w2, g.floor, g.ox0, g.oy0 = (x[idx] for x in (self.f, self.w, self.w2, self.floor, self.ox0, self.oy0))
+        g.XYZ = tuple(c[idx] for c in self.XYZ)
+        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = None      # not gathered
+        return g
+
+    def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
         """As :meth:`lin` (or the cost alone), in the camera-frame increment (t, w) of the pose (S, R): the
-        pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once."""
+        pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
+        ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
         n = self.w.shape[1]
-        out = self.inc(*self.camera(S, R, idx), self.f[idx][:, None])
-        At = np.empty((len(idx), 7, 2 * n))
-        np.subtract(self.ox[idx], self.x0[idx][:, None] + out[0], out=At[:, 6, :n])
-        np.subtract(self.oy[idx], self.y0[idx][:, None] + out[1], out=At[:, 6, n:])
+        out = self.inc(*self.camera(S, R, idx), _take(self.f, idx)[:, None])
+        At = np.empty((len(S), 7, 2 * n))
+        np.subtract(_take(self.ox0, idx), out[0], out=At[:, 6, :n])
+        np.subtract(_take(self.oy0, idx), out[1], out=At[:, 6, n:])
         if cost_only:
             v = At[:, 6]
-            return np.sum(self.w2[idx] * v * v, axis=-1)
+            return np.sum(_take(self.w2, idx) * v * v, axis=-1)
         for k in range(6):
             At[:, k, :n] = out[2 + k]
             At[:, k, n:] = out[8 + k]
         if self.padded:
-            At *= self.w2[idx][:, None, :]
+            At *= _take(self.w2, idx)[:, None, :]
         M = At @ np.swapaxes(At, 1, 2)
+        if batch_last:     # (6, 6, M), (6, M), (M,)
+            M = np.moveaxis(M, 0, -1)
+            return M[:6, :6], M[:6, 6], M[6, 6]
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def normal_in_angles(self, N, p, R):
@@ -284,8 +343,13 @@ class _Group:
     def moved(S, R, delta):
         """The pose (S + R·t, R·exp([w]×)) for delta = (t, w) (M, 6): the rotation by the quaternion (1, w/2)
         (the same rotation to second order in w; exact as a rotation matrix)."""
-        Q = np.array(ROT.matrix_from_quaternion(np.ones(len(delta)), *(delta[:, 3 + k] / 2 for k in range(3))))
-        return S + np.einsum("bij,bj->bi", R, delta[:, :3]), R @ np.moveaxis(Q, (0, 1), (-2, -1))
+        E = ROT.matrix_from_quaternion(1.0, *(delta[:, 3 + k] / 2 for k in range(3)))
+        Q = np.empty((len(delta), 3, 3))
+        for i in range(3):
+            for j in range(3):
+                Q[:, i, j] = E[i][j]
+        t = delta[:, :3]
+        return S + R[:, :, 0] * t[:, 0, None] + R[:, :, 1] * t[:, 1, None] + R[:, :, 2] * t[:, 2, None], R @ Q
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
@@ -312,7 +376,7 @@ class _Group:
         return triples[order], np.take_along_axis(area, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
-        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): poses (R, 4T, 6), validity (R, 4T) and
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (R, 4T, 3), validity (R, 4T) and
         rotations object ← camera (R, 4T, 3, 3)."""
         Rn, T = tsel.shape[:2]
         bi = rows[:, None, None]
@@ -340,11 +404,10 @@ class _Group:
             T1, T2 = _triad(Pq)[:, :, None], _triad(Q)
             R = _dot3(T1[..., :, None, :], T2[..., None, :, :])                       # T1 T2ᵀ
             S = Pq[:, :, None, 0, :] - _dot3(R, Q[..., 0, None, :])
-            published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
-            ang = angles_of_batch(self.name, published)
-            p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
-            ok = ok.reshape(Rn, -1) & np.isfinite(p).all(axis=-1)
-        return np.where(ok[..., None], p, 0.0), ok, R.reshape(Rn, -1, 3, 3)
+            S = S.reshape(Rn, -1, 3)
+            R = R.reshape(Rn, -1, 3, 3)
+            ok = ok.reshape(Rn, -1) & np.isfinite(S).all(axis=-1) & np.isfinite(R).all(axis=(-2, -1))
+        return np.where(ok[..., None], S, 0.0), ok, np.where(ok[..., None, None], R, 0.0)
 
     def starts(self, scorer: "_Group"):
         """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
@@ -371,10 +434,18 @@ class _Group:
             cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
         return cand, ok, cst, beh, R
 
-    def score(self, cand, ok, rows, R):
+    def score(self, S, ok, rows, R):
+        """Cost and points behind the camera (R, K) of poses S (R, K, 3), R (R, K, 3, 3) of problems rows, from the
+        camera-frame vectors and the generated image of the increment (no angles)."""
+        c = self.reg["camera"]
         with np.errstate(all="ignore"):
-            cst = self.cost(cand, rows)
-            beh = self.behind(cand, rows, R)
+            d = [X[rows][:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]           # (R, K, n)
+            v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
+            out = self.inc(*v, self.f[rows][:, None, None])
+            rx, ry = self.ox0[rows][:, None] - out[0], self.oy0[rows][:, None] - out[1]
+            w = self.w[rows][:, None]
+            cst = np.sum(w * (rx * rx + ry * ry), axis=-1)
+            beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
@@ -391,40 +462,39 @@ class _Group:
         than that floor to go."""
         M = len(idx)
         lam = np.zeros(M)
+        sub = self.subset(idx)        # the problems' data gathered once; below, indices into idx
         with np.errstate(all="ignore"):
-            Ns, gs, cost = self.lin_increment(S, R, idx)
-        floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+            Ns, gs, cost = sub.lin_increment(S, R, None, batch_last=True)     # (6,6,M), (6,M), (M,)
+        floor = sub.floor             # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
-        Nlast = np.full((M, 6, 6), np.nan)
         prev = np.full(M, np.inf)
         active = np.flatnonzero(np.isfinite(cost))
-        eye = np.eye(6)
+        diag = (np.arange(6), np.arange(6))
         for _ in range(MAX_ITERATIONS):
             if not len(active):
                 break
             a = active
             with np.errstate(all="ignore"):
-                N, g = Ns[a], gs[a]
-                Nlast[a] = N
-                D = np.einsum("bii->bi", N)
-                Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
-                ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
-                delta = np.zeros_like(g)
-                if ok.any():
+                Nd, g = Ns[:, :, a], gs[:, a]
+                Nd[diag] *= 1 + lam[a]
+                F, ok = _ldl(Nd)
+                ok &= np.isfinite(g).all(axis=0)
+                delta = np.where(ok, _ldl_solve(F, g), 0.0)                 # (6, m)
+                # not positive definite to float64 (a singular N): LU, as numpy solves it, or no step
+                for k in np.flatnonzero(~ok & np.isfinite(Nd).all(axis=(0, 1)) & np.isfinite(g).all(axis=0)):
                     try:
-                        delta[ok] = np.linalg.solve(Nd[ok], g[ok][..., None])[..., 0]
+                        delta[:, k] = np.linalg.solve(Nd[:, :, k], g[:, k])
+                        ok[k] = np.isfinite(delta[:, k]).all()
                     except np.linalg.LinAlgError:
-                        for k in np.flatnonzero(ok):
-                            try:
-                                delta[k] = np.linalg.solve(Nd[k], g[k])
-                            except np.linalg.LinAlgError:
-                                ok[k] = False
-                tS, tR = self.moved(S[a], R[a], delta)
+                        delta[:, k] = 0.0
+                dT = delta.T
+                tS, tR = self.moved(S[a], R[a], dT)
             its[a] += 1
-            step = np.maximum((np.abs(delta[:, :3]) / (1 + np.abs(tS))).max(axis=1), np.abs(delta[:, 3:]).max(axis=1))
+            ad = np.abs(delta)
+            step = np.maximum(np.maximum.reduce(ad[:3] / (1 + np.abs(tS.T))), np.maximum.reduce(ad[3:]))
             gn = lam[a] == 0
-            pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
+            pred = np.sum(g * delta, axis=0)   # δᵀNδ of an undamped step
             # ... or when the contraction r seen over the last two undamped steps puts what is left
             # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
             with np.errstate(all="ignore"):
@@ -434,17 +504,19 @@ class _Group:
             final = ok & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
             # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
             full = ~final
-            c1, Nt, gt = np.empty(len(a)), np.empty((len(a), 6, 6)), np.empty((len(a), 6))
+            fi, fu = np.flatnonzero(final), np.flatnonzero(full)
+            c1 = np.empty(len(a))
             with np.errstate(all="ignore"):
-                if final.any():
-                    c1[final] = self.lin_increment(tS[final], tR[final], idx[a[final]], cost_only=True)
-                if full.any():
-                    Nt[full], gt[full], c1[full] = self.lin_increment(tS[full], tR[full], idx[a[full]])
+                if len(fi):
+                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], a[fi] if len(fi) < M else None, cost_only=True)
+                if len(fu):
+                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], a[fu] if len(fu) < M else None, batch_last=True)
             better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
             ab = a[better]
             S[ab], R[ab], cost[ab] = tS[better], tR[better], c1[better]
-            bf = better & full
-            Ns[a[bf]], gs[a[bf]] = Nt[bf], gt[bf]
+            bf = better[fu]
+            if bf.any():
+                Ns[:, :, a[fu[bf]]], gs[:, a[fu[bf]]] = Nt[:, :, bf], gt[:, bf]
             lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
             aw = a[~better]
             lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
@@ -454,7 +526,9 @@ class _Group:
             done[a[fin]] = True
             dead = ~ok | (lam[a] > 1e12)
             active = a[~fin & ~dead]
-        return S, R, cost, its, done, Nlast
+        # N at the last linearisation: a step that ended the iteration was not relinearised, and a rejected
+        # or dead one left N as it was
+        return S, R, cost, its, done, np.moveaxis(Ns, -1, 0)
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
@@ -468,10 +542,8 @@ class _Group:
             d = 1 / np.sqrt(np.einsum("bii->bi", N))
             Ns = N * d[:, :, None] * d[:, None, :]
             fin = np.isfinite(Ns).all(axis=(1, 2))
-            try:
-                tr = np.einsum("bii->b", np.linalg.inv(np.where(fin[:, None, None], Ns, np.eye(6))))
-            except np.linalg.LinAlgError:
-                tr = np.full(len(N), np.nan)
+            F, pd = _ldl(np.moveaxis(np.where(fin[:, None, None], Ns, np.eye(6)), 0, -1))
+            tr = np.where(pd, _trace_of_inverse(F), np.nan)      # not positive definite to float64: the eigenvalues
             out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
             exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
             if len(exact):
