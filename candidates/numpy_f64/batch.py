@@ -236,8 +236,8 @@ class _Group:
         self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
         self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
-        e = 4e-16 * (np.abs(obs) + f[:, None, None])
-        self.floor = np.einsum("bn,bn->b", self.w, np.sum(e * e, axis=-1))
+        ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
+        self.floor = np.einsum("bn,bn->b", self.w, ex * ex + ey * ey)
 
     # --- model: p (B, 6) or (B, K, 6); residuals (…, 2n) as [x residuals | y residuals] ------------
     def _lead(self, x, p):
@@ -361,8 +361,8 @@ class _Group:
         return _unit(r)
 
     def triples(self):
-        """The :data:`START_TRIPLES` largest triangles among the first :data:`START_POOL` points, per
-        problem: indices (B, T', 3) and whether each is a triangle at all (B, T')."""
+        """Every triangle among the first :data:`START_POOL` points (T, 3) and its area per problem (B, T), -1
+        where a vertex is padding."""
         B, n = self.w.shape
         triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
         X, Y, Z = (c[:, triples] for c in self.XYZ)                                  # (B,T,3) each
@@ -371,8 +371,16 @@ class _Group:
         area = np.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
                        + (u[0] * v[1] - u[1] * v[0]) ** 2)
         present = (self.w[:, triples] > 0).all(axis=-1)
-        area = np.where(present, area, -1.0)
-        order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]          # (B,T')
+        return triples, np.where(present, area, -1.0)
+
+    @staticmethod
+    def largest(triples, area, first_only):
+        """The largest triangle (B, 1, 3), or the :data:`START_TRIPLES` largest (B, T', 3) in order of area (ties:
+        the first in ``triples``), and whether each is a triangle at all."""
+        if first_only:
+            order = np.argmax(area, axis=1)[:, None]
+        else:
+            order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]        # (B,T')
         return triples[order], np.take_along_axis(area, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
@@ -417,16 +425,18 @@ class _Group:
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
         B = len(self.w)
         self._rays = self.rays()
-        tsel, okt = self.triples()
+        triples, area = self.triples()
         rows = np.arange(B)
-        cand, ok, R = self.p3p(rows, tsel[:, :1], okt[:, :1])
+        tsel, okt = self.largest(triples, area, True)
+        cand, ok, R = self.p3p(rows, tsel, okt)
         cst, beh = scorer.score(cand, ok, rows, R)
         extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
         rms2 = cst / np.maximum(scorer.n, 1)[:, None]
         fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
         more = np.flatnonzero(~fits)
-        if len(more) and tsel.shape[1] > 1:
-            c2, o2, R2 = self.p3p(more, tsel[more, 1:], okt[more, 1:])
+        if len(more) and len(triples) > 1:
+            tsel, okt = self.largest(triples, area[more], False)
+            c2, o2, R2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
             s2, b2 = scorer.score(c2, o2, more, R2)
             K2 = c2.shape[1]
             pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
@@ -554,18 +564,27 @@ class _Group:
 
 def _floor(g: _Group):
     """Costs below this are rounding (≈ 1e-24 of Σ w·|observation|², i.e. 1e-12 of the image scale, squared)."""
-    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, np.sum(g.obs ** 2, axis=-1)))
+    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, g.ox * g.ox + g.oy * g.oy))
 
 
 def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
     """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
     (two angle triples of one rotation are the same pose)."""
-    dpos = np.abs(p[..., :3] - q[..., :3]).max(axis=-1) > 1e-6 * scale
     with np.errstate(all="ignore"):
         Rp = g.object_from_camera(p) if Rp is None else Rp
         Rq = g.object_from_camera(q) if Rq is None else Rq
-        drot = np.abs(Rp - Rq).max(axis=(-2, -1)) > 1e-6
+        dpos = _absmax([p[..., k] - q[..., k] for k in range(3)]) > 1e-6 * scale
+        drot = _absmax([Rp[..., i, k] - Rq[..., i, k] for i in range(3) for k in range(3)]) > 1e-6
     return dpos | drot
+
+
+def _absmax(parts):
+    """max |x| over the arrays ``parts`` (element by element; numpy's reductions over a short last axis are slow).
+    NaN propagates, as in ndarray.max."""
+    m = np.abs(parts[0])
+    for x in parts[1:]:
+        np.maximum(m, np.abs(x), out=m)
+    return m
 
 
 def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
@@ -599,9 +618,8 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
         if len(ks):
             r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
             out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
-            for k, why in zip(ks, r.refusal):
-                if why is not None:
-                    out.refusal[k] = why
+            for i in np.flatnonzero([why is not None for why in r.refusal]):
+                out.refusal[ks[i]] = r.refusal[i]
     return out
 
 
