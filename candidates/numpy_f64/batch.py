@@ -81,22 +81,8 @@ class BatchResult:
     refusal: list
 
 
-def _unit(v):
-    return v / np.sqrt(_dot3(v, v))[..., None]
-
-
 def _take(x, idx):
     return x if idx is None else x[idx]
-
-
-def _dot3(a, b):
-    """Σ a·b over a last axis of length 3 (added out: numpy's reductions over a short axis are slow)."""
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
-
-
-def _cross(a, b):
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 def _ldl(A):
@@ -139,11 +125,29 @@ def _trace_of_inverse(F):
     return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
 
 
-def _triad(A):
-    """Orthonormal frames (columns e1, e2, e3) of triangles A[..., 3 vertices, 3]."""
-    e1 = _unit(A[..., 1, :] - A[..., 0, :])
-    e3 = _unit(_cross(A[..., 1, :] - A[..., 0, :], A[..., 2, :] - A[..., 0, :]))
-    return np.stack([e1, _cross(e3, e1), e3], axis=-1)
+def _vsub(a, b):
+    """Vectors as lists of their three components (arrays of any one shape)."""
+    return [x - y for x, y in zip(a, b)]
+
+
+def _vdot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _vcross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _vunit(a):
+    n = 1 / np.sqrt(_vdot(a, a))
+    return [x * n for x in a]
+
+
+def _vtriad(V):
+    """Orthonormal frames [e1, e2, e3] (each a component list) of triangles V = [vertex 0, 1, 2]."""
+    d1, d2 = _vsub(V[1], V[0]), _vsub(V[2], V[0])
+    e1, e3 = _vunit(d1), _vunit(_vcross(d1, d2))
+    return [e1, _vcross(e3, e1), e3]
 
 
 def _horner(c, z):
@@ -353,12 +357,12 @@ class _Group:
 
     # --- the closed-form start, for all problems at once ---------------------------------------
     def rays(self):
+        """Unit image rays in the camera frame, as three components (B, n)."""
         c = self.reg["camera"]
-        r = np.zeros(self.P.shape)
-        r[..., c["xi"]] = self.obs[..., 0] - self.x0[:, None]
-        r[..., c["eta"]] = self.obs[..., 1] - self.y0[:, None]
-        r[..., c["depth"]] = c["depth_sign"] * self.f[:, None]
-        return _unit(r)
+        r = [None] * 3
+        r[c["xi"]], r[c["eta"]] = self.ox0, self.oy0
+        r[c["depth"]] = np.broadcast_to(c["depth_sign"] * self.f[:, None], self.ox0.shape)
+        return _vunit(r)
 
     def triples(self):
         """Every triangle among the first :data:`START_POOL` points (T, 3) and its area per problem (B, T), -1
@@ -385,35 +389,41 @@ class _Group:
 
     def p3p(self, rows, tsel, okt):
         """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (R, 4T, 3), validity (R, 4T) and
-        rotations object ← camera (R, 4T, 3, 3)."""
+        rotations object ← camera (R, 4T, 3, 3).  Vectors are kept as their three components, arrays over
+        (problem, triangle[, root]), so that every step is one operation over all of them."""
         Rn, T = tsel.shape[:2]
-        bi = rows[:, None, None]
-        Pq = self.P[bi, tsel]                                                         # (R,T,3,3)
-        j = self._rays[bi, tsel]
-        e12, e02, e01 = Pq[..., 1, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 1, :]
-        a2, b2, c2 = _dot3(e12, e12), _dot3(e02, e02), _dot3(e01, e01)
-        ca, cb, cg = _dot3(j[..., 1, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 1, :])
+        bi = rows[:, None]
+        Pv = [[X[bi, tsel[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (R,T)
+        jv = [[self._rays[k][bi, tsel[..., i]] for k in range(3)] for i in range(3)]
+        a2 = _vdot(_vsub(Pv[1], Pv[2]), _vsub(Pv[1], Pv[2]))
+        b2 = _vdot(_vsub(Pv[0], Pv[2]), _vsub(Pv[0], Pv[2]))
+        c2 = _vdot(_vsub(Pv[0], Pv[1]), _vsub(Pv[0], Pv[1]))
+        ca, cb, cg = _vdot(jv[1], jv[2]), _vdot(jv[0], jv[2]), _vdot(jv[0], jv[1])
         with np.errstate(all="ignore"):
-            co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (R,T,5), v⁴ … v⁰
-            lead = co[..., 0]
-            good = okt & (np.abs(lead) > 1e-13 * np.abs(co).max(axis=-1))
-            monic = co[..., 1:] / np.where(good, lead, 1.0)[..., None]
+            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (R,T), v⁴ … v⁰
+            lead = co[0]
+            big = np.abs(co[0])
+            for x in co[1:]:
+                big = np.maximum(big, np.abs(x))
+            good = okt & (np.abs(lead) > 1e-13 * big)
+            monic = np.stack(co[1:], axis=-1) / np.where(good, lead, 1.0)[..., None]
             monic[~np.isfinite(monic)] = 0.0
             roots = quartic_roots(monic)                                              # (R,T,4)
             v = roots.real
             ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
             A = (a2, b2, c2, ca, cb, cg)
-            u = RES.p3p_u(*(x[..., None] for x in A), v)[0]
-            den = 1 + u * u - 2 * u * cg[..., None]
-            ok &= (u > 0) & (den > 0) & (np.abs(ca[..., None] * v - cg[..., None]) > 1e-12)
-            s1 = np.sqrt(c2[..., None] / np.where(ok, den, 1.0))
-            s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
-            Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
-            T1, T2 = _triad(Pq)[:, :, None], _triad(Q)
-            R = _dot3(T1[..., :, None, :], T2[..., None, :, :])                       # T1 T2ᵀ
-            S = Pq[:, :, None, 0, :] - _dot3(R, Q[..., 0, None, :])
-            S = S.reshape(Rn, -1, 3)
-            R = R.reshape(Rn, -1, 3, 3)
+            a2, b2, c2, ca, cb, cg = (x[..., None] for x in A)                      # (R,T,1) against the roots
+            u = RES.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
+            den = 1 + u * u - 2 * u * cg
+            ok &= (u > 0) & (den > 0) & (np.abs(ca * v - cg) > 1e-12)
+            s1 = np.sqrt(c2 / np.where(ok, den, 1.0))
+            Qv = [[s * r[..., None] for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
+            Pv = [[x[..., None] for x in P] for P in Pv]
+            T1, T2 = _vtriad(Pv), _vtriad(Qv)                                        # columns e1, e2, e3
+            R = [[T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for b in range(3)] for a in range(3)]
+            S = [Pv[0][a] - (R[a][0] * Qv[0][0] + R[a][1] * Qv[0][1] + R[a][2] * Qv[0][2]) for a in range(3)]
+            S = np.stack(S, axis=-1).reshape(Rn, -1, 3)
+            R = np.stack([R[a][b] for a in range(3) for b in range(3)], axis=-1).reshape(Rn, -1, 3, 3)
             ok = ok.reshape(Rn, -1) & np.isfinite(S).all(axis=-1) & np.isfinite(R).all(axis=(-2, -1))
         return np.where(ok[..., None], S, 0.0), ok, np.where(ok[..., None, None], R, 0.0)
 
