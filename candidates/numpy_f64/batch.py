@@ -313,23 +313,30 @@ class _Group:
         """As :meth:`lin` (or the cost alone), in the camera-frame increment (t, w) of the pose (S, R): the
         pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
         ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
-        n = self.w.shape[1]
         out = self.inc(*self.camera(S, R, idx), _take(self.f, idx)[:, None])
-        At = np.empty((len(S), 7, 2 * n))
-        np.subtract(_take(self.ox0, idx), out[0], out=At[:, 6, :n])
-        np.subtract(_take(self.oy0, idx), out[1], out=At[:, 6, n:])
+        rx, ry = _take(self.ox0, idx) - out[0], _take(self.oy0, idx) - out[1]
+        w = _take(self.w, idx) if self.padded else None
         if cost_only:
-            v = At[:, 6]
-            return np.sum(_take(self.w2, idx) * v * v, axis=-1)
-        for k in range(6):
-            At[:, k, :n] = out[2 + k]
-            At[:, k, n:] = out[8 + k]
-        if self.padded:
-            At *= _take(self.w2, idx)[:, None, :]
-        M = At @ np.swapaxes(At, 1, 2)
+            c = np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry) if w is None else \
+                np.einsum("bn,bn->b", w * rx, rx) + np.einsum("bn,bn->b", w * ry, ry)
+            return c
+        # [A | v]ᵀ[A | v] entry by entry: Σ over points of products of the x rows, plus those of the y rows
+        # (entries the derivation makes 0 skipped; weights 0 or 1 on one factor of each product)
+        m, shape = len(S), rx.shape
+        T = np.zeros((7, 7, m))
+        for rows in (list(out[2:8]) + [rx], list(out[8:14]) + [ry]):
+            live = [k for k in range(7) if not (np.isscalar(rows[k]) and rows[k] == 0)]
+            full = {k: np.broadcast_to(rows[k], shape) for k in live}
+            left = full if w is None else {k: w * full[k] for k in live}
+            for a_, k in enumerate(live):
+                for l in live[a_:]:
+                    T[k, l] += np.einsum("bn,bn->b", left[k], full[l])
+        for k in range(7):
+            for l in range(k):
+                T[k, l] = T[l, k]
         if batch_last:     # (6, 6, M), (6, M), (M,)
-            M = np.moveaxis(M, 0, -1)
-            return M[:6, :6], M[:6, 6], M[6, 6]
+            return T[:6, :6], T[:6, 6], T[6, 6]
+        M = np.moveaxis(T, -1, 0)
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def normal_in_angles(self, N, p, R):
