@@ -376,12 +376,11 @@ class _Group:
         where a vertex is padding."""
         B, n = self.w.shape
         triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
-        X, Y, Z = (c[:, triples] for c in self.XYZ)                                  # (B,T,3) each
-        u = [c[..., 1] - c[..., 0] for c in (X, Y, Z)]
-        v = [c[..., 2] - c[..., 0] for c in (X, Y, Z)]
-        area = np.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
-                       + (u[0] * v[1] - u[1] * v[0]) ** 2)
-        present = (self.w[:, triples] > 0).all(axis=-1)
+        V = [[c[:, triples[:, i]] for c in self.XYZ] for i in range(3)]              # vertex i: 3 × (B,T)
+        area = np.sqrt(_vdot(*[_vcross(_vsub(V[1], V[0]), _vsub(V[2], V[0]))] * 2))
+        if not self.padded:
+            return triples, area
+        present = (self.w[:, triples[:, 0]] > 0) & (self.w[:, triples[:, 1]] > 0) & (self.w[:, triples[:, 2]] > 0)
         return triples, np.where(present, area, -1.0)
 
     @staticmethod
@@ -649,10 +648,13 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     count = mask.sum(axis=1)
     # geometry
     w = mask.astype(float)
-    c = np.sum(P * w[..., None], axis=1) / np.maximum(count, 1)[:, None]
-    d = (P - c[:, None]) * w[..., None]
-    S = np.einsum("bni,bnj->bij", d, d)
-    scale = 1 + np.abs(P * w[..., None]).max(axis=(1, 2))
+    Pc = [P[..., k] for k in range(3)]                                              # (B, n) each
+    d = [(x - (np.einsum("bn,bn->b", x, w) / np.maximum(count, 1))[:, None]) * w for x in Pc]
+    S = np.empty((B, 3, 3))
+    for i in range(3):
+        for j in range(i, 3):
+            S[:, i, j] = S[:, j, i] = np.einsum("bn,bn->b", d[i], d[j])
+    scale = 1 + _absmax([x * w for x in Pc]).max(axis=1)
     # coincident: σ₀ ≤ 1e-12·scale; collinear: σ₁ ≤ 1e-12·σ₀ (σ² the eigenvalues λ of the scatter S).
     # λ₀ ≥ tr/3 and λ₁ ≥ c₂/(3λ₀) ≥ c₂/(3·tr) (c₂ the sum of S's principal 2×2 minors): where these
     # bounds clear the thresholds by far more than float64 rounding, the eigenvalues are not needed
