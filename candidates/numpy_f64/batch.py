@@ -699,9 +699,16 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     other_p = np.full((len(L), 6), np.nan)
     other_R = np.full((len(L), 3, 3), np.nan)
     other_c = np.full(len(L), np.inf)
-    for k, (p0, R0, use) in enumerate(runs):
-        sel = np.flatnonzero(use & ~nostart)
-        S, R, cost, its, conv, N = g.refine(p0[sel, :3].copy(), R0[sel].copy(), sel)
+    # both runs in one refinement (a problem with two starts is two rows of it)
+    sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
+    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel, :3] for (p0, _, _), sel in zip(runs, sels)]),
+                                                      np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
+                                                      np.concatenate(sels))
+    off = 0
+    for k, sel in enumerate(sels):
+        part = slice(off, off + len(sel))
+        off += len(sel)
+        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[part]
         best_it[sel] += its
         s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[conv]
         if k == 0:
