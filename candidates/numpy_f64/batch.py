@@ -487,74 +487,78 @@ class _Group:
         rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
         than that floor to go."""
         M = len(idx)
-        lam = np.zeros(M)
         sub = self.subset(idx)        # the problems' data gathered once; below, indices into idx
         with np.errstate(all="ignore"):
-            Ns, gs, cost = sub.lin_increment(S, R, None, batch_last=True)     # (6,6,M), (6,M), (M,)
-        floor = sub.floor             # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+            N, g, cost = sub.lin_increment(S, R, None, batch_last=True)       # (6,6,M), (6,M), (M,)
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
-        prev = np.full(M, np.inf)
-        active = np.flatnonzero(np.isfinite(cost))
+        S_out, R_out, c_out, N_out = np.full((M, 3), np.nan), np.full((M, 3, 3), np.nan), np.full(M, np.nan), np.full((6, 6, M), np.nan)
+        # the state of the active problems, compacted as problems finish: loc indexes the M problems
+        loc = np.flatnonzero(np.isfinite(cost))
+        if len(loc) < M:
+            S, R, N, g, cost = S[loc], R[loc], N[:, :, loc], g[:, loc], cost[loc]
+        else:
+            N, g = np.array(N), np.array(g)
+        floor = sub.floor[loc]        # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+        lam = np.zeros(len(loc))
+        prev = np.full(len(loc), np.inf)
         diag = (np.arange(6), np.arange(6))
         for _ in range(MAX_ITERATIONS):
-            if not len(active):
+            m = len(loc)
+            if not m:
                 break
-            a = active
+            every = m == M            # loc is all the problems, in order
             with np.errstate(all="ignore"):
-                Nd, g = Ns[:, :, a], gs[:, a]
-                Nd[diag] *= 1 + lam[a]
+                Nd = N.copy()
+                Nd[diag] *= 1 + lam
                 F, ok = _ldl(Nd)
                 ok &= np.isfinite(g).all(axis=0)
                 delta = np.where(ok, _ldl_solve(F, g), 0.0)                 # (6, m)
-                # not positive definite to float64 (a singular N): LU, as numpy solves it, or no step
-                for k in np.flatnonzero(~ok & np.isfinite(Nd).all(axis=(0, 1)) & np.isfinite(g).all(axis=0)):
-                    try:
-                        delta[:, k] = np.linalg.solve(Nd[:, :, k], g[:, k])
-                        ok[k] = np.isfinite(delta[:, k]).all()
-                    except np.linalg.LinAlgError:
-                        delta[:, k] = 0.0
-                dT = delta.T
-                tS, tR = self.moved(S[a], R[a], dT)
-            its[a] += 1
+                if not ok.all():     # not positive definite to float64 (a singular N): LU, as numpy solves it, or no step
+                    for k in np.flatnonzero(~ok & np.isfinite(Nd).all(axis=(0, 1)) & np.isfinite(g).all(axis=0)):
+                        try:
+                            delta[:, k] = np.linalg.solve(Nd[:, :, k], g[:, k])
+                            ok[k] = np.isfinite(delta[:, k]).all()
+                        except np.linalg.LinAlgError:
+                            delta[:, k] = 0.0
+                tS, tR = self.moved(S, R, delta.T)
+            its[loc] += 1
             ad = np.abs(delta)
             step = np.maximum(np.maximum.reduce(ad[:3] / (1 + np.abs(tS.T))), np.maximum.reduce(ad[3:]))
-            gn = lam[a] == 0
+            gn = lam == 0
             pred = np.sum(g * delta, axis=0)   # δᵀNδ of an undamped step
             # ... or when the contraction r seen over the last two undamped steps puts what is left
             # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
             with np.errstate(all="ignore"):
-                r2 = pred / prev[a]
+                r2 = pred / prev
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
-            fl = floor[a]
-            final = ok & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
+            final = ok & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev) & (r2 < 0.25) & (left <= floor)))
             # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
-            full = ~final
-            fi, fu = np.flatnonzero(final), np.flatnonzero(full)
-            c1 = np.empty(len(a))
+            fi, fu = np.flatnonzero(final), np.flatnonzero(~final)
+            c1 = np.empty(m)
             with np.errstate(all="ignore"):
                 if len(fi):
-                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], a[fi] if len(fi) < M else None, cost_only=True)
+                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], None if every and len(fi) == m else loc[fi], cost_only=True)
                 if len(fu):
-                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], a[fu] if len(fu) < M else None, batch_last=True)
-            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
-            ab = a[better]
-            S[ab], R[ab], cost[ab] = tS[better], tR[better], c1[better]
+                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], None if every and len(fu) == m else loc[fu], batch_last=True)
+            better = ok & np.isfinite(c1) & ((c1 <= cost) | (gn & (step <= 1e-7)))
+            S[better], R[better], cost[better] = tS[better], tR[better], c1[better]
             bf = better[fu]
             if bf.any():
-                Ns[:, :, a[fu[bf]]], gs[:, a[fu[bf]]] = Nt[:, :, bf], gt[:, bf]
-            lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
-            aw = a[~better]
-            lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
-            lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
+                N[:, :, fu[bf]], g[:, fu[bf]] = Nt[:, :, bf], gt[:, bf]
+            lam = np.where(better, np.where(lam > 1e-7, lam / 10, 0.0), np.where(lam == 0, 1e-4, lam * 10))
+            lam[ok & (step <= 1e-7)] = 0.0     # near the solution: undamped
+            prev = np.where(better & gn, pred, np.inf)
+            # N at the last linearisation: a step that ends the iteration is not relinearised
             fin = better & final
-            prev[a] = np.where(better & gn, pred, np.inf)
-            done[a[fin]] = True
-            dead = ~ok | (lam[a] > 1e12)
-            active = a[~fin & ~dead]
-        # N at the last linearisation: a step that ended the iteration was not relinearised, and a rejected
-        # or dead one left N as it was
-        return S, R, cost, its, done, np.moveaxis(Ns, -1, 0)
+            if fin.any():
+                k = loc[fin]
+                done[k], S_out[k], R_out[k], c_out[k], N_out[:, :, k] = True, S[fin], R[fin], cost[fin], N[:, :, fin]
+            keep = ~fin & ok & (lam <= 1e12)
+            if not keep.all():
+                loc, S, R, N, g, cost, lam, prev, floor = (loc[keep], S[keep], R[keep], N[:, :, keep], g[:, keep], cost[keep],
+                                                           lam[keep], prev[keep], floor[keep])
+        return S_out, R_out, c_out, its, done, np.moveaxis(N_out, -1, 0)
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
