@@ -326,7 +326,7 @@ class _Group:
         T = np.zeros((7, 7, m))
         for rows in (list(out[2:8]) + [rx], list(out[8:14]) + [ry]):
             live = [k for k in range(7) if not (np.isscalar(rows[k]) and rows[k] == 0)]
-            full = {k: np.broadcast_to(rows[k], shape) for k in live}
+            full = {k: rows[k] if getattr(rows[k], "shape", None) == shape else np.broadcast_to(rows[k], shape) for k in live}
             left = full if w is None else {k: w * full[k] for k in live}
             for a_, k in enumerate(live):
                 for l in live[a_:]:
@@ -470,7 +470,7 @@ class _Group:
             out = self.inc(*v, self.f[rows][:, None, None])
             rx, ry = self.ox0[rows][:, None] - out[0], self.oy0[rows][:, None] - out[1]
             w = self.w[rows][:, None]
-            cst = np.sum(w * (rx * rx + ry * ry), axis=-1)
+            cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
             beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
