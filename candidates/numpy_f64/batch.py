@@ -300,6 +300,17 @@ class _Group:
         d = [_take(c, idx) - S[:, k, None] for k, c in enumerate(self.XYZ)]
         return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
 
+    def first_points(self, k):
+        """The group of the same problems on their first k points (views; what :meth:`score` and :func:`_floor` read)."""
+        g = object.__new__(_Group)
+        g.__dict__.update(self.__dict__)
+        g.XYZ = tuple(c[:, :k] for c in self.XYZ)
+        g.ox, g.oy, g.ox0, g.oy0, g.w = (x[:, :k] for x in (self.ox, self.oy, self.ox0, self.oy0, self.w))
+        g.n = self.w[:, :k].sum(axis=1)
+        g.padded = not (g.w > 0).all()
+        g.obs = g.P = g.w2 = g.floor = None      # not kept
+        return g
+
     def subset(self, idx):
         """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
         g = object.__new__(_Group)
@@ -681,7 +692,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
-    gp = _Group(convention, f[L], x0[L], y0[L], obs[L, :pool], P[L, :pool], mask[L, :pool])
+    gp = g.first_points(pool)
     cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
     key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
     first = np.argmin(key, axis=1)
