@@ -250,19 +250,46 @@ def test_batch_agrees_with_the_oracle_at_30_digits():
         assert np.abs(S - S0).max() <= 1e-9 * (1 + np.abs(P).max()) and np.abs(R - R0).max() <= 1e-11
 
 
+def _normal_matrices(rng, log_conditions):
+    """Symmetric positive definite 6×6 matrices, badly scaled, of condition about 10**c for c in log_conditions."""
+    out = []
+    for c in 10.0 ** np.asarray(log_conditions):
+        Q = np.linalg.qr(rng.normal(size=(6, 6)))[0]
+        D = rng.uniform(0.1, 10, 6)
+        out.append(D[:, None] * (Q @ np.diag(np.geomspace(1, 1 / c, 6)) @ Q.T) * D[None, :])
+    return np.array(out)
+
+
 def test_condition_bounds_decide_as_the_eigenvalues():
     """well_conditioned (trace-of-inverse bounds, eigenvalues in between) decides as the scaled
     eigenvalue ratio does, on normal matrices with condition numbers from 1 to 1e16."""
     rng = np.random.default_rng(4)
-    Ns = []
-    for c in 10.0 ** rng.uniform(0, 16, 200):
-        Q = np.linalg.qr(rng.normal(size=(6, 6)))[0]
-        D = rng.uniform(0.1, 10, 6)
-        Ns.append(D[:, None] * (Q @ np.diag(np.geomspace(1, 1 / c, 6)) @ Q.T) * D[None, :])
-    Ns = np.array(Ns)
+    Ns = _normal_matrices(rng, rng.uniform(0, 16, 200))
     got = batch._Group.well_conditioned(Ns)
     d = 1 / np.sqrt(np.einsum("bii->bi", Ns))
     ev = np.linalg.eigvalsh(Ns * d[:, :, None] * d[:, None, :])
     want = ev[:, -1] / ev[:, 0] <= batch.MAX_CONDITION
     assert 0 < want.sum() < len(want)
     assert (got == want).all()
+
+
+def test_batched_ldl_solves_and_inverts_as_lapack():
+    """The batch-last LDLᵀ (the LM step, the condition test's trace of the inverse) against numpy's LAPACK
+    solve and inverse on random positive definite 6×6 matrices of condition up to 1e10; an indefinite and a
+    singular matrix are flagged, not solved."""
+    rng = np.random.default_rng(8)
+    A = np.concatenate([_normal_matrices(rng, rng.uniform(0, 10, 50)),
+                        [np.diag([1.0, 2.0, -1.0, 1.0, 1.0, 1.0]),                # indefinite
+                         np.outer(np.arange(1.0, 7.0), np.arange(1.0, 7.0))]])    # rank one
+    b = rng.normal(size=(len(A), 6))
+    with np.errstate(all="ignore"):      # the singular one's pivots
+        F, pd = batch._ldl(np.moveaxis(A, 0, -1))
+        x = batch._ldl_solve(F, b.T).T
+        tr = batch._trace_of_inverse(F)
+    assert pd[:-2].all() and not pd[-2:].any()
+    for k in range(len(A) - 2):
+        want = np.linalg.solve(A[k], b[k])
+        cond = np.linalg.cond(A[k])
+        assert np.abs(x[k] - want).max() <= 1e-14 * cond * (1 + np.abs(want).max())
+        t = np.trace(np.linalg.inv(A[k]))
+        assert abs(tr[k] - t) <= 1e-13 * cond * abs(t)

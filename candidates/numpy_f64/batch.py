@@ -19,7 +19,10 @@ count with zero weights):
    the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
    until the step is at the float64 floor; in the camera frame (the pose as centre and rotation
    matrix, each step a camera-frame translation and small rotation, the generated
-   ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).
+   ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).  N, g and
+   the cost are sums over the points entry by entry (einsum), each step solved by an LDLᵀ written over
+   the batch (6×6 matrices stored batch-last: no per-matrix LAPACK call), the state compacted as
+   problems finish; the best and the rival start of every problem are rows of one refinement.
 4. Decision: the lowest-cost converged minimum is the answer.  A problem is refused, never
    guessed, when no start converges (``not-converged``), when the answer has a point behind the
    camera or a normal matrix (in the published centre and angles, at the last linearisation) too
