@@ -293,3 +293,15 @@ def test_batched_ldl_solves_and_inverts_as_lapack():
         assert np.abs(x[k] - want).max() <= 1e-14 * cond * (1 + np.abs(want).max())
         t = np.trace(np.linalg.inv(A[k]))
         assert abs(tr[k] - t) <= 1e-13 * cond * abs(t)
+
+
+@pytest.mark.parametrize("name", CAMERAS)
+def test_increment_rows_vanish_with_f(name):
+    """The batch gives a padded point f = 0 (and observed image 0) so that its rows of the normal equations
+    are 0: the derived image and Jacobian of the increment are f times a function of v, so all vanish at f = 0."""
+    v = np.random.default_rng(12).uniform(-50, 50, (3, 40))
+    v[2] += 200
+    out = getattr(COL, "image_D_increment_" + name.replace("-", "_"))(v[0], v[1], v[2], np.zeros(40))
+    assert all(np.all(np.asarray(e) == 0) for e in out)
+    full = getattr(COL, "image_D_increment_" + name.replace("-", "_"))(v[0], v[1], v[2], np.full(40, 150.0))
+    assert sum(np.any(np.asarray(e) != 0) for e in full) >= 12

@@ -241,6 +241,10 @@ class _Group:
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
         self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
+        # for the normal equations: f and the image 0 at padding, so that a padded point's rows are 0 (the
+        # derived image and Jacobian are f times a function of v: tests/test_batch_resection.py)
+        self.f_pt = np.where(mask, f[:, None], 0.0)
+        self.lx0, self.ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
         self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
         ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
@@ -318,7 +322,8 @@ class _Group:
         """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
         g = object.__new__(_Group)
         g.__dict__.update(self.__dict__)
-        g.f, g.w, g.w2, g.floor, g.ox0, g.oy0 = (x[idx] for x in (self.f, self.w, self.w2, self.floor, self.ox0, self.oy0))
+        g.f, g.w, g.w2, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
+            x[idx] for x in (self.f, self.w, self.w2, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
         g.XYZ = tuple(c[idx] for c in self.XYZ)
         g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = None      # not gathered
         return g
@@ -327,24 +332,21 @@ class _Group:
         """As :meth:`lin` (or the cost alone), in the camera-frame increment (t, w) of the pose (S, R): the
         pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
         ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
-        out = self.inc(*self.camera(S, R, idx), _take(self.f, idx)[:, None])
-        rx, ry = _take(self.ox0, idx) - out[0], _take(self.oy0, idx) - out[1]
-        w = _take(self.w, idx) if self.padded else None
+        # at a padded point f = 0 and the observed image 0: its residual and Jacobian rows are 0 (weight 0)
+        out = self.inc(*self.camera(S, R, idx), _take(self.f_pt, idx))
+        rx, ry = _take(self.lx0, idx) - out[0], _take(self.ly0, idx) - out[1]
         if cost_only:
-            c = np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry) if w is None else \
-                np.einsum("bn,bn->b", w * rx, rx) + np.einsum("bn,bn->b", w * ry, ry)
-            return c
+            return np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry)
         # [A | v]ᵀ[A | v] entry by entry: Σ over points of products of the x rows, plus those of the y rows
-        # (entries the derivation makes 0 skipped; weights 0 or 1 on one factor of each product)
+        # (entries the derivation makes 0 skipped)
         m, shape = len(S), rx.shape
         T = np.zeros((7, 7, m))
         for rows in (list(out[2:8]) + [rx], list(out[8:14]) + [ry]):
             live = [k for k in range(7) if not (np.isscalar(rows[k]) and rows[k] == 0)]
             full = {k: rows[k] if getattr(rows[k], "shape", None) == shape else np.broadcast_to(rows[k], shape) for k in live}
-            left = full if w is None else {k: w * full[k] for k in live}
             for a_, k in enumerate(live):
                 for l in live[a_:]:
-                    T[k, l] += np.einsum("bn,bn->b", left[k], full[l])
+                    T[k, l] += np.einsum("bn,bn->b", full[k], full[l])
         for k in range(7):
             for l in range(k):
                 T[k, l] = T[l, k]
