@@ -230,7 +230,6 @@ class _Group:
     def __init__(self, name, f, x0, y0, obs, P, mask):
         self.name, self.reg = name, REG[name]
         n_ = name.replace("-", "_")
-        self.fwd = getattr(COL, f"image_from_object_{n_}")
         self.jac = getattr(COL, f"image_D_params_{n_}")
         self.inc = getattr(COL, f"image_D_increment_{n_}")
         self.rates = getattr(COL, f"increment_D_angles_{n_}")
@@ -257,15 +256,6 @@ class _Group:
     def _args(self, p, idx):
         f, x0, y0 = (self._lead(v[idx][:, None], p) for v in (self.f, self.x0, self.y0))
         return [p[..., k, None] for k in range(6)] + [f, x0, y0] + [self._lead(c[idx], p) for c in self.XYZ]
-
-    def residuals(self, p, idx):
-        """(…, 2n) observed − computed at p (…, 6) for problems idx (leading axis of p)."""
-        x, y = self.fwd(*self._args(p, idx))
-        return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
-
-    def cost(self, p, idx):
-        v = self.residuals(p, idx)
-        return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
 
     def object_from_camera(self, p):
         """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
@@ -322,10 +312,10 @@ class _Group:
         """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
         g = object.__new__(_Group)
         g.__dict__.update(self.__dict__)
-        g.f, g.w, g.w2, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
-            x[idx] for x in (self.f, self.w, self.w2, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
+        g.f, g.w, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
+            x[idx] for x in (self.f, self.w, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
         g.XYZ = tuple(c[idx] for c in self.XYZ)
-        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = None      # not gathered
+        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = g.w2 = None      # not gathered
         return g
 
     def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
