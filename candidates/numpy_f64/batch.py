@@ -369,12 +369,12 @@ class _Group:
         return S + R[:, :, 0] * t[:, 0, None] + R[:, :, 1] * t[:, 1, None] + R[:, :, 2] * t[:, 2, None], R @ Q
 
     # --- the closed-form start, for all problems at once ---------------------------------------
-    def rays(self):
-        """Unit image rays in the camera frame, as three components (B, n)."""
+    def rays(self, k=None):
+        """Unit image rays in the camera frame of the first k points (all: None), as three components (B, k)."""
         c = self.reg["camera"]
         r = [None] * 3
-        r[c["xi"]], r[c["eta"]] = self.ox0, self.oy0
-        r[c["depth"]] = np.broadcast_to(c["depth_sign"] * self.f[:, None], self.ox0.shape)
+        r[c["xi"]], r[c["eta"]] = self.ox0[:, :k], self.oy0[:, :k]
+        r[c["depth"]] = np.broadcast_to(c["depth_sign"] * self.f[:, None], r[c["xi"]].shape)
         return _vunit(r)
 
     def triples(self):
@@ -446,7 +446,7 @@ class _Group:
         As the oracle: the largest triangle first; the other triangles only for problems where no pose of
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
         B = len(self.w)
-        self._rays = self.rays()
+        self._rays = self.rays(START_POOL)       # the triangles' vertices are among these
         triples, area = self.triples()
         rows = np.arange(B)
         tsel, okt = self.largest(triples, area, True)
@@ -471,11 +471,12 @@ class _Group:
         camera-frame vectors and the generated image of the increment (no angles)."""
         c = self.reg["camera"]
         with np.errstate(all="ignore"):
-            d = [X[rows][:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]           # (R, K, n)
+            at = None if len(rows) == len(self.w) else rows                                     # rows: all, in order, or some
+            d = [_take(X, at)[:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]      # (R, K, n)
             v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
-            out = self.inc(*v, self.f[rows][:, None, None])
-            rx, ry = self.ox0[rows][:, None] - out[0], self.oy0[rows][:, None] - out[1]
-            w = self.w[rows][:, None]
+            out = self.inc(*v, _take(self.f, at)[:, None, None])
+            rx, ry = _take(self.ox0, at)[:, None] - out[0], _take(self.oy0, at)[:, None] - out[1]
+            w = _take(self.w, at)[:, None]
             cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
             beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
