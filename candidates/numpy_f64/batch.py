@@ -19,7 +19,10 @@ count with zero weights):
    the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
    until the step is at the float64 floor; in the camera frame (the pose as centre and rotation
    matrix, each step a camera-frame translation and small rotation, the generated
-   ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).
+   ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).  N, g and
+   the cost are sums over the points entry by entry (einsum), each step solved by an LDLᵀ written over
+   the batch (6×6 matrices stored batch-last: no per-matrix LAPACK call), the state compacted as
+   problems finish; the best and the rival start of every problem are rows of one refinement.
 4. Decision: the lowest-cost converged minimum is the answer.  A problem is refused, never
    guessed, when no start converges (``not-converged``), when the answer has a point behind the
    camera or a normal matrix (in the published centre and angles, at the last linearisation) too
@@ -81,25 +84,73 @@ class BatchResult:
     refusal: list
 
 
-def _unit(v):
-    return v / np.sqrt(_dot3(v, v))[..., None]
+def _take(x, idx):
+    return x if idx is None else x[idx]
 
 
-def _dot3(a, b):
-    """Σ a·b over a last axis of length 3 (added out: numpy's reductions over a short axis are slow)."""
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+def _ldl(A):
+    """LDLᵀ factors of symmetric matrices A (k, k, M), the batch on the last axis (every operation then runs
+    over the M problems at once; numpy's stacked LAPACK calls cost a call per matrix): L (unit, below the
+    diagonal) and D (on it) in one array, and whether every pivot is positive and finite (A positive
+    definite to float64)."""
+    F = np.array(A, dtype=float, order="C")
+    k = F.shape[0]
+    for j in range(k):
+        d = F[j, j]
+        if j + 1 < k:
+            with np.errstate(all="ignore"):
+                l = F[j + 1:, j] / d
+            F[j + 1:, j + 1:] -= l[:, None] * F[j, None, j + 1:]
+            F[j + 1:, j] = l
+    D = F[np.arange(k), np.arange(k)]
+    return F, np.isfinite(F).all(axis=(0, 1)) & (D > 0).all(axis=0)
 
 
-def _cross(a, b):
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+def _ldl_solve(F, b):
+    """x (k, M) with A·x = b (k, M), A's factors F from :func:`_ldl`."""
+    y = np.array(b, dtype=float, order="C")
+    k = len(y)
+    for j in range(k - 1):
+        y[j + 1:] -= F[j + 1:, j] * y[j]
+    y /= F[np.arange(k), np.arange(k)]
+    for j in range(k - 1, 0, -1):
+        y[:j] -= F[j, :j] * y[j]
+    return y
 
 
-def _triad(A):
-    """Orthonormal frames (columns e1, e2, e3) of triangles A[..., 3 vertices, 3]."""
-    e1 = _unit(A[..., 1, :] - A[..., 0, :])
-    e3 = _unit(_cross(A[..., 1, :] - A[..., 0, :], A[..., 2, :] - A[..., 0, :]))
-    return np.stack([e1, _cross(e3, e1), e3], axis=-1)
+def _trace_of_inverse(F):
+    """tr(A⁻¹) (M,) from A's factors F (:func:`_ldl`): A⁻¹ = L⁻ᵀD⁻¹L⁻¹, so tr = Σ_j |row j of L⁻¹|² / d_j."""
+    k = F.shape[0]
+    X = np.zeros_like(F)
+    X[np.arange(k), np.arange(k)] = 1.0
+    for j in range(k - 1):     # L⁻¹ by forward substitution on the identity
+        X[j + 1:] -= F[j + 1:, j, None] * X[j, None]
+    return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
+
+
+def _vsub(a, b):
+    """Vectors as lists of their three components (arrays of any one shape)."""
+    return [x - y for x, y in zip(a, b)]
+
+
+def _vdot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _vcross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _vunit(a):
+    n = 1 / np.sqrt(_vdot(a, a))
+    return [x * n for x in a]
+
+
+def _vtriad(V):
+    """Orthonormal frames [e1, e2, e3] (each a component list) of triangles V = [vertex 0, 1, 2]."""
+    d1, d2 = _vsub(V[1], V[0]), _vsub(V[2], V[0])
+    e1, e3 = _vunit(d1), _vunit(_vcross(d1, d2))
+    return [e1, _vcross(e3, e1), e3]
 
 
 def _horner(c, z):
@@ -179,7 +230,6 @@ class _Group:
     def __init__(self, name, f, x0, y0, obs, P, mask):
         self.name, self.reg = name, REG[name]
         n_ = name.replace("-", "_")
-        self.fwd = getattr(COL, f"image_from_object_{n_}")
         self.jac = getattr(COL, f"image_D_params_{n_}")
         self.inc = getattr(COL, f"image_D_increment_{n_}")
         self.rates = getattr(COL, f"increment_D_angles_{n_}")
@@ -189,10 +239,15 @@ class _Group:
         self.n = mask.sum(axis=1)
         self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
         self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
+        # for the normal equations: f and the image 0 at padding, so that a padded point's rows are 0 (the
+        # derived image and Jacobian are f times a function of v: tests/test_batch_resection.py)
+        self.f_pt = np.where(mask, f[:, None], 0.0)
+        self.lx0, self.ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
         self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
-        e = 4e-16 * (np.abs(obs) + f[:, None, None])
-        self.floor = np.einsum("bn,bn->b", self.w, np.sum(e * e, axis=-1))
+        ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
+        self.floor = np.einsum("bn,bn->b", self.w, ex * ex + ey * ey)
 
     # --- model: p (B, 6) or (B, K, 6); residuals (…, 2n) as [x residuals | y residuals] ------------
     def _lead(self, x, p):
@@ -201,15 +256,6 @@ class _Group:
     def _args(self, p, idx):
         f, x0, y0 = (self._lead(v[idx][:, None], p) for v in (self.f, self.x0, self.y0))
         return [p[..., k, None] for k in range(6)] + [f, x0, y0] + [self._lead(c[idx], p) for c in self.XYZ]
-
-    def residuals(self, p, idx):
-        """(…, 2n) observed − computed at p (…, 6) for problems idx (leading axis of p)."""
-        x, y = self.fwd(*self._args(p, idx))
-        return np.concatenate([self._lead(self.ox[idx], p) - x, self._lead(self.oy[idx], p) - y], axis=-1)
-
-    def cost(self, p, idx):
-        v = self.residuals(p, idx)
-        return np.sum(self._lead(self.w2[idx], p) * v * v, axis=-1)
 
     def object_from_camera(self, p):
         """R (…, 3, 3), object ← camera, of poses p (…, 6)."""
@@ -246,27 +292,57 @@ class _Group:
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def camera(self, S, R, idx):
-        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera."""
-        d = [c[idx] - S[:, k, None] for k, c in enumerate(self.XYZ)]
+        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera
+        (problems idx; None: all of the group)."""
+        d = [_take(c, idx) - S[:, k, None] for k, c in enumerate(self.XYZ)]
         return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
 
-    def lin_increment(self, S, R, idx, cost_only=False):
+    def first_points(self, k):
+        """The group of the same problems on their first k points (views; what :meth:`score` and :func:`_floor` read)."""
+        g = object.__new__(_Group)
+        g.__dict__.update(self.__dict__)
+        g.XYZ = tuple(c[:, :k] for c in self.XYZ)
+        g.ox, g.oy, g.ox0, g.oy0, g.w = (x[:, :k] for x in (self.ox, self.oy, self.ox0, self.oy0, self.w))
+        g.n = self.w[:, :k].sum(axis=1)
+        g.padded = not (g.w > 0).all()
+        g.obs = g.P = g.w2 = g.floor = None      # not kept
+        return g
+
+    def subset(self, idx):
+        """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
+        g = object.__new__(_Group)
+        g.__dict__.update(self.__dict__)
+        g.f, g.w, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
+            x[idx] for x in (self.f, self.w, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
+        g.XYZ = tuple(c[idx] for c in self.XYZ)
+        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = g.w2 = None      # not gathered
+        return g
+
+    def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
         """As :meth:`lin` (or the cost alone), in the camera-frame increment (t, w) of the pose (S, R): the
-        pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once."""
-        n = self.w.shape[1]
-        out = self.inc(*self.camera(S, R, idx), self.f[idx][:, None])
-        At = np.empty((len(idx), 7, 2 * n))
-        np.subtract(self.ox[idx], self.x0[idx][:, None] + out[0], out=At[:, 6, :n])
-        np.subtract(self.oy[idx], self.y0[idx][:, None] + out[1], out=At[:, 6, n:])
+        pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
+        ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
+        # at a padded point f = 0 and the observed image 0: its residual and Jacobian rows are 0 (weight 0)
+        out = self.inc(*self.camera(S, R, idx), _take(self.f_pt, idx))
+        rx, ry = _take(self.lx0, idx) - out[0], _take(self.ly0, idx) - out[1]
         if cost_only:
-            v = At[:, 6]
-            return np.sum(self.w2[idx] * v * v, axis=-1)
-        for k in range(6):
-            At[:, k, :n] = out[2 + k]
-            At[:, k, n:] = out[8 + k]
-        if self.padded:
-            At *= self.w2[idx][:, None, :]
-        M = At @ np.swapaxes(At, 1, 2)
+            return np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry)
+        # [A | v]ᵀ[A | v] entry by entry: Σ over points of products of the x rows, plus those of the y rows
+        # (entries the derivation makes 0 skipped)
+        m, shape = len(S), rx.shape
+        T = np.zeros((7, 7, m))
+        for rows in (list(out[2:8]) + [rx], list(out[8:14]) + [ry]):
+            live = [k for k in range(7) if not (np.isscalar(rows[k]) and rows[k] == 0)]
+            full = {k: rows[k] if getattr(rows[k], "shape", None) == shape else np.broadcast_to(rows[k], shape) for k in live}
+            for a_, k in enumerate(live):
+                for l in live[a_:]:
+                    T[k, l] += np.einsum("bn,bn->b", full[k], full[l])
+        for k in range(7):
+            for l in range(k):
+                T[k, l] = T[l, k]
+        if batch_last:     # (6, 6, M), (6, M), (M,)
+            return T[:6, :6], T[:6, 6], T[6, 6]
+        M = np.moveaxis(T, -1, 0)
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def normal_in_angles(self, N, p, R):
@@ -284,67 +360,84 @@ class _Group:
     def moved(S, R, delta):
         """The pose (S + R·t, R·exp([w]×)) for delta = (t, w) (M, 6): the rotation by the quaternion (1, w/2)
         (the same rotation to second order in w; exact as a rotation matrix)."""
-        Q = np.array(ROT.matrix_from_quaternion(np.ones(len(delta)), *(delta[:, 3 + k] / 2 for k in range(3))))
-        return S + np.einsum("bij,bj->bi", R, delta[:, :3]), R @ np.moveaxis(Q, (0, 1), (-2, -1))
+        E = ROT.matrix_from_quaternion(1.0, *(delta[:, 3 + k] / 2 for k in range(3)))
+        Q = np.empty((len(delta), 3, 3))
+        for i in range(3):
+            for j in range(3):
+                Q[:, i, j] = E[i][j]
+        t = delta[:, :3]
+        return S + R[:, :, 0] * t[:, 0, None] + R[:, :, 1] * t[:, 1, None] + R[:, :, 2] * t[:, 2, None], R @ Q
 
     # --- the closed-form start, for all problems at once ---------------------------------------
-    def rays(self):
+    def rays(self, k=None):
+        """Unit image rays in the camera frame of the first k points (all: None), as three components (B, k)."""
         c = self.reg["camera"]
-        r = np.zeros(self.P.shape)
-        r[..., c["xi"]] = self.obs[..., 0] - self.x0[:, None]
-        r[..., c["eta"]] = self.obs[..., 1] - self.y0[:, None]
-        r[..., c["depth"]] = c["depth_sign"] * self.f[:, None]
-        return _unit(r)
+        r = [None] * 3
+        r[c["xi"]], r[c["eta"]] = self.ox0[:, :k], self.oy0[:, :k]
+        r[c["depth"]] = np.broadcast_to(c["depth_sign"] * self.f[:, None], r[c["xi"]].shape)
+        return _vunit(r)
 
     def triples(self):
-        """The :data:`START_TRIPLES` largest triangles among the first :data:`START_POOL` points, per
-        problem: indices (B, T', 3) and whether each is a triangle at all (B, T')."""
+        """Every triangle among the first :data:`START_POOL` points (T, 3) and its area per problem (B, T), -1
+        where a vertex is padding."""
         B, n = self.w.shape
         triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
-        X, Y, Z = (c[:, triples] for c in self.XYZ)                                  # (B,T,3) each
-        u = [c[..., 1] - c[..., 0] for c in (X, Y, Z)]
-        v = [c[..., 2] - c[..., 0] for c in (X, Y, Z)]
-        area = np.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2
-                       + (u[0] * v[1] - u[1] * v[0]) ** 2)
-        present = (self.w[:, triples] > 0).all(axis=-1)
-        area = np.where(present, area, -1.0)
-        order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]          # (B,T')
+        V = [[c[:, triples[:, i]] for c in self.XYZ] for i in range(3)]              # vertex i: 3 × (B,T)
+        area = np.sqrt(_vdot(*[_vcross(_vsub(V[1], V[0]), _vsub(V[2], V[0]))] * 2))
+        if not self.padded:
+            return triples, area
+        present = (self.w[:, triples[:, 0]] > 0) & (self.w[:, triples[:, 1]] > 0) & (self.w[:, triples[:, 2]] > 0)
+        return triples, np.where(present, area, -1.0)
+
+    @staticmethod
+    def largest(triples, area, first_only):
+        """The largest triangle (B, 1, 3), or the :data:`START_TRIPLES` largest (B, T', 3) in order of area (ties:
+        the first in ``triples``), and whether each is a triangle at all."""
+        if first_only:
+            order = np.argmax(area, axis=1)[:, None]
+        else:
+            order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]        # (B,T')
         return triples[order], np.take_along_axis(area, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
-        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): poses (R, 4T, 6), validity (R, 4T) and
-        rotations object ← camera (R, 4T, 3, 3)."""
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (R, 4T, 3), validity (R, 4T) and
+        rotations object ← camera (R, 4T, 3, 3).  Vectors are kept as their three components, arrays over
+        (problem, triangle[, root]), so that every step is one operation over all of them."""
         Rn, T = tsel.shape[:2]
-        bi = rows[:, None, None]
-        Pq = self.P[bi, tsel]                                                         # (R,T,3,3)
-        j = self._rays[bi, tsel]
-        e12, e02, e01 = Pq[..., 1, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 2, :], Pq[..., 0, :] - Pq[..., 1, :]
-        a2, b2, c2 = _dot3(e12, e12), _dot3(e02, e02), _dot3(e01, e01)
-        ca, cb, cg = _dot3(j[..., 1, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 2, :]), _dot3(j[..., 0, :], j[..., 1, :])
+        bi = rows[:, None]
+        Pv = [[X[bi, tsel[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (R,T)
+        jv = [[self._rays[k][bi, tsel[..., i]] for k in range(3)] for i in range(3)]
+        a2 = _vdot(_vsub(Pv[1], Pv[2]), _vsub(Pv[1], Pv[2]))
+        b2 = _vdot(_vsub(Pv[0], Pv[2]), _vsub(Pv[0], Pv[2]))
+        c2 = _vdot(_vsub(Pv[0], Pv[1]), _vsub(Pv[0], Pv[1]))
+        ca, cb, cg = _vdot(jv[1], jv[2]), _vdot(jv[0], jv[2]), _vdot(jv[0], jv[1])
         with np.errstate(all="ignore"):
-            co = np.stack(RES.p3p_quartic(a2, b2, c2, ca, cb, cg), axis=-1)           # (R,T,5), v⁴ … v⁰
-            lead = co[..., 0]
-            good = okt & (np.abs(lead) > 1e-13 * np.abs(co).max(axis=-1))
-            monic = co[..., 1:] / np.where(good, lead, 1.0)[..., None]
+            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (R,T), v⁴ … v⁰
+            lead = co[0]
+            big = np.abs(co[0])
+            for x in co[1:]:
+                big = np.maximum(big, np.abs(x))
+            good = okt & (np.abs(lead) > 1e-13 * big)
+            monic = np.stack(co[1:], axis=-1) / np.where(good, lead, 1.0)[..., None]
             monic[~np.isfinite(monic)] = 0.0
             roots = quartic_roots(monic)                                              # (R,T,4)
             v = roots.real
             ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
             A = (a2, b2, c2, ca, cb, cg)
-            u = RES.p3p_u(*(x[..., None] for x in A), v)[0]
-            den = 1 + u * u - 2 * u * cg[..., None]
-            ok &= (u > 0) & (den > 0) & (np.abs(ca[..., None] * v - cg[..., None]) > 1e-12)
-            s1 = np.sqrt(c2[..., None] / np.where(ok, den, 1.0))
-            s = np.stack([s1, u * s1, v * s1], axis=-1)                               # (R,T,4,3)
-            Q = s[..., :, None] * j[:, :, None]                                       # (R,T,4,3 pts,3)
-            T1, T2 = _triad(Pq)[:, :, None], _triad(Q)
-            R = _dot3(T1[..., :, None, :], T2[..., None, :, :])                       # T1 T2ᵀ
-            S = Pq[:, :, None, 0, :] - _dot3(R, Q[..., 0, None, :])
-            published = np.swapaxes(R, -1, -2) if self.reg["transpose"] else R
-            ang = angles_of_batch(self.name, published)
-            p = np.concatenate([S, ang], axis=-1).reshape(Rn, -1, 6)
-            ok = ok.reshape(Rn, -1) & np.isfinite(p).all(axis=-1)
-        return np.where(ok[..., None], p, 0.0), ok, R.reshape(Rn, -1, 3, 3)
+            a2, b2, c2, ca, cb, cg = (x[..., None] for x in A)                      # (R,T,1) against the roots
+            u = RES.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
+            den = 1 + u * u - 2 * u * cg
+            ok &= (u > 0) & (den > 0) & (np.abs(ca * v - cg) > 1e-12)
+            s1 = np.sqrt(c2 / np.where(ok, den, 1.0))
+            Qv = [[s * r[..., None] for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
+            Pv = [[x[..., None] for x in P] for P in Pv]
+            T1, T2 = _vtriad(Pv), _vtriad(Qv)                                        # columns e1, e2, e3
+            R = [[T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for b in range(3)] for a in range(3)]
+            S = [Pv[0][a] - (R[a][0] * Qv[0][0] + R[a][1] * Qv[0][1] + R[a][2] * Qv[0][2]) for a in range(3)]
+            S = np.stack(S, axis=-1).reshape(Rn, -1, 3)
+            R = np.stack([R[a][b] for a in range(3) for b in range(3)], axis=-1).reshape(Rn, -1, 3, 3)
+            ok = ok.reshape(Rn, -1) & np.isfinite(S).all(axis=-1) & np.isfinite(R).all(axis=(-2, -1))
+        return np.where(ok[..., None], S, 0.0), ok, np.where(ok[..., None, None], R, 0.0)
 
     def starts(self, scorer: "_Group"):
         """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
@@ -353,17 +446,19 @@ class _Group:
         As the oracle: the largest triangle first; the other triangles only for problems where no pose of
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
         B = len(self.w)
-        self._rays = self.rays()
-        tsel, okt = self.triples()
+        self._rays = self.rays(START_POOL)       # the triangles' vertices are among these
+        triples, area = self.triples()
         rows = np.arange(B)
-        cand, ok, R = self.p3p(rows, tsel[:, :1], okt[:, :1])
+        tsel, okt = self.largest(triples, area, True)
+        cand, ok, R = self.p3p(rows, tsel, okt)
         cst, beh = scorer.score(cand, ok, rows, R)
         extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
         rms2 = cst / np.maximum(scorer.n, 1)[:, None]
         fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
         more = np.flatnonzero(~fits)
-        if len(more) and tsel.shape[1] > 1:
-            c2, o2, R2 = self.p3p(more, tsel[more, 1:], okt[more, 1:])
+        if len(more) and len(triples) > 1:
+            tsel, okt = self.largest(triples, area[more], False)
+            c2, o2, R2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
             s2, b2 = scorer.score(c2, o2, more, R2)
             K2 = c2.shape[1]
             pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
@@ -371,10 +466,19 @@ class _Group:
             cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
         return cand, ok, cst, beh, R
 
-    def score(self, cand, ok, rows, R):
+    def score(self, S, ok, rows, R):
+        """Cost and points behind the camera (R, K) of poses S (R, K, 3), R (R, K, 3, 3) of problems rows, from the
+        camera-frame vectors and the generated image of the increment (no angles)."""
+        c = self.reg["camera"]
         with np.errstate(all="ignore"):
-            cst = self.cost(cand, rows)
-            beh = self.behind(cand, rows, R)
+            at = None if len(rows) == len(self.w) else rows                                     # rows: all, in order, or some
+            d = [_take(X, at)[:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]      # (R, K, n)
+            v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
+            out = self.inc(*v, _take(self.f, at)[:, None, None])
+            rx, ry = _take(self.ox0, at)[:, None] - out[0], _take(self.oy0, at)[:, None] - out[1]
+            w = _take(self.w, at)[:, None]
+            cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
+            beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
@@ -390,71 +494,78 @@ class _Group:
         rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
         than that floor to go."""
         M = len(idx)
-        lam = np.zeros(M)
+        sub = self.subset(idx)        # the problems' data gathered once; below, indices into idx
         with np.errstate(all="ignore"):
-            Ns, gs, cost = self.lin_increment(S, R, idx)
-        floor = self.floor[idx]       # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+            N, g, cost = sub.lin_increment(S, R, None, batch_last=True)       # (6,6,M), (6,M), (M,)
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
-        Nlast = np.full((M, 6, 6), np.nan)
-        prev = np.full(M, np.inf)
-        active = np.flatnonzero(np.isfinite(cost))
-        eye = np.eye(6)
+        S_out, R_out, c_out, N_out = np.full((M, 3), np.nan), np.full((M, 3, 3), np.nan), np.full(M, np.nan), np.full((6, 6, M), np.nan)
+        # the state of the active problems, compacted as problems finish: loc indexes the M problems
+        loc = np.flatnonzero(np.isfinite(cost))
+        if len(loc) < M:
+            S, R, N, g, cost = S[loc], R[loc], N[:, :, loc], g[:, loc], cost[loc]
+        else:
+            N, g = np.array(N), np.array(g)
+        floor = sub.floor[loc]        # Σ w·e², e ≈ 2 ulp of |observation| + f: the rounding in the residuals
+        lam = np.zeros(len(loc))
+        prev = np.full(len(loc), np.inf)
+        diag = (np.arange(6), np.arange(6))
         for _ in range(MAX_ITERATIONS):
-            if not len(active):
+            m = len(loc)
+            if not m:
                 break
-            a = active
+            every = m == M            # loc is all the problems, in order
             with np.errstate(all="ignore"):
-                N, g = Ns[a], gs[a]
-                Nlast[a] = N
-                D = np.einsum("bii->bi", N)
-                Nd = N + (lam[a][:, None] * D)[:, :, None] * eye
-                ok = np.isfinite(Nd).all(axis=(1, 2)) & np.isfinite(g).all(axis=1)
-                delta = np.zeros_like(g)
-                if ok.any():
-                    try:
-                        delta[ok] = np.linalg.solve(Nd[ok], g[ok][..., None])[..., 0]
-                    except np.linalg.LinAlgError:
-                        for k in np.flatnonzero(ok):
-                            try:
-                                delta[k] = np.linalg.solve(Nd[k], g[k])
-                            except np.linalg.LinAlgError:
-                                ok[k] = False
-                tS, tR = self.moved(S[a], R[a], delta)
-            its[a] += 1
-            step = np.maximum((np.abs(delta[:, :3]) / (1 + np.abs(tS))).max(axis=1), np.abs(delta[:, 3:]).max(axis=1))
-            gn = lam[a] == 0
-            pred = np.einsum("bi,bi->b", g, delta)   # δᵀNδ of an undamped step
+                Nd = N.copy()
+                Nd[diag] *= 1 + lam
+                F, ok = _ldl(Nd)
+                ok &= np.isfinite(g).all(axis=0)
+                delta = np.where(ok, _ldl_solve(F, g), 0.0)                 # (6, m)
+                if not ok.all():     # not positive definite to float64 (a singular N): LU, as numpy solves it, or no step
+                    for k in np.flatnonzero(~ok & np.isfinite(Nd).all(axis=(0, 1)) & np.isfinite(g).all(axis=0)):
+                        try:
+                            delta[:, k] = np.linalg.solve(Nd[:, :, k], g[:, k])
+                            ok[k] = np.isfinite(delta[:, k]).all()
+                        except np.linalg.LinAlgError:
+                            delta[:, k] = 0.0
+                tS, tR = self.moved(S, R, delta.T)
+            its[loc] += 1
+            ad = np.abs(delta)
+            step = np.maximum(np.maximum.reduce(ad[:3] / (1 + np.abs(tS.T))), np.maximum.reduce(ad[3:]))
+            gn = lam == 0
+            pred = np.sum(g * delta, axis=0)   # δᵀNδ of an undamped step
             # ... or when the contraction r seen over the last two undamped steps puts what is left
             # (≈ pred·r²/(1 − r)²) below that floor, without one more linearisation to confirm it
             with np.errstate(all="ignore"):
-                r2 = pred / prev[a]
+                r2 = pred / prev
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
-            fl = floor[a]
-            final = ok & gn & ((step <= STEP_FLOOR) | (pred <= fl) | (np.isfinite(prev[a]) & (r2 < 0.25) & (left <= fl)))
+            final = ok & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev) & (r2 < 0.25) & (left <= floor)))
             # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
-            full = ~final
-            c1, Nt, gt = np.empty(len(a)), np.empty((len(a), 6, 6)), np.empty((len(a), 6))
+            fi, fu = np.flatnonzero(final), np.flatnonzero(~final)
+            c1 = np.empty(m)
             with np.errstate(all="ignore"):
-                if final.any():
-                    c1[final] = self.lin_increment(tS[final], tR[final], idx[a[final]], cost_only=True)
-                if full.any():
-                    Nt[full], gt[full], c1[full] = self.lin_increment(tS[full], tR[full], idx[a[full]])
-            better = ok & np.isfinite(c1) & ((c1 <= cost[a]) | (gn & (step <= 1e-7)))
-            ab = a[better]
-            S[ab], R[ab], cost[ab] = tS[better], tR[better], c1[better]
-            bf = better & full
-            Ns[a[bf]], gs[a[bf]] = Nt[bf], gt[bf]
-            lam[ab] = np.where(lam[ab] > 1e-7, lam[ab] / 10, 0.0)
-            aw = a[~better]
-            lam[aw] = np.where(lam[aw] == 0, 1e-4, lam[aw] * 10)
-            lam[a[ok & (step <= 1e-7)]] = 0.0     # near the solution: undamped
+                if len(fi):
+                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], None if every and len(fi) == m else loc[fi], cost_only=True)
+                if len(fu):
+                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], None if every and len(fu) == m else loc[fu], batch_last=True)
+            better = ok & np.isfinite(c1) & ((c1 <= cost) | (gn & (step <= 1e-7)))
+            S[better], R[better], cost[better] = tS[better], tR[better], c1[better]
+            bf = better[fu]
+            if bf.any():
+                N[:, :, fu[bf]], g[:, fu[bf]] = Nt[:, :, bf], gt[:, bf]
+            lam = np.where(better, np.where(lam > 1e-7, lam / 10, 0.0), np.where(lam == 0, 1e-4, lam * 10))
+            lam[ok & (step <= 1e-7)] = 0.0     # near the solution: undamped
+            prev = np.where(better & gn, pred, np.inf)
+            # N at the last linearisation: a step that ends the iteration is not relinearised
             fin = better & final
-            prev[a] = np.where(better & gn, pred, np.inf)
-            done[a[fin]] = True
-            dead = ~ok | (lam[a] > 1e12)
-            active = a[~fin & ~dead]
-        return S, R, cost, its, done, Nlast
+            if fin.any():
+                k = loc[fin]
+                done[k], S_out[k], R_out[k], c_out[k], N_out[:, :, k] = True, S[fin], R[fin], cost[fin], N[:, :, fin]
+            keep = ~fin & ok & (lam <= 1e12)
+            if not keep.all():
+                loc, S, R, N, g, cost, lam, prev, floor = (loc[keep], S[keep], R[keep], N[:, :, keep], g[:, keep], cost[keep],
+                                                           lam[keep], prev[keep], floor[keep])
+        return S_out, R_out, c_out, its, done, np.moveaxis(N_out, -1, 0)
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
@@ -468,10 +579,8 @@ class _Group:
             d = 1 / np.sqrt(np.einsum("bii->bi", N))
             Ns = N * d[:, :, None] * d[:, None, :]
             fin = np.isfinite(Ns).all(axis=(1, 2))
-            try:
-                tr = np.einsum("bii->b", np.linalg.inv(np.where(fin[:, None, None], Ns, np.eye(6))))
-            except np.linalg.LinAlgError:
-                tr = np.full(len(N), np.nan)
+            F, pd = _ldl(np.moveaxis(np.where(fin[:, None, None], Ns, np.eye(6)), 0, -1))
+            tr = np.where(pd, _trace_of_inverse(F), np.nan)      # not positive definite to float64: the eigenvalues
             out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
             exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
             if len(exact):
@@ -482,18 +591,27 @@ class _Group:
 
 def _floor(g: _Group):
     """Costs below this are rounding (≈ 1e-24 of Σ w·|observation|², i.e. 1e-12 of the image scale, squared)."""
-    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, np.sum(g.obs ** 2, axis=-1)))
+    return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, g.ox * g.ox + g.oy * g.oy))
 
 
 def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
     """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
     (two angle triples of one rotation are the same pose)."""
-    dpos = np.abs(p[..., :3] - q[..., :3]).max(axis=-1) > 1e-6 * scale
     with np.errstate(all="ignore"):
         Rp = g.object_from_camera(p) if Rp is None else Rp
         Rq = g.object_from_camera(q) if Rq is None else Rq
-        drot = np.abs(Rp - Rq).max(axis=(-2, -1)) > 1e-6
+        dpos = _absmax([p[..., k] - q[..., k] for k in range(3)]) > 1e-6 * scale
+        drot = _absmax([Rp[..., i, k] - Rq[..., i, k] for i in range(3) for k in range(3)]) > 1e-6
     return dpos | drot
+
+
+def _absmax(parts):
+    """max |x| over the arrays ``parts`` (element by element; numpy's reductions over a short last axis are slow).
+    NaN propagates, as in ndarray.max."""
+    m = np.abs(parts[0])
+    for x in parts[1:]:
+        np.maximum(m, np.abs(x), out=m)
+    return m
 
 
 def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
@@ -527,9 +645,8 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
         if len(ks):
             r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
             out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
-            for k, why in zip(ks, r.refusal):
-                if why is not None:
-                    out.refusal[k] = why
+            for i in np.flatnonzero([why is not None for why in r.refusal]):
+                out.refusal[ks[i]] = r.refusal[i]
     return out
 
 
@@ -542,10 +659,13 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     count = mask.sum(axis=1)
     # geometry
     w = mask.astype(float)
-    c = np.sum(P * w[..., None], axis=1) / np.maximum(count, 1)[:, None]
-    d = (P - c[:, None]) * w[..., None]
-    S = np.einsum("bni,bnj->bij", d, d)
-    scale = 1 + np.abs(P * w[..., None]).max(axis=(1, 2))
+    Pc = [P[..., k] for k in range(3)]                                              # (B, n) each
+    d = [(x - (np.einsum("bn,bn->b", x, w) / np.maximum(count, 1))[:, None]) * w for x in Pc]
+    S = np.empty((B, 3, 3))
+    for i in range(3):
+        for j in range(i, 3):
+            S[:, i, j] = S[:, j, i] = np.einsum("bn,bn->b", d[i], d[j])
+    scale = 1 + _absmax([x * w for x in Pc]).max(axis=1)
     # coincident: σ₀ ≤ 1e-12·scale; collinear: σ₁ ≤ 1e-12·σ₀ (σ² the eigenvalues λ of the scatter S).
     # λ₀ ≥ tr/3 and λ₁ ≥ c₂/(3λ₀) ≥ c₂/(3·tr) (c₂ the sum of S's principal 2×2 minors): where these
     # bounds clear the thresholds by far more than float64 rounding, the eigenvalues are not needed
@@ -568,7 +688,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
-    gp = _Group(convention, f[L], x0[L], y0[L], obs[L, :pool], P[L, :pool], mask[L, :pool])
+    gp = g.first_points(pool)
     cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
     key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
     first = np.argmin(key, axis=1)
@@ -590,9 +710,16 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     other_p = np.full((len(L), 6), np.nan)
     other_R = np.full((len(L), 3, 3), np.nan)
     other_c = np.full(len(L), np.inf)
-    for k, (p0, R0, use) in enumerate(runs):
-        sel = np.flatnonzero(use & ~nostart)
-        S, R, cost, its, conv, N = g.refine(p0[sel, :3].copy(), R0[sel].copy(), sel)
+    # both runs in one refinement (a problem with two starts is two rows of it)
+    sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
+    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel, :3] for (p0, _, _), sel in zip(runs, sels)]),
+                                                      np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
+                                                      np.concatenate(sels))
+    off = 0
+    for k, sel in enumerate(sels):
+        part = slice(off, off + len(sel))
+        off += len(sel)
+        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[part]
         best_it[sel] += its
         s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[conv]
         if k == 0:
