@@ -57,6 +57,28 @@ def ulp(q: Fraction) -> Fraction:
     return Fraction(1 << s) if s >= 0 else Fraction(1, 1 << -s)
 
 
+def neighbours(q: Fraction) -> tuple[Fraction, Fraction]:
+    """(x − ulp(x), x + ulp(x)) for x = nearest(q), by the integers of one rounding."""
+    q = Fraction(q)
+    if q == 0:
+        step = Fraction(1, 1 << (MANT - EMIN))
+        return -step, step
+    num, den = abs(q.numerator), q.denominator
+    s = max(_log2(num, den), EMIN) - MANT
+    big, small = (num, den << s) if s >= 0 else (num << -s, den)
+    n, r = divmod(big, small)
+    twice = 2 * r
+    if twice > small or (twice == small and n % 2 == 1):
+        n += 1
+    if n.bit_length() + s > EMAX + 1:
+        raise OverflowError("beyond binary64")
+    d = 1 << (max(n.bit_length() - 1 + s, EMIN) - MANT - s)      # ulp(x) / 2**s: 1, or 2 where n rounded up to 2**53
+    n = -n if q < 0 else n
+    if s >= 0:
+        return Fraction((n - d) << s), Fraction((n + d) << s)
+    return Fraction(n - d, 1 << -s), Fraction(n + d, 1 << -s)
+
+
 def hex_of(q: Fraction) -> str:
     """%a spelling of a binary64 value (q must already be one, e.g. from :func:`nearest`)."""
     if q == 0:

@@ -139,9 +139,36 @@ def warm_start(pose):
         _WARM.reset(token)
 
 
+def _warm_solve(case, method: str, warm: list) -> dict | None:
+    """The solve from a warm pose (golden verify: the published one), doing only what the published fields
+    need: for ``separate`` the equal-angle iteration (9.1) starts from the pose directly — the Gauss–Newton
+    solve that res.solve runs first only serves its ``difference_from_gauss_newton``, which is not published —;
+    for ``gauss-newton`` Newton's iteration from the pose, as res.solve's warm route.  None where that route
+    would not end there (3 points, a failed iteration, a point behind the camera): res.solve decides then."""
+    if len(case.points) == 3 and not case.interior and case.initial_position is None:
+        return None                     # res.solve follows every P3P pose there, warm or not
+    res.validate_case(case, method)
+    prob = res._Problem(case, checked=True)
+    start = [to_mpf(v) for v in warm]
+    try:
+        if method == "separate":
+            if not all(prob.in_front(start)):
+                return None
+            return res.separate(prob, start, start, full=False)
+        p, it, hist, ok = res.gauss_newton(prob, start)
+    except EOError:
+        return None
+    if not ok or not all(prob.in_front(p)):
+        return None
+    return res._assemble(prob, p, it, hist, method, full=False)
+
+
 def _resection(inp: dict, method: str) -> dict:
     case = casefile.resection_case(inp)
-    r = res.solve(case, method, _WARM.get(), full=False)
+    warm = _WARM.get()
+    r = _warm_solve(case, method, warm) if warm is not None else None
+    if r is None:
+        r = res.solve(case, method, warm, full=False)
     out = {f"{k}_S": r["position"][k] for k in "XYZ"}
     for k, a in r["angles"].items():
         out[k] = a["deg"]

@@ -43,7 +43,7 @@ import mpmath
 from .. import __version__
 from ..errors import EOError
 from ..numbers import parse_decimal
-from ..precision import Certified, certify, floor_log10_rational, fraction_of, working_precision
+from ..precision import Certified, certify, decimal_digits, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64, distribution
 from .families import FAMILIES, UNITS, compute, distance
@@ -89,11 +89,35 @@ def _hexes(inputs: dict) -> dict:
 
 
 def _perturbed(inputs: dict, rnd: random.Random) -> dict:
-    def bump(q: Fraction) -> str:
-        x = binary64.nearest(q)
-        step = binary64.ulp(x)
-        return binary64.decimal_of(x + step if rnd.getrandbits(1) else x - step)
-    return _map_numbers(inputs, bump)
+    return _perturbations(inputs, rnd, 1)[0]
+
+
+def _perturbations(inputs: dict, rnd: random.Random, count: int) -> list[dict]:
+    """``count`` successive draws of :func:`_perturbed` (the same bits of ``rnd``, in the same order): every
+    numeric input x (its binary64 value) moved to x + ulp(x) or x − ulp(x) by one random bit each, input
+    after input in key order, one perturbation after the other.  Each input is read and rounded once."""
+    leaves: list[tuple[int, int]] = []          # (binary64 value's numerator over 2**s, s) of each numeric input
+
+    def collect(q: Fraction) -> int:
+        leaves.append(binary64.neighbours(q))
+        return len(leaves) - 1
+    shape = _map_numbers(inputs, collect)
+    out = []
+    for _ in range(count):
+        texts = [binary64.decimal_of(up if rnd.getrandbits(1) else down) for down, up in leaves]
+        out.append(_fill(shape, texts))
+    return out
+
+
+def _fill(shape: Any, texts: list[str]) -> Any:
+    """``shape`` (inputs whose numbers were replaced by their index) with each index replaced by its text."""
+    if isinstance(shape, dict):
+        return {k: _fill(v, texts) for k, v in shape.items()}
+    if isinstance(shape, list):
+        return [_fill(v, texts) for v in shape]
+    if isinstance(shape, int) and not isinstance(shape, bool):
+        return texts[shape]
+    return shape
 
 
 def _scales(inputs: dict) -> dict[str, Fraction]:
@@ -127,8 +151,12 @@ def _round_up(q: Fraction) -> str:
     """A positive rational rounded up to 3 significant digits, as decimal text ``NNNeK``."""
     if q <= 0:
         return "0"
-    k = floor_log10_rational(q) - 2
-    n = -((-q) // (Fraction(10) ** k))      # ceiling
+    a, b = q.numerator, q.denominator
+    e = decimal_digits(a) - decimal_digits(b)      # floor(log10 q) is e or e − 1
+    if (a if e >= 0 else a * 10 ** -e) < (b * 10 ** e if e >= 0 else b):
+        e -= 1
+    k = e - 2
+    n = -(-a // (b * 10 ** k)) if k >= 0 else -(-(a * 10 ** -k) // b)      # ceiling of q / 10**k
     if n >= 1000:
         n, k = -((-n) // 10), k + 1
     return f"{n}e{k}"
@@ -146,8 +174,7 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
     units = UNITS[family]
     sens = {k: Fraction(0) for k in reference}
     rnd = random.Random(perturbation_seed(cid))
-    for _ in range(PERTURBATIONS):
-        moved_inputs = _perturbed(inputs, rnd)
+    for moved_inputs in _perturbations(inputs, rnd, PERTURBATIONS):
         if prepare is not None:
             moved_inputs = prepare(moved_inputs)
         try:

@@ -120,14 +120,16 @@ def _rounds_to(text: str, value: Fraction, place: Fraction, resolution: Fraction
     """Whether ``text`` is the half-even rounding, at its own last place, of some number within a
     tenth of a unit of that place (+ ``resolution``) of ``value``: certify publishes the rounding of
     its 120-digit value, which lies within a tenth of a unit of the 60-digit one (precision.certify_leaf)."""
-    from ..precision import fraction_text
+    from ..precision import _round_half_even
     published = parse_decimal(text)
     if place == 0:
         return abs(value - published) <= resolution
-    q = -(len(str(place.denominator)) - 1) if place < 1 else len(str(place.numerator)) - 1
     width = place / 10 + resolution
-    low, high = (parse_decimal(fraction_text(v, q)) for v in (value - width, value + width))
-    return low <= published <= high
+    # the half-even roundings at the place of the two ends, in units of the place (rounding is monotone)
+    low, high = (value - width) / place, (value + width) / place
+    low_n, high_n = (-_round_half_even(-v.numerator, v.denominator) if v < 0 else _round_half_even(v.numerator, v.denominator)
+                     for v in (low, high))
+    return low_n <= published / place <= high_n
 
 
 def _place(text: str) -> Fraction:
@@ -137,7 +139,7 @@ def _place(text: str) -> Fraction:
 
 def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
     """Re-derive each tolerance by the generator's rule (generate.sensitivity); None if all agree."""
-    from .generate import _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
+    from .generate import SENSITIVITY_FACTOR, _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
 
     inputs = generation_order(family, case["inputs"])
     with warm_start(_published_pose(case)):
@@ -148,8 +150,10 @@ def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], s
         value = published[field]
         scale = scales[UNITS[family][field]]
 
-        def rule(s: Fraction) -> str:        # the generator's rule, with its cap on statistics
-            return _round_up(capped_tolerance(family, field, published, tolerance_value(s, value, scale)))
+        base = tolerance_value(Fraction(0), value, scale)        # the rule's ulp terms, once per field
+
+        def rule(s: Fraction) -> str:        # the generator's rule (tolerance_value), with its cap on statistics
+            return _round_up(capped_tolerance(family, field, published, SENSITIVITY_FACTOR * s + base))
         low, high = rule(max(Fraction(0), sens[field] - slack[field])), rule(sens[field] + slack[field])
         if not Fraction(low) <= parse_decimal(tol["abs"]) <= Fraction(high):
             want = rule(sens[field])
