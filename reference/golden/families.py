@@ -155,12 +155,29 @@ def _warm_solve(case, method: str, warm: list) -> dict | None:
             if not all(prob.in_front(start)):
                 return None
             return res.separate(prob, start, start, full=False)
-        p, it, hist, ok = res.gauss_newton(prob, start)
+        p, it, hist, ok = _newton_from(prob, start)
     except EOError:
         return None
     if not ok or not all(prob.in_front(p)):
         return None
     return res._assemble(prob, p, it, hist, method, full=False)
+
+
+def _newton_from(prob, p: list) -> tuple:
+    """res.gauss_newton from a pose already close to the solution (the published one, or it moved by 1 ulp):
+    Newton's steps, stopped by res.gauss_newton's rule (a step ≤ 10^(8 − dps)·(1 + max|p|)) or sooner, after a
+    step so short that the next one, quadratically smaller, would meet that rule even with a margin of 10⁴
+    (a step ≤ 10^(2 − dps/2)·(1 + max|p|): from the published 50-digit pose at 60 digits the first step is
+    ~10⁻⁵⁰ of the scale, from a ±1-ulp move at 30 digits ~10⁻¹⁶; the step that confirms is not taken)."""
+    history = []
+    for it in range(1, res.MAX_ITERATIONS + 1):
+        _, _, _, delta, p = res.linearised_step(prob, p, True)
+        step = max(abs(delta[i]) for i in range(prob.u))
+        history.append(step)
+        size = 1 + max(abs(a) for a in p)
+        if step <= mpmath.mpf(10) ** (8 - mp.dps) * size or step * step <= mpmath.mpf(10) ** (4 - mp.dps) * size * size:
+            return p, it, history, True
+    return p, res.MAX_ITERATIONS, history, False
 
 
 def _resection(inp: dict, method: str) -> dict:
