@@ -128,3 +128,25 @@ def test_newton_from_the_published_pose_is_gauss_newtons_fixed_point(digits):
         assert ok and it == 1
         scale = 1 + max(abs(fraction_of(v)) for v in slow)
         assert max(abs(fraction_of(a) - fraction_of(b)) for a, b in zip(fast, slow)) <= verify.RESTART_SLACK * scale / 10**3
+
+
+def test_polar_newton_is_nearest_rotations_polar_factor():
+    from eo_reference import rotation
+
+    cases = [c for c in _lines("rotation", 60) if c["inputs"]["mode"] == "matrix-to-angles"][:4]
+    assert cases
+    for case in cases:
+        inputs = generation_order("rotation", case["inputs"])
+        for moved in generate._perturbations(inputs, random.Random(generate.perturbation_seed(case["id"])), 3):
+            with working_precision(30):
+                M = [[to_mpf(Fraction(x)) for x in row] for row in moved["matrix"]]
+                fast, _ = families._polar_rotation(M, mpmath.mpf(10) ** -9)
+                slow, _ = rotation.nearest_rotation(M, mpmath.mpf(10) ** -9)
+            assert max(abs(fraction_of(a) - fraction_of(b)) for r, s in zip(fast, slow) for a, b in zip(r, s)) \
+                <= verify.RESTART_SLACK / 10**3
+    bad = [["1", "0", "0"], ["0", "1", "0"], ["0", "0", "-1"]]          # a reflection: nearest_rotation's refusal
+    with working_precision(30), pytest.raises(Exception) as fast_error:
+        families._polar_rotation([[to_mpf(Fraction(x)) for x in r] for r in bad], mpmath.mpf(10) ** -9)
+    with working_precision(30), pytest.raises(Exception) as slow_error:
+        rotation.nearest_rotation([[to_mpf(Fraction(x)) for x in r] for r in bad], mpmath.mpf(10) ** -9)
+    assert str(fast_error.value) == str(slow_error.value)

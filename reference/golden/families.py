@@ -86,13 +86,51 @@ def tacheometer_chain(inp: dict) -> dict:
     return out
 
 
+_POLAR: contextvars.ContextVar = contextvars.ContextVar("polar_newton", default=False)
+
+
+@contextlib.contextmanager
+def polar_newton():
+    """Within the block, the rotation family's nearest rotation is found by :func:`_polar_rotation` (golden
+    verify's perturbed evaluations: the same function, by a cheaper route than mpmath's SVD)."""
+    token = _POLAR.set(True)
+    try:
+        yield
+    finally:
+        _POLAR.reset(token)
+
+
+def _polar_rotation(M, tolerance):
+    """rotation.nearest_rotation's answer — the polar factor U·V of M = U·Σ·V, the nearest rotation —
+    by Newton's iteration X ← (X + X⁻ᵀ)/2 (X⁻ᵀ = cofactors / det), quadratic from a matrix within
+    ``tolerance`` ≤ 10⁻⁹ of orthogonal: two or three steps at 30 digits instead of an SVD.  Its checks
+    (defect, determinant) are rotation.nearest_rotation's own, which also answers where the iteration
+    does not settle."""
+    A = mpmath.matrix([[mpmath.mpf(v) for v in row] for row in M])
+    defect = max(abs(x) for x in (A.T * A - mpmath.eye(3)))
+    if defect > tolerance or mpmath.det(A) <= 0:
+        return rotation.nearest_rotation(M, tolerance)      # its refusal, with its message
+    X = [[A[i, j] for j in range(3)] for i in range(3)]
+    small = mpmath.mpf(10) ** (2 - mp.dps)
+    for _ in range(20):
+        C = [[X[(i + 1) % 3][(j + 1) % 3] * X[(i + 2) % 3][(j + 2) % 3] - X[(i + 1) % 3][(j + 2) % 3] * X[(i + 2) % 3][(j + 1) % 3]
+              for j in range(3)] for i in range(3)]
+        det = X[0][0] * C[0][0] + X[0][1] * C[0][1] + X[0][2] * C[0][2]
+        Y = [[(X[i][j] + C[i][j] / det) / 2 for j in range(3)] for i in range(3)]
+        change = max(abs(Y[i][j] - X[i][j]) for i in range(3) for j in range(3))
+        X = Y
+        if change <= small:         # the error after it is of the order of change² (quadratic convergence)
+            return tuple(tuple(row) for row in X), defect
+    return rotation.nearest_rotation(M, tolerance)
+
+
 def rotation_family(inp: dict) -> dict:
     name = inp["convention"]
     if inp["mode"] == "angles-to-matrix":
         M = rotation.matrix_from_angles(name, [_rad(a) for a in inp["angles"]])
         return {f"m{i + 1}{j + 1}": M[i][j] for i in range(3) for j in range(3)}
     M = [[_v(c) for c in row] for row in inp["matrix"]]
-    R, _ = rotation.nearest_rotation(M, mpmath.mpf(10) ** -9)
+    R, _ = (_polar_rotation if _POLAR.get() else rotation.nearest_rotation)(M, mpmath.mpf(10) ** -9)
     sol = rotation.angles_from_matrix(name, R)
     a = sol.solutions[0]
     return {"angle1": _deg(a[0]), "angle2": _deg(a[1]), "angle3": _deg(a[2]), "gimbal": sol.gimbal_lock or ""}

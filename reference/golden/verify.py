@@ -40,7 +40,7 @@ from ..numbers import last_place, parse_decimal
 from ..precision import fraction_of, to_mpf, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
-from .families import UNITS, compute, distance, warm_start
+from .families import UNITS, compute, distance, polar_newton, warm_start
 from .manifest import MANIFEST, GoldenAltered, family_entry, family_lines, read_manifest, require_complete
 from .rules import generation_order, significant_digits
 from .schema import compile_schema, line_schema
@@ -112,8 +112,15 @@ def _check_case(item: tuple[str, dict]) -> str | None:
                     "value (which the 120-digit value it was rounded from lies within a tenth of a unit of)")
         reference[field] = value
         # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
-        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family in ("resection", "separate") else 0)
+        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if _other_route(family, case) else 0)
     return tolerance_problem(family, case, reference, slack)
+
+
+def _other_route(family: str, case: dict) -> bool:
+    """Whether verify's 30-digit evaluations take another route to the same numbers than the generator's
+    (resection, separate: from the published pose; rotation from a matrix: the polar factor by Newton's
+    iteration, families.polar_newton), agreeing to about RESTART_SLACK of the scale, not bit for bit."""
+    return family in ("resection", "separate") or (family == "rotation" and case["inputs"].get("mode") == "matrix-to-angles")
 
 
 def _rounds_to(text: str, value: Fraction, place: Fraction, resolution: Fraction) -> bool:
@@ -142,7 +149,7 @@ def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], s
     from .generate import SENSITIVITY_FACTOR, _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
 
     inputs = generation_order(family, case["inputs"])
-    with warm_start(_published_pose(case)):
+    with warm_start(_published_pose(case)), polar_newton():
         sens = sensitivity(family, inputs, case["id"], reference)
     scales = _scales(inputs)
     published = {k: parse_decimal(case["expected"][k]) for k in case["tolerance"]}
