@@ -18,12 +18,19 @@ Checks, in order (docs/golden-integrity.md):
    published text must be the correct rounding of a number that close to the 60-digit value —
    widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection and separate cases are
    re-certified more cheaply: solved at 60 digits from the published pose (no closed-form start;
-   Newton's step where Gauss–Newton converges only linearly; the pose and σ0, no statistics);
+   Newton's steps, stopped as soon as the next would be below gauss_newton's rule with a margin of 10⁴,
+   families._newton_from: one step from the 50-digit pose; separate: the equal-angle iteration from the
+   pose, without the Gauss–Newton solve whose only use is the unpublished difference from it; the pose
+   and σ0, no statistics);
 5. every tolerance, re-derived by the generator's own rule (with its relative cap on the statistics of
    noise-free cases, generate.statistic_cap): the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
    the distance between the 60-digit value and the 120-digit one the generator used, and the
-   published tolerance required to lie between the rule's results at the two ends.
+   published tolerance required to lie between the rule's results at the two ends.  Where the
+   perturbed evaluations take another route to the same numbers (:func:`_other_route`: resection and
+   separate from the published pose, one Newton step from a 1-ulp move; a rotation from a matrix by the
+   polar factor's Newton iteration, families.polar_newton, instead of an SVD) the bracket is widened by
+   RESTART_SLACK of the field's scale (the routes agree to ~1e-29 of it at 30 digits).
 """
 
 from __future__ import annotations
