@@ -86,13 +86,51 @@ def tacheometer_chain(inp: dict) -> dict:
     return out
 
 
+_POLAR: contextvars.ContextVar = contextvars.ContextVar("polar_newton", default=False)
+
+
+@contextlib.contextmanager
+def polar_newton():
+    """Within the block, the rotation family's nearest rotation is found by :func:`_polar_rotation` (golden
+    verify's perturbed evaluations: the same function, by a cheaper route than mpmath's SVD)."""
+    token = _POLAR.set(True)
+    try:
+        yield
+    finally:
+        _POLAR.reset(token)
+
+
+def _polar_rotation(M, tolerance):
+    """rotation.nearest_rotation's answer — the polar factor U·V of M = U·Σ·V, the nearest rotation —
+    by Newton's iteration X ← (X + X⁻ᵀ)/2 (X⁻ᵀ = cofactors / det), quadratic from a matrix within
+    ``tolerance`` ≤ 10⁻⁹ of orthogonal: two or three steps at 30 digits instead of an SVD.  Its checks
+    (defect, determinant) are rotation.nearest_rotation's own, which also answers where the iteration
+    does not settle."""
+    A = mpmath.matrix([[mpmath.mpf(v) for v in row] for row in M])
+    defect = max(abs(x) for x in (A.T * A - mpmath.eye(3)))
+    if defect > tolerance or mpmath.det(A) <= 0:
+        return rotation.nearest_rotation(M, tolerance)      # its refusal, with its message
+    X = [[A[i, j] for j in range(3)] for i in range(3)]
+    small = mpmath.mpf(10) ** (2 - mp.dps)
+    for _ in range(20):
+        C = [[X[(i + 1) % 3][(j + 1) % 3] * X[(i + 2) % 3][(j + 2) % 3] - X[(i + 1) % 3][(j + 2) % 3] * X[(i + 2) % 3][(j + 1) % 3]
+              for j in range(3)] for i in range(3)]
+        det = X[0][0] * C[0][0] + X[0][1] * C[0][1] + X[0][2] * C[0][2]
+        Y = [[(X[i][j] + C[i][j] / det) / 2 for j in range(3)] for i in range(3)]
+        change = max(abs(Y[i][j] - X[i][j]) for i in range(3) for j in range(3))
+        X = Y
+        if change <= small:         # the error after it is of the order of change² (quadratic convergence)
+            return tuple(tuple(row) for row in X), defect
+    return rotation.nearest_rotation(M, tolerance)
+
+
 def rotation_family(inp: dict) -> dict:
     name = inp["convention"]
     if inp["mode"] == "angles-to-matrix":
         M = rotation.matrix_from_angles(name, [_rad(a) for a in inp["angles"]])
         return {f"m{i + 1}{j + 1}": M[i][j] for i in range(3) for j in range(3)}
     M = [[_v(c) for c in row] for row in inp["matrix"]]
-    R, _ = rotation.nearest_rotation(M, mpmath.mpf(10) ** -9)
+    R, _ = (_polar_rotation if _POLAR.get() else rotation.nearest_rotation)(M, mpmath.mpf(10) ** -9)
     sol = rotation.angles_from_matrix(name, R)
     a = sol.solutions[0]
     return {"angle1": _deg(a[0]), "angle2": _deg(a[1]), "angle3": _deg(a[2]), "gimbal": sol.gimbal_lock or ""}
@@ -139,9 +177,53 @@ def warm_start(pose):
         _WARM.reset(token)
 
 
+def _warm_solve(case, method: str, warm: list) -> dict | None:
+    """The solve from a warm pose (golden verify: the published one), doing only what the published fields
+    need: for ``separate`` the equal-angle iteration (9.1) starts from the pose directly — the Gauss–Newton
+    solve that res.solve runs first only serves its ``difference_from_gauss_newton``, which is not published —;
+    for ``gauss-newton`` Newton's iteration from the pose, as res.solve's warm route.  None where that route
+    would not end there (3 points, a failed iteration, a point behind the camera): res.solve decides then."""
+    if len(case.points) == 3 and not case.interior and case.initial_position is None:
+        return None                     # res.solve follows every P3P pose there, warm or not
+    res.validate_case(case, method)
+    prob = res._Problem(case, checked=True)
+    start = [to_mpf(v) for v in warm]
+    try:
+        if method == "separate":
+            if not all(prob.in_front(start)):
+                return None
+            return res.separate(prob, start, start, full=False)
+        p, it, hist, ok = _newton_from(prob, start)
+    except EOError:
+        return None
+    if not ok or not all(prob.in_front(p)):
+        return None
+    return res._assemble(prob, p, it, hist, method, full=False)
+
+
+def _newton_from(prob, p: list) -> tuple:
+    """res.gauss_newton from a pose already close to the solution (the published one, or it moved by 1 ulp):
+    Newton's steps, stopped by res.gauss_newton's rule (a step ≤ 10^(8 − dps)·(1 + max|p|)) or sooner, after a
+    step so short that the next one, quadratically smaller, would meet that rule even with a margin of 10⁴
+    (a step ≤ 10^(2 − dps/2)·(1 + max|p|): from the published 50-digit pose at 60 digits the first step is
+    ~10⁻⁵⁰ of the scale, from a ±1-ulp move at 30 digits ~10⁻¹⁶; the step that confirms is not taken)."""
+    history = []
+    for it in range(1, res.MAX_ITERATIONS + 1):
+        _, _, _, delta, p = res.linearised_step(prob, p, True)
+        step = max(abs(delta[i]) for i in range(prob.u))
+        history.append(step)
+        size = 1 + max(abs(a) for a in p)
+        if step <= mpmath.mpf(10) ** (8 - mp.dps) * size or step * step <= mpmath.mpf(10) ** (4 - mp.dps) * size * size:
+            return p, it, history, True
+    return p, res.MAX_ITERATIONS, history, False
+
+
 def _resection(inp: dict, method: str) -> dict:
     case = casefile.resection_case(inp)
-    r = res.solve(case, method, _WARM.get(), full=False)
+    warm = _WARM.get()
+    r = _warm_solve(case, method, warm) if warm is not None else None
+    if r is None:
+        r = res.solve(case, method, warm, full=False)
     out = {f"{k}_S": r["position"][k] for k in "XYZ"}
     for k, a in r["angles"].items():
         out[k] = a["deg"]

@@ -18,12 +18,19 @@ Checks, in order (docs/golden-integrity.md):
    published text must be the correct rounding of a number that close to the 60-digit value —
    widened by 1e-52 of the field's scale, what 60 digits resolve).  Resection and separate cases are
    re-certified more cheaply: solved at 60 digits from the published pose (no closed-form start;
-   Newton's step where Gauss–Newton converges only linearly; the pose and σ0, no statistics);
+   Newton's steps, stopped as soon as the next would be below gauss_newton's rule with a margin of 10⁴,
+   families._newton_from: one step from the 50-digit pose; separate: the equal-angle iteration from the
+   pose, without the Gauss–Newton solve whose only use is the unpublished difference from it; the pose
+   and σ0, no statistics);
 5. every tolerance, re-derived by the generator's own rule (with its relative cap on the statistics of
    noise-free cases, generate.statistic_cap): the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
    the distance between the 60-digit value and the 120-digit one the generator used, and the
-   published tolerance required to lie between the rule's results at the two ends.
+   published tolerance required to lie between the rule's results at the two ends.  Where the
+   perturbed evaluations take another route to the same numbers (:func:`_other_route`: resection and
+   separate from the published pose, one Newton step from a 1-ulp move; a rotation from a matrix by the
+   polar factor's Newton iteration, families.polar_newton, instead of an SVD) the bracket is widened by
+   RESTART_SLACK of the field's scale (the routes agree to ~1e-29 of it at 30 digits).
 """
 
 from __future__ import annotations
@@ -40,7 +47,7 @@ from ..numbers import last_place, parse_decimal
 from ..precision import fraction_of, to_mpf, working_precision
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
-from .families import UNITS, compute, distance, warm_start
+from .families import UNITS, compute, distance, polar_newton, warm_start
 from .manifest import MANIFEST, GoldenAltered, family_entry, family_lines, read_manifest, require_complete
 from .rules import generation_order, significant_digits
 from .schema import compile_schema, line_schema
@@ -112,22 +119,31 @@ def _check_case(item: tuple[str, dict]) -> str | None:
                     "value (which the 120-digit value it was rounded from lies within a tenth of a unit of)")
         reference[field] = value
         # |the generator's 120-digit value − ours| ≤ half a unit of the last place + our distance to the text
-        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if family in ("resection", "separate") else 0)
+        slack[field] = place / 2 + diff + (RESTART_SLACK * (1 + abs(published)) if _other_route(family, case) else 0)
     return tolerance_problem(family, case, reference, slack)
+
+
+def _other_route(family: str, case: dict) -> bool:
+    """Whether verify's 30-digit evaluations take another route to the same numbers than the generator's
+    (resection, separate: from the published pose; rotation from a matrix: the polar factor by Newton's
+    iteration, families.polar_newton), agreeing to about RESTART_SLACK of the scale, not bit for bit."""
+    return family in ("resection", "separate") or (family == "rotation" and case["inputs"].get("mode") == "matrix-to-angles")
 
 
 def _rounds_to(text: str, value: Fraction, place: Fraction, resolution: Fraction) -> bool:
     """Whether ``text`` is the half-even rounding, at its own last place, of some number within a
     tenth of a unit of that place (+ ``resolution``) of ``value``: certify publishes the rounding of
     its 120-digit value, which lies within a tenth of a unit of the 60-digit one (precision.certify_leaf)."""
-    from ..precision import fraction_text
+    from ..precision import _round_half_even
     published = parse_decimal(text)
     if place == 0:
         return abs(value - published) <= resolution
-    q = -(len(str(place.denominator)) - 1) if place < 1 else len(str(place.numerator)) - 1
     width = place / 10 + resolution
-    low, high = (parse_decimal(fraction_text(v, q)) for v in (value - width, value + width))
-    return low <= published <= high
+    # the half-even roundings at the place of the two ends, in units of the place (rounding is monotone)
+    low, high = (value - width) / place, (value + width) / place
+    low_n, high_n = (-_round_half_even(-v.numerator, v.denominator) if v < 0 else _round_half_even(v.numerator, v.denominator)
+                     for v in (low, high))
+    return low_n <= published / place <= high_n
 
 
 def _place(text: str) -> Fraction:
@@ -137,10 +153,10 @@ def _place(text: str) -> Fraction:
 
 def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
     """Re-derive each tolerance by the generator's rule (generate.sensitivity); None if all agree."""
-    from .generate import _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
+    from .generate import SENSITIVITY_FACTOR, _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
 
     inputs = generation_order(family, case["inputs"])
-    with warm_start(_published_pose(case)):
+    with warm_start(_published_pose(case)), polar_newton():
         sens = sensitivity(family, inputs, case["id"], reference)
     scales = _scales(inputs)
     published = {k: parse_decimal(case["expected"][k]) for k in case["tolerance"]}
@@ -148,8 +164,10 @@ def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], s
         value = published[field]
         scale = scales[UNITS[family][field]]
 
-        def rule(s: Fraction) -> str:        # the generator's rule, with its cap on statistics
-            return _round_up(capped_tolerance(family, field, published, tolerance_value(s, value, scale)))
+        base = tolerance_value(Fraction(0), value, scale)        # the rule's ulp terms, once per field
+
+        def rule(s: Fraction) -> str:        # the generator's rule (tolerance_value), with its cap on statistics
+            return _round_up(capped_tolerance(family, field, published, SENSITIVITY_FACTOR * s + base))
         low, high = rule(max(Fraction(0), sens[field] - slack[field])), rule(sens[field] + slack[field])
         if not Fraction(low) <= parse_decimal(tol["abs"]) <= Fraction(high):
             want = rule(sens[field])
