@@ -48,7 +48,7 @@ from fractions import Fraction
 
 import mpmath
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
 from eo_reference import resection, rotation
@@ -76,6 +76,18 @@ def _dec(x, digits: int = 40) -> str:
 
 def _q(text: str) -> Fraction:
     return Fraction(text)
+
+
+def _general_position(image, r) -> bool:
+    """No two image points closer than 10⁻³ of the field, and a triangle of them with an area of at least
+    10⁻⁴ of the field's square: a cloud or a plane drawn otherwise (Hypothesis' simplest draw puts every
+    point on the axis) does not determine the pose, and its refusal would not be a false one."""
+    n = len(image)
+    close = min(mpmath.hypot(image[i][0] - image[j][0], image[i][1] - image[j][1]) for i in range(n) for j in range(i))
+    area = max(abs((image[j][0] - image[i][0]) * (image[k][1] - image[i][1])
+                   - (image[k][0] - image[i][0]) * (image[j][1] - image[i][1])) / 2
+               for i in range(n) for j in range(i) for k in range(j))
+    return close >= r / 1000 and area >= r * r / 10**4
 
 
 def _num(draw, lo: int, hi: int, den: int = 1000) -> Fraction:
@@ -122,6 +134,8 @@ def solver_case(draw, method: str):
             for k in range(n):
                 theta = mpmath.radians(10 + mpmath.mpf(160) * k / (n - 1) + m(_num(draw, -3, 3)))
                 pts.append((rho * mpmath.cos(theta), h, rho * (1 + eps) + rho * mpmath.sin(theta)))
+        if kind in ("cloud", "plane"):      # well-posed by construction: the images in general position
+            assume(_general_position([(A / d, B / d) for A, B, d in pts], r))
         scale = Fraction(10) ** draw(st.sampled_from([-6, -3, 0, 0, 0, 2, 3, 6, 9]))
         offset = Fraction(10) ** draw(st.sampled_from([0, 0, 3, 6, 9, 12])) * scale
         S = [offset * _num(draw, -1, 1) + scale * _num(draw, -5, 5) for _ in range(3)]
