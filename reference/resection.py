@@ -1033,7 +1033,43 @@ def _refine(prob: _Problem):
         raise EOError("degenerate-geometry", f"the solution reached from the closed-form start has the principal "
                       f"distance f = {short_text(prob.interior(p)[0], 6)} ≤ 0: the camera turned round with f negated fits "
                       "the same images, and the points do not tell the two apart")
+    start, p, it, hist = _least_of_rival_minima(prob, closed, start, p, it, hist)
     return start, p, it, hist, [_start_warning(reason)] if reason else []
+
+
+#: a closed-form start whose vᵀPv is within this factor of the best start's is iterated from too
+RIVAL_START_FACTOR = 10**4
+
+
+def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist):
+    """The least vᵀPv over the minima reached from the rival closed-form starts.
+
+    A plane seen through a narrow field has two poses (the mirror of its tilt) that reproject the points
+    almost equally well; the P3P start that fits best may lie in the basin of the one that does not fit
+    (found by the solver fuzz: a telephoto plane from exact data converged to vᵀPv = 8.6e-17 from the best
+    start, to 2e-62 from the second, 23 times worse at the start).  So every other closed-form start with no
+    point behind the camera and vᵀPv within :data:`RIVAL_START_FACTOR` of the best start's is iterated from
+    as well, and the least vᵀPv reached (at least 10⁻⁶ lower, relative) wins.  Generic geometry has no
+    such rival (the other P3P branches misproject the other points), so it costs nothing there."""
+    first = prob.cost(start)
+    if first[0] != 0:
+        return start, p, it, hist
+    bound = first[1] * RIVAL_START_FACTOR
+    best = prob.cost(p)[1]
+    for rival in closed[1:]:
+        got = prob.cost(rival)
+        if got[0] != 0 or got[1] > bound:
+            continue
+        try:
+            q, it_q, hist_q, ok = gauss_newton(prob, rival)
+        except EOError:
+            continue
+        if not ok or not all(prob.in_front(q)) or prob.interior(q)[0] <= 0:
+            continue
+        reached = prob.cost(q)[1]
+        if reached < best * (1 - mpmath.mpf(10) ** -6):
+            start, p, it, hist, best = rival, q, it_q, hist_q, reached
+    return start, p, it, hist
 
 
 def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:

@@ -293,6 +293,14 @@ def _check(entry: str, drawn, folder) -> None:
         if code == "uncertified":     # too few digits agree between the two precisions: honest, says "raise --digits"
             s["uncertified: " + json.loads(stdout)["error"]["message"].split(":")[0].split(".")[0]] += 1
             return
+        if code == "not-converged" and "raise --digits" in json.loads(stdout)["error"]["message"]:
+            # the normal matrix singular at the working precision though the design has full rank: honest only
+            # if twice the digits solve it, to the drawn pose
+            more = [*argv[:-1], str(2 * int(fz.DIGITS))]
+            again, _, stdout2 = fz.run_full(more, folder)
+            if again == "success" and is_drawn_pose(json.loads(stdout2), truth):
+                s["not-converged: solved at twice the digits"] += 1
+                return
         s["false refusal"] += 1
         raise fz.Defect(f"a well-posed case refused ({code}): {info}\n{json.dumps(case)[:3000]}")
     out = json.loads(stdout)
@@ -637,3 +645,32 @@ def test_a_start_with_a_point_in_its_principal_plane_is_replaced_not_divided_by(
     out = json.loads(stdout)
     assert [Fraction(out["position"][k]) for k in "XYZ"] == [0, 0, 10]
     assert [w["code"] for w in out["warnings"]] == ["start-replaced"] and "principal plane" in out["warnings"][0]["message"]
+
+
+#: found by the slow tier (a telephoto plane from exact data, started behind the points): the best closed-form
+#: start lay in the basin of the plane's mirror-tilt pose, which Gauss–Newton refined to σ0 = 6.6e-9
+RIVAL_MINIMUM_CASE = {"kind": "resection", "convention": "wolf-opk", "camera": {"f": "1000.0", "x0": "0.01", "y0": "0.01"}, "points": [{"id": "p0", "image": ["-0.03", "0.507"], "object": ["386001031999.2568025352224970236553640307", "-1000004818748.297197522582041898105333859", "164999297243.6599596076309528677141235528"]}, {"id": "p1", "image": ["-0.004", "0.545"], "object": ["386001032023.3548104893010674444982831278", "-1000004818756.1115679067851678809958098", "164999297282.107607495943380059244208973"]}, {"id": "p2", "image": ["-0.511", "-0.16"], "object": ["386001031568.0404617630339997671272297581", "-1000004818588.999310640557559460574236584", "164999296561.8046592058774309656727544543"]}, {"id": "p3", "image": ["0.974", "-0.208"], "object": ["386001032044.9260461000729975158465261687", "-1000004819943.134505565398430097156878383", "164999296944.4624871898141256166380498472"]}], "initial": {"position": ["386001882817.7890604438152808755637015426", "-1000004661018.271290817661599668416129313", "164998796016.0173567496329447546345684136"], "angles": ["197.5", "121.7", "129.5"]}}
+
+
+def test_the_least_of_the_rival_minima_is_published(tmp_path):
+    """Exact data fit exactly (σ0 at rounding level) at the drawn pose; the rival minimum reached from the
+    best P3P start fits to σ0 = 6.6e-9 and must not be published (resection._least_of_rival_minima)."""
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(RIVAL_MINIMUM_CASE), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", "30"], tmp_path)
+    assert outcome == "success", code
+    out = json.loads(stdout)
+    assert Fraction(out["sigma0"]) < Fraction(1, 10**20)
+    # the images, reprojected by this test's own pinhole model from the published pose, fit to 1e-20 of the field
+    conv = rotation.convention(RIVAL_MINIMUM_CASE["convention"])
+    cam = conv["camera"]
+    published = [[Fraction(v) for v in row] for row in out["rotation_matrix"]]
+    R = [[published[j][i] for j in range(3)] for i in range(3)] if conv["transpose"] else published   # object ← camera
+    S = [Fraction(out["position"][k]) for k in "XYZ"]
+    f, x0, y0 = (Fraction(RIVAL_MINIMUM_CASE["camera"][k]) for k in ("f", "x0", "y0"))
+    for p in RIVAL_MINIMUM_CASE["points"]:       # the generator's pinhole, inverted: c = Rᵀ(P − S)
+        d = [Fraction(v) - s for v, s in zip(p["object"], S)]
+        c = [sum(R[i][j] * d[i] for i in range(3)) for j in range(3)]
+        depth = cam["depth_sign"] * c[cam["depth"]]
+        x, y = x0 + f * c[cam["xi"]] / depth, y0 + f * c[cam["eta"]] / depth
+        assert abs(x - Fraction(p["image"][0])) < Fraction(1, 10**20) and abs(y - Fraction(p["image"][1])) < Fraction(1, 10**20)
