@@ -571,6 +571,10 @@ class _Problem:
         res = self.residuals(p)
         return mpmath.sqrt(mpmath.fsum(vx * vx + vy * vy for vx, vy in res) / len(res))
 
+    def extent(self):
+        """The image's size: the largest |image coordinate| plus f (the unit of image residuals)."""
+        return max(abs(v) for xy in self.obs for v in xy) + abs(self.f)
+
     def cost(self, p):
         """(points behind the camera, vᵀPv) at p."""
         return self.fit(p)[0]
@@ -624,7 +628,7 @@ class _Problem:
             # checked at the working precision
             coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
             candidates, fits, origins = [], [], []
-            extent = max(abs(v) for xy in coarse.obs for v in xy) + coarse.f
+            extent = coarse.extent()
             # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
             # precision limits it, not the data): its quartic root is refined at the working precision, where
             # the pose is the solution already and one iteration confirms it; the other poses are not needed
@@ -1009,7 +1013,10 @@ def _refine(prob: _Problem):
                 except EOError:
                     return user, p, it, hist, []
                 got, best = prob.cost(p), prob.cost(closed[0])
-                if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + mpmath.mpf(10) ** (-mp.dps):
+                # exact fits compare at rounding level: the floor in vᵀPv's own unit (weights × image units²),
+                # not an absolute 10^(−dps) — with weights of 1e-300 that accepted any pose (solver fuzz)
+                floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
+                if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + floor:
                     return user, p, it, hist, []
                 reason = "the iteration from the initial pose ended at a worse fit than the closed-form start"
     if closed is None:

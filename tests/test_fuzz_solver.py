@@ -662,15 +662,38 @@ def test_the_least_of_the_rival_minima_is_published(tmp_path):
     out = json.loads(stdout)
     assert Fraction(out["sigma0"]) < Fraction(1, 10**20)
     # the images, reprojected by this test's own pinhole model from the published pose, fit to 1e-20 of the field
-    conv = rotation.convention(RIVAL_MINIMUM_CASE["convention"])
+    assert _reprojects(RIVAL_MINIMUM_CASE, out, Fraction(1, 10**20))
+
+
+def _reprojects(case: dict, out: dict, tol: Fraction) -> bool:
+    """Whether the published pose reprojects every image point within ``tol``, by the generator's pinhole
+    model inverted (c = Rᵀ(P − S) in the camera frame), not the reference's collinearity code."""
+    conv = rotation.convention(case["convention"])
     cam = conv["camera"]
     published = [[Fraction(v) for v in row] for row in out["rotation_matrix"]]
     R = [[published[j][i] for j in range(3)] for i in range(3)] if conv["transpose"] else published   # object ← camera
     S = [Fraction(out["position"][k]) for k in "XYZ"]
-    f, x0, y0 = (Fraction(RIVAL_MINIMUM_CASE["camera"][k]) for k in ("f", "x0", "y0"))
-    for p in RIVAL_MINIMUM_CASE["points"]:       # the generator's pinhole, inverted: c = Rᵀ(P − S)
+    f, x0, y0 = (Fraction(case["camera"][k]) for k in ("f", "x0", "y0"))
+    for p in case["points"]:
         d = [Fraction(v) - s for v, s in zip(p["object"], S)]
         c = [sum(R[i][j] * d[i] for i in range(3)) for j in range(3)]
         depth = cam["depth_sign"] * c[cam["depth"]]
         x, y = x0 + f * c[cam["xi"]] / depth, y0 + f * c[cam["eta"]] / depth
-        assert abs(x - Fraction(p["image"][0])) < Fraction(1, 10**20) and abs(y - Fraction(p["image"][1])) < Fraction(1, 10**20)
+        if abs(x - Fraction(p["image"][0])) >= tol or abs(y - Fraction(p["image"][1])) >= tol:
+            return False
+    return True
+
+
+#: found by the slow tier: uniform weights 1e-300, exact data, a start behind the points.  The user start's
+#: minimum (vᵀPv = 4.6e-310) was kept because the comparison with the closed-form start had an absolute floor
+#: of 10^(−dps); the closed-form start reaches the drawn pose (vᵀPv = 7e-382)
+TINY_WEIGHTS_CASE = {"kind": "resection", "convention": "lecture-first-system", "camera": {"f": "0.001", "x0": "-0.0000015", "y0": "0"}, "points": [{"id": "p0", "image": ["-0.00000455", "0.0000384"], "object": ["0.0005998536896938609875072232452778638927845", "-0.0005842363918599540513359398763369127572102", "-0.0002389284482774632541151593330779666412729"], "weight": "1e-300"}, {"id": "p1", "image": ["0.00000645", "0.000005"], "object": ["0.0005998037837388263792027822512729276961727", "-0.000584123670027251786212396726154003401911", "-0.0002390104014143177773042189838740593090191"], "weight": "1e-300"}, {"id": "p2", "image": ["-0.00004045", "-0.0000099"], "object": ["0.000599768516476152861524528942555151884928", "-0.0005841571983239873141279898505565487667192", "-0.0002389878908054990754025782339704309712718"], "weight": "1e-300"}, {"id": "p3", "image": ["0.00001935", "-0.00002865"], "object": ["0.0005997819652862535625566631885179244842717", "-0.0005840888996467881677965387188553188976409", "-0.0002390665030589600716464252090492963719423"], "weight": "1e-300"}], "initial": {"position": ["0.0005994909775975468953955988138119339790784", "-0.0005833370799289906597364325859513919117406", "-0.000239362621778120089234190879985876646753"], "angles": ["220.2", "239.6", "190.0"]}}
+
+
+def test_a_user_start_minimum_is_compared_in_the_unit_of_the_weights(tmp_path):
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(TINY_WEIGHTS_CASE), encoding="utf-8")
+    outcome, code, stdout = fz.run_full(["resect", "--input", str(path), "--json", "--digits", "30"], tmp_path)
+    assert outcome == "success", code
+    out = json.loads(stdout)
+    assert _reprojects(TINY_WEIGHTS_CASE, out, Fraction(1, 10**25)) and "start-replaced" in [w["code"] for w in out["warnings"]]
