@@ -30,11 +30,9 @@ def _split(q: Fraction) -> tuple[int, Fraction]:
     return e, (q / (1 << e) if e >= 0 else q * (1 << -e))
 
 
-def nearest(q: Fraction) -> Fraction:
-    """The binary64 value nearest to q (ties to even); OverflowError beyond the largest finite value."""
-    if q == 0:
-        return Fraction(0)
-    q = Fraction(q)
+def _rounded(q: Fraction) -> tuple[int, int]:
+    """(n, s) with n·2**s the binary64 value nearest to q ≠ 0 (ties to even); OverflowError beyond the
+    largest finite value.  n ≥ 0 (the sign is the caller's)."""
     num, den = abs(q.numerator), q.denominator
     s = max(_log2(num, den), EMIN) - MANT   # subnormals share the quantum of the smallest normal binade
     big, small = (num, den << s) if s >= 0 else (num << -s, den)
@@ -44,8 +42,20 @@ def nearest(q: Fraction) -> Fraction:
         n += 1
     if n.bit_length() + s > EMAX + 1:
         raise OverflowError("beyond binary64")
-    n = -n if q < 0 else n
+    return n, s
+
+
+def _times_power_of_two(n: int, s: int) -> Fraction:
     return Fraction(n << s) if s >= 0 else Fraction(n, 1 << -s)
+
+
+def nearest(q: Fraction) -> Fraction:
+    """The binary64 value nearest to q (ties to even); OverflowError beyond the largest finite value."""
+    if q == 0:
+        return Fraction(0)
+    q = Fraction(q)
+    n, s = _rounded(q)
+    return _times_power_of_two(-n if q < 0 else n, s)
 
 
 def ulp(q: Fraction) -> Fraction:
@@ -63,20 +73,10 @@ def neighbours(q: Fraction) -> tuple[Fraction, Fraction]:
     if q == 0:
         step = Fraction(1, 1 << (MANT - EMIN))
         return -step, step
-    num, den = abs(q.numerator), q.denominator
-    s = max(_log2(num, den), EMIN) - MANT
-    big, small = (num, den << s) if s >= 0 else (num << -s, den)
-    n, r = divmod(big, small)
-    twice = 2 * r
-    if twice > small or (twice == small and n % 2 == 1):
-        n += 1
-    if n.bit_length() + s > EMAX + 1:
-        raise OverflowError("beyond binary64")
+    n, s = _rounded(q)
     d = 1 << (max(n.bit_length() - 1 + s, EMIN) - MANT - s)      # ulp(x) / 2**s: 1, or 2 where n rounded up to 2**53
     n = -n if q < 0 else n
-    if s >= 0:
-        return Fraction((n - d) << s), Fraction((n + d) << s)
-    return Fraction(n - d, 1 << -s), Fraction(n + d, 1 << -s)
+    return _times_power_of_two(n - d, s), _times_power_of_two(n + d, s)
 
 
 def hex_of(q: Fraction) -> str:

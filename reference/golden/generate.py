@@ -96,7 +96,7 @@ def _perturbations(inputs: dict, rnd: random.Random, count: int) -> list[dict]:
     """``count`` successive draws of :func:`_perturbed` (the same bits of ``rnd``, in the same order): every
     numeric input x (its binary64 value) moved to x + ulp(x) or x − ulp(x) by one random bit each, input
     after input in key order, one perturbation after the other.  Each input is read and rounded once."""
-    leaves: list[tuple[int, int]] = []          # (binary64 value's numerator over 2**s, s) of each numeric input
+    leaves: list[tuple[Fraction, Fraction]] = []     # (x − ulp(x), x + ulp(x)) of each numeric input x
 
     def collect(q: Fraction) -> int:
         leaves.append(binary64.neighbours(q))
