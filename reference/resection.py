@@ -54,6 +54,7 @@ from .precision import Info, fraction_of, short_text, to_mpf
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
 START_DIGITS = 25            # the closed-form start is computed at this precision (then refined)
+NEAR_REAL = mpmath.mpf(10) ** -3   # the ill-conditioned search also starts from complex roots this close to real
 EXACT_START = 17             # … and recomputed at the working precision where it fits every point to 10^-17
 ILL_CONDITIONED = mpmath.mpf(10) ** 10   # scaled condition number above which a warning is given
 
@@ -526,8 +527,12 @@ class _Problem:
         S = _sub(P[0], _mat_vec(R, Q[0]))
         return self.pose_from_rotation(R, S)
 
-    def p3p_poses(self, idx):
-        """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v)."""
+    def p3p_poses(self, idx, near_real: bool = False):
+        """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v).
+
+        ``near_real``: also the pose of the real part of a complex pair whose imaginary part is at most
+        :data:`NEAR_REAL` of its size — near the danger cylinder the true pose is a double root, which the
+        data's rounding splits into such a pair (solver fuzz, finding 12)."""
         j, P, k = self._p3p_setup(idx)
         coeffs = list(closed.p3p_quartic(*k))
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
@@ -540,7 +545,9 @@ class _Problem:
             return
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
         for root in roots:
-            if abs(mpmath.im(root)) > tiny * (1 + abs(root)):
+            if abs(mpmath.im(root)) > (NEAR_REAL if near_real else tiny) * (1 + abs(root)):
+                continue
+            if near_real and mpmath.im(root) < 0:     # one pose per pair
                 continue
             v = mpmath.re(root)
             pose = self._p3p_pose(j, P, k, v, tiny)
@@ -619,24 +626,29 @@ class _Problem:
         user = self.user_start()
         return [user] if user is not None else self.closed_form_starts()
 
-    def closed_form_starts(self) -> list[list[mpmath.mpf]]:
-        """The P3P poses over well-spread triples, best first (see the module doc)."""
+    def closed_form_starts(self, every: bool = False) -> list[list[mpmath.mpf]]:
+        """The P3P poses over well-spread triples, best first (see the module doc).  ``every``: the poses of
+        every triple (:data:`START_TRIPLES`), at the working precision, with no early stop and no refinement."""
         # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
-        with mp.workdps(min(outer, START_DIGITS)):
+        # ``every`` works at the working precision: near a double root of the quartic (a telephoto plane) a real
+        # root's imaginary part at 25 digits exceeds the 10^(−dps/2) that tells it from a complex one, and the
+        # pose that fits exactly is lost (solver fuzz, finding 12)
+        low = outer if every else min(outer, START_DIGITS)
+        with mp.workdps(low):
             # checked at the working precision
-            coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
+            coarse = self if outer <= low else _Problem(self.case, checked=True, geometry_checked=True)
             candidates, fits, origins = [], [], []
             extent = coarse.extent()
             # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
             # precision limits it, not the data): its quartic root is refined at the working precision, where
             # the pose is the solution already and one iteration confirms it; the other poses are not needed
             # (only the best start is iterated from with more than three points).  Noisy data keep the start.
-            refine = outer > START_DIGITS and len(coarse.P) > 3
+            refine = outer > START_DIGITS and len(coarse.P) > 3 and not every
             exact = None
             for t in coarse.triples():
-                for pose, v in coarse.p3p_poses(t):
+                for pose, v in coarse.p3p_poses(t, near_real=every):
                     candidates.append(pose)
                     origins.append((t, v))
                     fits.append(coarse.fit(pose))
@@ -646,7 +658,7 @@ class _Problem:
                         break
                 # a pose that already reprojects every point to 1e-4 of the image extent is a good enough
                 # start; other triples are tried only when no pose of those so far does
-                if exact is not None or any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits):
+                if not every and (exact is not None or any(cost[0] == 0 and rms <= extent / 10**4 for cost, rms in fits)):
                     break
             if not candidates:
                 raise EOError("degenerate-geometry", "no closed-form start: the control points do not determine a pose "
@@ -721,7 +733,7 @@ def _step(prob: "_Problem", p: list, newton: bool = False, residuals: list | Non
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
-                 confirm: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+                 confirm: list | None = None, keep: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
     Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
@@ -732,13 +744,16 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
     ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
     the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
     error, far below what the lower run can certify, where the two steps differ by less than that — and the
-    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`)."""
+    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`).
+    ``keep`` (a list) receives the normal matrix N of the last correction (at the pose before the last step)."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
         res = [] if confirm is not None else None
         N, _, vtpv, delta, p = _step(prob, p, newton and (confirm is None or it == 1), res)
         if confirm is not None:
             confirm[:] = [(N, vtpv, res)]
+        if keep is not None:
+            keep[:] = [N]
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
@@ -984,12 +999,14 @@ def _refine(prob: _Problem):
     """Gauss–Newton from the user's start if it is sound and reaches the best fit, else from the closed form.
 
     Returns (start, p, iterations, history, notes); ``notes`` are warnings (``start-replaced``).
-    A singular normal matrix from the closed-form start is ``degenerate-geometry`` only when the
-    design has deficient rank there (:func:`_rank_verdict`), else ``not-converged``.
+    The user's minimum is compared with the minimum reached by the closed-form route
+    (:func:`_closed_route`), not with the closed-form start: a start near the truth of an
+    ill-conditioned configuration may stop in a local minimum that fits better than the closed-form
+    start but worse than where that start leads (solver fuzz, finding 12).
     """
     user = prob.user_start()
     reason = None
-    closed = None
+    mine = None
     if user is not None:
         reason = _start_problem(prob, user)
         if reason is None:
@@ -1008,22 +1025,35 @@ def _refine(prob: _Problem):
                     reason = ("the iteration from the initial pose ended at a principal distance ≤ 0 (the mirror "
                               "solution: the camera turned round and f negated fits the same images)")
             if reason is None:
-                try:
-                    closed = prob.closed_form_starts()
-                except EOError:
-                    return user, p, it, hist, []
-                got, best = prob.cost(p), prob.cost(closed[0])
-                # exact fits compare at rounding level: the floor in vᵀPv's own unit (weights × image units²),
-                # not an absolute 10^(−dps) — with weights of 1e-300 that accepted any pose (solver fuzz)
-                floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
-                if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + floor:
-                    return user, p, it, hist, []
-                reason = "the iteration from the initial pose ended at a worse fit than the closed-form start"
-    if closed is None:
-        closed = prob.closed_form_starts()
-    start = closed[0]
+                mine = (user, p, it, hist)
     try:
-        p, it, hist, ok = gauss_newton(prob, start)
+        route = _closed_route(prob)
+    except EOError:
+        if mine is not None:      # the closed form fails where the user's start succeeded: keep it
+            return (*mine, [])
+        raise
+    if mine is not None:
+        got, best = prob.cost(mine[1]), prob.cost(route[1])
+        # exact fits compare at rounding level: the floor in vᵀPv's own unit (weights × image units²),
+        # not an absolute 10^(−dps) — with weights of 1e-300 that accepted any pose (solver fuzz)
+        floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
+        if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + floor:
+            return (*mine, [])
+        reason = (f"the iteration from the initial pose ended at a worse fit (vᵀPv = {short_text(got[1], 3)}) than "
+                  f"the one from the closed-form start ({short_text(best[1], 3)})")
+    return (*route, [_start_warning(reason)] if reason else [])
+
+
+def _closed_route(prob: _Problem):
+    """Gauss–Newton from the best closed-form start, its rivals (:func:`_least_of_rival_minima`) and, where
+    the solution is ill-conditioned, every P3P pose (:func:`_least_over_every_start`): (start, p, it, hist).
+    A singular normal matrix from the closed-form start is ``degenerate-geometry`` only when the
+    design has deficient rank there (:func:`_rank_verdict`), else ``not-converged``."""
+    closed = prob.closed_form_starts()
+    start = closed[0]
+    last = []
+    try:
+        p, it, hist, ok = gauss_newton(prob, start, keep=last)
     except EOError as exc:
         if exc.code != "degenerate-geometry":
             raise
@@ -1040,15 +1070,20 @@ def _refine(prob: _Problem):
         raise EOError("degenerate-geometry", f"the solution reached from the closed-form start has the principal "
                       f"distance f = {short_text(prob.interior(p)[0], 6)} ≤ 0: the camera turned round with f negated fits "
                       "the same images, and the points do not tell the two apart")
-    start, p, it, hist = _least_of_rival_minima(prob, closed, start, p, it, hist)
-    return start, p, it, hist, [_start_warning(reason)] if reason else []
+    tried = [start]
+    first = p
+    start, p, it, hist = _least_of_rival_minima(prob, closed, start, p, it, hist, tried)
+    # the last correction's N serves (the pose moved by less than rounding noise of the condition's digits)
+    if possibly_ill_conditioned(prob, p, last[0] if p is first else None):
+        start, p, it, hist = _least_over_every_start(prob, tried, start, p, it, hist)
+    return start, p, it, hist
 
 
 #: a closed-form start whose vᵀPv is within this factor of the best start's is iterated from too
 RIVAL_START_FACTOR = 10**4
 
 
-def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist):
+def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist, tried: list | None = None):
     """The least vᵀPv over the minima reached from the rival closed-form starts.
 
     A plane seen through a narrow field has two poses (the mirror of its tilt) that reproject the points
@@ -1057,7 +1092,8 @@ def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist):
     start, to 2e-62 from the second, 23 times worse at the start).  So every other closed-form start with no
     point behind the camera and vᵀPv within :data:`RIVAL_START_FACTOR` of the best start's is iterated from
     as well, and the least vᵀPv reached (at least 10⁻⁶ lower, relative) wins.  Generic geometry has no
-    such rival (the other P3P branches misproject the other points), so it costs nothing there."""
+    such rival (the other P3P branches misproject the other points), so it costs nothing there.
+    ``tried`` (a list) receives every start iterated from."""
     first = prob.cost(start)
     if first[0] != 0:
         return start, p, it, hist
@@ -1067,15 +1103,61 @@ def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist):
         got = prob.cost(rival)
         if got[0] != 0 or got[1] > bound:
             continue
-        try:
-            q, it_q, hist_q, ok = gauss_newton(prob, rival)
-        except EOError:
+        if tried is not None:
+            tried.append(rival)
+        reached = _minimum_from(prob, rival)
+        if reached is not None and reached[0] < best * (1 - mpmath.mpf(10) ** -6):
+            best, (start, p, it, hist) = reached[0], (rival, *reached[1:])
+    return start, p, it, hist
+
+
+def _minimum_from(prob: _Problem, start):
+    """(vᵀPv, p, iterations, history) of Gauss–Newton from ``start`` where it converges to a pose facing every
+    point with f > 0; else None."""
+    try:
+        q, it, hist, ok = gauss_newton(prob, start)
+    except EOError:
+        return None
+    if not ok or not all(prob.in_front(q)) or prob.interior(q)[0] <= 0:
+        return None
+    return prob.cost(q)[1], q, it, hist
+
+
+def possibly_ill_conditioned(prob: _Problem, p, N: list | None = None) -> bool:
+    """Whether the scaled condition number κ of N at ``p`` may exceed :data:`ILL_CONDITIONED`, from one Cholesky
+    factorisation: with N scaled to unit diagonal (trace u), λ_max ≤ u and 1/λ_min ≤ tr(N⁻¹), so
+    κ ≤ u·tr(N⁻¹); True also where N is not numerically positive definite.  ``N``: the normal matrix at p
+    (or at a pose within the last converged correction of it), if known."""
+    N = prob.sums(p)[0] if N is None else N
+    u = prob.u
+    d = [1 / mpmath.sqrt(N[i][i]) if N[i][i] > 0 else None for i in range(u)]
+    if None in d:
+        return True
+    try:
+        Q = symmetric.spd_inverse([[N[i][j] * d[i] * d[j] for j in range(u)] for i in range(u)])
+    except ZeroDivisionError:
+        return True
+    return u * mpmath.fsum(Q[i][i] for i in range(u)) > ILL_CONDITIONED
+
+
+def _least_over_every_start(prob: _Problem, tried: list, start, p, it, hist):
+    """Where the solution is ill-conditioned: Gauss–Newton from every P3P pose of every triple
+    (:meth:`_Problem.closed_form_starts` with ``every``) with no point behind the camera, not only from the
+    best start and its rivals, and the least vᵀPv reached (lower by at least 10⁻⁶, relative) is kept.
+
+    Found by the solver fuzz (finding 12): on a telephoto plane the exact fit was reached only from the
+    second triple's poses, on the danger cylinder only from the third triple's, while the first triple's
+    best pose (which ends the search of :meth:`closed_form_starts`) led to a local minimum 10¹³ times worse.
+    Well-conditioned solutions skip it (:func:`possibly_ill_conditioned`)."""
+    scale = 1 + max(abs(x) for P in prob.P for x in P)
+    best = prob.cost(p)[1]
+    for s in prob.closed_form_starts(every=True):
+        if prob.cost(s)[0] != 0 or any(_same_pose(s, t, scale) for t in tried):
             continue
-        if not ok or not all(prob.in_front(q)) or prob.interior(q)[0] <= 0:
-            continue
-        reached = prob.cost(q)[1]
-        if reached < best * (1 - mpmath.mpf(10) ** -6):
-            start, p, it, hist, best = rival, q, it_q, hist_q, reached
+        tried.append(s)
+        reached = _minimum_from(prob, s)
+        if reached is not None and reached[0] < best * (1 - mpmath.mpf(10) ** -6):
+            best, (start, p, it, hist) = reached[0], (s, *reached[1:])
     return start, p, it, hist
 
 

@@ -697,3 +697,30 @@ def test_a_user_start_minimum_is_compared_in_the_unit_of_the_weights(tmp_path):
     assert outcome == "success", code
     out = json.loads(stdout)
     assert _reprojects(TINY_WEIGHTS_CASE, out, Fraction(1, 10**25)) and "start-replaced" in [w["code"] for w in out["warnings"]]
+
+
+def _local_minima_cases():
+    path = os.path.join(os.path.dirname(__file__), "data", "local_minima.jsonl")
+    with open(path, encoding="utf-8") as f:
+        return [json.loads(line) for line in f]
+
+
+@pytest.mark.parametrize("entry", _local_minima_cases(), ids=lambda e: e["info"]["kind"] + "-" + e["info"]["start"])
+def test_hard_configurations_reach_the_exact_fit_not_a_local_minimum(entry):
+    """Finding 12 of the solver fuzz: exact data (images to 15 or 40 digits) of hard configurations, published
+    at a local minimum 10¹³–10⁵⁰ above the exact fit.  The fit reached must be at the level of the images'
+    rounding: every closed-form route that was missing (the user start compared with the closed-form start,
+    not its minimum; the first triple's poses only; a pose lost as a near-double root at 25 digits; a double
+    root split into a complex pair) now leads there."""
+    from eo_reference.casefile import resection_case
+
+    case = resection_case(entry["case"])
+    digits = entry["info"]["image_digits"]
+    with mpmath.workdps(40):
+        out = resection.solve(case, full=False)
+        prob = resection._Problem(case)
+        behind, vtpv = prob.cost([to_mpf(v) for v in out[resection.POSE_KEY].value])
+        # the images' rounding to `digits` significant digits leaves vᵀPv ≈ Σw·(extent·10^−digits)² at the drawn
+        # pose; allowed: 10^(digits/2) above that (the local minima were 10^13 and more above the exact fit)
+        floor = mpmath.fsum(prob.w) * prob.extent() ** 2 * mpmath.mpf(10) ** (-(3 * digits) // 2)
+    assert behind == 0 and vtpv <= floor, (entry["why"], vtpv, floor)
