@@ -1151,7 +1151,11 @@ def _least_over_every_start(prob: _Problem, tried: list, start, p, it, hist):
     Well-conditioned solutions skip it (:func:`possibly_ill_conditioned`)."""
     scale = 1 + max(abs(x) for P in prob.P for x in P)
     best = prob.cost(p)[1]
-    for s in prob.closed_form_starts(every=True):
+    try:
+        every = prob.closed_form_starts(every=True)
+    except EOError:     # none in front at the working precision: the solution reached stands
+        return start, p, it, hist
+    for s in every:
         if prob.cost(s)[0] != 0 or any(_same_pose(s, t, scale) for t in tried):
             continue
         tried.append(s)
