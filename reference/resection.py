@@ -1034,14 +1034,21 @@ def _refine(prob: _Problem):
         raise
     if mine is not None:
         got, best = prob.cost(mine[1]), prob.cost(route[1])
-        # exact fits compare at rounding level: the floor in vᵀPv's own unit (weights × image units²),
-        # not an absolute 10^(−dps) — with weights of 1e-300 that accepted any pose (solver fuzz)
-        floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
-        if got[0] == 0 and got[1] <= best[1] * (1 + mpmath.mpf(10) ** -6) + floor:
+        if got[0] == 0 and not _better_fit(prob, best[1], got[1]):
             return (*mine, [])
         reason = (f"the iteration from the initial pose ended at a worse fit (vᵀPv = {short_text(got[1], 3)}) than "
                   f"the one from the closed-form start ({short_text(best[1], 3)})")
     return (*route, [_start_warning(reason)] if reason else [])
+
+
+def _better_fit(prob: _Problem, a, b) -> bool:
+    """Whether vᵀPv = ``a`` is a better fit than ``b``: lower by at least 10⁻⁶ of ``b`` and by more than the
+    rounding floor 10^(−dps)·Σw·extent² in vᵀPv's own unit (weights × image units²).  Below the floor both are
+    exact fits to the working precision and their difference is rounding noise: an absolute 10^(−dps) accepted
+    any pose with weights of 1e-300, a relative test alone swapped an exact fit for a distant P3P pose's
+    (solver fuzz, findings 11 and 12)."""
+    floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
+    return a < b * (1 - mpmath.mpf(10) ** -6) and b - a > floor
 
 
 def _closed_route(prob: _Problem):
@@ -1106,7 +1113,7 @@ def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist, tried: li
         if tried is not None:
             tried.append(rival)
         reached = _minimum_from(prob, rival)
-        if reached is not None and reached[0] < best * (1 - mpmath.mpf(10) ** -6):
+        if reached is not None and _better_fit(prob, reached[0], best):
             best, (start, p, it, hist) = reached[0], (rival, *reached[1:])
     return start, p, it, hist
 
@@ -1160,8 +1167,10 @@ def _least_over_every_start(prob: _Problem, tried: list, start, p, it, hist):
             continue
         tried.append(s)
         reached = _minimum_from(prob, s)
-        if reached is not None and reached[0] < best * (1 - mpmath.mpf(10) ** -6):
-            best, (start, p, it, hist) = reached[0], (s, *reached[1:])
+        if reached is not None and _better_fit(prob, reached[0], best):
+            # the minimum is also the start reported on (the separate method's (9.1) iteration starts there): the
+            # P3P pose that led to it may fit far worse than the best start (8.9e4 against 1e-9 in the solver fuzz)
+            best, (start, p, it, hist) = reached[0], (reached[1], *reached[1:])
     return start, p, it, hist
 
 

@@ -724,3 +724,39 @@ def test_hard_configurations_reach_the_exact_fit_not_a_local_minimum(entry):
         # pose; allowed: 10^(digits/2) above that (the local minima were 10^13 and more above the exact fit)
         floor = mpmath.fsum(prob.w) * prob.extent() ** 2 * mpmath.mpf(10) ** (-(3 * digits) // 2)
     assert behind == 0 and vtpv <= floor, (entry["why"], vtpv, floor)
+
+
+def _data(name: str) -> list:
+    with open(os.path.join(os.path.dirname(__file__), "data", name), encoding="utf-8") as f:
+        return [json.loads(line) for line in f]
+
+
+@pytest.mark.parametrize("entry", _data("separate_rounding_ties.jsonl"), ids=lambda e: e["info"]["start"])
+def test_an_exact_fit_is_not_traded_for_a_rounding_tie(entry):
+    """Found by the separate solver fuzz after the every-start search (finding 13): at 40 digits the solution's
+    vᵀPv (1e-64) lies far below the rounding floor 10^(−dps)·Σw·extent² (3e-22), and another P3P pose reached
+    the same pose with a vᵀPv 5 times lower by rounding alone; taking it swapped the (9.1) start for that pose
+    (vᵀPv 9e4 at the start), from which the equal-angle iteration diverged to 1e120: `not-converged` for a
+    well-posed case.  Both routes must give the same solution, and (9.1) must converge to it."""
+    from eo_reference.casefile import resection_case
+
+    case = resection_case(entry["case"])
+    with mpmath.workdps(40):
+        out = resection.solve(case, "separate", full=False)
+        prob = resection._Problem(case)
+        assert not resection._better_fit(prob, mpmath.mpf(0), prob.cost([to_mpf(v) for v in out[resection.POSE_KEY].value])[1])
+        scale = 1 + max(abs(to_mpf(_q(c))) for c in entry["case"]["points"][0]["object"])
+        assert out["difference_from_gauss_newton"]["position"] <= mpmath.mpf(10) ** -20 * scale
+
+
+def test_better_fit_needs_both_the_relative_and_the_floor_margin():
+    """Independent of any solve: the rule's two margins (10⁻⁶ relative, the floor in vᵀPv's unit)."""
+    from eo_reference.casefile import resection_case
+
+    case = resection_case(_data("separate_rounding_ties.jsonl")[1]["case"])
+    with mpmath.workdps(40):
+        prob = resection._Problem(case)
+        floor = mpmath.mpf(10) ** -40 * mpmath.fsum(prob.w) * prob.extent() ** 2
+        assert not resection._better_fit(prob, floor / 10, floor / 2)              # both below the floor: a tie
+        assert resection._better_fit(prob, floor, 3 * floor)                       # apart by more than the floor
+        assert not resection._better_fit(prob, 1000 * floor * (1 - mpmath.mpf(10) ** -7), 1000 * floor)  # < 10⁻⁶ relative
