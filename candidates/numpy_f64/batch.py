@@ -540,19 +540,33 @@ class _Group:
                 r2 = pred / prev
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
             final = ok & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev) & (r2 < 0.25) & (left <= floor)))
+            # an undamped step predicted to reach an exact fit (cost − δᵀNδ at the rounding floor: error-free data) ends
+            # the iteration when the cost it reaches is at that floor: there the next step's δᵀNδ ≤ cost ≤ floor
+            # (Gauss–Newton's δᵀNδ is the projection of the residuals), the rule above
+            exact = ok & gn & ~final & (cost - pred <= floor)
             # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
-            fi, fu = np.flatnonzero(final), np.flatnonzero(~final)
+            quick = final | exact
+            fi, fu = np.flatnonzero(quick), np.flatnonzero(~quick)
             c1 = np.empty(m)
+            lins = []      # (rows, N, g) of the steps relinearised
             with np.errstate(all="ignore"):
                 if len(fi):
                     c1[fi] = sub.lin_increment(tS[fi], tR[fi], None if every and len(fi) == m else loc[fi], cost_only=True)
                 if len(fu):
                     Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], None if every and len(fu) == m else loc[fu], batch_last=True)
+                    lins.append((fu, Nt, gt))
+                reached = exact & (c1 <= floor)
+                final |= reached
+                fm = np.flatnonzero(exact & ~reached)      # the exact fit not reached: linearised after all
+                if len(fm):
+                    Nt, gt, c1[fm] = sub.lin_increment(tS[fm], tR[fm], loc[fm], batch_last=True)
+                    lins.append((fm, Nt, gt))
             better = ok & np.isfinite(c1) & ((c1 <= cost) | (gn & (step <= 1e-7)))
             S[better], R[better], cost[better] = tS[better], tR[better], c1[better]
-            bf = better[fu]
-            if bf.any():
-                N[:, :, fu[bf]], g[:, fu[bf]] = Nt[:, :, bf], gt[:, bf]
+            for rows, Nt, gt in lins:
+                bf = better[rows]
+                if bf.any():
+                    N[:, :, rows[bf]], g[:, rows[bf]] = Nt[:, :, bf], gt[:, bf]
             lam = np.where(better, np.where(lam > 1e-7, lam / 10, 0.0), np.where(lam == 0, 1e-4, lam * 10))
             lam[ok & (step <= 1e-7)] = 0.0     # near the solution: undamped
             prev = np.where(better & gn, pred, np.inf)
