@@ -378,15 +378,27 @@ class _Group:
         return _vunit(r)
 
     def triples(self):
-        """Every triangle among the first :data:`START_POOL` points (T, 3) and its area per problem (B, T), -1
-        where a vertex is padding."""
+        """Every triangle among the first :data:`START_POOL` points (T, 3) and a measure of its size per problem
+        (B, T), 16·area² (a monotone function of the area), -1 where a vertex is padding.
+
+        From the squared edge lengths a, b, c at one vertex (the 21 pairs computed once, not per triangle):
+        16·area² = 4ab − (a + b − c)² (Heron's formula)."""
         B, n = self.w.shape
-        triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
-        V = [[c[:, triples[:, i]] for c in self.XYZ] for i in range(3)]              # vertex i: 3 × (B,T)
-        area = np.sqrt(_vdot(*[_vcross(_vsub(V[1], V[0]), _vsub(V[2], V[0]))] * 2))
+        k = min(n, START_POOL)
+        triples = np.array(list(combinations(range(k), 3)))                        # (T,3)
+        D = None
+        for c in self.XYZ:
+            d = c[:, :k, None] - c[:, None, :k]
+            d *= d
+            D = d if D is None else np.add(D, d, out=D)
+        D = D.reshape(B, k * k)
+        i, j, l = triples.T
+        a, b = D[:, i * k + j], D[:, i * k + l]
+        t = a + b - D[:, j * k + l]
+        area = 4 * a * b - t * t
         if not self.padded:
             return triples, area
-        present = (self.w[:, triples[:, 0]] > 0) & (self.w[:, triples[:, 1]] > 0) & (self.w[:, triples[:, 2]] > 0)
+        present = (self.w[:, i] > 0) & (self.w[:, j] > 0) & (self.w[:, l] > 0)
         return triples, np.where(present, area, -1.0)
 
     @staticmethod
