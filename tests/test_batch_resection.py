@@ -149,29 +149,35 @@ def test_every_refusal_reason_is_sent_as_an_oracle_code():
     assert set(batch.PROTOCOL_CODE.values()) <= set(CODES)
 
 
-def test_quartic_roots_are_the_companion_eigenvalues():
-    """The closed-form quartic (Ferrari + Newton, eigenvalue fallback) finds every root the companion
-    matrix's eigenvalues give: distinct, double, complex pairs, and x⁴ (the fallback)."""
+def test_quartic_real_roots_are_the_companion_eigenvalues():
+    """The closed-form quartic in real arithmetic (Ferrari + Newton, eigenvalue fallback) finds exactly the
+    real roots the companion matrix's eigenvalues give (an independent route: LAPACK), and no others:
+    distinct, double (found to √ε, as by the eigenvalues), complex pairs, a pair of real roots beside a
+    complex pair, and x⁴ (the fallback)."""
     rng = np.random.default_rng(11)
     roots = []
-    for k in range(300):
+    for k in range(600):
         r = list(rng.uniform(-3, 3, 4))
-        if k % 3 == 1:
+        if k % 4 == 1:
             r[1] = r[0]                                   # a double root
-        if k % 3 == 2:
+        if k % 4 >= 2:
             z = complex(rng.uniform(-2, 2), rng.uniform(0.1, 2))
             r[2], r[3] = z, z.conjugate()                 # a complex pair
+        if k % 4 == 3:
+            r[0], r[1] = z + 0.1j, (z + 0.1j).conjugate()   # two complex pairs: no real root
         roots.append(r)
     monic = np.array([np.poly(r)[1:].real for r in roots] + [[0.0, 0.0, 0.0, 0.0]])
-    got = batch.quartic_roots(monic)
+    got, real = batch.quartic_real_roots(monic)
     comp = np.zeros((len(monic), 4, 4))
     comp[:, 0, :] = -monic
     comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
     want = np.linalg.eigvals(comp)
-    for g, w in zip(got, want):
-        for z in w:   # a double root is found to √ε, as by the eigenvalues
-            assert np.abs(g - z).min() <= 1e-6 * (1 + abs(z)), (g, w)
-    assert np.abs(got[-1]).max() == 0.0
+    for g, ok, w in zip(got, real, want):
+        wr = np.sort(w[np.abs(w.imag) <= 1e-6 * (1 + np.abs(w))].real)
+        assert len(wr) == ok.sum(), (g, ok, w)
+        assert np.abs(np.sort(g[ok]) - wr).max(initial=0.0) <= 1e-6 * (1 + np.abs(wr).max(initial=0.0)), (g, ok, w)
+    assert [real[k].sum() for k in range(4)] == [4, 4, 2, 0]
+    assert real[-1].all() and np.abs(got[-1]).max() == 0.0
 
 
 def _random_problems(k, seed, most=14):

@@ -154,58 +154,74 @@ def _vtriad(V):
 
 
 def _horner(c, z):
-    """Value and derivative of the polynomials with coefficients c[..., 0..4] (x⁴ … x⁰) at z[..., k]."""
-    v, d = c[..., :1] * np.ones_like(z), np.zeros_like(z)
-    for k in range(1, c.shape[-1]):
+    """Value and derivative of the monic polynomials x⁴ + c[..., 0]·x³ + … + c[..., 3] at z[..., k]."""
+    v, d = np.ones_like(z), np.zeros_like(z)
+    for k in range(c.shape[-1]):
         d = d * z + v
         v = v * z + c[..., k:k + 1]
     return v, d
 
 
-def quartic_roots(monic):
-    """The four complex roots (…, 4) of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (monic[..., 4]), all at once.
+def quartic_real_roots(monic):
+    """The real roots of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (monic[..., 4]), all at once, in real arithmetic: the
+    four values (…, 4) and which of them are real roots (…, 4) (a complex pair's imaginary part at most
+    1e-6·(1 + |root|) counts as real, as a double root is found to √ε).
 
-    Ferrari's closed form (through Cardano's resolvent cubic, the resolvent root of largest modulus),
-    then two Newton corrections of every root.  A quartic whose polished roots do not reproduce it to
-    1e-9 of its scale (near a degenerate resolvent) is solved as its companion matrix's eigenvalues
-    instead, as before; so the closed form only ever speeds the eigenvalue route up."""
-    b, c, d, e = (monic[..., k].astype(complex) for k in range(4))
-    p = c - 3 * b * b / 8
-    q = d - b * c / 2 + b ** 3 / 8
-    r = e - b * d / 4 + b * b * c / 16 - 3 * b ** 4 / 256
-    # resolvent m³ + p m² + (p²/4 − r) m − q²/8 = 0, depressed by m = t − p/3: t³ + P t + Q = 0
-    P = -p * p / 12 - r
-    Q = -p ** 3 / 108 + p * r / 3 - q * q / 8
-    sq = np.sqrt(Q * Q / 4 + P ** 3 / 27)
-    u1, u2 = -Q / 2 + sq, -Q / 2 - sq
-    C = np.where(np.abs(u1) >= np.abs(u2), u1, u2) ** (1 / 3)
-    omega = np.exp(2j * np.pi / 3 * np.arange(3))
-    Ck = C[..., None] * omega
+    Ferrari's closed form: the resolvent cubic's largest real root m (≥ 0: the cubic is −q²/8 at 0) by
+    Cardano or, with three real roots, Viète's cosine, one Newton step on it; the depressed quartic's
+    factors y² ± √(2m)·y + … give the roots, a factor with a negative discriminant a complex pair; two
+    Newton corrections of every real root.  A quartic whose resolvent root does not satisfy its cubic to
+    1e-12 of its scale, whose real roots do not reproduce it to 1e-9 of its scale, or whose Newton
+    corrections moved a root by more than 1e-7 of its size (near a multiple root) is solved as its companion
+    matrix's eigenvalues instead, as before."""
+    b, c, d, e = (monic[..., k] for k in range(4))
     with np.errstate(all="ignore"):
-        t = np.where(Ck != 0, Ck - P[..., None] / (3 * np.where(Ck != 0, Ck, 1)), 0)
-    m = t - p[..., None] / 3
-    m = np.take_along_axis(m, np.argmax(np.abs(m), axis=-1)[..., None], -1)[..., 0]
-    w = np.sqrt(2 * m)
-    with np.errstate(all="ignore"):
-        h = 2 * q / np.where(w != 0, w, 1)
-        s1, s2 = np.sqrt(-(2 * p + 2 * m + h)), np.sqrt(-(2 * p + 2 * m - h))
-    y = np.stack([(w + s1) / 2, (w - s1) / 2, (-w + s2) / 2, (-w - s2) / 2], axis=-1)
-    z = y - b[..., None] / 4
-    coef = np.concatenate([np.ones(monic.shape[:-1] + (1,)), monic], axis=-1)
-    with np.errstate(all="ignore"):
+        bb = b * b
+        p = c - 3 / 8 * bb
+        q = d - b * c / 2 + bb * b / 8
+        r = e - b * d / 4 + bb * c / 16 - 3 / 256 * bb * bb
+        # the resolvent m³ + p m² + (p²/4 − r) m − q²/8, depressed by m = t − p/3: t³ + P t + Q
+        P = -p * p / 12 - r
+        Q = -p * p * p / 108 + p * r / 3 - q * q / 8
+        disc = Q * Q / 4 + P * P * P / 27
+        one = disc > 0                        # one real root (Cardano), else three (Viète)
+        u = np.cbrt(-Q / 2 - np.copysign(np.sqrt(np.where(one, disc, 0.0)), Q))
+        t_one = np.where(u != 0, u - P / (3 * np.where(u != 0, u, 1.0)), 0.0)
+        rho = np.sqrt(np.maximum(-P / 3, 0.0))
+        cos3 = np.clip(-Q / (2 * np.where(rho > 0, rho * rho * rho, 1.0)), -1.0, 1.0)
+        m = np.where(one, t_one, 2 * rho * np.cos(np.arccos(cos3) / 3)) - p / 3
+        c1, c0 = p * p / 4 - r, -q * q / 8
+        fm = ((m + p) * m + c1) * m + c0
+        dm = (3 * m + 2 * p) * m + c1
+        m = np.where(dm != 0, m - fm / np.where(dm != 0, dm, 1.0), m)
+        fm = ((m + p) * m + c1) * m + c0
+        am = np.abs(m)
+        rsize = ((am + np.abs(p)) * am + np.abs(c1)) * am + np.abs(c0)
+        w = np.sqrt(2 * m)
+        h = 2 * q / np.where(w > 0, w, 1.0)
+        A1, A2 = -(2 * p + 2 * m + h), -(2 * p + 2 * m - h)
+        s1, s2 = np.sqrt(np.abs(A1)), np.sqrt(np.abs(A2))
+        r1, r2 = np.where(A1 >= 0, s1, 0.0), np.where(A2 >= 0, s2, 0.0)
+        z = np.stack([(w + r1) / 2, (w - r1) / 2, (-w + r2) / 2, (-w - r2) / 2], axis=-1) - b[..., None] / 4
+        im1, im2 = np.where(A1 < 0, s1 / 2, 0.0), np.where(A2 < 0, s2 / 2, 0.0)
+        imag = np.stack([im1, im1, im2, im2], axis=-1)
+        real = imag <= 1e-6 * (1 + np.sqrt(z * z + imag * imag))
+        z0 = z
         for _ in range(2):
-            v, dv = _horner(coef, z)
-            z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1), z)
-        v, _ = _horner(coef, z)
-        size = _horner(np.abs(coef), np.abs(z))[0]
-    bad = ~(np.abs(v) <= 1e-9 * size).all(axis=-1) | (w == 0)
+            v, dv = _horner(monic, z)
+            z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1.0), z)
+        v, _ = _horner(monic, z)
+        size = _horner(np.abs(monic), np.abs(z))[0]
+        good = (np.abs(v) <= 1e-9 * size) & (np.abs(z - z0) <= 1e-7 * (1 + np.abs(z0)))
+        bad = ~(np.abs(fm) <= 1e-12 * rsize) | ~(w > 0) | ~(good | ~real).all(axis=-1)
     if bad.any():
         comp = np.zeros(monic[bad].shape[:-1] + (4, 4))
         comp[..., 0, :] = -monic[bad]
         comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
         comp[~np.isfinite(comp)] = 0.0
-        z[bad] = np.linalg.eigvals(comp)
-    return z
+        ev = np.linalg.eigvals(comp)
+        z[bad], real[bad] = ev.real, np.abs(ev.imag) <= 1e-6 * (1 + np.abs(ev))
+    return z, real
 
 
 def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
@@ -432,9 +448,8 @@ class _Group:
             good = okt & (np.abs(lead) > 1e-13 * big)
             monic = np.stack(co[1:], axis=-1) / np.where(good, lead, 1.0)[..., None]
             monic[~np.isfinite(monic)] = 0.0
-            roots = quartic_roots(monic)                                              # (R,T,4)
-            v = roots.real
-            ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
+            v, real = quartic_real_roots(monic)                                       # (R,T,4)
+            ok = good[..., None] & real & (v > 0)
             A = (a2, b2, c2, ca, cb, cg)
             a2, b2, c2, ca, cb, cg = (x[..., None] for x in A)                      # (R,T,1) against the roots
             u = RES.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
