@@ -17,6 +17,7 @@ Conventions
   translation t and a small rotation w, both in the camera frame, at t = w = 0: the pose
   (S + R·t, R·exp([w]×)) sees the point at v' = exp(−[w]×)(v − t), and to first order
   v' = (I − [w]×)(v − t), so ∂/∂(t, w) at 0 are those of that linear form (SymPy differentiation).
+  ``image_of_camera`` (numpy twin only): the same image without the Jacobian (scoring starts, costs).
   ``increment_D_angles`` (numpy twin only): the camera-frame rotation rate per unit change of each
   angle, the columns w_k = vee(Rᵀ·∂R/∂t_k) (Rᵀ∂R/∂t_k is skew: R(t + dt) = R(I + [Σ w_k dt_k]×) to
   first order); with t = Rᵀ·dS, the normal matrix in (X_S, Y_S, Z_S, angles) is Jᵀ·N·J for
@@ -163,6 +164,10 @@ def functions(backend: str) -> list[str]:
             "point — lecture Q6 transformation formulas.", backend))
         if backend == "numpy":
             img, J = increment(name)
+            out.append(function_source(
+                f"image_of_camera_{n}", (V1, V2, V3, f), list(img),
+                f"{name}: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S) (the first two values of "
+                f"image_D_increment_{n}, without the Jacobian).", backend))
             out.append(function_source(
                 f"image_D_increment_{n}", (V1, V2, V3, f), list(img) + list(J),
                 f"{name}: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by "

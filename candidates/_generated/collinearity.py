@@ -112,6 +112,12 @@ def horizontal_from_tilted_lecture_first_system(t1, t2, t3, f, x, y):
     return (-_x10*(-_x0*_x2 + x*(_x5 + _x6*_x8) + y*(-_x3*_x7 + _x6*_x9)), -_x10*(_x1*_x4*y + _x1*_x7*x + _x6*f))
 
 
+def image_of_camera_lecture_first_system(v1, v2, v3, f):
+    """lecture-first-system: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S) (the first two values of image_D_increment_lecture_first_system, without the Jacobian)."""
+    _x0 = f/v3
+    return (-_x0*v1, -_x0*v2)
+
+
 def image_D_increment_lecture_first_system(v1, v2, v3, f):
     """lecture-first-system: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at t = w = 0."""
     _x0 = f/v3
@@ -241,6 +247,12 @@ def horizontal_from_tilted_wolf_opk(t1, t2, t3, f, x, y):
     return (-_x10*(-_x0*f - _x1*_x2*y + _x2*_x3*x), -_x10*(_x5*_x6 + x*(_x0*_x7 + _x8) + y*(-_x0*_x9 + _x3*_x4)))
 
 
+def image_of_camera_wolf_opk(v1, v2, v3, f):
+    """wolf-opk: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S) (the first two values of image_D_increment_wolf_opk, without the Jacobian)."""
+    _x0 = f/v3
+    return (-_x0*v1, -_x0*v2)
+
+
 def image_D_increment_wolf_opk(v1, v2, v3, f):
     """wolf-opk: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S), then the 2×6 Jacobian, row by row, in a camera-frame translation t and small rotation w of the pose (S + R·t, R·exp([w]×)) at t = w = 0."""
     _x0 = f/v3
@@ -368,6 +380,12 @@ def horizontal_from_tilted_photo_theodolite(t1, t2, t3, f, x, y):
     _x9 = _x0*_x4
     _x10 = f/(_x2*_x3 + x*(-_x5*_x8 - _x9) + y*(-_x3*_x4*_x5 + _x7))
     return (_x10*(_x0*_x2 + x*(_x3*_x4 - _x5*_x7) + y*(-_x5*_x9 - _x8)), _x10*(_x1*_x4*y + _x1*_x6*x + _x5*f))
+
+
+def image_of_camera_photo_theodolite(v1, v2, v3, f):
+    """photo-theodolite: (x − x0, y − y0) of the camera-frame vector v = Rᵀ(P − S) (the first two values of image_D_increment_photo_theodolite, without the Jacobian)."""
+    _x0 = f/v2
+    return (_x0*v1, _x0*v3)
 
 
 def image_D_increment_photo_theodolite(v1, v2, v3, f):

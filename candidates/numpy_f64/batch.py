@@ -248,6 +248,7 @@ class _Group:
         n_ = name.replace("-", "_")
         self.jac = getattr(COL, f"image_D_params_{n_}")
         self.inc = getattr(COL, f"image_D_increment_{n_}")
+        self.img = getattr(COL, f"image_of_camera_{n_}")
         self.rates = getattr(COL, f"increment_D_angles_{n_}")
         self.mat = getattr(ROT, self.reg["matrix_function"])
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
@@ -339,7 +340,7 @@ class _Group:
         pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
         ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
         # at a padded point f = 0 and the observed image 0: its residual and Jacobian rows are 0 (weight 0)
-        out = self.inc(*self.camera(S, R, idx), _take(self.f_pt, idx))
+        out = (self.img if cost_only else self.inc)(*self.camera(S, R, idx), _take(self.f_pt, idx))
         rx, ry = _take(self.lx0, idx) - out[0], _take(self.ly0, idx) - out[1]
         if cost_only:
             return np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry)
@@ -501,11 +502,16 @@ class _Group:
             at = None if len(rows) == len(self.w) else rows                                     # rows: all, in order, or some
             d = [_take(X, at)[:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]      # (R, K, n)
             v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
-            out = self.inc(*v, _take(self.f, at)[:, None, None])
+            out = self.img(*v, _take(self.f, at)[:, None, None])
             rx, ry = _take(self.ox0, at)[:, None] - out[0], _take(self.oy0, at)[:, None] - out[1]
-            w = _take(self.w, at)[:, None]
-            cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
-            beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
+            front = c["depth_sign"] * v[c["depth"]] > 0
+            if self.padded:
+                w = _take(self.w, at)[:, None]
+                cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
+                beh = np.sum(~front & (w > 0), axis=-1)
+            else:
+                cst = np.einsum("bkn,bkn->bk", rx, rx) + np.einsum("bkn,bkn->bk", ry, ry)
+                beh = rx.shape[-1] - np.count_nonzero(front, axis=-1)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
