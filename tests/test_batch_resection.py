@@ -167,7 +167,7 @@ def test_quartic_real_roots_are_the_companion_eigenvalues():
             r[0], r[1] = z + 0.1j, (z + 0.1j).conjugate()   # two complex pairs: no real root
         roots.append(r)
     monic = np.array([np.poly(r)[1:].real for r in roots] + [[0.0, 0.0, 0.0, 0.0]])
-    got, real = batch.quartic_real_roots(monic)
+    got, real = (x.T for x in batch.quartic_real_roots(monic.T))      # coefficient arrays in, roots on axis 0 out
     comp = np.zeros((len(monic), 4, 4))
     comp[:, 0, :] = -monic
     comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0

@@ -154,18 +154,20 @@ def _vtriad(V):
 
 
 def _horner(c, z):
-    """Value and derivative of the monic polynomials x⁴ + c[..., 0]·x³ + … + c[..., 3] at z[..., k]."""
+    """Value and derivative of the monic polynomials x⁴ + c[0]·x³ + … + c[3] at z (4, …), c a sequence of
+    coefficient arrays of z's trailing shape (broadcast on the leading axis: numpy's inner loops stay long)."""
     v, d = np.ones_like(z), np.zeros_like(z)
-    for k in range(c.shape[-1]):
+    for ck in c:
         d = d * z + v
-        v = v * z + c[..., k:k + 1]
+        v = v * z + ck
     return v, d
 
 
 def quartic_real_roots(monic):
-    """The real roots of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (monic[..., 4]), all at once, in real arithmetic: the
-    four values (…, 4) and which of them are real roots (…, 4) (a complex pair's imaginary part at most
-    1e-6·(1 + |root|) counts as real, as a double root is found to √ε).
+    """The real roots of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (``monic`` a sequence of the four coefficient arrays m₀…m₃,
+    of any one shape), all at once, in real arithmetic: the four values (4, …) and which of them are real
+    roots (4, …) (a complex pair's imaginary part at most 1e-6·(1 + |root|) counts as real, as a double root
+    is found to √ε).
 
     Ferrari's closed form: the resolvent cubic's largest real root m (≥ 0: the cubic is −q²/8 at 0) by
     Cardano or, with three real roots, Viète's cosine, one Newton step on it; the depressed quartic's
@@ -174,7 +176,7 @@ def quartic_real_roots(monic):
     1e-12 of its scale, whose real roots do not reproduce it to 1e-9 of its scale, or whose Newton
     corrections moved a root by more than 1e-7 of its size (near a multiple root) is solved as its companion
     matrix's eigenvalues instead, as before."""
-    b, c, d, e = (monic[..., k] for k in range(4))
+    b, c, d, e = (np.asarray(x, float) for x in monic)
     with np.errstate(all="ignore"):
         bb = b * b
         p = c - 3 / 8 * bb
@@ -202,25 +204,25 @@ def quartic_real_roots(monic):
         A1, A2 = -(2 * p + 2 * m + h), -(2 * p + 2 * m - h)
         s1, s2 = np.sqrt(np.abs(A1)), np.sqrt(np.abs(A2))
         r1, r2 = np.where(A1 >= 0, s1, 0.0), np.where(A2 >= 0, s2, 0.0)
-        z = np.stack([(w + r1) / 2, (w - r1) / 2, (-w + r2) / 2, (-w - r2) / 2], axis=-1) - b[..., None] / 4
+        z = np.stack([(w + r1) / 2, (w - r1) / 2, (-w + r2) / 2, (-w - r2) / 2]) - b / 4
         im1, im2 = np.where(A1 < 0, s1 / 2, 0.0), np.where(A2 < 0, s2 / 2, 0.0)
-        imag = np.stack([im1, im1, im2, im2], axis=-1)
+        imag = np.stack([im1, im1, im2, im2])
         real = imag <= 1e-6 * (1 + np.sqrt(z * z + imag * imag))
         z0 = z
         for _ in range(2):
-            v, dv = _horner(monic, z)
+            v, dv = _horner((b, c, d, e), z)
             z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1.0), z)
-        v, _ = _horner(monic, z)
-        size = _horner(np.abs(monic), np.abs(z))[0]
+        v, _ = _horner((b, c, d, e), z)
+        size = _horner([np.abs(x) for x in (b, c, d, e)], np.abs(z))[0]
         good = (np.abs(v) <= 1e-9 * size) & (np.abs(z - z0) <= 1e-7 * (1 + np.abs(z0)))
-        bad = ~(np.abs(fm) <= 1e-12 * rsize) | ~(w > 0) | ~(good | ~real).all(axis=-1)
+        bad = ~(np.abs(fm) <= 1e-12 * rsize) | ~(w > 0) | ~(good | ~real).all(axis=0)
     if bad.any():
-        comp = np.zeros(monic[bad].shape[:-1] + (4, 4))
-        comp[..., 0, :] = -monic[bad]
-        comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
+        comp = np.zeros((int(bad.sum()), 4, 4))
+        comp[:, 0, :] = -np.stack([x[bad] for x in (b, c, d, e)], axis=-1)
+        comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
         comp[~np.isfinite(comp)] = 0.0
-        ev = np.linalg.eigvals(comp)
-        z[bad], real[bad] = ev.real, np.abs(ev.imag) <= 1e-6 * (1 + np.abs(ev))
+        ev = np.linalg.eigvals(comp).T
+        z[:, bad], real[:, bad] = ev.real, np.abs(ev.imag) <= 1e-6 * (1 + np.abs(ev))
     return z, real
 
 
@@ -429,47 +431,47 @@ class _Group:
         return triples[order], np.take_along_axis(area, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
-        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (R, 4T, 3), validity (R, 4T) and
-        rotations object ← camera (R, 4T, 3, 3).  Vectors are kept as their three components, arrays over
-        (problem, triangle[, root]), so that every step is one operation over all of them."""
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (3, K, R), rotations object ← camera
+        (3, 3, K, R) and validity (K, R), K = 4T candidates (root-major: k = root·T + triangle), the problem axis
+        last.  Vectors are kept as their three components, arrays over (root, triangle, problem), so that every
+        step is one operation over all of them, each broadcast on leading axes (numpy's inner loops run over the
+        problems: a short last axis, as the four roots would be, costs several times as much per element)."""
         Rn, T = tsel.shape[:2]
-        bi = rows[:, None]
-        Pv = [[X[bi, tsel[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (R,T)
-        jv = [[self._rays[k][bi, tsel[..., i]] for k in range(3)] for i in range(3)]
+        ts = tsel.transpose(1, 0, 2)                                                 # (T, R, 3)
+        bi = rows[None, :]
+        Pv = [[X[bi, ts[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (T,R)
+        jv = [[self._rays[k][bi, ts[..., i]] for k in range(3)] for i in range(3)]
         a2 = _vdot(_vsub(Pv[1], Pv[2]), _vsub(Pv[1], Pv[2]))
         b2 = _vdot(_vsub(Pv[0], Pv[2]), _vsub(Pv[0], Pv[2]))
         c2 = _vdot(_vsub(Pv[0], Pv[1]), _vsub(Pv[0], Pv[1]))
         ca, cb, cg = _vdot(jv[1], jv[2]), _vdot(jv[0], jv[2]), _vdot(jv[0], jv[1])
         with np.errstate(all="ignore"):
-            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (R,T), v⁴ … v⁰
+            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (T,R), v⁴ … v⁰
             lead = co[0]
             big = np.abs(co[0])
             for x in co[1:]:
                 big = np.maximum(big, np.abs(x))
-            good = okt & (np.abs(lead) > 1e-13 * big)
-            monic = np.stack(co[1:], axis=-1) / np.where(good, lead, 1.0)[..., None]
-            monic[~np.isfinite(monic)] = 0.0
-            v, real = quartic_real_roots(monic)                                       # (R,T,4)
-            ok = good[..., None] & real & (v > 0)
-            A = (a2, b2, c2, ca, cb, cg)
-            a2, b2, c2, ca, cb, cg = (x[..., None] for x in A)                      # (R,T,1) against the roots
+            good = okt.T & (np.abs(lead) > 1e-13 * big)
+            inv = 1 / np.where(good, lead, 1.0)
+            monic = [np.where(np.isfinite(y), y, 0.0) for y in (x * inv for x in co[1:])]
+            v, real = quartic_real_roots(monic)                                       # (4,T,R)
+            ok = good & real & (v > 0)
             u = RES.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
             den = 1 + u * u - 2 * u * cg
             ok &= (u > 0) & (den > 0) & (np.abs(ca * v - cg) > 1e-12)
             s1 = np.sqrt(c2 / np.where(ok, den, 1.0))
-            Qv = [[s * r[..., None] for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
-            Pv = [[x[..., None] for x in P] for P in Pv]
+            Qv = [[s * r for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
             T1, T2 = _vtriad(Pv), _vtriad(Qv)                                        # columns e1, e2, e3
-            R = [[T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for b in range(3)] for a in range(3)]
-            S = [Pv[0][a] - (R[a][0] * Qv[0][0] + R[a][1] * Qv[0][1] + R[a][2] * Qv[0][2]) for a in range(3)]
-            S = np.stack(S, axis=-1).reshape(Rn, -1, 3)
-            R = np.stack([R[a][b] for a in range(3) for b in range(3)], axis=-1).reshape(Rn, -1, 3, 3)
-            ok = ok.reshape(Rn, -1) & np.isfinite(S).all(axis=-1) & np.isfinite(R).all(axis=(-2, -1))
-        return np.where(ok[..., None], S, 0.0), ok, np.where(ok[..., None, None], R, 0.0)
+            R = np.stack([T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for a in range(3) for b in range(3)])
+            S = np.stack([Pv[0][a] - (R[3 * a] * Qv[0][0] + R[3 * a + 1] * Qv[0][1] + R[3 * a + 2] * Qv[0][2]) for a in range(3)])
+            K = 4 * T
+            R, S, ok = R.reshape(3, 3, K, Rn), S.reshape(3, K, Rn), ok.reshape(K, Rn)
+            ok &= np.isfinite(S.sum(axis=0) + R.sum(axis=(0, 1)))                  # a NaN or inf in any entry
+        return np.where(ok, S, 0.0), np.where(ok, R, 0.0), ok
 
     def starts(self, scorer: "_Group"):
-        """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
-        rotations object ← camera (B, K, 3, 3).
+        """Candidate poses: centres (3, K, B), rotations object ← camera (3, 3, K, B), validity, cost and points
+        behind on ``scorer``'s points (K, B).
 
         As the oracle: the largest triangle first; the other triangles only for problems where no pose of
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
@@ -478,40 +480,47 @@ class _Group:
         triples, area = self.triples()
         rows = np.arange(B)
         tsel, okt = self.largest(triples, area, True)
-        cand, ok, R = self.p3p(rows, tsel, okt)
-        cst, beh = scorer.score(cand, ok, rows, R)
-        extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
-        rms2 = cst / np.maximum(scorer.n, 1)[:, None]
-        fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
+        S, R, ok = self.p3p(rows, tsel, okt)
+        cst, beh = scorer.score(S, R, ok, rows)
+        extent = np.maximum(np.abs(self.ox), np.abs(self.oy)).max(axis=1) + self.f
+        rms2 = cst / np.maximum(scorer.n, 1)
+        fits = ((beh == 0) & (rms2 <= (extent * 1e-4) ** 2)).any(axis=0)
         more = np.flatnonzero(~fits)
         if len(more) and len(triples) > 1:
             tsel, okt = self.largest(triples, area[more], False)
-            c2, o2, R2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
-            s2, b2 = scorer.score(c2, o2, more, R2)
-            K2 = c2.shape[1]
-            pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
-            cand, ok, cst, beh, R = pad(cand, 0.0), pad(ok, False), pad(cst, np.inf), pad(beh, 0), pad(R, 0.0)
-            cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
-        return cand, ok, cst, beh, R
+            S2, R2, o2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
+            s2, b2 = scorer.score(S2, R2, o2, more)
+            K2 = o2.shape[0]
 
-    def score(self, S, ok, rows, R):
-        """Cost and points behind the camera (R, K) of poses S (R, K, 3), R (R, K, 3, 3) of problems rows, from the
-        camera-frame vectors and the generated image of the increment (no angles)."""
+            def pad(x, x2, fill):     # candidates of the first triangle, then K2 more (``fill`` where not drawn)
+                y = np.full(x.shape[:-2] + (K2, B), fill, x.dtype)
+                y[..., more] = x2
+                return np.concatenate([x, y], axis=-2)
+            S, R, ok, cst, beh = pad(S, S2, 0.0), pad(R, R2, 0.0), pad(ok, o2, False), pad(cst, s2, np.inf), pad(beh, b2, 0)
+        return S, R, ok, cst, beh
+
+    def score(self, S, R, ok, rows):
+        """Cost and points behind the camera (K, R) of poses: centres S (3, K, R), rotations R (3, 3, K, R), of
+        problems rows, from the camera-frame vectors and the generated image of the camera vector (no angles).
+        Points on the leading axis: (points, K, problems)."""
         c = self.reg["camera"]
         with np.errstate(all="ignore"):
             at = None if len(rows) == len(self.w) else rows                                     # rows: all, in order, or some
-            d = [_take(X, at)[:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]      # (R, K, n)
-            v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
-            out = self.img(*v, _take(self.f, at)[:, None, None])
-            rx, ry = _take(self.ox0, at)[:, None] - out[0], _take(self.oy0, at)[:, None] - out[1]
+            col = lambda x: np.ascontiguousarray(_take(x, at).T)[:, None, :]                    # noqa: E731  (n, 1, R)
+            d = [col(X) - S[k] for k, X in enumerate(self.XYZ)]                                 # (n, K, R)
+            v = [R[0, j] * d[0] + R[1, j] * d[1] + R[2, j] * d[2] for j in range(3)]
+            out = self.img(*v, _take(self.f, at))
+            rx, ry = col(self.ox0) - out[0], col(self.oy0) - out[1]
+            e = rx * rx
+            e += ry * ry
             front = c["depth_sign"] * v[c["depth"]] > 0
             if self.padded:
-                w = _take(self.w, at)[:, None]
-                cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
-                beh = np.sum(~front & (w > 0), axis=-1)
+                w = col(self.w)
+                cst = (e * w).sum(axis=0)
+                beh = np.sum(~front & (w > 0), axis=0)
             else:
-                cst = np.einsum("bkn,bkn->bk", rx, rx) + np.einsum("bkn,bkn->bk", ry, ry)
-                beh = rx.shape[-1] - np.count_nonzero(front, axis=-1)
+                cst = e.sum(axis=0)
+                beh = e.shape[0] - np.count_nonzero(front, axis=0)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
@@ -641,14 +650,13 @@ def _floor(g: _Group):
     return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, g.ox * g.ox + g.oy * g.oy))
 
 
-def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
-    """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
-    (two angle triples of one rotation are the same pose)."""
+def _distinct(Sp, Sq, Rp, Rq, scale):
+    """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry (two angle
+    triples of one rotation are the same pose).  Centres indexable by component (Sp[k], k < 3), rotations by
+    entry (Rp[i][k]), each component an array of one broadcastable shape."""
     with np.errstate(all="ignore"):
-        Rp = g.object_from_camera(p) if Rp is None else Rp
-        Rq = g.object_from_camera(q) if Rq is None else Rq
-        dpos = _absmax([p[..., k] - q[..., k] for k in range(3)]) > 1e-6 * scale
-        drot = _absmax([Rp[..., i, k] - Rq[..., i, k] for i in range(3) for k in range(3)]) > 1e-6
+        dpos = _absmax([Sp[k] - Sq[k] for k in range(3)]) > 1e-6 * scale
+        drot = _absmax([Rp[i][k] - Rq[i][k] for i in range(3) for k in range(3)]) > 1e-6
     return dpos | drot
 
 
@@ -736,19 +744,19 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
     gp = g.first_points(pool)
-    cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
-    key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
-    first = np.argmin(key, axis=1)
-    p1 = cand[ib, first]
-    nostart = ~np.isfinite(key[ib, first]) | (beh[ib, first] == gp.n)
+    cS, cR, ok, cst, beh = g.starts(gp)                                              # (3,K,b), (3,3,K,b), (K,b)
+    key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=0)), np.inf)
+    first = np.argmin(key, axis=0)
+    S1, R1 = cS[:, first, ib], cR[:, :, first, ib]                                   # (3,b), (3,3,b)
+    nostart = ~np.isfinite(key[first, ib]) | (beh[first, ib] == gp.n)
     # the best start distinct from the first, refined too when it fits nearly as well (a rival minimum)
-    dist = (_distinct(g, cand, p1[:, None], scale[L][:, None], Rc, Rc[ib, first][:, None])
-            & np.isfinite(key) & (beh == 0))
+    dist = _distinct(cS, S1, cR, R1, scale[L]) & np.isfinite(key) & (beh == 0)
     key2 = np.where(dist, cst, np.inf)
-    second = np.argmin(key2, axis=1)
-    c1s = cst[ib, first]
-    rival = np.isfinite(key2[ib, second]) & (key2[ib, second] <= RIVAL_START * c1s + _floor(gp))
-    runs = [(p1, Rc[ib, first], np.ones(len(L), bool)), (cand[ib, second], Rc[ib, second], rival)][:REFINED_STARTS]
+    second = np.argmin(key2, axis=0)
+    c1s = cst[first, ib]
+    rival = np.isfinite(key2[second, ib]) & (key2[second, ib] <= RIVAL_START * c1s + _floor(gp))
+    runs = [(S1.T, np.moveaxis(R1, -1, 0), np.ones(len(L), bool)),
+            (cS[:, second, ib].T, np.moveaxis(cR[:, :, second, ib], -1, 0), rival)][:REFINED_STARTS]
     best_p = np.full((len(L), 6), np.nan)
     best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
@@ -759,7 +767,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     other_c = np.full(len(L), np.inf)
     # both runs in one refinement (a problem with two starts is two rows of it)
     sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
-    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel, :3] for (p0, _, _), sel in zip(runs, sels)]),
+    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
                                                       np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
                                                       np.concatenate(sels))
     off = 0
@@ -773,7 +781,8 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
             best_p[s_], best_R[s_], best_c[s_], best_N[s_] = pp, RR, cc, NN
             continue
         # a second minimum; the same minimum reached twice keeps the first run's answer
-        other = _distinct(g, pp, best_p[s_], scale[L][s_], RR, best_R[s_]) | ~np.isfinite(best_c[s_])
+        other = (_distinct(pp.T, best_p[s_].T, RR.transpose(1, 2, 0), best_R[s_].transpose(1, 2, 0), scale[L][s_])
+                 | ~np.isfinite(best_c[s_]))
         swap = other & (cc < best_c[s_])
         keep = other & ~swap
         o, q = s_[keep], s_[swap]
