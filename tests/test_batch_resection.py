@@ -112,7 +112,8 @@ def test_normal_matrix_in_the_angles_from_the_camera_frame_one(name):
     Nc, _, cost_c = g.lin_increment(p[:, :3], R, np.arange(1))
     Ne, _, cost_e = g.lin(p, np.arange(1))
     assert np.allclose(cost_c, cost_e, rtol=1e-12, atol=0)
-    assert np.allclose(g.normal_in_angles(Nc, p, R), Ne, rtol=1e-9, atol=1e-9 * np.abs(Ne).max())
+    got = np.moveaxis(g.normal_in_angles(np.moveaxis(Nc, 0, -1), p, R), -1, 0)     # batch-last in and out
+    assert np.allclose(got, Ne, rtol=1e-9, atol=1e-9 * np.abs(Ne).max())
 
 
 def _scene(name, n=8, seed=1, behind=False):
@@ -271,7 +272,7 @@ def test_condition_bounds_decide_as_the_eigenvalues():
     eigenvalue ratio does, on normal matrices with condition numbers from 1 to 1e16."""
     rng = np.random.default_rng(4)
     Ns = _normal_matrices(rng, rng.uniform(0, 16, 200))
-    got = batch._Group.well_conditioned(Ns)
+    got = batch._Group.well_conditioned(np.moveaxis(Ns, 0, -1))       # batch-last
     d = 1 / np.sqrt(np.einsum("bii->bi", Ns))
     ev = np.linalg.eigvalsh(Ns * d[:, :, None] * d[:, None, :])
     want = ev[:, -1] / ev[:, 0] <= batch.MAX_CONDITION

@@ -365,15 +365,22 @@ class _Group:
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def normal_in_angles(self, N, p, R):
-        """The normal matrix in the published parameters (X_S, Y_S, Z_S, angles), Jᵀ·N·J, from N (M,6,6) in the
-        camera-frame increment at poses p (M,6) with rotations R (M,3,3): J = diag(Rᵀ, E), E the generated
-        rotation rates of the angles (the chain rule: (t, w) = (Rᵀ·dS, E·dangles))."""
-        E = np.array([[np.broadcast_to(np.asarray(e, float), (len(p),)) for e in row]
-                      for row in self.rates(p[:, 3], p[:, 4], p[:, 5])])            # (3, 3, M)
-        J = np.zeros((len(p), 6, 6))
-        J[:, :3, :3] = np.swapaxes(R, 1, 2)
-        J[:, 3:, 3:] = np.moveaxis(E, (0, 1), (-2, -1))
-        return np.swapaxes(J, 1, 2) @ N @ J
+        """The normal matrix in the published parameters (X_S, Y_S, Z_S, angles), Jᵀ·N·J (6, 6, M), from N (6, 6, M)
+        in the camera-frame increment at poses p (M,6) with rotations R (M,3,3): J = diag(Rᵀ, E), E the generated
+        rotation rates of the angles (the chain rule: (t, w) = (Rᵀ·dS, E·dangles)).  Batch-last, the block
+        structure of J used entry by entry (no stacked 6×6 products)."""
+        E = self.rates(p[:, 3], p[:, 4], p[:, 5])                                  # 3 × 3 of (M,) or scalars
+        Rt = R.transpose(1, 2, 0)                                                   # Rt[c][k] = R[c, k]: J[k][c] = R[c][k]
+        live = lambda e: not (np.isscalar(e) and e == 0)                             # noqa: E731
+        NJ = np.empty_like(N)
+        for c in range(3):
+            NJ[:, c] = N[:, 0] * Rt[c, 0] + N[:, 1] * Rt[c, 1] + N[:, 2] * Rt[c, 2]
+            NJ[:, 3 + c] = sum(N[:, 3 + k] * E[k][c] for k in range(3) if live(E[k][c]))
+        out = np.empty_like(N)
+        for r in range(3):
+            out[r] = NJ[0] * Rt[r, 0] + NJ[1] * Rt[r, 1] + NJ[2] * Rt[r, 2]
+            out[3 + r] = sum(NJ[3 + k] * E[k][r] for k in range(3) if live(E[k][r]))
+        return out
 
     @staticmethod
     def moved(S, R, delta):
@@ -527,7 +534,7 @@ class _Group:
     def refine(self, S, R, idx):
         """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
         camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged, N), N the
-        normal matrix (camera-frame increment) at the last linearisation.
+        normal matrix (camera-frame increment) at the last linearisation, batch-last (6, 6, M).
 
         A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
         near the solution without lowering the cost at every step when residuals are large); near the
@@ -621,26 +628,26 @@ class _Group:
             if not keep.all():
                 loc, S, R, N, g, cost, lam, prev, floor = (loc[keep], S[keep], R[keep], N[:, :, keep], g[:, keep], cost[keep],
                                                            lam[keep], prev[keep], floor[keep])
-        return S_out, R_out, c_out, its, done, np.moveaxis(N_out, -1, 0)
+        return S_out, R_out, c_out, its, done, N_out
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
-        """Whether the condition number of N (B,6,6) scaled to unit diagonal (Nₛ) is at most ``limit``.
+        """Whether the condition number of N (6, 6, M; batch-last) scaled to unit diagonal (Nₛ) is at most ``limit``.
 
         Bounds first: Nₛ's largest eigenvalue lies in [1, 6] (unit diagonal), the inverse of its smallest
         in [tr(Nₛ⁻¹)/6, tr(Nₛ⁻¹)], so the condition number lies in [tr/6, 6·tr]; the eigenvalues are
         computed only where ``limit`` is inside that interval (widened by 2) or the inverse is not to be had."""
-        out = np.zeros(len(N), bool)
         with np.errstate(all="ignore"):
-            d = 1 / np.sqrt(np.einsum("bii->bi", N))
-            Ns = N * d[:, :, None] * d[:, None, :]
-            fin = np.isfinite(Ns).all(axis=(1, 2))
-            F, pd = _ldl(np.moveaxis(np.where(fin[:, None, None], Ns, np.eye(6)), 0, -1))
+            k = np.arange(6)
+            d = 1 / np.sqrt(N[k, k])                                                  # (6, M)
+            Ns = N * d[:, None] * d[None, :]
+            fin = np.isfinite(Ns.sum(axis=(0, 1)))
+            F, pd = _ldl(np.where(fin, Ns, np.eye(6)[:, :, None]))
             tr = np.where(pd, _trace_of_inverse(F), np.nan)      # not positive definite to float64: the eigenvalues
             out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
             exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
             if len(exact):
-                ev = np.linalg.eigvalsh(Ns[exact])
+                ev = np.linalg.eigvalsh(np.moveaxis(Ns[:, :, exact], -1, 0))
                 out[exact] = ev[:, -1] / ev[:, 0] <= limit
         return out
 
@@ -760,7 +767,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     best_p = np.full((len(L), 6), np.nan)
     best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
-    best_N = np.full((len(L), 6, 6), np.nan)
+    best_N = np.full((6, 6, len(L)), np.nan)          # batch-last
     best_it = np.zeros(len(L), dtype=int)
     other_p = np.full((len(L), 6), np.nan)
     other_R = np.full((len(L), 3, 3), np.nan)
@@ -774,11 +781,11 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     for k, sel in enumerate(sels):
         part = slice(off, off + len(sel))
         off += len(sel)
-        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[part]
+        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[:, :, part]
         best_it[sel] += its
-        s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[conv]
+        s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[:, :, conv]
         if k == 0:
-            best_p[s_], best_R[s_], best_c[s_], best_N[s_] = pp, RR, cc, NN
+            best_p[s_], best_R[s_], best_c[s_], best_N[:, :, s_] = pp, RR, cc, NN
             continue
         # a second minimum; the same minimum reached twice keeps the first run's answer
         other = (_distinct(pp.T, best_p[s_].T, RR.transpose(1, 2, 0), best_R[s_].transpose(1, 2, 0), scale[L][s_])
@@ -788,7 +795,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
         o, q = s_[keep], s_[swap]
         other_p[o], other_R[o], other_c[o] = pp[keep], RR[keep], cc[keep]
         other_p[q], other_R[q], other_c[q] = best_p[q], best_R[q], best_c[q]
-        best_p[q], best_R[q], best_c[q], best_N[q] = pp[swap], RR[swap], cc[swap], NN[swap]
+        best_p[q], best_R[q], best_c[q], best_N[:, :, q] = pp[swap], RR[swap], cc[swap], NN[:, :, swap]
     have = np.isfinite(best_c)
     # angles in the principal range of the convention (read from the matrix)
     R = np.where(have[:, None, None], best_R, np.eye(3))
@@ -801,7 +808,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
         behind[hv] = g.behind(best_p[hv], hv, best_R[hv])
         # the condition of the normal matrix (last linearisation) in the published parameters: centre and angles
         with np.errstate(all="ignore"):
-            conditioned[hv] = g.well_conditioned(g.normal_in_angles(best_N[hv], best_p[hv], best_R[hv]))
+            conditioned[hv] = g.well_conditioned(g.normal_in_angles(best_N[:, :, hv], best_p[hv], best_R[hv]))
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
     with np.errstate(all="ignore"):
         twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
