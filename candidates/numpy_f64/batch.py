@@ -327,13 +327,15 @@ class _Group:
         g.obs = g.P = g.w2 = g.floor = None      # not kept
         return g
 
-    def subset(self, idx):
-        """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
+    def subset(self, idx, points=None):
+        """The group of problems idx on their first ``points`` points (None: all), with what :meth:`lin_increment`
+        and :meth:`refine` read (gathered once)."""
         g = object.__new__(_Group)
         g.__dict__.update(self.__dict__)
-        g.f, g.w, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
-            x[idx] for x in (self.f, self.w, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
-        g.XYZ = tuple(c[idx] for c in self.XYZ)
+        k = slice(points)
+        g.f, g.floor = self.f[idx], self.floor[idx]
+        g.w, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (x[idx, k] for x in (self.w, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
+        g.XYZ = tuple(c[idx, k] for c in self.XYZ)
         g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = g.w2 = None      # not gathered
         return g
 
@@ -531,7 +533,19 @@ class _Group:
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
-    def refine(self, S, R, idx):
+    def refine_by_points(self, S, R, idx):
+        """:meth:`refine` of the problems idx in buckets of point counts (rounded up to a multiple of :data:`BUCKET`),
+        each on its first that many points (the rest is padding): the same results, fewer padded points."""
+        M = len(idx)
+        edge = np.minimum(-(-self.n[idx] // BUCKET) * BUCKET, self.w.shape[1])
+        S_out, R_out, c_out = np.empty((M, 3)), np.empty((M, 3, 3)), np.empty(M)
+        its, done, N_out = np.empty(M, dtype=int), np.empty(M, dtype=bool), np.empty((6, 6, M))
+        for m in np.unique(edge):
+            k = np.flatnonzero(edge == m)
+            S_out[k], R_out[k], c_out[k], its[k], done[k], N_out[:, :, k] = self.refine(S[k], R[k], idx[k], points=m)
+        return S_out, R_out, c_out, its, done, N_out
+
+    def refine(self, S, R, idx, points=None):
         """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
         camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged, N), N the
         normal matrix (camera-frame increment) at the last linearisation, batch-last (6, 6, M).
@@ -543,7 +557,7 @@ class _Group:
         rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
         than that floor to go."""
         M = len(idx)
-        sub = self.subset(idx)        # the problems' data gathered once; below, indices into idx
+        sub = self.subset(idx, points)        # the problems' data gathered once; below, indices into idx
         with np.errstate(all="ignore"):
             N, g, cost = sub.lin_increment(S, R, None, batch_last=True)       # (6,6,M), (6,M), (M,)
         its = np.zeros(M, dtype=int)
@@ -688,10 +702,7 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     B, n = P.shape[:2]
     mask = np.ones((B, n), bool) if mask is None else np.asarray(mask, bool)
     f, x0, y0 = (np.broadcast_to(np.asarray(v, float), (B,)).copy() for v in (f, x0, y0))
-    count = mask.sum(axis=1)
-    edges = np.unique(np.minimum(np.ceil(count / BUCKET) * BUCKET, count.max()).astype(int))
-    # one array per bucket of point counts: points first, padded (weight 0) with a copy of the first point
-    out = BatchResult(np.full((B, 6), np.nan), np.full(B, np.nan), np.zeros(B, dtype=int), [None] * B)
+    # points first, padding (weight 0) a copy of the first point; the refinement runs in buckets of point counts
     if (mask[:, 1:] & ~mask[:, :-1]).any():
         order = np.argsort(~mask, axis=1, kind="stable")
         obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
@@ -699,20 +710,13 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     if not mask.all():
         obs = np.where(mask[..., None], obs, obs[:, :1])
         P = np.where(mask[..., None], P, P[:, :1])
-    lo = -1
-    for m in edges:
-        sel = np.flatnonzero((count > lo) & (count <= m))
-        lo = m
-        ks = sel
-        if len(ks):
-            r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
-            out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
-            for i in np.flatnonzero([why is not None for why in r.refusal]):
-                out.refusal[ks[i]] = r.refusal[i]
-    return out
+    k = max(int(mask.sum(axis=1).max()), 1) if B else 1
+    return _resect_group(convention, f, x0, y0, obs[:, :k], P[:, :k], mask[:, :k])
 
 
-def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+    """All problems of one convention: the geometry, the starts (on the first :data:`START_POOL` points) and the
+    decision at once, the refinement in buckets of point counts (:meth:`_Group.refine_by_points`)."""
     B = len(P)
     refusal = [None] * B
     params = np.full((B, 6), np.nan)
@@ -774,7 +778,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     other_c = np.full(len(L), np.inf)
     # both runs in one refinement (a problem with two starts is two rows of it)
     sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
-    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
+    Sall, Rall, call, itall, convall, Nall = g.refine_by_points(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
                                                       np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
                                                       np.concatenate(sels))
     off = 0
