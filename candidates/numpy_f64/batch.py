@@ -533,19 +533,7 @@ class _Group:
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
-    def refine_by_points(self, S, R, idx):
-        """:meth:`refine` of the problems idx in buckets of point counts (rounded up to a multiple of :data:`BUCKET`),
-        each on its first that many points (the rest is padding): the same results, fewer padded points."""
-        M = len(idx)
-        edge = np.minimum(-(-self.n[idx] // BUCKET) * BUCKET, self.w.shape[1])
-        S_out, R_out, c_out = np.empty((M, 3)), np.empty((M, 3, 3)), np.empty(M)
-        its, done, N_out = np.empty(M, dtype=int), np.empty(M, dtype=bool), np.empty((6, 6, M))
-        for m in np.unique(edge):
-            k = np.flatnonzero(edge == m)
-            S_out[k], R_out[k], c_out[k], its[k], done[k], N_out[:, :, k] = self.refine(S[k], R[k], idx[k], points=m)
-        return S_out, R_out, c_out, its, done, N_out
-
-    def refine(self, S, R, idx, points=None):
+    def refine(self, S, R, idx):
         """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
         camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged, N), N the
         normal matrix (camera-frame increment) at the last linearisation, batch-last (6, 6, M).
@@ -555,11 +543,16 @@ class _Group:
         solution the damping is dropped.  Converged on an undamped step with every correction below
         :data:`STEP_FLOOR` (translations × (1 + |centre|), rotations in radians), or with δᵀNδ below the
         rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
-        than that floor to go."""
+        than that floor to go.
+
+        One iteration for all the problems (steps, decisions, bookkeeping over all of them at once); each
+        linearisation in buckets of point counts (:class:`_Buckets`: a problem on as many points as its bucket's
+        largest count, not the group's)."""
         M = len(idx)
-        sub = self.subset(idx, points)        # the problems' data gathered once; below, indices into idx
+        sub = _Buckets(self, idx)     # the problems' data gathered once, rows in bucket order; below, indices into them
+        S, R = S[sub.order], R[sub.order]
         with np.errstate(all="ignore"):
-            N, g, cost = sub.lin_increment(S, R, None, batch_last=True)       # (6,6,M), (6,M), (M,)
+            N, g, cost = sub.lin(np.arange(M), S, R)                          # (6,6,M), (6,M), (M,)
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
         S_out, R_out, c_out, N_out = np.full((M, 3), np.nan), np.full((M, 3, 3), np.nan), np.full(M, np.nan), np.full((6, 6, M), np.nan)
@@ -577,7 +570,6 @@ class _Group:
             m = len(loc)
             if not m:
                 break
-            every = m == M            # loc is all the problems, in order
             with np.errstate(all="ignore"):
                 Nd = N.copy()
                 Nd[diag] *= 1 + lam
@@ -614,15 +606,15 @@ class _Group:
             lins = []      # (rows, N, g) of the steps relinearised
             with np.errstate(all="ignore"):
                 if len(fi):
-                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], None if every and len(fi) == m else loc[fi], cost_only=True)
+                    c1[fi] = sub.lin(loc[fi], tS[fi], tR[fi], cost_only=True)
                 if len(fu):
-                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], None if every and len(fu) == m else loc[fu], batch_last=True)
+                    Nt, gt, c1[fu] = sub.lin(loc[fu], tS[fu], tR[fu])
                     lins.append((fu, Nt, gt))
                 reached = exact & (c1 <= floor)
                 final |= reached
                 fm = np.flatnonzero(exact & ~reached)      # the exact fit not reached: linearised after all
                 if len(fm):
-                    Nt, gt, c1[fm] = sub.lin_increment(tS[fm], tR[fm], loc[fm], batch_last=True)
+                    Nt, gt, c1[fm] = sub.lin(loc[fm], tS[fm], tR[fm])
                     lins.append((fm, Nt, gt))
             better = ok & np.isfinite(c1) & ((c1 <= cost) | (gn & (step <= 1e-7)))
             S[better], R[better], cost[better] = tS[better], tR[better], c1[better]
@@ -642,7 +634,8 @@ class _Group:
             if not keep.all():
                 loc, S, R, N, g, cost, lam, prev, floor = (loc[keep], S[keep], R[keep], N[:, :, keep], g[:, keep], cost[keep],
                                                            lam[keep], prev[keep], floor[keep])
-        return S_out, R_out, c_out, its, done, N_out
+        back = np.argsort(sub.order)      # rows in bucket order -> the order of idx
+        return S_out[back], R_out[back], c_out[back], its[back], done[back], N_out[:, :, back]
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
@@ -664,6 +657,41 @@ class _Group:
                 ev = np.linalg.eigvalsh(np.moveaxis(Ns[:, :, exact], -1, 0))
                 out[exact] = ev[:, -1] / ev[:, 0] <= limit
         return out
+
+
+class _Buckets:
+    """Problems idx of a group in buckets of point counts (rounded up to a multiple of :data:`BUCKET`), each bucket
+    the group of its problems on their first that many points (the rest is padding, weight 0): rows in bucket
+    order (``order`` into idx), :meth:`lin` linearises any rows, one call of :meth:`_Group.lin_increment` per
+    bucket they fall in."""
+
+    def __init__(self, g: _Group, idx):
+        edge = np.minimum(-(-g.n[idx] // BUCKET) * BUCKET, g.w.shape[1])
+        self.order = np.argsort(edge, kind="stable")
+        e = edge[self.order]
+        cut = [0, *(np.flatnonzero(np.diff(e)) + 1), len(e)]
+        self.subs = [g.subset(idx[self.order[a:b]], points=int(e[a])) for a, b in zip(cut[:-1], cut[1:])]
+        self.bucket = np.repeat(np.arange(len(self.subs)), np.diff(cut))
+        self.local = np.concatenate([np.arange(b - a) for a, b in zip(cut[:-1], cut[1:])]) if len(e) else np.zeros(0, int)
+        self.floor = g.floor[idx[self.order]]
+
+    def lin(self, rows, S, R, cost_only=False):
+        """N (6, 6, k), g (6, k) and the cost (k,) (or the cost alone) at poses S, R of rows (k,; ascending)."""
+        k = len(rows)
+        c = np.empty(k)
+        if not cost_only:
+            N, g = np.empty((6, 6, k)), np.empty((6, k))
+        b = self.bucket[rows]
+        cut = [0, *(np.flatnonzero(np.diff(b)) + 1), k]
+        for a, z in zip(cut[:-1], cut[1:]):
+            sub = self.subs[b[a]]
+            loc = self.local[rows[a:z]]
+            loc = None if z - a == len(sub.f) else loc       # rows ascending: all of the bucket, in order
+            if cost_only:
+                c[a:z] = sub.lin_increment(S[a:z], R[a:z], loc, cost_only=True)
+            else:
+                N[:, :, a:z], g[:, a:z], c[a:z] = sub.lin_increment(S[a:z], R[a:z], loc, batch_last=True)
+        return c if cost_only else (N, g, c)
 
 
 def _floor(g: _Group):
@@ -778,7 +806,7 @@ def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     other_c = np.full(len(L), np.inf)
     # both runs in one refinement (a problem with two starts is two rows of it)
     sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
-    Sall, Rall, call, itall, convall, Nall = g.refine_by_points(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
+    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
                                                       np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
                                                       np.concatenate(sels))
     off = 0
