@@ -407,37 +407,38 @@ class _Group:
 
     def triples(self):
         """Every triangle among the first :data:`START_POOL` points (T, 3) and a measure of its size per problem
-        (B, T), 16·area² (a monotone function of the area), -1 where a vertex is padding.
+        (T, B), 16·area² (a monotone function of the area), -1 where a vertex is padding.
 
         From the squared edge lengths a, b, c at one vertex (the 21 pairs computed once, not per triangle):
-        16·area² = 4ab − (a + b − c)² (Heron's formula)."""
+        16·area² = 4ab − (a + b − c)² (Heron's formula).  Points on the leading axes, problems last."""
         B, n = self.w.shape
         k = min(n, START_POOL)
         triples = np.array(list(combinations(range(k), 3)))                        # (T,3)
         D = None
         for c in self.XYZ:
-            d = c[:, :k, None] - c[:, None, :k]
+            ct = np.ascontiguousarray(c[:, :k].T)                                   # (k, B)
+            d = ct[:, None] - ct[None, :]
             d *= d
             D = d if D is None else np.add(D, d, out=D)
-        D = D.reshape(B, k * k)
+        D = D.reshape(k * k, B)
         i, j, l = triples.T
-        a, b = D[:, i * k + j], D[:, i * k + l]
-        t = a + b - D[:, j * k + l]
+        a, b = D[i * k + j], D[i * k + l]
+        t = a + b - D[j * k + l]
         area = 4 * a * b - t * t
         if not self.padded:
             return triples, area
-        present = (self.w[:, i] > 0) & (self.w[:, j] > 0) & (self.w[:, l] > 0)
-        return triples, np.where(present, area, -1.0)
+        wt = self.w[:, :k].T > 0
+        return triples, np.where(wt[i] & wt[j] & wt[l], area, -1.0)
 
     @staticmethod
     def largest(triples, area, first_only):
-        """The largest triangle (B, 1, 3), or the :data:`START_TRIPLES` largest (B, T', 3) in order of area (ties:
-        the first in ``triples``), and whether each is a triangle at all."""
+        """The largest triangle (R, 1, 3), or the :data:`START_TRIPLES` largest (R, T', 3) in order of area (ties:
+        the first in ``triples``), of problems with triangle sizes area (T, R), and whether each is a triangle at all."""
         if first_only:
-            order = np.argmax(area, axis=1)[:, None]
+            order = np.argmax(area, axis=0)[:, None]
         else:
-            order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]        # (B,T')
-        return triples[order], np.take_along_axis(area, order, axis=1) > 0
+            order = np.argsort(-area, axis=0, kind="stable")[:START_TRIPLES].T        # (R,T')
+        return triples[order], np.take_along_axis(area.T, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
         """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (3, K, R), rotations object ← camera
@@ -496,7 +497,7 @@ class _Group:
         fits = ((beh == 0) & (rms2 <= (extent * 1e-4) ** 2)).any(axis=0)
         more = np.flatnonzero(~fits)
         if len(more) and len(triples) > 1:
-            tsel, okt = self.largest(triples, area[more], False)
+            tsel, okt = self.largest(triples, area[:, more], False)
             S2, R2, o2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
             s2, b2 = scorer.score(S2, R2, o2, more)
             K2 = o2.shape[0]
@@ -736,8 +737,9 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
         obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
         mask = np.take_along_axis(mask, order, 1)
     if not mask.all():
-        obs = np.where(mask[..., None], obs, obs[:, :1])
-        P = np.where(mask[..., None], P, P[:, :1])
+        b, i = np.nonzero(~mask)
+        obs, P = obs.copy(), P.copy()
+        obs[b, i], P[b, i] = obs[b, 0], P[b, 0]
     k = max(int(mask.sum(axis=1).max()), 1) if B else 1
     return _resect_group(convention, f, x0, y0, obs[:, :k], P[:, :k], mask[:, :k])
 
