@@ -480,8 +480,9 @@ class _Group:
         return np.where(ok, S, 0.0), np.where(ok, R, 0.0), ok
 
     def starts(self, scorer: "_Group"):
-        """Candidate poses: centres (3, K, B), rotations object ← camera (3, 3, K, B), validity, cost and points
-        behind on ``scorer``'s points (K, B).
+        """Candidate poses of the first triangle: (centres (3, K, B), rotations object ← camera (3, 3, K, B), cost
+        (inf where not a pose) and points behind on ``scorer``'s points (K, B)); the problems that needed more
+        triangles (indices) and their candidates of all triangles (the same four arrays over those problems).
 
         As the oracle: the largest triangle first; the other triangles only for problems where no pose of
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
@@ -496,18 +497,14 @@ class _Group:
         rms2 = cst / np.maximum(scorer.n, 1)
         fits = ((beh == 0) & (rms2 <= (extent * 1e-4) ** 2)).any(axis=0)
         more = np.flatnonzero(~fits)
-        if len(more) and len(triples) > 1:
-            tsel, okt = self.largest(triples, area[:, more], False)
-            S2, R2, o2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
-            s2, b2 = scorer.score(S2, R2, o2, more)
-            K2 = o2.shape[0]
-
-            def pad(x, x2, fill):     # candidates of the first triangle, then K2 more (``fill`` where not drawn)
-                y = np.full(x.shape[:-2] + (K2, B), fill, x.dtype)
-                y[..., more] = x2
-                return np.concatenate([x, y], axis=-2)
-            S, R, ok, cst, beh = pad(S, S2, 0.0), pad(R, R2, 0.0), pad(ok, o2, False), pad(cst, s2, np.inf), pad(beh, b2, 0)
-        return S, R, ok, cst, beh
+        if not (len(more) and len(triples) > 1):
+            return (S, R, cst, beh), np.zeros(0, int), None
+        tsel, okt = self.largest(triples, area[:, more], False)
+        S2, R2, o2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
+        s2, b2 = scorer.score(S2, R2, o2, more)
+        # the problems that need them: the first triangle's candidates and those of the next ones
+        extra = tuple(np.concatenate([x[..., more], y], axis=-2) for x, y in ((S, S2), (R, R2), (cst, s2), (beh, b2)))
+        return (S, R, cst, beh), more, extra
 
     def score(self, S, R, ok, rows):
         """Cost and points behind the camera (K, R) of poses: centres S (3, K, R), rotations R (3, 3, K, R), of
@@ -695,6 +692,24 @@ class _Buckets:
         return c if cost_only else (N, g, c)
 
 
+def _pick(cS, cR, cst, beh, n, scale, floor):
+    """The best start of each problem among candidates (centres cS (3, K, b), rotations cR (3, 3, K, b), cost cst and
+    points behind beh (K, b)): fewest points behind, then least cost; whether there is none (``nostart``: no pose,
+    or every point behind); the best candidate distinct from it, in front of every point, and whether it fits
+    nearly as well (cost within :data:`RIVAL_START` of the best's, a rival minimum to refine too)."""
+    ib = np.arange(cst.shape[1])
+    fin = np.isfinite(cst)
+    key = np.where(fin, beh + cst / (1 + np.where(fin, cst, 0).max(axis=0)), np.inf)
+    first = np.argmin(key, axis=0)
+    S1, R1 = cS[:, first, ib], cR[:, :, first, ib]                                   # (3,b), (3,3,b)
+    nostart = ~np.isfinite(key[first, ib]) | (beh[first, ib] == n)
+    dist = _distinct(cS, S1, cR, R1, scale) & fin & (beh == 0)
+    key2 = np.where(dist, cst, np.inf)
+    second = np.argmin(key2, axis=0)
+    rival = np.isfinite(key2[second, ib]) & (key2[second, ib] <= RIVAL_START * cst[first, ib] + floor)
+    return S1, R1, nostart, cS[:, second, ib], cR[:, :, second, ib], rival
+
+
 def _floor(g: _Group):
     """Costs below this are rounding (≈ 1e-24 of Σ w·|observation|², i.e. 1e-12 of the image scale, squared)."""
     return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, g.ox * g.ox + g.oy * g.oy))
@@ -785,19 +800,14 @@ def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
     gp = g.first_points(pool)
-    cS, cR, ok, cst, beh = g.starts(gp)                                              # (3,K,b), (3,3,K,b), (K,b)
-    key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=0)), np.inf)
-    first = np.argmin(key, axis=0)
-    S1, R1 = cS[:, first, ib], cR[:, :, first, ib]                                   # (3,b), (3,3,b)
-    nostart = ~np.isfinite(key[first, ib]) | (beh[first, ib] == gp.n)
-    # the best start distinct from the first, refined too when it fits nearly as well (a rival minimum)
-    dist = _distinct(cS, S1, cR, R1, scale[L]) & np.isfinite(key) & (beh == 0)
-    key2 = np.where(dist, cst, np.inf)
-    second = np.argmin(key2, axis=0)
-    c1s = cst[first, ib]
-    rival = np.isfinite(key2[second, ib]) & (key2[second, ib] <= RIVAL_START * c1s + _floor(gp))
+    first, more, extra = g.starts(gp)
+    fl = _floor(gp)
+    S1, R1, nostart, S2, R2, rival = _pick(*first, gp.n, scale[L], fl)
+    if len(more):     # the problems whose first triangle did not fit: picked among the candidates of all triangles
+        for x, y in zip((S1, R1, nostart, S2, R2, rival), _pick(*extra, gp.n[more], scale[L][more], fl[more])):
+            x[..., more] = y
     runs = [(S1.T, np.moveaxis(R1, -1, 0), np.ones(len(L), bool)),
-            (cS[:, second, ib].T, np.moveaxis(cR[:, :, second, ib], -1, 0), rival)][:REFINED_STARTS]
+            (S2.T, np.moveaxis(R2, -1, 0), rival)][:REFINED_STARTS]
     best_p = np.full((len(L), 6), np.nan)
     best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
