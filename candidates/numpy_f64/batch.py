@@ -597,10 +597,16 @@ class _Group:
             # the iteration when the cost it reaches is at that floor: there the next step's δᵀNδ ≤ cost ≤ floor
             # (Gauss–Newton's δᵀNδ is the projection of the residuals), the rule above
             exact = ok & gn & ~final & (cost - pred <= floor)
-            # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
+            # a step that ends the iteration if it is kept needs only its cost, not a new linearisation; where the
+            # cost is far above the rounding floor (noisy data) not even that: Gauss–Newton's predicted cost − δᵀNδ
+            # differs from it by the second-order residual term, ≪ δᵀNδ (≤ the floor, or what the contraction leaves
+            # of it) — on the benchmark's noisy problems σ0 moves by ≤ 1e-11 of itself, the pose not at all; such a step
+            # is kept as every final one is (undamped, small)
             quick = final | exact
-            fi, fu = np.flatnonzero(quick), np.flatnonzero(~quick)
+            known = final & (cost > 1e12 * floor) & (step <= 1e-7)
+            fi, fu = np.flatnonzero(quick & ~known), np.flatnonzero(~quick)
             c1 = np.empty(m)
+            c1[known] = cost[known] - pred[known]
             lins = []      # (rows, N, g) of the steps relinearised
             with np.errstate(all="ignore"):
                 if len(fi):
