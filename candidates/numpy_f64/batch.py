@@ -128,6 +128,10 @@ def _trace_of_inverse(F):
     return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
 
 
+def _cols(x, idx):
+    return x if idx is None else x[:, idx]
+
+
 def _vsub(a, b):
     """Vectors as lists of their three components (arrays of any one shape)."""
     return [x - y for x, y in zip(a, b)]
@@ -261,8 +265,11 @@ class _Group:
         self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
         # for the normal equations: f and the image 0 at padding, so that a padded point's rows are 0 (the
         # derived image and Jacobian are f times a function of v: tests/test_batch_resection.py)
-        self.f_pt = np.where(mask, f[:, None], 0.0)
-        self.lx0, self.ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
+        f_pt = np.where(mask, f[:, None], 0.0)
+        lx0, ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
+        # ... points first, problems last (n, B): X, Y, Z, f, x − x0, y − y0 (numpy's inner loops then run over the
+        # problems, and each sum over the points adds rows)
+        self.pts = tuple(np.ascontiguousarray(x.T) for x in self.XYZ + (f_pt, lx0, ly0))
         self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
         ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
@@ -311,10 +318,10 @@ class _Group:
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def camera(self, S, R, idx):
-        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera
-        (problems idx; None: all of the group)."""
-        d = [_take(c, idx) - S[:, k, None] for k, c in enumerate(self.XYZ)]
-        return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
+        """The camera-frame vectors v = Rᵀ(P − S) (three (n, M) arrays, points first) of poses S (M,3), R (M,3,3)
+        object ← camera (problems idx; None: all of the group)."""
+        d = [_cols(c, idx) - S[:, k] for k, c in enumerate(self.pts[:3])]
+        return [R[:, 0, k] * d[0] + R[:, 1, k] * d[1] + R[:, 2, k] * d[2] for k in range(3)]
 
     def first_points(self, k):
         """The group of the same problems on their first k points (views; what :meth:`score` and :func:`_floor` read)."""
@@ -334,9 +341,8 @@ class _Group:
         g.__dict__.update(self.__dict__)
         k = slice(points)
         g.f, g.floor = self.f[idx], self.floor[idx]
-        g.w, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (x[idx, k] for x in (self.w, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
-        g.XYZ = tuple(c[idx, k] for c in self.XYZ)
-        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = g.w2 = None      # not gathered
+        g.pts = tuple(x[k, idx] for x in self.pts)
+        g.x0 = g.y0 = g.ox = g.oy = g.ox0 = g.oy0 = g.w = g.XYZ = g.obs = g.P = g.n = g.w2 = None      # not gathered
         return g
 
     def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
@@ -344,10 +350,11 @@ class _Group:
         pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
         ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
         # at a padded point f = 0 and the observed image 0: its residual and Jacobian rows are 0 (weight 0)
-        out = (self.img if cost_only else self.inc)(*self.camera(S, R, idx), _take(self.f_pt, idx))
-        rx, ry = _take(self.lx0, idx) - out[0], _take(self.ly0, idx) - out[1]
+        fp, lx0, ly0 = (_cols(x, idx) for x in self.pts[3:])                    # (n, M)
+        out = (self.img if cost_only else self.inc)(*self.camera(S, R, idx), fp)
+        rx, ry = lx0 - out[0], ly0 - out[1]
         if cost_only:
-            return np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry)
+            return np.einsum("nb,nb->b", rx, rx) + np.einsum("nb,nb->b", ry, ry)
         # [A | v]ᵀ[A | v] entry by entry: Σ over points of products of the x rows, plus those of the y rows
         # (entries the derivation makes 0 skipped)
         m, shape = len(S), rx.shape
@@ -357,7 +364,7 @@ class _Group:
             full = {k: rows[k] if getattr(rows[k], "shape", None) == shape else np.broadcast_to(rows[k], shape) for k in live}
             for a_, k in enumerate(live):
                 for l in live[a_:]:
-                    T[k, l] += np.einsum("bn,bn->b", full[k], full[l])
+                    T[k, l] += np.einsum("nb,nb->b", full[k], full[l])
         for k in range(7):
             for l in range(k):
                 T[k, l] = T[l, k]
