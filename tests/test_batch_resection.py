@@ -312,3 +312,43 @@ def test_increment_rows_vanish_with_f(name):
     assert all(np.all(np.asarray(e) == 0) for e in out)
     full = getattr(COL, "image_D_increment_" + name.replace("-", "_"))(v[0], v[1], v[2], np.full(40, 150.0))
     assert sum(np.any(np.asarray(e) != 0) for e in full) >= 12
+
+
+@pytest.mark.parametrize("name", CAMERAS)
+def test_image_of_camera_is_the_collinearity_image(name):
+    """The generated camera-frame image (scoring starts, final costs) is the collinearity's image of the angles'
+    form (image_from_object, another generated route) at random poses, f and principal points."""
+    rng = np.random.default_rng(21)
+    n_ = name.replace("-", "_")
+    for _ in range(5):
+        truth, _, P = _scene(name, n=6, seed=int(rng.integers(1 << 30)))
+        f, x0, y0 = rng.uniform(50, 300), rng.uniform(-1, 1), rng.uniform(-1, 1)
+        g = batch._Group(name, np.array([f]), np.zeros(1), np.zeros(1), np.zeros((1, 1, 2)), np.zeros((1, 1, 3)), np.ones((1, 1), bool))
+        R = g.object_from_camera(truth[None])[0]
+        v = (P - truth[:3]) @ R
+        got = getattr(COL, "image_of_camera_" + n_)(v[:, 0], v[:, 1], v[:, 2], f)
+        want = getattr(COL, "image_from_object_" + n_)(*truth, f, x0, y0, P[:, 0], P[:, 1], P[:, 2])
+        assert np.allclose(got[0] + x0, want[0], rtol=0, atol=1e-12 * f) and np.allclose(got[1] + y0, want[1], rtol=0, atol=1e-12 * f)
+
+
+def test_error_free_problems_stop_after_one_linearisation():
+    """Error-free data: the first step from the P3P start is predicted to reach an exact fit and, its cost at the
+    rounding floor, ends the iteration (1 iteration); the pose is the drawn one."""
+    probs = _random_problems(12, 17, most=12)[::2]
+    for name, obs, P, truth in probs:
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs[None], P[None])
+        assert r.refusal == [None] and r.iterations[0] == 1
+        S, R = _pose(name, r.params[0])
+        S0, R0 = _pose(name, truth)
+        assert np.abs(S - S0).max() <= 1e-9 * (1 + np.abs(P).max()) and np.abs(R - R0).max() <= 1e-11
+
+
+def test_sigma0_is_the_cost_at_the_published_pose():
+    """σ0 (on noisy data from Gauss–Newton's predicted cost of the last step, not evaluated) is the square root of
+    vᵀv/(2n − 6) with v evaluated at the published centre and angles by image_from_object (another route)."""
+    for name, obs, P, _ in _random_problems(12, 19, most=14)[1::2]:
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs[None], P[None])
+        assert r.refusal == [None]
+        x, y = getattr(COL, "image_from_object_" + name.replace("-", "_"))(*r.params[0], 150.0, 0.0, 0.0, P[:, 0], P[:, 1], P[:, 2])
+        cost = np.sum((obs[:, 0] - x) ** 2) + np.sum((obs[:, 1] - y) ** 2)
+        assert abs(r.sigma0[0] - np.sqrt(cost / (2 * len(P) - 6))) <= 1e-9 * r.sigma0[0]
