@@ -128,6 +128,17 @@ def _trace_of_inverse(F):
     return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
 
 
+def _components(obs, P, mask=None):
+    """X, Y, Z, x, y of points P (B, n, 3) and images obs (B, n, 2), each a contiguous (B, n) array; where ``mask`` is
+    False (padding) a copy of the problem's first point."""
+    out = [np.ascontiguousarray(P[..., k]) for k in range(3)] + [np.ascontiguousarray(obs[..., k]) for k in range(2)]
+    if mask is not None and not mask.all():
+        pad = ~mask
+        for c in out:
+            np.copyto(c, c[:, :1], where=pad)
+    return out
+
+
 def _cols(x, idx):
     return x if idx is None else x[:, idx]
 
@@ -249,7 +260,8 @@ def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
 class _Group:
     """Problems of one convention, padded to the same point count."""
 
-    def __init__(self, name, f, x0, y0, obs, P, mask):
+    def __init__(self, name, f, x0, y0, obs, P, mask, comps=None):
+        """``comps``: (X, Y, Z, x, y), each (B, n) contiguous, when the caller has them (then obs and P are not read)."""
         self.name, self.reg = name, REG[name]
         n_ = name.replace("-", "_")
         self.jac = getattr(COL, f"image_D_params_{n_}")
@@ -258,10 +270,11 @@ class _Group:
         self.rates = getattr(COL, f"increment_D_angles_{n_}")
         self.mat = getattr(ROT, self.reg["matrix_function"])
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
-        self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
+        self.w = mask.astype(float)                   # (B,n)
         self.n = mask.sum(axis=1)
-        self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
-        self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        if comps is None:
+            comps = _components(obs, P)
+        self.XYZ, (self.ox, self.oy) = tuple(comps[:3]), comps[3:]                  # (B,n) each
         self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
         # for the normal equations: f and the image 0 at padding, so that a padded point's rows are 0 (the
         # derived image and Jacobian are f times a function of v: tests/test_batch_resection.py)
@@ -270,7 +283,6 @@ class _Group:
         # ... points first, problems last (n, B): X, Y, Z, f, x − x0, y − y0 (numpy's inner loops then run over the
         # problems, and each sum over the points adds rows)
         self.pts = tuple(np.ascontiguousarray(x.T) for x in self.XYZ + (f_pt, lx0, ly0))
-        self.w2 = np.concatenate([self.w, self.w], axis=1)
         self.padded = not mask.all()
         ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
         self.floor = np.einsum("bn,bn->b", self.w, ex * ex + ey * ey)
@@ -313,7 +325,7 @@ class _Group:
         np.subtract(self.ox[idx], self.x0[idx][:, None] + f * J[0][6], out=At[:, 6, :n])
         np.subtract(self.oy[idx], self.y0[idx][:, None] + f * J[1][6], out=At[:, 6, n:])
         if self.padded:
-            At *= self.w2[idx][:, None, :]           # weights 0 or 1: w·w = w
+            At *= np.concatenate([self.w, self.w], axis=1)[idx][:, None, :]           # weights 0 or 1: w·w = w
         M = At @ np.swapaxes(At, 1, 2)                # [[N, g], [gᵀ, vᵀPv]]
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
@@ -331,7 +343,7 @@ class _Group:
         g.ox, g.oy, g.ox0, g.oy0, g.w = (x[:, :k] for x in (self.ox, self.oy, self.ox0, self.oy0, self.w))
         g.n = self.w[:, :k].sum(axis=1)
         g.padded = not (g.w > 0).all()
-        g.obs = g.P = g.w2 = g.floor = None      # not kept
+        g.floor = None      # not kept
         return g
 
     def subset(self, idx, points=None):
@@ -342,7 +354,7 @@ class _Group:
         k = slice(points)
         g.f, g.floor = self.f[idx], self.floor[idx]
         g.pts = tuple(x[k, idx] for x in self.pts)
-        g.x0 = g.y0 = g.ox = g.oy = g.ox0 = g.oy0 = g.w = g.XYZ = g.obs = g.P = g.n = g.w2 = None      # not gathered
+        g.x0 = g.y0 = g.ox = g.oy = g.ox0 = g.oy0 = g.w = g.XYZ = g.n = None      # not gathered
         return g
 
     def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
@@ -759,15 +771,11 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     B, n = P.shape[:2]
     mask = np.ones((B, n), bool) if mask is None else np.asarray(mask, bool)
     f, x0, y0 = (np.broadcast_to(np.asarray(v, float), (B,)).copy() for v in (f, x0, y0))
-    # points first, padding (weight 0) a copy of the first point; the refinement runs in buckets of point counts
+    # points first (padding, weight 0, is filled with a copy of the first point: _components)
     if (mask[:, 1:] & ~mask[:, :-1]).any():
         order = np.argsort(~mask, axis=1, kind="stable")
         obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
         mask = np.take_along_axis(mask, order, 1)
-    if not mask.all():
-        b, i = np.nonzero(~mask)
-        obs, P = obs.copy(), P.copy()
-        obs[b, i], P[b, i] = obs[b, 0], P[b, 0]
     k = max(int(mask.sum(axis=1).max()), 1) if B else 1
     return _resect_group(convention, f, x0, y0, obs[:, :k], P[:, :k], mask[:, :k])
 
@@ -781,9 +789,10 @@ def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     sigma0 = np.full(B, np.nan)
     iterations = np.zeros(B, dtype=int)
     count = mask.sum(axis=1)
+    comps = _components(obs, P, mask)
     # geometry
     w = mask.astype(float)
-    Pc = [P[..., k] for k in range(3)]                                              # (B, n) each
+    Pc = comps[:3]                                                                   # (B, n) each
     d = [(x - (np.einsum("bn,bn->b", x, w) / np.maximum(count, 1))[:, None]) * w for x in Pc]
     S = np.empty((B, 3, 3))
     for i in range(3):
@@ -809,7 +818,7 @@ def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     if not live.any():
         return BatchResult(params, sigma0, iterations, refusal)
     L = np.flatnonzero(live)
-    g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
+    g = _Group(convention, f[L], x0[L], y0[L], None, None, mask[L], comps=[c[L] for c in comps] if len(L) < B else comps)
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
     gp = g.first_points(pool)
