@@ -3,21 +3,22 @@
 A library call (:func:`resect_batch` on arrays, :func:`resect_inputs` on golden-style input
 dicts) and the numpy candidate's fast path for the ``resection`` family.  Imports nothing from
 reference/; the collinearity, its Jacobian, the rotation matrices and Grunert's quartic are the
-numpy twins of the generated code (candidates/_generated), evaluated on arrays of shape
-(problems, points).
+numpy twins of the generated code (candidates/_generated), evaluated on arrays over problems and
+points (the problem axis last where the other axes are short: numpy loops over the last axis).
 
-Method, per problem (all problems of one convention in one array, padded to the largest point
-count with zero weights):
+Method, per problem (all problems of one convention in one group, padded to the largest point
+count with zero weights; the refinement's linearisations in buckets of point counts):
 
 1. Geometry: refuse fewer than three points (``too-few-points``), coincident or collinear
    points (``degenerate-geometry``).
-2. Closed-form start: Grunert's P3P on the :data:`START_TRIPLES` largest triangles among the
-   first seven points (the roots of all quartics at once, as eigenvalues of their companion
-   matrices), each pose by triad alignment; every pose scored by (points behind the camera,
-   reprojection cost).
+2. Closed-form start: Grunert's P3P on the largest triangle among the first seven points (the
+   :data:`START_TRIPLES` largest where no pose of the first fits), the real roots of all quartics at
+   once in closed form (:func:`quartic_real_roots`, companion eigenvalues where it is not accurate), each
+   pose by triad alignment; every pose scored by (points behind the camera, reprojection cost).
 3. Refinement: Levenberg–Marquardt (a Gauss–Newton step, damped only when it fails to lower
    the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
-   until the step is at the float64 floor; in the camera frame (the pose as centre and rotation
+   until the step is at the float64 floor (error-free data: one linearisation, the step predicted to
+   reach an exact fit and its cost at the rounding floor); in the camera frame (the pose as centre and rotation
    matrix, each step a camera-frame translation and small rotation, the generated
    ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).  N, g and
    the cost are sums over the points entry by entry (einsum), each step solved by an LDLᵀ written over
