@@ -589,8 +589,11 @@ class _Group:
             if not m:
                 break
             with np.errstate(all="ignore"):
-                Nd = N.copy()
-                Nd[diag] *= 1 + lam
+                if lam.any():
+                    Nd = N.copy()
+                    Nd[diag] *= 1 + lam
+                else:          # undamped (most steps): _ldl factors a copy of N itself
+                    Nd = N
                 F, ok = _ldl(Nd)
                 ok &= np.isfinite(g).all(axis=0)
                 delta = np.where(ok, _ldl_solve(F, g), 0.0)                 # (6, m)
@@ -673,7 +676,7 @@ class _Group:
             d = 1 / np.sqrt(N[k, k])                                                  # (6, M)
             Ns = N * d[:, None] * d[None, :]
             fin = np.isfinite(Ns.sum(axis=(0, 1)))
-            F, pd = _ldl(np.where(fin, Ns, np.eye(6)[:, :, None]))
+            F, pd = _ldl(Ns if fin.all() else np.where(fin, Ns, np.eye(6)[:, :, None]))
             tr = np.where(pd, _trace_of_inverse(F), np.nan)      # not positive definite to float64: the eigenvalues
             out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
             exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
