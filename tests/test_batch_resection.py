@@ -112,7 +112,8 @@ def test_normal_matrix_in_the_angles_from_the_camera_frame_one(name):
     Nc, _, cost_c = g.lin_increment(p[:, :3], R, np.arange(1))
     Ne, _, cost_e = g.lin(p, np.arange(1))
     assert np.allclose(cost_c, cost_e, rtol=1e-12, atol=0)
-    assert np.allclose(g.normal_in_angles(Nc, p, R), Ne, rtol=1e-9, atol=1e-9 * np.abs(Ne).max())
+    got = np.moveaxis(g.normal_in_angles(np.moveaxis(Nc, 0, -1), p, R), -1, 0)     # batch-last in and out
+    assert np.allclose(got, Ne, rtol=1e-9, atol=1e-9 * np.abs(Ne).max())
 
 
 def _scene(name, n=8, seed=1, behind=False):
@@ -149,29 +150,35 @@ def test_every_refusal_reason_is_sent_as_an_oracle_code():
     assert set(batch.PROTOCOL_CODE.values()) <= set(CODES)
 
 
-def test_quartic_roots_are_the_companion_eigenvalues():
-    """The closed-form quartic (Ferrari + Newton, eigenvalue fallback) finds every root the companion
-    matrix's eigenvalues give: distinct, double, complex pairs, and x⁴ (the fallback)."""
+def test_quartic_real_roots_are_the_companion_eigenvalues():
+    """The closed-form quartic in real arithmetic (Ferrari + Newton, eigenvalue fallback) finds exactly the
+    real roots the companion matrix's eigenvalues give (an independent route: LAPACK), and no others:
+    distinct, double (found to √ε, as by the eigenvalues), complex pairs, a pair of real roots beside a
+    complex pair, and x⁴ (the fallback)."""
     rng = np.random.default_rng(11)
     roots = []
-    for k in range(300):
+    for k in range(600):
         r = list(rng.uniform(-3, 3, 4))
-        if k % 3 == 1:
+        if k % 4 == 1:
             r[1] = r[0]                                   # a double root
-        if k % 3 == 2:
+        if k % 4 >= 2:
             z = complex(rng.uniform(-2, 2), rng.uniform(0.1, 2))
             r[2], r[3] = z, z.conjugate()                 # a complex pair
+        if k % 4 == 3:
+            r[0], r[1] = z + 0.1j, (z + 0.1j).conjugate()   # two complex pairs: no real root
         roots.append(r)
     monic = np.array([np.poly(r)[1:].real for r in roots] + [[0.0, 0.0, 0.0, 0.0]])
-    got = batch.quartic_roots(monic)
+    got, real = (x.T for x in batch.quartic_real_roots(monic.T))      # coefficient arrays in, roots on axis 0 out
     comp = np.zeros((len(monic), 4, 4))
     comp[:, 0, :] = -monic
     comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
     want = np.linalg.eigvals(comp)
-    for g, w in zip(got, want):
-        for z in w:   # a double root is found to √ε, as by the eigenvalues
-            assert np.abs(g - z).min() <= 1e-6 * (1 + abs(z)), (g, w)
-    assert np.abs(got[-1]).max() == 0.0
+    for g, ok, w in zip(got, real, want):
+        wr = np.sort(w[np.abs(w.imag) <= 1e-6 * (1 + np.abs(w))].real)
+        assert len(wr) == ok.sum(), (g, ok, w)
+        assert np.abs(np.sort(g[ok]) - wr).max(initial=0.0) <= 1e-6 * (1 + np.abs(wr).max(initial=0.0)), (g, ok, w)
+    assert [real[k].sum() for k in range(4)] == [4, 4, 2, 0]
+    assert real[-1].all() and np.abs(got[-1]).max() == 0.0
 
 
 def _random_problems(k, seed, most=14):
@@ -265,7 +272,7 @@ def test_condition_bounds_decide_as_the_eigenvalues():
     eigenvalue ratio does, on normal matrices with condition numbers from 1 to 1e16."""
     rng = np.random.default_rng(4)
     Ns = _normal_matrices(rng, rng.uniform(0, 16, 200))
-    got = batch._Group.well_conditioned(Ns)
+    got = batch._Group.well_conditioned(np.moveaxis(Ns, 0, -1))       # batch-last
     d = 1 / np.sqrt(np.einsum("bii->bi", Ns))
     ev = np.linalg.eigvalsh(Ns * d[:, :, None] * d[:, None, :])
     want = ev[:, -1] / ev[:, 0] <= batch.MAX_CONDITION
@@ -305,3 +312,43 @@ def test_increment_rows_vanish_with_f(name):
     assert all(np.all(np.asarray(e) == 0) for e in out)
     full = getattr(COL, "image_D_increment_" + name.replace("-", "_"))(v[0], v[1], v[2], np.full(40, 150.0))
     assert sum(np.any(np.asarray(e) != 0) for e in full) >= 12
+
+
+@pytest.mark.parametrize("name", CAMERAS)
+def test_image_of_camera_is_the_collinearity_image(name):
+    """The generated camera-frame image (scoring starts, final costs) is the collinearity's image of the angles'
+    form (image_from_object, another generated route) at random poses, f and principal points."""
+    rng = np.random.default_rng(21)
+    n_ = name.replace("-", "_")
+    for _ in range(5):
+        truth, _, P = _scene(name, n=6, seed=int(rng.integers(1 << 30)))
+        f, x0, y0 = rng.uniform(50, 300), rng.uniform(-1, 1), rng.uniform(-1, 1)
+        g = batch._Group(name, np.array([f]), np.zeros(1), np.zeros(1), np.zeros((1, 1, 2)), np.zeros((1, 1, 3)), np.ones((1, 1), bool))
+        R = g.object_from_camera(truth[None])[0]
+        v = (P - truth[:3]) @ R
+        got = getattr(COL, "image_of_camera_" + n_)(v[:, 0], v[:, 1], v[:, 2], f)
+        want = getattr(COL, "image_from_object_" + n_)(*truth, f, x0, y0, P[:, 0], P[:, 1], P[:, 2])
+        assert np.allclose(got[0] + x0, want[0], rtol=0, atol=1e-12 * f) and np.allclose(got[1] + y0, want[1], rtol=0, atol=1e-12 * f)
+
+
+def test_error_free_problems_stop_after_one_linearisation():
+    """Error-free data: the first step from the P3P start is predicted to reach an exact fit and, its cost at the
+    rounding floor, ends the iteration (1 iteration); the pose is the drawn one."""
+    probs = _random_problems(12, 17, most=12)[::2]
+    for name, obs, P, truth in probs:
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs[None], P[None])
+        assert r.refusal == [None] and r.iterations[0] == 1
+        S, R = _pose(name, r.params[0])
+        S0, R0 = _pose(name, truth)
+        assert np.abs(S - S0).max() <= 1e-9 * (1 + np.abs(P).max()) and np.abs(R - R0).max() <= 1e-11
+
+
+def test_sigma0_is_the_cost_at_the_published_pose():
+    """σ0 (on noisy data from Gauss–Newton's predicted cost of the last step, not evaluated) is the square root of
+    vᵀv/(2n − 6) with v evaluated at the published centre and angles by image_from_object (another route)."""
+    for name, obs, P, _ in _random_problems(12, 19, most=14)[1::2]:
+        r = batch.resect_batch(name, 150.0, 0.0, 0.0, obs[None], P[None])
+        assert r.refusal == [None]
+        x, y = getattr(COL, "image_from_object_" + name.replace("-", "_"))(*r.params[0], 150.0, 0.0, 0.0, P[:, 0], P[:, 1], P[:, 2])
+        cost = np.sum((obs[:, 0] - x) ** 2) + np.sum((obs[:, 1] - y) ** 2)
+        assert abs(r.sigma0[0] - np.sqrt(cost / (2 * len(P) - 6))) <= 1e-9 * r.sigma0[0]

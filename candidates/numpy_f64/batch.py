@@ -3,21 +3,22 @@
 A library call (:func:`resect_batch` on arrays, :func:`resect_inputs` on golden-style input
 dicts) and the numpy candidate's fast path for the ``resection`` family.  Imports nothing from
 reference/; the collinearity, its Jacobian, the rotation matrices and Grunert's quartic are the
-numpy twins of the generated code (candidates/_generated), evaluated on arrays of shape
-(problems, points).
+numpy twins of the generated code (candidates/_generated), evaluated on arrays over problems and
+points (the problem axis last where the other axes are short: numpy loops over the last axis).
 
-Method, per problem (all problems of one convention in one array, padded to the largest point
-count with zero weights):
+Method, per problem (all problems of one convention in one group, padded to the largest point
+count with zero weights; the refinement's linearisations in buckets of point counts):
 
 1. Geometry: refuse fewer than three points (``too-few-points``), coincident or collinear
    points (``degenerate-geometry``).
-2. Closed-form start: Grunert's P3P on the :data:`START_TRIPLES` largest triangles among the
-   first seven points (the roots of all quartics at once, as eigenvalues of their companion
-   matrices), each pose by triad alignment; every pose scored by (points behind the camera,
-   reprojection cost).
+2. Closed-form start: Grunert's P3P on the largest triangle among the first seven points (the
+   :data:`START_TRIPLES` largest where no pose of the first fits), the real roots of all quartics at
+   once in closed form (:func:`quartic_real_roots`, companion eigenvalues where it is not accurate), each
+   pose by triad alignment; every pose scored by (points behind the camera, reprojection cost).
 3. Refinement: Levenberg–Marquardt (a Gauss–Newton step, damped only when it fails to lower
    the cost) from the :data:`REFINED_STARTS` best distinct starts, on the active problems only,
-   until the step is at the float64 floor; in the camera frame (the pose as centre and rotation
+   until the step is at the float64 floor (error-free data: one linearisation, the step predicted to
+   reach an exact fit and its cost at the rounding floor); in the camera frame (the pose as centre and rotation
    matrix, each step a camera-frame translation and small rotation, the generated
    ``image_D_increment``: a few operations per point where the angles' Jacobian takes many).  N, g and
    the cost are sums over the points entry by entry (einsum), each step solved by an LDLᵀ written over
@@ -128,6 +129,21 @@ def _trace_of_inverse(F):
     return np.sum(np.sum(X * X, axis=1) / F[np.arange(k), np.arange(k)], axis=0)
 
 
+def _components(obs, P, mask=None):
+    """X, Y, Z, x, y of points P (B, n, 3) and images obs (B, n, 2), each a contiguous (B, n) array; where ``mask`` is
+    False (padding) a copy of the problem's first point."""
+    out = [np.ascontiguousarray(P[..., k]) for k in range(3)] + [np.ascontiguousarray(obs[..., k]) for k in range(2)]
+    if mask is not None and not mask.all():
+        pad = ~mask
+        for c in out:
+            np.copyto(c, c[:, :1], where=pad)
+    return out
+
+
+def _cols(x, idx):
+    return x if idx is None else x[:, idx]
+
+
 def _vsub(a, b):
     """Vectors as lists of their three components (arrays of any one shape)."""
     return [x - y for x, y in zip(a, b)]
@@ -154,58 +170,76 @@ def _vtriad(V):
 
 
 def _horner(c, z):
-    """Value and derivative of the polynomials with coefficients c[..., 0..4] (x⁴ … x⁰) at z[..., k]."""
-    v, d = c[..., :1] * np.ones_like(z), np.zeros_like(z)
-    for k in range(1, c.shape[-1]):
+    """Value and derivative of the monic polynomials x⁴ + c[0]·x³ + … + c[3] at z (4, …), c a sequence of
+    coefficient arrays of z's trailing shape (broadcast on the leading axis: numpy's inner loops stay long)."""
+    v, d = np.ones_like(z), np.zeros_like(z)
+    for ck in c:
         d = d * z + v
-        v = v * z + c[..., k:k + 1]
+        v = v * z + ck
     return v, d
 
 
-def quartic_roots(monic):
-    """The four complex roots (…, 4) of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (monic[..., 4]), all at once.
+def quartic_real_roots(monic):
+    """The real roots of x⁴ + m₀x³ + m₁x² + m₂x + m₃ (``monic`` a sequence of the four coefficient arrays m₀…m₃,
+    of any one shape), all at once, in real arithmetic: the four values (4, …) and which of them are real
+    roots (4, …) (a complex pair's imaginary part at most 1e-6·(1 + |root|) counts as real, as a double root
+    is found to √ε).
 
-    Ferrari's closed form (through Cardano's resolvent cubic, the resolvent root of largest modulus),
-    then two Newton corrections of every root.  A quartic whose polished roots do not reproduce it to
-    1e-9 of its scale (near a degenerate resolvent) is solved as its companion matrix's eigenvalues
-    instead, as before; so the closed form only ever speeds the eigenvalue route up."""
-    b, c, d, e = (monic[..., k].astype(complex) for k in range(4))
-    p = c - 3 * b * b / 8
-    q = d - b * c / 2 + b ** 3 / 8
-    r = e - b * d / 4 + b * b * c / 16 - 3 * b ** 4 / 256
-    # resolvent m³ + p m² + (p²/4 − r) m − q²/8 = 0, depressed by m = t − p/3: t³ + P t + Q = 0
-    P = -p * p / 12 - r
-    Q = -p ** 3 / 108 + p * r / 3 - q * q / 8
-    sq = np.sqrt(Q * Q / 4 + P ** 3 / 27)
-    u1, u2 = -Q / 2 + sq, -Q / 2 - sq
-    C = np.where(np.abs(u1) >= np.abs(u2), u1, u2) ** (1 / 3)
-    omega = np.exp(2j * np.pi / 3 * np.arange(3))
-    Ck = C[..., None] * omega
+    Ferrari's closed form: the resolvent cubic's largest real root m (≥ 0: the cubic is −q²/8 at 0) by
+    Cardano or, with three real roots, Viète's cosine, one Newton step on it; the depressed quartic's
+    factors y² ± √(2m)·y + … give the roots, a factor with a negative discriminant a complex pair; two
+    Newton corrections of every real root.  A quartic whose resolvent root does not satisfy its cubic to
+    1e-12 of its scale, whose real roots do not reproduce it to 1e-9 of its scale, or whose Newton
+    corrections moved a root by more than 1e-7 of its size (near a multiple root) is solved as its companion
+    matrix's eigenvalues instead, as before."""
+    b, c, d, e = (np.asarray(x, float) for x in monic)
     with np.errstate(all="ignore"):
-        t = np.where(Ck != 0, Ck - P[..., None] / (3 * np.where(Ck != 0, Ck, 1)), 0)
-    m = t - p[..., None] / 3
-    m = np.take_along_axis(m, np.argmax(np.abs(m), axis=-1)[..., None], -1)[..., 0]
-    w = np.sqrt(2 * m)
-    with np.errstate(all="ignore"):
-        h = 2 * q / np.where(w != 0, w, 1)
-        s1, s2 = np.sqrt(-(2 * p + 2 * m + h)), np.sqrt(-(2 * p + 2 * m - h))
-    y = np.stack([(w + s1) / 2, (w - s1) / 2, (-w + s2) / 2, (-w - s2) / 2], axis=-1)
-    z = y - b[..., None] / 4
-    coef = np.concatenate([np.ones(monic.shape[:-1] + (1,)), monic], axis=-1)
-    with np.errstate(all="ignore"):
+        bb = b * b
+        p = c - 3 / 8 * bb
+        q = d - b * c / 2 + bb * b / 8
+        r = e - b * d / 4 + bb * c / 16 - 3 / 256 * bb * bb
+        # the resolvent m³ + p m² + (p²/4 − r) m − q²/8, depressed by m = t − p/3: t³ + P t + Q
+        P = -p * p / 12 - r
+        Q = -p * p * p / 108 + p * r / 3 - q * q / 8
+        disc = Q * Q / 4 + P * P * P / 27
+        one = disc > 0                        # one real root (Cardano), else three (Viète)
+        u = np.cbrt(-Q / 2 - np.copysign(np.sqrt(np.where(one, disc, 0.0)), Q))
+        t_one = np.where(u != 0, u - P / (3 * np.where(u != 0, u, 1.0)), 0.0)
+        rho = np.sqrt(np.maximum(-P / 3, 0.0))
+        cos3 = np.clip(-Q / (2 * np.where(rho > 0, rho * rho * rho, 1.0)), -1.0, 1.0)
+        m = np.where(one, t_one, 2 * rho * np.cos(np.arccos(cos3) / 3)) - p / 3
+        c1, c0 = p * p / 4 - r, -q * q / 8
+        fm = ((m + p) * m + c1) * m + c0
+        dm = (3 * m + 2 * p) * m + c1
+        m = np.where(dm != 0, m - fm / np.where(dm != 0, dm, 1.0), m)
+        fm = ((m + p) * m + c1) * m + c0
+        am = np.abs(m)
+        rsize = ((am + np.abs(p)) * am + np.abs(c1)) * am + np.abs(c0)
+        w = np.sqrt(2 * m)
+        h = 2 * q / np.where(w > 0, w, 1.0)
+        A1, A2 = -(2 * p + 2 * m + h), -(2 * p + 2 * m - h)
+        s1, s2 = np.sqrt(np.abs(A1)), np.sqrt(np.abs(A2))
+        r1, r2 = np.where(A1 >= 0, s1, 0.0), np.where(A2 >= 0, s2, 0.0)
+        z = np.stack([(w + r1) / 2, (w - r1) / 2, (-w + r2) / 2, (-w - r2) / 2]) - b / 4
+        im1, im2 = np.where(A1 < 0, s1 / 2, 0.0), np.where(A2 < 0, s2 / 2, 0.0)
+        imag = np.stack([im1, im1, im2, im2])
+        real = imag <= 1e-6 * (1 + np.sqrt(z * z + imag * imag))
+        z0 = z
         for _ in range(2):
-            v, dv = _horner(coef, z)
-            z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1), z)
-        v, _ = _horner(coef, z)
-        size = _horner(np.abs(coef), np.abs(z))[0]
-    bad = ~(np.abs(v) <= 1e-9 * size).all(axis=-1) | (w == 0)
+            v, dv = _horner((b, c, d, e), z)
+            z = np.where(dv != 0, z - v / np.where(dv != 0, dv, 1.0), z)
+        v, _ = _horner((b, c, d, e), z)
+        size = _horner([np.abs(x) for x in (b, c, d, e)], np.abs(z))[0]
+        good = (np.abs(v) <= 1e-9 * size) & (np.abs(z - z0) <= 1e-7 * (1 + np.abs(z0)))
+        bad = ~(np.abs(fm) <= 1e-12 * rsize) | ~(w > 0) | ~(good | ~real).all(axis=0)
     if bad.any():
-        comp = np.zeros(monic[bad].shape[:-1] + (4, 4))
-        comp[..., 0, :] = -monic[bad]
-        comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
+        comp = np.zeros((int(bad.sum()), 4, 4))
+        comp[:, 0, :] = -np.stack([x[bad] for x in (b, c, d, e)], axis=-1)
+        comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
         comp[~np.isfinite(comp)] = 0.0
-        z[bad] = np.linalg.eigvals(comp)
-    return z
+        ev = np.linalg.eigvals(comp).T
+        z[:, bad], real[:, bad] = ev.real, np.abs(ev.imag) <= 1e-6 * (1 + np.abs(ev))
+    return z, real
 
 
 def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
@@ -227,24 +261,29 @@ def angles_of_batch(name: str, M: np.ndarray) -> np.ndarray:
 class _Group:
     """Problems of one convention, padded to the same point count."""
 
-    def __init__(self, name, f, x0, y0, obs, P, mask):
+    def __init__(self, name, f, x0, y0, obs, P, mask, comps=None):
+        """``comps``: (X, Y, Z, x, y), each (B, n) contiguous, when the caller has them (then obs and P are not read)."""
         self.name, self.reg = name, REG[name]
         n_ = name.replace("-", "_")
         self.jac = getattr(COL, f"image_D_params_{n_}")
         self.inc = getattr(COL, f"image_D_increment_{n_}")
+        self.img = getattr(COL, f"image_of_camera_{n_}")
         self.rates = getattr(COL, f"increment_D_angles_{n_}")
         self.mat = getattr(ROT, self.reg["matrix_function"])
         self.f, self.x0, self.y0 = f, x0, y0          # (B,)
-        self.obs, self.P, self.w = obs, P, mask.astype(float)   # (B,n,2), (B,n,3), (B,n)
+        self.w = mask.astype(float)                   # (B,n)
         self.n = mask.sum(axis=1)
-        self.XYZ = tuple(np.ascontiguousarray(P[..., k]) for k in range(3))           # (B,n) each
-        self.ox, self.oy = np.ascontiguousarray(obs[..., 0]), np.ascontiguousarray(obs[..., 1])
+        if comps is None:
+            comps = _components(obs, P)
+        self.XYZ, (self.ox, self.oy) = tuple(comps[:3]), comps[3:]                  # (B,n) each
         self.ox0, self.oy0 = self.ox - x0[:, None], self.oy - y0[:, None]        # image − principal point
         # for the normal equations: f and the image 0 at padding, so that a padded point's rows are 0 (the
         # derived image and Jacobian are f times a function of v: tests/test_batch_resection.py)
-        self.f_pt = np.where(mask, f[:, None], 0.0)
-        self.lx0, self.ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
-        self.w2 = np.concatenate([self.w, self.w], axis=1)
+        f_pt = np.where(mask, f[:, None], 0.0)
+        lx0, ly0 = np.where(mask, self.ox0, 0.0), np.where(mask, self.oy0, 0.0)
+        # ... points first, problems last (n, B): X, Y, Z, f, x − x0, y − y0 (numpy's inner loops then run over the
+        # problems, and each sum over the points adds rows)
+        self.pts = tuple(np.ascontiguousarray(x.T) for x in self.XYZ + (f_pt, lx0, ly0))
         self.padded = not mask.all()
         ex, ey = 4e-16 * (np.abs(self.ox) + f[:, None]), 4e-16 * (np.abs(self.oy) + f[:, None])
         self.floor = np.einsum("bn,bn->b", self.w, ex * ex + ey * ey)
@@ -287,15 +326,15 @@ class _Group:
         np.subtract(self.ox[idx], self.x0[idx][:, None] + f * J[0][6], out=At[:, 6, :n])
         np.subtract(self.oy[idx], self.y0[idx][:, None] + f * J[1][6], out=At[:, 6, n:])
         if self.padded:
-            At *= self.w2[idx][:, None, :]           # weights 0 or 1: w·w = w
+            At *= np.concatenate([self.w, self.w], axis=1)[idx][:, None, :]           # weights 0 or 1: w·w = w
         M = At @ np.swapaxes(At, 1, 2)                # [[N, g], [gᵀ, vᵀPv]]
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def camera(self, S, R, idx):
-        """The camera-frame vectors v = Rᵀ(P − S) (three (M, n) arrays) of poses S (M,3), R (M,3,3) object ← camera
-        (problems idx; None: all of the group)."""
-        d = [_take(c, idx) - S[:, k, None] for k, c in enumerate(self.XYZ)]
-        return [R[:, 0, k, None] * d[0] + R[:, 1, k, None] * d[1] + R[:, 2, k, None] * d[2] for k in range(3)]
+        """The camera-frame vectors v = Rᵀ(P − S) (three (n, M) arrays, points first) of poses S (M,3), R (M,3,3)
+        object ← camera (problems idx; None: all of the group)."""
+        d = [_cols(c, idx) - S[:, k] for k, c in enumerate(self.pts[:3])]
+        return [R[:, 0, k] * d[0] + R[:, 1, k] * d[1] + R[:, 2, k] * d[2] for k in range(3)]
 
     def first_points(self, k):
         """The group of the same problems on their first k points (views; what :meth:`score` and :func:`_floor` read)."""
@@ -305,17 +344,18 @@ class _Group:
         g.ox, g.oy, g.ox0, g.oy0, g.w = (x[:, :k] for x in (self.ox, self.oy, self.ox0, self.oy0, self.w))
         g.n = self.w[:, :k].sum(axis=1)
         g.padded = not (g.w > 0).all()
-        g.obs = g.P = g.w2 = g.floor = None      # not kept
+        g.floor = None      # not kept
         return g
 
-    def subset(self, idx):
-        """The group of problems idx, with what :meth:`lin_increment` and :meth:`refine` read (gathered once)."""
+    def subset(self, idx, points=None):
+        """The group of problems idx on their first ``points`` points (None: all), with what :meth:`lin_increment`
+        and :meth:`refine` read (gathered once)."""
         g = object.__new__(_Group)
         g.__dict__.update(self.__dict__)
-        g.f, g.w, g.floor, g.ox0, g.oy0, g.f_pt, g.lx0, g.ly0 = (
-            x[idx] for x in (self.f, self.w, self.floor, self.ox0, self.oy0, self.f_pt, self.lx0, self.ly0))
-        g.XYZ = tuple(c[idx] for c in self.XYZ)
-        g.x0 = g.y0 = g.ox = g.oy = g.obs = g.P = g.n = g.w2 = None      # not gathered
+        k = slice(points)
+        g.f, g.floor = self.f[idx], self.floor[idx]
+        g.pts = tuple(x[k, idx] for x in self.pts)
+        g.x0 = g.y0 = g.ox = g.oy = g.ox0 = g.oy0 = g.w = g.XYZ = g.n = None      # not gathered
         return g
 
     def lin_increment(self, S, R, idx, cost_only=False, batch_last=False):
@@ -323,10 +363,11 @@ class _Group:
         pose (S + R·t, R·exp([w]×)); the generated ``image_D_increment`` gives image and Jacobian at once.
         ``idx``: the problems (None: all of the group); ``batch_last``: N (6, 6, M), g (6, M)."""
         # at a padded point f = 0 and the observed image 0: its residual and Jacobian rows are 0 (weight 0)
-        out = self.inc(*self.camera(S, R, idx), _take(self.f_pt, idx))
-        rx, ry = _take(self.lx0, idx) - out[0], _take(self.ly0, idx) - out[1]
+        fp, lx0, ly0 = (_cols(x, idx) for x in self.pts[3:])                    # (n, M)
+        out = (self.img if cost_only else self.inc)(*self.camera(S, R, idx), fp)
+        rx, ry = lx0 - out[0], ly0 - out[1]
         if cost_only:
-            return np.einsum("bn,bn->b", rx, rx) + np.einsum("bn,bn->b", ry, ry)
+            return np.einsum("nb,nb->b", rx, rx) + np.einsum("nb,nb->b", ry, ry)
         # [A | v]ᵀ[A | v] entry by entry: Σ over points of products of the x rows, plus those of the y rows
         # (entries the derivation makes 0 skipped)
         m, shape = len(S), rx.shape
@@ -336,7 +377,7 @@ class _Group:
             full = {k: rows[k] if getattr(rows[k], "shape", None) == shape else np.broadcast_to(rows[k], shape) for k in live}
             for a_, k in enumerate(live):
                 for l in live[a_:]:
-                    T[k, l] += np.einsum("bn,bn->b", full[k], full[l])
+                    T[k, l] += np.einsum("nb,nb->b", full[k], full[l])
         for k in range(7):
             for l in range(k):
                 T[k, l] = T[l, k]
@@ -346,15 +387,22 @@ class _Group:
         return M[:, :6, :6], M[:, :6, 6], M[:, 6, 6]
 
     def normal_in_angles(self, N, p, R):
-        """The normal matrix in the published parameters (X_S, Y_S, Z_S, angles), Jᵀ·N·J, from N (M,6,6) in the
-        camera-frame increment at poses p (M,6) with rotations R (M,3,3): J = diag(Rᵀ, E), E the generated
-        rotation rates of the angles (the chain rule: (t, w) = (Rᵀ·dS, E·dangles))."""
-        E = np.array([[np.broadcast_to(np.asarray(e, float), (len(p),)) for e in row]
-                      for row in self.rates(p[:, 3], p[:, 4], p[:, 5])])            # (3, 3, M)
-        J = np.zeros((len(p), 6, 6))
-        J[:, :3, :3] = np.swapaxes(R, 1, 2)
-        J[:, 3:, 3:] = np.moveaxis(E, (0, 1), (-2, -1))
-        return np.swapaxes(J, 1, 2) @ N @ J
+        """The normal matrix in the published parameters (X_S, Y_S, Z_S, angles), Jᵀ·N·J (6, 6, M), from N (6, 6, M)
+        in the camera-frame increment at poses p (M,6) with rotations R (M,3,3): J = diag(Rᵀ, E), E the generated
+        rotation rates of the angles (the chain rule: (t, w) = (Rᵀ·dS, E·dangles)).  Batch-last, the block
+        structure of J used entry by entry (no stacked 6×6 products)."""
+        E = self.rates(p[:, 3], p[:, 4], p[:, 5])                                  # 3 × 3 of (M,) or scalars
+        Rt = R.transpose(1, 2, 0)                                                   # Rt[c][k] = R[c, k]: J[k][c] = R[c][k]
+        live = lambda e: not (np.isscalar(e) and e == 0)                             # noqa: E731
+        NJ = np.empty_like(N)
+        for c in range(3):
+            NJ[:, c] = N[:, 0] * Rt[c, 0] + N[:, 1] * Rt[c, 1] + N[:, 2] * Rt[c, 2]
+            NJ[:, 3 + c] = sum(N[:, 3 + k] * E[k][c] for k in range(3) if live(E[k][c]))
+        out = np.empty_like(N)
+        for r in range(3):
+            out[r] = NJ[0] * Rt[r, 0] + NJ[1] * Rt[r, 1] + NJ[2] * Rt[r, 2]
+            out[3 + r] = sum(NJ[3 + k] * E[k][r] for k in range(3) if live(E[k][r]))
+        return out
 
     @staticmethod
     def moved(S, R, delta):
@@ -378,70 +426,83 @@ class _Group:
         return _vunit(r)
 
     def triples(self):
-        """Every triangle among the first :data:`START_POOL` points (T, 3) and its area per problem (B, T), -1
-        where a vertex is padding."""
+        """Every triangle among the first :data:`START_POOL` points (T, 3) and a measure of its size per problem
+        (T, B), 16·area² (a monotone function of the area), -1 where a vertex is padding.
+
+        From the squared edge lengths a, b, c at one vertex (the 21 pairs computed once, not per triangle):
+        16·area² = 4ab − (a + b − c)² (Heron's formula).  Points on the leading axes, problems last."""
         B, n = self.w.shape
-        triples = np.array(list(combinations(range(min(n, START_POOL)), 3)))         # (T,3)
-        V = [[c[:, triples[:, i]] for c in self.XYZ] for i in range(3)]              # vertex i: 3 × (B,T)
-        area = np.sqrt(_vdot(*[_vcross(_vsub(V[1], V[0]), _vsub(V[2], V[0]))] * 2))
+        k = min(n, START_POOL)
+        triples = np.array(list(combinations(range(k), 3)))                        # (T,3)
+        D = None
+        for c in self.XYZ:
+            ct = np.ascontiguousarray(c[:, :k].T)                                   # (k, B)
+            d = ct[:, None] - ct[None, :]
+            d *= d
+            D = d if D is None else np.add(D, d, out=D)
+        D = D.reshape(k * k, B)
+        i, j, l = triples.T
+        a, b = D[i * k + j], D[i * k + l]
+        t = a + b - D[j * k + l]
+        area = 4 * a * b - t * t
         if not self.padded:
             return triples, area
-        present = (self.w[:, triples[:, 0]] > 0) & (self.w[:, triples[:, 1]] > 0) & (self.w[:, triples[:, 2]] > 0)
-        return triples, np.where(present, area, -1.0)
+        wt = self.w[:, :k].T > 0
+        return triples, np.where(wt[i] & wt[j] & wt[l], area, -1.0)
 
     @staticmethod
     def largest(triples, area, first_only):
-        """The largest triangle (B, 1, 3), or the :data:`START_TRIPLES` largest (B, T', 3) in order of area (ties:
-        the first in ``triples``), and whether each is a triangle at all."""
+        """The largest triangle (R, 1, 3), or the :data:`START_TRIPLES` largest (R, T', 3) in order of area (ties:
+        the first in ``triples``), of problems with triangle sizes area (T, R), and whether each is a triangle at all."""
         if first_only:
-            order = np.argmax(area, axis=1)[:, None]
+            order = np.argmax(area, axis=0)[:, None]
         else:
-            order = np.argsort(-area, axis=1, kind="stable")[:, :START_TRIPLES]        # (B,T')
-        return triples[order], np.take_along_axis(area, order, axis=1) > 0
+            order = np.argsort(-area, axis=0, kind="stable")[:START_TRIPLES].T        # (R,T')
+        return triples[order], np.take_along_axis(area.T, order, axis=1) > 0
 
     def p3p(self, rows, tsel, okt):
-        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (R, 4T, 3), validity (R, 4T) and
-        rotations object ← camera (R, 4T, 3, 3).  Vectors are kept as their three components, arrays over
-        (problem, triangle[, root]), so that every step is one operation over all of them."""
+        """P3P poses of triangles tsel (R, T, 3) of problems rows (R,): centres (3, K, R), rotations object ← camera
+        (3, 3, K, R) and validity (K, R), K = 4T candidates (root-major: k = root·T + triangle), the problem axis
+        last.  Vectors are kept as their three components, arrays over (root, triangle, problem), so that every
+        step is one operation over all of them, each broadcast on leading axes (numpy's inner loops run over the
+        problems: a short last axis, as the four roots would be, costs several times as much per element)."""
         Rn, T = tsel.shape[:2]
-        bi = rows[:, None]
-        Pv = [[X[bi, tsel[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (R,T)
-        jv = [[self._rays[k][bi, tsel[..., i]] for k in range(3)] for i in range(3)]
+        ts = tsel.transpose(1, 0, 2)                                                 # (T, R, 3)
+        bi = rows[None, :]
+        Pv = [[X[bi, ts[..., i]] for X in self.XYZ] for i in range(3)]              # vertex i: 3 × (T,R)
+        jv = [[self._rays[k][bi, ts[..., i]] for k in range(3)] for i in range(3)]
         a2 = _vdot(_vsub(Pv[1], Pv[2]), _vsub(Pv[1], Pv[2]))
         b2 = _vdot(_vsub(Pv[0], Pv[2]), _vsub(Pv[0], Pv[2]))
         c2 = _vdot(_vsub(Pv[0], Pv[1]), _vsub(Pv[0], Pv[1]))
         ca, cb, cg = _vdot(jv[1], jv[2]), _vdot(jv[0], jv[2]), _vdot(jv[0], jv[1])
         with np.errstate(all="ignore"):
-            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (R,T), v⁴ … v⁰
+            co = RES.p3p_quartic(a2, b2, c2, ca, cb, cg)                              # 5 × (T,R), v⁴ … v⁰
             lead = co[0]
             big = np.abs(co[0])
             for x in co[1:]:
                 big = np.maximum(big, np.abs(x))
-            good = okt & (np.abs(lead) > 1e-13 * big)
-            monic = np.stack(co[1:], axis=-1) / np.where(good, lead, 1.0)[..., None]
-            monic[~np.isfinite(monic)] = 0.0
-            roots = quartic_roots(monic)                                              # (R,T,4)
-            v = roots.real
-            ok = good[..., None] & (np.abs(roots.imag) <= 1e-6 * (1 + np.abs(roots))) & (v > 0)
-            A = (a2, b2, c2, ca, cb, cg)
-            a2, b2, c2, ca, cb, cg = (x[..., None] for x in A)                      # (R,T,1) against the roots
+            good = okt.T & (np.abs(lead) > 1e-13 * big)
+            inv = 1 / np.where(good, lead, 1.0)
+            monic = [np.where(np.isfinite(y), y, 0.0) for y in (x * inv for x in co[1:])]
+            v, real = quartic_real_roots(monic)                                       # (4,T,R)
+            ok = good & real & (v > 0)
             u = RES.p3p_u(a2, b2, c2, ca, cb, cg, v)[0]
             den = 1 + u * u - 2 * u * cg
             ok &= (u > 0) & (den > 0) & (np.abs(ca * v - cg) > 1e-12)
             s1 = np.sqrt(c2 / np.where(ok, den, 1.0))
-            Qv = [[s * r[..., None] for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
-            Pv = [[x[..., None] for x in P] for P in Pv]
+            Qv = [[s * r for r in jv[i]] for i, s in enumerate((s1, u * s1, v * s1))]   # camera frame
             T1, T2 = _vtriad(Pv), _vtriad(Qv)                                        # columns e1, e2, e3
-            R = [[T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for b in range(3)] for a in range(3)]
-            S = [Pv[0][a] - (R[a][0] * Qv[0][0] + R[a][1] * Qv[0][1] + R[a][2] * Qv[0][2]) for a in range(3)]
-            S = np.stack(S, axis=-1).reshape(Rn, -1, 3)
-            R = np.stack([R[a][b] for a in range(3) for b in range(3)], axis=-1).reshape(Rn, -1, 3, 3)
-            ok = ok.reshape(Rn, -1) & np.isfinite(S).all(axis=-1) & np.isfinite(R).all(axis=(-2, -1))
-        return np.where(ok[..., None], S, 0.0), ok, np.where(ok[..., None, None], R, 0.0)
+            R = np.stack([T1[0][a] * T2[0][b] + T1[1][a] * T2[1][b] + T1[2][a] * T2[2][b] for a in range(3) for b in range(3)])
+            S = np.stack([Pv[0][a] - (R[3 * a] * Qv[0][0] + R[3 * a + 1] * Qv[0][1] + R[3 * a + 2] * Qv[0][2]) for a in range(3)])
+            K = 4 * T
+            R, S, ok = R.reshape(3, 3, K, Rn), S.reshape(3, K, Rn), ok.reshape(K, Rn)
+            ok &= np.isfinite(S.sum(axis=0) + R.sum(axis=(0, 1)))                  # a NaN or inf in any entry
+        return np.where(ok, S, 0.0), np.where(ok, R, 0.0), ok
 
     def starts(self, scorer: "_Group"):
-        """Candidate poses (B, K, 6), validity (B, K), cost and points behind (B, K) on ``scorer``'s points,
-        rotations object ← camera (B, K, 3, 3).
+        """Candidate poses of the first triangle: (centres (3, K, B), rotations object ← camera (3, 3, K, B), cost
+        (inf where not a pose) and points behind on ``scorer``'s points (K, B)); the problems that needed more
+        triangles (indices) and their candidates of all triangles (the same four arrays over those problems).
 
         As the oracle: the largest triangle first; the other triangles only for problems where no pose of
         the first is in front of every point and reprojects them to 1e-4 of the image extent."""
@@ -450,53 +511,66 @@ class _Group:
         triples, area = self.triples()
         rows = np.arange(B)
         tsel, okt = self.largest(triples, area, True)
-        cand, ok, R = self.p3p(rows, tsel, okt)
-        cst, beh = scorer.score(cand, ok, rows, R)
-        extent = np.abs(self.obs).max(axis=(1, 2)) + self.f
-        rms2 = cst / np.maximum(scorer.n, 1)[:, None]
-        fits = ((beh == 0) & (rms2 <= (extent[:, None] * 1e-4) ** 2)).any(axis=1)
+        S, R, ok = self.p3p(rows, tsel, okt)
+        cst, beh = scorer.score(S, R, ok, rows)
+        extent = np.maximum(np.abs(self.ox), np.abs(self.oy)).max(axis=1) + self.f
+        rms2 = cst / np.maximum(scorer.n, 1)
+        fits = ((beh == 0) & (rms2 <= (extent * 1e-4) ** 2)).any(axis=0)
         more = np.flatnonzero(~fits)
-        if len(more) and len(triples) > 1:
-            tsel, okt = self.largest(triples, area[more], False)
-            c2, o2, R2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
-            s2, b2 = scorer.score(c2, o2, more, R2)
-            K2 = c2.shape[1]
-            pad = lambda x, fill: np.concatenate([x, np.full((B, K2) + x.shape[2:], fill, x.dtype)], axis=1)  # noqa: E731
-            cand, ok, cst, beh, R = pad(cand, 0.0), pad(ok, False), pad(cst, np.inf), pad(beh, 0), pad(R, 0.0)
-            cand[more, -K2:], ok[more, -K2:], cst[more, -K2:], beh[more, -K2:], R[more, -K2:] = c2, o2, s2, b2, R2
-        return cand, ok, cst, beh, R
+        if not (len(more) and len(triples) > 1):
+            return (S, R, cst, beh), np.zeros(0, int), None
+        tsel, okt = self.largest(triples, area[:, more], False)
+        S2, R2, o2 = self.p3p(more, tsel[:, 1:], okt[:, 1:])
+        s2, b2 = scorer.score(S2, R2, o2, more)
+        # the problems that need them: the first triangle's candidates and those of the next ones
+        extra = tuple(np.concatenate([x[..., more], y], axis=-2) for x, y in ((S, S2), (R, R2), (cst, s2), (beh, b2)))
+        return (S, R, cst, beh), more, extra
 
-    def score(self, S, ok, rows, R):
-        """Cost and points behind the camera (R, K) of poses S (R, K, 3), R (R, K, 3, 3) of problems rows, from the
-        camera-frame vectors and the generated image of the increment (no angles)."""
+    def score(self, S, R, ok, rows):
+        """Cost and points behind the camera (K, R) of poses: centres S (3, K, R), rotations R (3, 3, K, R), of
+        problems rows, from the camera-frame vectors and the generated image of the camera vector (no angles).
+        Points on the leading axis: (points, K, problems)."""
         c = self.reg["camera"]
         with np.errstate(all="ignore"):
             at = None if len(rows) == len(self.w) else rows                                     # rows: all, in order, or some
-            d = [_take(X, at)[:, None, :] - S[..., k, None] for k, X in enumerate(self.XYZ)]      # (R, K, n)
-            v = [R[..., 0, j, None] * d[0] + R[..., 1, j, None] * d[1] + R[..., 2, j, None] * d[2] for j in range(3)]
-            out = self.inc(*v, _take(self.f, at)[:, None, None])
-            rx, ry = _take(self.ox0, at)[:, None] - out[0], _take(self.oy0, at)[:, None] - out[1]
-            w = _take(self.w, at)[:, None]
-            cst = np.einsum("bkn,bkn->bk", w * rx, rx) + np.einsum("bkn,bkn->bk", w * ry, ry)
-            beh = np.sum((c["depth_sign"] * v[c["depth"]] <= 0) & (w > 0), axis=-1)
+            col = lambda x: np.ascontiguousarray(_take(x, at).T)[:, None, :]                    # noqa: E731  (n, 1, R)
+            d = [col(X) - S[k] for k, X in enumerate(self.XYZ)]                                 # (n, K, R)
+            v = [R[0, j] * d[0] + R[1, j] * d[1] + R[2, j] * d[2] for j in range(3)]
+            out = self.img(*v, _take(self.f, at))
+            rx, ry = col(self.ox0) - out[0], col(self.oy0) - out[1]
+            e = rx * rx
+            e += ry * ry
+            front = c["depth_sign"] * v[c["depth"]] > 0
+            if self.padded:
+                w = col(self.w)
+                cst = (e * w).sum(axis=0)
+                beh = np.sum(~front & (w > 0), axis=0)
+            else:
+                cst = e.sum(axis=0)
+                beh = e.shape[0] - np.count_nonzero(front, axis=0)
         return np.where(ok & np.isfinite(cst), cst, np.inf), beh
 
     # --- refinement --------------------------------------------------------------------------
     def refine(self, S, R, idx):
         """Levenberg–Marquardt from poses S (M,3), R (M,3,3) (object ← camera) for problems idx (M,), in the
         camera-frame increment of :meth:`lin_increment`: (S, R, cost, iterations, converged, N), N the
-        normal matrix (camera-frame increment) at the last linearisation.
+        normal matrix (camera-frame increment) at the last linearisation, batch-last (6, 6, M).
 
         A step is kept when it lowers the cost, or when it is undamped and small (Gauss–Newton contracts
         near the solution without lowering the cost at every step when residuals are large); near the
         solution the damping is dropped.  Converged on an undamped step with every correction below
         :data:`STEP_FLOOR` (translations × (1 + |centre|), rotations in radians), or with δᵀNδ below the
         rounding floor of the residuals, or when the contraction of the last two undamped steps leaves less
-        than that floor to go."""
+        than that floor to go.
+
+        One iteration for all the problems (steps, decisions, bookkeeping over all of them at once); each
+        linearisation in buckets of point counts (:class:`_Buckets`: a problem on as many points as its bucket's
+        largest count, not the group's)."""
         M = len(idx)
-        sub = self.subset(idx)        # the problems' data gathered once; below, indices into idx
+        sub = _Buckets(self, idx)     # the problems' data gathered once, rows in bucket order; below, indices into them
+        S, R = S[sub.order], R[sub.order]
         with np.errstate(all="ignore"):
-            N, g, cost = sub.lin_increment(S, R, None, batch_last=True)       # (6,6,M), (6,M), (M,)
+            N, g, cost = sub.lin(np.arange(M), S, R)                          # (6,6,M), (6,M), (M,)
         its = np.zeros(M, dtype=int)
         done = np.zeros(M, dtype=bool)
         S_out, R_out, c_out, N_out = np.full((M, 3), np.nan), np.full((M, 3, 3), np.nan), np.full(M, np.nan), np.full((6, 6, M), np.nan)
@@ -514,10 +588,12 @@ class _Group:
             m = len(loc)
             if not m:
                 break
-            every = m == M            # loc is all the problems, in order
             with np.errstate(all="ignore"):
-                Nd = N.copy()
-                Nd[diag] *= 1 + lam
+                if lam.any():
+                    Nd = N.copy()
+                    Nd[diag] *= 1 + lam
+                else:          # undamped (most steps): _ldl factors a copy of N itself
+                    Nd = N
                 F, ok = _ldl(Nd)
                 ok &= np.isfinite(g).all(axis=0)
                 delta = np.where(ok, _ldl_solve(F, g), 0.0)                 # (6, m)
@@ -540,19 +616,39 @@ class _Group:
                 r2 = pred / prev
                 left = pred * r2 / (1 - np.sqrt(r2)) ** 2
             final = ok & gn & ((step <= STEP_FLOOR) | (pred <= floor) | (np.isfinite(prev) & (r2 < 0.25) & (left <= floor)))
-            # a step that ends the iteration if it is kept needs only its cost, not a new linearisation
-            fi, fu = np.flatnonzero(final), np.flatnonzero(~final)
+            # an undamped step predicted to reach an exact fit (cost − δᵀNδ at the rounding floor: error-free data) ends
+            # the iteration when the cost it reaches is at that floor: there the next step's δᵀNδ ≤ cost ≤ floor
+            # (Gauss–Newton's δᵀNδ is the projection of the residuals), the rule above
+            exact = ok & gn & ~final & (cost - pred <= floor)
+            # a step that ends the iteration if it is kept needs only its cost, not a new linearisation; where the
+            # cost is far above the rounding floor (noisy data) not even that: Gauss–Newton's predicted cost − δᵀNδ
+            # differs from it by the second-order residual term, ≪ δᵀNδ (≤ the floor, or what the contraction leaves
+            # of it) — on the benchmark's noisy problems σ0 moves by ≤ 1e-11 of itself, the pose not at all; such a step
+            # is kept as every final one is (undamped, small)
+            quick = final | exact
+            known = final & (cost > 1e12 * floor) & (step <= 1e-7)
+            fi, fu = np.flatnonzero(quick & ~known), np.flatnonzero(~quick)
             c1 = np.empty(m)
+            c1[known] = cost[known] - pred[known]
+            lins = []      # (rows, N, g) of the steps relinearised
             with np.errstate(all="ignore"):
                 if len(fi):
-                    c1[fi] = sub.lin_increment(tS[fi], tR[fi], None if every and len(fi) == m else loc[fi], cost_only=True)
+                    c1[fi] = sub.lin(loc[fi], tS[fi], tR[fi], cost_only=True)
                 if len(fu):
-                    Nt, gt, c1[fu] = sub.lin_increment(tS[fu], tR[fu], None if every and len(fu) == m else loc[fu], batch_last=True)
+                    Nt, gt, c1[fu] = sub.lin(loc[fu], tS[fu], tR[fu])
+                    lins.append((fu, Nt, gt))
+                reached = exact & (c1 <= floor)
+                final |= reached
+                fm = np.flatnonzero(exact & ~reached)      # the exact fit not reached: linearised after all
+                if len(fm):
+                    Nt, gt, c1[fm] = sub.lin(loc[fm], tS[fm], tR[fm])
+                    lins.append((fm, Nt, gt))
             better = ok & np.isfinite(c1) & ((c1 <= cost) | (gn & (step <= 1e-7)))
             S[better], R[better], cost[better] = tS[better], tR[better], c1[better]
-            bf = better[fu]
-            if bf.any():
-                N[:, :, fu[bf]], g[:, fu[bf]] = Nt[:, :, bf], gt[:, bf]
+            for rows, Nt, gt in lins:
+                bf = better[rows]
+                if bf.any():
+                    N[:, :, rows[bf]], g[:, rows[bf]] = Nt[:, :, bf], gt[:, bf]
             lam = np.where(better, np.where(lam > 1e-7, lam / 10, 0.0), np.where(lam == 0, 1e-4, lam * 10))
             lam[ok & (step <= 1e-7)] = 0.0     # near the solution: undamped
             prev = np.where(better & gn, pred, np.inf)
@@ -565,28 +661,82 @@ class _Group:
             if not keep.all():
                 loc, S, R, N, g, cost, lam, prev, floor = (loc[keep], S[keep], R[keep], N[:, :, keep], g[:, keep], cost[keep],
                                                            lam[keep], prev[keep], floor[keep])
-        return S_out, R_out, c_out, its, done, np.moveaxis(N_out, -1, 0)
+        back = np.argsort(sub.order)      # rows in bucket order -> the order of idx
+        return S_out[back], R_out[back], c_out[back], its[back], done[back], N_out[:, :, back]
 
     @staticmethod
     def well_conditioned(N, limit=MAX_CONDITION):
-        """Whether the condition number of N (B,6,6) scaled to unit diagonal (Nₛ) is at most ``limit``.
+        """Whether the condition number of N (6, 6, M; batch-last) scaled to unit diagonal (Nₛ) is at most ``limit``.
 
         Bounds first: Nₛ's largest eigenvalue lies in [1, 6] (unit diagonal), the inverse of its smallest
         in [tr(Nₛ⁻¹)/6, tr(Nₛ⁻¹)], so the condition number lies in [tr/6, 6·tr]; the eigenvalues are
         computed only where ``limit`` is inside that interval (widened by 2) or the inverse is not to be had."""
-        out = np.zeros(len(N), bool)
         with np.errstate(all="ignore"):
-            d = 1 / np.sqrt(np.einsum("bii->bi", N))
-            Ns = N * d[:, :, None] * d[:, None, :]
-            fin = np.isfinite(Ns).all(axis=(1, 2))
-            F, pd = _ldl(np.moveaxis(np.where(fin[:, None, None], Ns, np.eye(6)), 0, -1))
+            k = np.arange(6)
+            d = 1 / np.sqrt(N[k, k])                                                  # (6, M)
+            Ns = N * d[:, None] * d[None, :]
+            fin = np.isfinite(Ns.sum(axis=(0, 1)))
+            F, pd = _ldl(Ns if fin.all() else np.where(fin, Ns, np.eye(6)[:, :, None]))
             tr = np.where(pd, _trace_of_inverse(F), np.nan)      # not positive definite to float64: the eigenvalues
             out = fin & (tr > 0) & (6 * tr <= limit / 2)         # (a factor 2 for the inverse's rounding)
             exact = np.flatnonzero(fin & ~out & ~(tr / 6 > 2 * limit))
             if len(exact):
-                ev = np.linalg.eigvalsh(Ns[exact])
+                ev = np.linalg.eigvalsh(np.moveaxis(Ns[:, :, exact], -1, 0))
                 out[exact] = ev[:, -1] / ev[:, 0] <= limit
         return out
+
+
+class _Buckets:
+    """Problems idx of a group in buckets of point counts (rounded up to a multiple of :data:`BUCKET`), each bucket
+    the group of its problems on their first that many points (the rest is padding, weight 0): rows in bucket
+    order (``order`` into idx), :meth:`lin` linearises any rows, one call of :meth:`_Group.lin_increment` per
+    bucket they fall in."""
+
+    def __init__(self, g: _Group, idx):
+        edge = np.minimum(-(-g.n[idx] // BUCKET) * BUCKET, g.w.shape[1])
+        self.order = np.argsort(edge, kind="stable")
+        e = edge[self.order]
+        cut = [0, *(np.flatnonzero(np.diff(e)) + 1), len(e)]
+        self.subs = [g.subset(idx[self.order[a:b]], points=int(e[a])) for a, b in zip(cut[:-1], cut[1:])]
+        self.bucket = np.repeat(np.arange(len(self.subs)), np.diff(cut))
+        self.local = np.concatenate([np.arange(b - a) for a, b in zip(cut[:-1], cut[1:])]) if len(e) else np.zeros(0, int)
+        self.floor = g.floor[idx[self.order]]
+
+    def lin(self, rows, S, R, cost_only=False):
+        """N (6, 6, k), g (6, k) and the cost (k,) (or the cost alone) at poses S, R of rows (k,; ascending)."""
+        k = len(rows)
+        c = np.empty(k)
+        if not cost_only:
+            N, g = np.empty((6, 6, k)), np.empty((6, k))
+        b = self.bucket[rows]
+        cut = [0, *(np.flatnonzero(np.diff(b)) + 1), k]
+        for a, z in zip(cut[:-1], cut[1:]):
+            sub = self.subs[b[a]]
+            loc = self.local[rows[a:z]]
+            loc = None if z - a == len(sub.f) else loc       # rows ascending: all of the bucket, in order
+            if cost_only:
+                c[a:z] = sub.lin_increment(S[a:z], R[a:z], loc, cost_only=True)
+            else:
+                N[:, :, a:z], g[:, a:z], c[a:z] = sub.lin_increment(S[a:z], R[a:z], loc, batch_last=True)
+        return c if cost_only else (N, g, c)
+
+
+def _pick(cS, cR, cst, beh, n, scale, floor):
+    """The best start of each problem among candidates (centres cS (3, K, b), rotations cR (3, 3, K, b), cost cst and
+    points behind beh (K, b)): fewest points behind, then least cost; whether there is none (``nostart``: no pose,
+    or every point behind); the best candidate distinct from it, in front of every point, and whether it fits
+    nearly as well (cost within :data:`RIVAL_START` of the best's, a rival minimum to refine too)."""
+    ib = np.arange(cst.shape[1])
+    fin = np.isfinite(cst)
+    key = np.where(fin, beh + cst / (1 + np.where(fin, cst, 0).max(axis=0)), np.inf)
+    first = np.argmin(key, axis=0)
+    S1, R1 = cS[:, first, ib], cR[:, :, first, ib]                                   # (3,b), (3,3,b)
+    nostart = ~np.isfinite(key[first, ib]) | (beh[first, ib] == n)
+    dist = _distinct(cS, S1, cR, R1, scale) & fin & (beh == 0)
+    key2 = np.where(dist, cst, np.inf)
+    second = np.argmin(key2, axis=0)
+    rival = np.isfinite(key2[second, ib]) & (key2[second, ib] <= RIVAL_START * cst[first, ib] + floor)
+    return S1, R1, nostart, cS[:, second, ib], cR[:, :, second, ib], rival
 
 
 def _floor(g: _Group):
@@ -594,14 +744,13 @@ def _floor(g: _Group):
     return 1e-24 * (1 + np.einsum("bn,bn->b", g.w, g.ox * g.ox + g.oy * g.oy))
 
 
-def _distinct(g: _Group, p, q, scale, Rp=None, Rq=None):
-    """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry
-    (two angle triples of one rotation are the same pose)."""
+def _distinct(Sp, Sq, Rp, Rq, scale):
+    """Poses differ beyond float64 noise: centres relative to the scene, rotations entry by entry (two angle
+    triples of one rotation are the same pose).  Centres indexable by component (Sp[k], k < 3), rotations by
+    entry (Rp[i][k]), each component an array of one broadcastable shape."""
     with np.errstate(all="ignore"):
-        Rp = g.object_from_camera(p) if Rp is None else Rp
-        Rq = g.object_from_camera(q) if Rq is None else Rq
-        dpos = _absmax([p[..., k] - q[..., k] for k in range(3)]) > 1e-6 * scale
-        drot = _absmax([Rp[..., i, k] - Rq[..., i, k] for i in range(3) for k in range(3)]) > 1e-6
+        dpos = _absmax([Sp[k] - Sq[k] for k in range(3)]) > 1e-6 * scale
+        drot = _absmax([Rp[i][k] - Rq[i][k] for i in range(3) for k in range(3)]) > 1e-6
     return dpos | drot
 
 
@@ -626,40 +775,28 @@ def resect_batch(convention: str, f, x0, y0, obs, P, mask=None) -> BatchResult:
     B, n = P.shape[:2]
     mask = np.ones((B, n), bool) if mask is None else np.asarray(mask, bool)
     f, x0, y0 = (np.broadcast_to(np.asarray(v, float), (B,)).copy() for v in (f, x0, y0))
-    count = mask.sum(axis=1)
-    edges = np.unique(np.minimum(np.ceil(count / BUCKET) * BUCKET, count.max()).astype(int))
-    # one array per bucket of point counts: points first, padded (weight 0) with a copy of the first point
-    out = BatchResult(np.full((B, 6), np.nan), np.full(B, np.nan), np.zeros(B, dtype=int), [None] * B)
+    # points first (padding, weight 0, is filled with a copy of the first point: _components)
     if (mask[:, 1:] & ~mask[:, :-1]).any():
         order = np.argsort(~mask, axis=1, kind="stable")
         obs, P = np.take_along_axis(obs, order[..., None], 1), np.take_along_axis(P, order[..., None], 1)
         mask = np.take_along_axis(mask, order, 1)
-    if not mask.all():
-        obs = np.where(mask[..., None], obs, obs[:, :1])
-        P = np.where(mask[..., None], P, P[:, :1])
-    lo = -1
-    for m in edges:
-        sel = np.flatnonzero((count > lo) & (count <= m))
-        lo = m
-        ks = sel
-        if len(ks):
-            r = _resect_bucket(convention, f[ks], x0[ks], y0[ks], obs[ks, :max(m, 1)], P[ks, :max(m, 1)], mask[ks, :max(m, 1)])
-            out.params[ks], out.sigma0[ks], out.iterations[ks] = r.params, r.sigma0, r.iterations
-            for i in np.flatnonzero([why is not None for why in r.refusal]):
-                out.refusal[ks[i]] = r.refusal[i]
-    return out
+    k = max(int(mask.sum(axis=1).max()), 1) if B else 1
+    return _resect_group(convention, f, x0, y0, obs[:, :k], P[:, :k], mask[:, :k])
 
 
-def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+def _resect_group(convention, f, x0, y0, obs, P, mask) -> BatchResult:
+    """All problems of one convention: the geometry, the starts (on the first :data:`START_POOL` points) and the
+    decision at once, the refinement in buckets of point counts (:meth:`_Group.refine_by_points`)."""
     B = len(P)
     refusal = [None] * B
     params = np.full((B, 6), np.nan)
     sigma0 = np.full(B, np.nan)
     iterations = np.zeros(B, dtype=int)
     count = mask.sum(axis=1)
+    comps = _components(obs, P, mask)
     # geometry
     w = mask.astype(float)
-    Pc = [P[..., k] for k in range(3)]                                              # (B, n) each
+    Pc = comps[:3]                                                                   # (B, n) each
     d = [(x - (np.einsum("bn,bn->b", x, w) / np.maximum(count, 1))[:, None]) * w for x in Pc]
     S = np.empty((B, 3, 3))
     for i in range(3):
@@ -685,54 +822,50 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
     if not live.any():
         return BatchResult(params, sigma0, iterations, refusal)
     L = np.flatnonzero(live)
-    g = _Group(convention, f[L], x0[L], y0[L], obs[L], P[L], mask[L])
+    g = _Group(convention, f[L], x0[L], y0[L], None, None, mask[L], comps=[c[L] for c in comps] if len(L) < B else comps)
     ib = np.arange(len(L))
     pool = min(P.shape[1], START_POOL)      # starts are scored on the points they were drawn from
     gp = g.first_points(pool)
-    cand, ok, cst, beh, Rc = g.starts(gp)                                            # (b,K,…)
-    key = np.where(np.isfinite(cst), beh + cst / (1 + np.where(np.isfinite(cst), cst, 0).max(axis=1, keepdims=True)), np.inf)
-    first = np.argmin(key, axis=1)
-    p1 = cand[ib, first]
-    nostart = ~np.isfinite(key[ib, first]) | (beh[ib, first] == gp.n)
-    # the best start distinct from the first, refined too when it fits nearly as well (a rival minimum)
-    dist = (_distinct(g, cand, p1[:, None], scale[L][:, None], Rc, Rc[ib, first][:, None])
-            & np.isfinite(key) & (beh == 0))
-    key2 = np.where(dist, cst, np.inf)
-    second = np.argmin(key2, axis=1)
-    c1s = cst[ib, first]
-    rival = np.isfinite(key2[ib, second]) & (key2[ib, second] <= RIVAL_START * c1s + _floor(gp))
-    runs = [(p1, Rc[ib, first], np.ones(len(L), bool)), (cand[ib, second], Rc[ib, second], rival)][:REFINED_STARTS]
+    first, more, extra = g.starts(gp)
+    fl = _floor(gp)
+    S1, R1, nostart, S2, R2, rival = _pick(*first, gp.n, scale[L], fl)
+    if len(more):     # the problems whose first triangle did not fit: picked among the candidates of all triangles
+        for x, y in zip((S1, R1, nostart, S2, R2, rival), _pick(*extra, gp.n[more], scale[L][more], fl[more])):
+            x[..., more] = y
+    runs = [(S1.T, np.moveaxis(R1, -1, 0), np.ones(len(L), bool)),
+            (S2.T, np.moveaxis(R2, -1, 0), rival)][:REFINED_STARTS]
     best_p = np.full((len(L), 6), np.nan)
     best_R = np.full((len(L), 3, 3), np.nan)
     best_c = np.full(len(L), np.inf)
-    best_N = np.full((len(L), 6, 6), np.nan)
+    best_N = np.full((6, 6, len(L)), np.nan)          # batch-last
     best_it = np.zeros(len(L), dtype=int)
     other_p = np.full((len(L), 6), np.nan)
     other_R = np.full((len(L), 3, 3), np.nan)
     other_c = np.full(len(L), np.inf)
     # both runs in one refinement (a problem with two starts is two rows of it)
     sels = [np.flatnonzero(use & ~nostart) for _, _, use in runs]
-    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel, :3] for (p0, _, _), sel in zip(runs, sels)]),
+    Sall, Rall, call, itall, convall, Nall = g.refine(np.concatenate([p0[sel] for (p0, _, _), sel in zip(runs, sels)]),
                                                       np.concatenate([R0[sel] for (_, R0, _), sel in zip(runs, sels)]),
                                                       np.concatenate(sels))
     off = 0
     for k, sel in enumerate(sels):
         part = slice(off, off + len(sel))
         off += len(sel)
-        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[part]
+        S, R, cost, its, conv, N = Sall[part], Rall[part], call[part], itall[part], convall[part], Nall[:, :, part]
         best_it[sel] += its
-        s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[conv]
+        s_, pp, RR, cc, NN = sel[conv], np.concatenate([S, np.zeros_like(S)], axis=1)[conv], R[conv], cost[conv], N[:, :, conv]
         if k == 0:
-            best_p[s_], best_R[s_], best_c[s_], best_N[s_] = pp, RR, cc, NN
+            best_p[s_], best_R[s_], best_c[s_], best_N[:, :, s_] = pp, RR, cc, NN
             continue
         # a second minimum; the same minimum reached twice keeps the first run's answer
-        other = _distinct(g, pp, best_p[s_], scale[L][s_], RR, best_R[s_]) | ~np.isfinite(best_c[s_])
+        other = (_distinct(pp.T, best_p[s_].T, RR.transpose(1, 2, 0), best_R[s_].transpose(1, 2, 0), scale[L][s_])
+                 | ~np.isfinite(best_c[s_]))
         swap = other & (cc < best_c[s_])
         keep = other & ~swap
         o, q = s_[keep], s_[swap]
         other_p[o], other_R[o], other_c[o] = pp[keep], RR[keep], cc[keep]
         other_p[q], other_R[q], other_c[q] = best_p[q], best_R[q], best_c[q]
-        best_p[q], best_R[q], best_c[q], best_N[q] = pp[swap], RR[swap], cc[swap], NN[swap]
+        best_p[q], best_R[q], best_c[q], best_N[:, :, q] = pp[swap], RR[swap], cc[swap], NN[:, :, swap]
     have = np.isfinite(best_c)
     # angles in the principal range of the convention (read from the matrix)
     R = np.where(have[:, None, None], best_R, np.eye(3))
@@ -745,7 +878,7 @@ def _resect_bucket(convention, f, x0, y0, obs, P, mask) -> BatchResult:
         behind[hv] = g.behind(best_p[hv], hv, best_R[hv])
         # the condition of the normal matrix (last linearisation) in the published parameters: centre and angles
         with np.errstate(all="ignore"):
-            conditioned[hv] = g.well_conditioned(g.normal_in_angles(best_N[hv], best_p[hv], best_R[hv]))
+            conditioned[hv] = g.well_conditioned(g.normal_in_angles(best_N[:, :, hv], best_p[hv], best_R[hv]))
     # a second minimum: distinct, in front, and its cost not distinguishable from the best
     with np.errstate(all="ignore"):
         twin = np.isfinite(other_c) & (other_c - best_c <= AMBIGUOUS_COST * best_c + _floor(g))
