@@ -298,6 +298,9 @@ class _Problem:
         self.layout = (cam["xi"], cam["eta"], cam["depth"])
         self.depth_sign = cam["depth_sign"]
         self._one, self._zero = mpmath.mpf(1), mpmath.mpf(0)
+        self._projected: dict = {}       # project()'s answers by (precision, pose)
+        self.exact_start = None          # the closed-form start refined at the working precision (error-free data)
+        self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
         self.P = [[to_mpf(v) for v in p.object] for p in case.points]
@@ -326,7 +329,19 @@ class _Problem:
 
     def project(self, p, M=None) -> tuple[list, list[bool]]:
         """Residuals (v_x, v_y) = observed − computed of every point and whether it lies in front of the
-        camera, by collinearity ([L] Q5, (1)): u = M·(P − S), x = x0 + depth_sign·f·u_ξ/u_δ (M once)."""
+        camera, by collinearity ([L] Q5, (1)): u = M·(P − S), x = x0 + depth_sign·f·u_ξ/u_δ (M once).
+
+        Remembered per pose (and precision): a start, a solution or a rival is projected by several checks
+        (the start's fit, the points in front, the rival starts' comparison) — the same numbers once."""
+        key = (mp.prec, tuple(p)) if M is None else None
+        if key is not None and key in self._projected:
+            return self._projected[key]
+        out = self._project(p, M)
+        if key is not None:
+            self._projected[key] = out
+        return out
+
+    def _project(self, p, M=None) -> tuple[list, list[bool]]:
         f, x0, y0 = self.interior(p)
         M = M or self.camera_rotation(p)
         ix, iy, idp = self.layout
@@ -347,6 +362,16 @@ class _Problem:
     def residuals(self, p):
         return self.project(p)[0]
 
+    def vtpv(self, residuals) -> mpmath.mpf:
+        """vᵀPv of the residuals [(v_x, v_y), …], summed as :meth:`sums` sums it (exactly, rounded once)."""
+        v = [c for xy in residuals for c in xy]
+        bits = mp.prec + 64 + 2 * len(v).bit_length()
+        V = _Fixed.of(v, bits)
+        if not all(w == 1 for w in self.w):
+            V2 = _Fixed.of([w for w in self.w for _ in (0, 1)], bits).times(V)
+            return V2.dot(V)
+        return V.dot(V)
+
     def in_front(self, p) -> list[bool]:
         return self.project(p)[1]
 
@@ -356,12 +381,13 @@ class _Problem:
         out = self.sums(p, newton)
         return (mpmath.matrix(out[0]), mpmath.matrix(out[1]), out[2]) + ((mpmath.matrix(out[3]),) if newton else ())
 
-    def sums(self, p, newton: bool = False, residuals: list | None = None):
+    def sums(self, p, newton: bool = False, residuals: list | None = None, front: list | None = None):
         """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (lists).
 
         With ``newton``, also H = N − S, the Hessian of vᵀPv/2, S = Σ w·(v_x·∇²x + v_y·∇²y) the
         second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).  A list given as
-        ``residuals`` receives every point's (v_x, v_y) (the numbers of :meth:`project`).
+        ``residuals`` receives every point's (v_x, v_y) (the numbers of :meth:`project`), one given as
+        ``front`` whether each point lies in front of the camera (:meth:`project`'s second answer).
 
         Per iteration, once: M = Rᵀ, its angle derivatives and the angular rates a_k (derived:
         eo_reference._generated.newton).  Per point, only the camera vector u = M·d (d = P − S) and
@@ -394,7 +420,10 @@ class _Problem:
         zeta, lam, ds = [], [], []               # Newton: ζ, λ/w (camera axes) and d, per point
         for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
             d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
-            q = 1 / (Md[0] * d0 + Md[1] * d1 + Md[2] * d2)
+            ud = Md[0] * d0 + Md[1] * d1 + Md[2] * d2
+            q = 1 / ud
+            if front is not None:
+                front.append(sign * ud > 0)
             xh = (Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q
             yh = (My[0] * d0 + My[1] * d1 + My[2] * d2) * q
             vx, vy = x - x0 - k * xh, y - y0 - k * yh
@@ -663,7 +692,7 @@ class _Problem:
             if refined is not None:
                 got = self.cost(refined)
                 if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
-                    out[0] = refined
+                    out[0] = self.exact_start = refined
         return out
 
 
@@ -708,16 +737,49 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
 def _step(prob: "_Problem", p: list, newton: bool = False, residuals: list | None = None) -> tuple:
     """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form (``residuals``: as
     :meth:`_Problem.sums`)."""
-    out = prob.sums(p, newton=newton, residuals=residuals)
+    res = residuals if residuals is not None else []
+    out = prob.sums(p, newton=newton, residuals=res)
     N, g, vtpv = out[:3]
+    delta = _solved(N, g, out[3] if newton else None)
+    nxt = [a + d for a, d in zip(p, delta)]
+    prob.last_step = (mp.prec, tuple(nxt), N, vtpv, res, max(abs(x) for x in delta))
+    return N, g, vtpv, delta, nxt
+
+
+def _solved(N, g, H=None) -> list:
+    """The Gauss–Newton correction N·δ = g, or with H Newton's H·δ = g where H is positive definite and that
+    step is at most :data:`NEWTON_TRUST` times as long (:func:`linearised_step`)."""
     delta = _cholesky_solve(N, g)
     if delta is None:
         raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose")
-    if newton:
-        step = _cholesky_solve(out[3], g)
+    if H is not None:
+        step = _cholesky_solve(H, g)
         if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(x) for x in delta):
             delta = step
-    return N, g, vtpv, delta, [a + d for a, d in zip(p, delta)]
+    return delta
+
+
+def _confirm_step(prob: "_Problem", p: list, newton: bool, residuals: list, front: list) -> tuple:
+    """One correction of the certification's higher run (:func:`gauss_newton` ``confirm``), which starts at the
+    lower run's solution: (N, vᵀPv, δ, p + δ, L).
+
+    Newton's step (``newton``, the first correction) is taken where H is positive definite and the step is
+    within 10^(−dps/4) of the scale — from the lower run's least-squares pose it is of the order of that run's
+    rounding, so the comparison with the Gauss–Newton step (:func:`_step`'s trust rule, a second solve) is not
+    needed; anything else takes :func:`_step`'s route.  A Gauss–Newton correction is solved with the Cholesky
+    factor L of N (symmetric.cholesky), which the statistics reuse for N⁻¹ (L None: :func:`_cholesky_solve`)."""
+    out = prob.sums(p, newton=newton, residuals=residuals, front=front)
+    N, g, vtpv = out[:3]
+    L = None
+    if newton:
+        delta = _cholesky_solve(out[3], g)
+        near = mpmath.mpf(10) ** (-(mp.dps // 4)) * (1 + max(abs(a) for a in p))
+        if delta is None or max(abs(x) for x in delta) > near:
+            delta = _solved(N, g, out[3])
+    else:
+        L = symmetric.cholesky(N)
+        delta = symmetric.cholesky_solve(L, g) if L is not None else _solved(N, g)
+    return N, vtpv, delta, [a + d for a, d in zip(p, delta)], L
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
@@ -732,13 +794,16 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
     ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
     the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
     error, far below what the lower run can certify, where the two steps differ by less than that — and the
-    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`)."""
+    list receives the last correction's (N, vᵀPv, residuals, the Cholesky factor of N or None, the points in
+    front) for the statistics (:func:`_statistics`) and the final check (:func:`_warm`): :func:`_confirm_step`."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
-        res = [] if confirm is not None else None
-        N, _, vtpv, delta, p = _step(prob, p, newton and (confirm is None or it == 1), res)
         if confirm is not None:
-            confirm[:] = [(N, vtpv, res)]
+            res, front = [], []
+            N, vtpv, delta, p, L = _confirm_step(prob, p, newton and it == 1, res, front)
+            confirm[:] = [(N, vtpv, res, L, front)]
+        else:
+            N, _, vtpv, delta, p = _step(prob, p, newton)
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
         if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
@@ -752,26 +817,37 @@ def _unknown_names(prob: _Problem) -> list[str]:
 
 
 def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None = None) -> dict:
-    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals) already
-    computed (at p, or at a pose closer to it than the working precision resolves in what is published);
+    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals[, the
+    Cholesky factor of N or None]) already computed (at p, or at a pose closer to it than the working precision
+    resolves in what is published);
     ``carry`` (:func:`solve`'s): receives the extreme eigenvalues of the scaled N under ``"spectrum"``, and
     where it holds them (the lower run's) the iteration for them starts beside them."""
+    L = None
+    if sums is None:
+        sums = _sums_of_last_step(prob, p)
     if sums is None:
         res = []
         N, _, vtpv = prob.sums(p, residuals=res)
     else:
-        N, vtpv, res = sums
+        N, vtpv, res = sums[:3]
+        L = sums[3] if len(sums) > 3 else None
     n = len(prob.P)
     r = 2 * n - prob.u
     try:
-        Q = symmetric.spd_inverse(N)
+        Q = symmetric.spd_inverse(N, L)
     except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
         raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
     std = {k: sigma0 * mpmath.sqrt(Q[i][i]) for i, k in enumerate(names)} if sigma0 is not None else None
     std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
-    corr = {a: {b: Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
+    # Q is exactly symmetric, so (i, j) and (j, i) are the same operations: the upper triangle, mirrored
+    u = len(names)
+    rho = [[None] * u for _ in range(u)]
+    for i in range(u):
+        for j in range(i, u):
+            rho[i][j] = rho[j][i] = Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j])
+    corr = {a: {b: rho[i][j] for j, b in enumerate(names)} for i, a in enumerate(names)}
     d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
     scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
     smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True,
@@ -783,6 +859,23 @@ def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
     }
+
+
+def _sums_of_last_step(prob: _Problem, p) -> tuple | None:
+    """(N, vᵀPv, residuals) for the statistics at p: N of the correction that reached p (:func:`_step`) where that
+    correction was at most 10^(3 − dps) of the scale — p then differs from the pose N was summed at by a few
+    units of the working precision's last place, and N (hence N⁻¹, the correlations, the condition number) by a
+    relative 10^(3 − dps), less than its own rounding moves the published statistics; the residuals and vᵀPv,
+    which change to first order with the pose, at p itself (:meth:`_Problem.project`, :meth:`_Problem.vtpv`).
+    Error-free data: one correction from the refined closed-form start.  None otherwise (noisy data end with a
+    correction of the square of the previous error, ~10⁻⁵⁰: everything is summed at p)."""
+    last = prob.last_step
+    if last is None or last[0] != mp.prec or last[1] != tuple(p):
+        return None
+    if last[5] > mpmath.mpf(10) ** (3 - mp.dps) * (1 + max(abs(a) for a in p)):
+        return None
+    res = prob.residuals(p)
+    return last[2], prob.vtpv(res), res
 
 
 def _pose_result(prob: _Problem, p) -> dict:
@@ -851,6 +944,8 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     start, p, it, hist, notes = _warm(prob, warm, carry if confirm else None) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
+    if carry is not None and not confirm:
+        carry["residuals_vanish"] = _residuals_vanish(prob, p)
     if method == "gauss-newton":
         out = _assemble(prob, p, it, hist, method, full, carry)
     else:
@@ -869,6 +964,15 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     return out
 
 
+def _residuals_vanish(prob: _Problem, p) -> bool:
+    """Whether every residual at p is at most 10^(5 − dps) of the image extent: then Newton's second-order
+    term S (proportional to the residuals) changes a correction δ of the next precision's run, started at p,
+    by at most ~10^(5 − dps)·|δ| — below that run's own rounding for |δ| ≈ 10^(−dps) — so that run's
+    Gauss–Newton step is Newton's (:func:`_warm`)."""
+    bound = mpmath.mpf(10) ** (5 - mp.dps) * prob.extent()
+    return all(abs(vx) <= bound and abs(vy) <= bound for vx, vy in prob.residuals(p))
+
+
 #: the key under which :func:`solve` leaves its least-squares pose (exact rationals, an :class:`Info`
 #: leaf: not published) for a warm start at the next precision
 POSE_KEY = "_pose"
@@ -880,14 +984,17 @@ def _warm(prob: _Problem, warm: list, carry: dict | None = None):
     ``carry``: the certification's second run (:func:`solve`); it receives the last correction's sums."""
     start = [to_mpf(v) for v in warm]
     last = [] if carry is not None else None
+    newton = not (carry or {}).get("residuals_vanish", False)
     try:
-        p, it, hist, ok = gauss_newton(prob, start, confirm=last)
+        p, it, hist, ok = gauss_newton(prob, start, newton=newton, confirm=last)
     except EOError:
         return (None,) * 5
-    if not ok or not all(prob.in_front(p)):
+    # the points in front: at p (the certification's second run: at the last correction's pose, whose sums
+    # decided it; the correction is far below the first run's rounding, which found every point in front)
+    if not ok or not all(last[0][4] if last else prob.in_front(p)):
         return (None,) * 5
     if last:
-        carry["sums"] = last[0]
+        carry["sums"] = last[0][:4]
     return start, p, it, hist, []
 
 
@@ -1023,7 +1130,9 @@ def _refine(prob: _Problem):
         closed = prob.closed_form_starts()
     start = closed[0]
     try:
-        p, it, hist, ok = gauss_newton(prob, start)
+        # from the refined start of error-free data Gauss–Newton's step is Newton's (the second-order term is
+        # proportional to the residuals, ≤ 10^-17 of the image there), and costs half as much
+        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start)
     except EOError as exc:
         if exc.code != "degenerate-geometry":
             raise

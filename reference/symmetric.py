@@ -33,10 +33,23 @@ def cholesky(A):
     return L
 
 
-def spd_inverse(A):
+def cholesky_solve(L, b):
+    """x with L·Lᵀ·x = b, L from :func:`cholesky` (forward and back substitution)."""
+    n = len(b)
+    y = [None] * n
+    for i in range(n):
+        y[i] = (b[i] - mpmath.fdot(L[i][:i], y[:i])) / L[i][i]
+    x = [None] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - mpmath.fdot([L[k][i] for k in range(i + 1, n)], x[i + 1:])) / L[i][i]
+    return x
+
+
+def spd_inverse(A, L=None):
     """A⁻¹ of a symmetric positive definite A (lists) from its Cholesky factor: A⁻¹ = L⁻ᵀ·L⁻¹ (exactly
-    symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse)."""
-    L = cholesky(A)
+    symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse).
+    ``L``: :func:`cholesky` of A, if already computed."""
+    L = L if L is not None else cholesky(A)
     if L is None:
         raise ZeroDivisionError("matrix is numerically singular")
     n = len(A)
