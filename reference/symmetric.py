@@ -12,6 +12,8 @@ the inverse against mpmath's LU inverse.
 
 from __future__ import annotations
 
+import math
+
 import mpmath
 from mpmath import mp
 
@@ -101,33 +103,66 @@ def tridiagonal(A):
     return d, e
 
 
+def _fixed(v, shift: int) -> int:
+    """⌊v·2^shift⌋ towards zero, an integer (v an mpf)."""
+    sign, man, exp, _ = v._mpf_
+    k = exp + shift
+    m = int(man) << k if k >= 0 else int(man) >> -k
+    return -m if sign else m
+
+
+def _characteristic(D, E, X, F: int) -> tuple:
+    """p, p′, p″ of det(T − x·I) for the tridiagonal T (diagonal D, squared off-diagonal E) at x, all as
+    integers with F fractional bits (D, X: ·2^F; E: ·2^F in the squared unit): the three-term recurrence
+    p_i = t_i·p_(i−1) − e²_(i−1)·p_(i−2) and its derivatives, in exact integer products, each truncated once
+    to F bits (an absolute error of ~n·2^−F in the unit, far below the working precision's rounding of the
+    same recurrence in floating point, where its terms cancel near an eigenvalue)."""
+    one = 1 << F
+    p0, p1 = one, D[0] - X                  # p_i = det of the leading i×i block of T − x·I
+    q0, q1 = 0, -one                        # p_i'
+    r0, r1 = 0, 0                           # p_i''
+    for i in range(1, len(D)):
+        t, s = D[i] - X, E[i - 1]
+        p0, p1 = p1, (t * p1 - s * p0) >> F
+        q0, q1 = q1, ((t * q1 - s * q0) >> F) - p0
+        r0, r1 = r1, ((t * r1 - s * r0) >> F) - 2 * q0
+    return p1, q1, r1
+
+
 def _laguerre(d, e2, x, sign):
     """The eigenvalue of the tridiagonal (d, e² = e2) nearest to x, x outside the spectrum on the side
     ``sign`` (+1 above, −1 below): Laguerre's iteration, monotone from there.  None when the first step
-    leaves the side (x was not outside)."""
+    leaves the side (x was not outside).
+
+    The characteristic polynomial and its derivatives are evaluated in integers (:func:`_characteristic`) in
+    the unit c = 2^k above every |d_i|, |e_i| and |x| (so that every t_i and e²_i is at most a few units),
+    with 64 bits more than the working precision, and Laguerre's step from them in the same integers (in the
+    unit c it is c⁻¹ times the step in x, exactly: a power of two); x moves in mpf."""
     n = len(d)
     big = max(abs(x), max(abs(v) for v in d))
+    top = max([big] + [mpmath.sqrt(v) for v in e2])
+    if top == 0:
+        return x
+    k = int(mpmath.mag(top))
+    F = mp.prec + 64
+    D = [_fixed(v, F - k) for v in d]
+    E = [_fixed(v, F - 2 * k) for v in e2]
     for it in range(200):
-        p0, p1 = mpmath.mpf(1), d[0] - x            # p_i = det of the leading i×i block of T − x·I
-        q0, q1 = mpmath.mpf(0), mpmath.mpf(-1)      # p_i'
-        r0, r1 = mpmath.mpf(0), mpmath.mpf(0)       # p_i''
-        for i in range(1, n):
-            t, s = d[i] - x, e2[i - 1]
-            p0, p1 = p1, t * p1 - s * p0
-            q0, q1 = q1, t * q1 - p0 - s * q0
-            r0, r1 = r1, t * r1 - 2 * q0 - s * r0
-        if p1 == 0:
+        P, Q, R = _characteristic(D, E, _fixed(x, F - k), F)
+        if P == 0:
             return x
-        G = q1 / p1
-        H = G * G - r1 / p1
-        disc = (n - 1) * (n * H - G * G)
-        root = mpmath.sqrt(disc) if disc > 0 else mpmath.mpf(0)
+        # Laguerre's step n/(G ± √((n−1)(n·H − G²))), G = p′/p, H = G² − p″/p, in the same integers
+        G = (Q << F) // P
+        G2 = (G * G) >> F
+        disc = (n - 1) * (n * (G2 - (R << F) // P) - G2)
+        root = math.isqrt(disc << F) if disc > 0 else 0
         den = G + root if G > 0 else G - root
         if den == 0:
             return x
-        step = n / den
-        if step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
+        fixed_step = (n << (2 * F)) // den
+        if fixed_step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
             return None if it == 0 else x
+        step = mpmath.ldexp(mpmath.mpf(fixed_step), k - F)
         x = x - step
         if abs(step) <= big * mp.eps:
             return x
