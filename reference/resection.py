@@ -300,6 +300,8 @@ class _Problem:
         self._one, self._zero = mpmath.mpf(1), mpmath.mpf(0)
         self._projected: dict = {}       # project()'s answers by (precision, pose)
         self.exact_start = None          # the closed-form start refined at the working precision (error-free data)
+        self._triples = None             # (precision, triples())
+        self._coarse = None              # the case at START_DIGITS (closed_form_starts)
         self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
@@ -539,8 +541,9 @@ class _Problem:
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
         return j, P, (a2, b2, c2, ca, cb, cg)
 
-    def _p3p_pose(self, j, P, quartic, v, tiny):
-        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+    @staticmethod
+    def _p3p_distances(quartic, v, tiny):
+        """The distances of the triple's points from the centre for the quartic's root v (Grunert's u), or None."""
         a2, b2, c2, ca, cb, cg = quartic
         if v <= 0 or abs(ca * v - cg) <= tiny:
             return None
@@ -549,7 +552,13 @@ class _Problem:
         if u <= 0 or den <= 0:
             return None
         s1 = mpmath.sqrt(c2 / den)
-        s = [s1, u * s1, v * s1]
+        return [s1, u * s1, v * s1]
+
+    def _p3p_pose(self, j, P, quartic, v, tiny):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+        s = self._p3p_distances(quartic, v, tiny)
+        if s is None:
+            return None
         Q = [[s[k] * c for c in j[k]] for k in range(3)]
         R = _triad_rotation(Q, P)
         S = _sub(P[0], _mat_vec(R, Q[0]))
@@ -596,6 +605,77 @@ class _Problem:
                 break
         return self._p3p_pose(j, P, k, v, mpmath.mpf(10) ** (-(mp.dps // 2)))
 
+    def _coarse_problem(self) -> "_Problem":
+        """The case re-read at START_DIGITS (call it there), once: the start's precision (its geometry was checked
+        at the working precision, where a small spread far from the origin still shows)."""
+        if self._coarse is None:
+            self._coarse = _Problem(self.case, checked=True, geometry_checked=True)
+        return self._coarse
+
+    def _exact_closed_form_start(self) -> list | None:
+        """[the start] of error-free data, found without the general search (``closed_form_starts``), or None.
+
+        On the best-spread triple the quartic's real roots are found in integers (:func:`_real_roots`); a root
+        whose three distances put a fourth control point on its own ray (to 10^(−START_DIGITS/2)) gives the P3P
+        pose, which must meet the search's own test — every point in front, the rms image residual at most
+        10^−EXACT_START of the extent — and its root is refined at the working precision (``p3p_refined``) as
+        there.  Noisy data find no such root (a fourth point misses its ray by the noise): then None, and the
+        search runs as before, bit for bit (its 25-digit start decides the rounding of the published digits).
+        Error-free data are refined at the working precision from either, so this only saves mpmath's
+        polyroots and the other roots' poses."""
+        with mp.workdps(START_DIGITS):
+            coarse = self._coarse_problem()
+            t = coarse.triples()[0]
+            found = coarse._root_through_a_fourth_point(t)
+            if found is None:
+                return None
+            v, pose = found
+            (behind, vtpv), rms = coarse.fit(pose)
+            if behind or rms > coarse.extent() / 10**EXACT_START:
+                return None
+        refined = self.p3p_refined(t, v)
+        if refined is None:
+            return None
+        got = self.cost(refined)
+        if got[0] != 0 or got[1] > vtpv:
+            return None
+        self.exact_start = refined
+        return [refined]
+
+    def _root_through_a_fourth_point(self, t) -> tuple | None:
+        """(v, pose): the first real root v of triple t's quartic whose distances place the first other point
+        on its observed ray, or None.  That point d is fixed to the triangle (a, b, c) by
+        P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
+        the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
+        j, P, k = self._p3p_setup(t)
+        coeffs = list(closed.p3p_quartic(*k))
+        if coeffs[0] == 0:
+            return None
+        d = next(i for i in range(len(self.P)) if i not in t)
+        e1, e2, r = _sub(P[1], P[0]), _sub(P[2], P[0]), _sub(self.P[d], P[0])
+        nrm = _cross(e1, e2)
+        g11, g12, g22, nn = _dot(e1, e1), _dot(e1, e2), _dot(e2, e2), _dot(nrm, nrm)
+        det = g11 * g22 - g12 * g12
+        if det <= 0 or nn == 0:
+            return None
+        r1, r2 = _dot(r, e1), _dot(r, e2)
+        alpha, beta, gamma = (r1 * g22 - r2 * g12) / det, (r2 * g11 - r1 * g12) / det, _dot(r, nrm) / nn
+        jd = self.bearing(d)
+        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        for v in _real_roots(coeffs):
+            s = self._p3p_distances(k, v, tiny)
+            if s is None:
+                continue
+            Q = [[s[m] * c for c in j[m]] for m in range(3)]
+            f1, f2 = _sub(Q[1], Q[0]), _sub(Q[2], Q[0])
+            nq = _cross(f1, f2)
+            Qd = [Q[0][i] + alpha * f1[i] + beta * f2[i] + gamma * nq[i] for i in range(3)]
+            if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= tiny * _norm(Qd):
+                pose = self._p3p_pose(j, P, k, v, tiny)
+                if pose is not None:
+                    return v, pose
+        return None
+
     def rms(self, p):
         res = self.residuals(p)
         return mpmath.sqrt(mpmath.fsum(vx * vx + vy * vy for vx, vy in res) / len(res))
@@ -616,6 +696,11 @@ class _Problem:
         return (behind, mpmath.fsum(w * e for w, e in zip(self.w, sq))), mpmath.sqrt(mpmath.fsum(sq) / len(res))
 
     def triples(self):
+        if self._triples is None or self._triples[0] != mp.prec:
+            self._triples = (mp.prec, self._spread_triples())
+        return self._triples[1]
+
+    def _spread_triples(self):
         n = len(self.P)
         if n <= 7:
             chosen = list(range(n))
@@ -653,9 +738,13 @@ class _Problem:
         # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
+        if outer > START_DIGITS and len(self.P) > 3:
+            quick = self._exact_closed_form_start()
+            if quick is not None:
+                return quick
         with mp.workdps(min(outer, START_DIGITS)):
             # checked at the working precision
-            coarse = self if outer <= START_DIGITS else _Problem(self.case, checked=True, geometry_checked=True)
+            coarse = self if outer <= START_DIGITS else self._coarse_problem()
             candidates, fits, origins = [], [], []
             extent = coarse.extent()
             # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
@@ -694,6 +783,78 @@ class _Problem:
                 if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
                     out[0] = self.exact_start = refined
         return out
+
+
+def _real_roots(coeffs) -> list:
+    """The real roots of the polynomial ``coeffs`` (highest degree first, mpf, the first nonzero), ascending, to
+    about the working precision — in integers: with v = 2^k·y (|roots| < 2^k, Cauchy's bound) and the
+    coefficients of y scaled to at most one, as integers with F = prec + 64 fractional bits, every root is
+    isolated between consecutive roots of the derivative (recursively; Gauss–Lucas keeps them inside the
+    bound) where the polynomial changes sign, and found there by Newton's iteration kept inside the bracket
+    by bisection.  A root of even multiplicity (no sign change) is not found; the caller
+    (:meth:`_Problem._exact_closed_form_start`) then falls back to the general search."""
+    lead = coeffs[0]
+    bound = 1 + max(abs(c / lead) for c in coeffs[1:])
+    k = int(mpmath.mag(bound))
+    deg = len(coeffs) - 1
+    scaled = [mpmath.ldexp(c, k * (deg - i)) for i, c in enumerate(coeffs)]
+    e = int(mpmath.mag(max(abs(c) for c in scaled)))
+    F = mp.prec + 64
+    C = [_to_fixed(c, F - e) for c in scaled]
+    return [mpmath.ldexp(mpmath.mpf(y), k - F) for y in _fixed_roots(C, F)]
+
+
+def _to_fixed(v, shift: int) -> int:
+    """⌊v·2^shift⌋ towards zero (v an mpf)."""
+    sign, man, exp, _ = v._mpf_
+    m = int(man) << (exp + shift) if exp + shift >= 0 else int(man) >> -(exp + shift)
+    return -m if sign else m
+
+
+def _fixed_value(C, x: int, F: int) -> tuple[int, int]:
+    """(p(x), p′(x)) of the integer polynomial C at x, F fractional bits (Horner)."""
+    p, q = C[0], 0
+    for c in C[1:]:
+        q = ((q * x) >> F) + p
+        p = ((p * x) >> F) + c
+    return p, q
+
+
+def _fixed_roots(C, F: int) -> list[int]:
+    """The real roots in (−1, 1) of the integer polynomial C (F fractional bits), ascending (:func:`_real_roots`)."""
+    deg = len(C) - 1
+    if deg < 1:
+        return []
+    one = 1 << F
+    crit = _fixed_roots([c * (deg - i) for i, c in enumerate(C[:-1])], F) if deg > 1 else []
+    pts = [-one] + [x for x in crit if -one < x < one] + [one]
+    vals = [_fixed_value(C, x, F)[0] for x in pts]
+    out = []
+    for a, b, fa, fb in zip(pts, pts[1:], vals, vals[1:]):
+        if fa == 0:
+            if a != -one and (not out or out[-1] != a):
+                out.append(a)
+            continue
+        if fb == 0 or (fa < 0) == (fb < 0):
+            continue
+        x = (a + b) // 2
+        for _ in range(4 * F):
+            fx, dx = _fixed_value(C, x, F)
+            if fx == 0:
+                break
+            if (fx < 0) == (fa < 0):
+                a = x
+            else:
+                b = x
+            nx = x - (fx << F) // dx if dx != 0 else (a + b) // 2
+            if not a < nx < b:
+                nx = (a + b) // 2
+            if abs(nx - x) <= 1 or b - a <= 2:
+                x = nx
+                break
+            x = nx
+        out.append(x)
+    return out
 
 
 #: Newton's step is taken where H is positive definite and the step is at most this many times as long
