@@ -787,16 +787,16 @@ class _Problem:
 
 def _real_roots(coeffs) -> list:
     """The real roots of the polynomial ``coeffs`` (highest degree first, mpf, the first nonzero), ascending, to
-    about the working precision — in integers: with v = 2^k·y (|roots| < 2^k, Cauchy's bound) and the
+    about the working precision — in integers: with v = 2^k·y (|roots| < 2^k, Fujiwara's bound) and the
     coefficients of y scaled to at most one, as integers with F = prec + 64 fractional bits, every root is
     isolated between consecutive roots of the derivative (recursively; Gauss–Lucas keeps them inside the
     bound) where the polynomial changes sign, and found there by Newton's iteration kept inside the bracket
     by bisection.  A root of even multiplicity (no sign change) is not found; the caller
     (:meth:`_Problem._exact_closed_form_start`) then falls back to the general search."""
     lead = coeffs[0]
-    bound = 1 + max(abs(c / lead) for c in coeffs[1:])
-    k = int(mpmath.mag(bound))
     deg = len(coeffs) - 1
+    # Fujiwara's bound |root| ≤ 2·max |a_i/a_0|^(1/i), as a power of two (mag: |x| < 2^mag, within one)
+    k = 2 + max((-(-int(mpmath.mag(c / lead)) // i) for i, c in enumerate(coeffs[1:], 1) if c != 0), default=0)
     scaled = [mpmath.ldexp(c, k * (deg - i)) for i, c in enumerate(coeffs)]
     e = int(mpmath.mag(max(abs(c) for c in scaled)))
     F = mp.prec + 64
@@ -1027,7 +1027,8 @@ def _sums_of_last_step(prob: _Problem, p) -> tuple | None:
     correction was at most 10^(3 − dps) of the scale — p then differs from the pose N was summed at by a few
     units of the working precision's last place, and N (hence N⁻¹, the correlations, the condition number) by a
     relative 10^(3 − dps), less than its own rounding moves the published statistics; the residuals and vᵀPv,
-    which change to first order with the pose, at p itself (:meth:`_Problem.project`, :meth:`_Problem.vtpv`).
+    which change to first order with the pose, at p itself (:meth:`_Problem.project` with the rotation of
+    :meth:`_Problem.sums`, and :meth:`_Problem.vtpv`: the numbers sums() would give).
     Error-free data: one correction from the refined closed-form start.  None otherwise (noisy data end with a
     correction of the square of the previous error, ~10⁻⁵⁰: everything is summed at p)."""
     last = prob.last_step
@@ -1035,7 +1036,7 @@ def _sums_of_last_step(prob: _Problem, p) -> tuple | None:
         return None
     if last[5] > mpmath.mpf(10) ** (3 - mp.dps) * (1 + max(abs(a) for a in p)):
         return None
-    res = prob.residuals(p)
+    res = prob.project(p, M=prob.rotation(p).M)[0]     # with sums()'s M: its residuals, bit for bit
     return last[2], prob.vtpv(res), res
 
 

@@ -1,0 +1,117 @@
+"""The cost cuts of a small certified resection (issue 13: 6 points at 50 digits), each checked against the
+route it replaces: the quartic's roots in integers against mpmath's polyroots, the error-free start found
+through a fourth point against the general search, vᵀPv from the residuals against the normal equations'
+sums, the statistics from the last correction's N against sums at the solution, and the certification's
+second run (Gauss–Newton where the first run's residuals vanish) against a cold second run."""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction
+
+import mpmath
+import pytest
+from mpmath import mp
+
+from eo_reference import examples, resection
+from eo_reference.precision import fraction_of, to_mpf, working_precision
+
+from .test_resection_warm import _cold, _noisy_case, _published
+
+
+def _exact_case(n: int = 6, seed: int = 5, digits: int = 60, weighted: bool = False) -> resection.ResectionCase:
+    """Images of the worked example's camera, exact to ``digits`` (error-free data)."""
+    rng = random.Random(seed)
+    pts = []
+    with working_precision(digits):
+        for k in range(n):
+            X, Y, Z = (Fraction(1000 + rng.randint(-600, 600)), Fraction(2000 + rng.randint(-600, 600)),
+                       Fraction(rng.randint(0, 120)))
+            x, y = examples.image((to_mpf(X), to_mpf(Y), to_mpf(Z)))
+            w = Fraction(rng.randint(1, 9), 4) if weighted else Fraction(1)
+            pts.append(resection.ControlPoint(str(k), (fraction_of(x), fraction_of(y)), (X, Y, Z), w))
+    return resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
+
+
+def test_real_roots_in_integers_are_polyroots_real_roots():
+    rng = random.Random(13)
+    with mp.workdps(25):
+        for trial in range(40):
+            roots = sorted(mpmath.mpf(rng.randint(-4000, 4000)) / rng.choice([7, 100, 1000]) for _ in range(rng.choice([2, 4])))
+            coeffs = [mpmath.mpf(1)]
+            for r in roots:                               # ∏ (x − r), then two complex roots when only two are real
+                coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
+            if len(roots) == 2:
+                c = mpmath.mpf(rng.randint(1, 50))
+                coeffs = [a + c * b for a, b in zip(coeffs + [0, 0], [0, 0] + coeffs)]
+            if trial % 2:                                 # every coefficient moved: a polynomial of unknown roots
+                coeffs = [rng.randint(1, 9) * c for c in coeffs]
+            ours = resection._real_roots(coeffs)
+            theirs = sorted(mpmath.re(z) for z in mpmath.polyroots(coeffs, maxsteps=200, extraprec=mp.prec)
+                            if abs(mpmath.im(z)) <= mpmath.mpf(10) ** -12 * (1 + abs(z)))
+            assert len(ours) == len(theirs), (trial, ours, theirs)
+            scale = 1 + max((abs(r) for r in theirs), default=0)
+            assert all(abs(a - b) <= mpmath.mpf(10) ** -20 * scale for a, b in zip(ours, theirs)), trial
+
+
+@pytest.mark.parametrize("n,weighted", [(4, False), (6, False), (9, True)])
+def test_error_free_start_through_a_fourth_point_is_the_searched_start(monkeypatch, n, weighted):
+    case = _exact_case(n, seed=n, weighted=weighted)
+    with working_precision(60):
+        prob = resection._Problem(case)
+        quick = prob._exact_closed_form_start()
+        assert quick is not None and prob.exact_start is quick[0]
+    monkeypatch.setattr(resection._Problem, "_exact_closed_form_start", lambda self: None)
+    with working_precision(60):
+        searched = resection._Problem(case).closed_form_starts()[0]
+    assert quick[0] == searched                      # the same refined root, bit for bit
+
+
+def test_noisy_data_find_no_start_through_a_fourth_point():
+    with working_precision(60):
+        assert resection._Problem(_noisy_case(8, seed=2))._exact_closed_form_start() is None
+
+
+@pytest.mark.parametrize("weighted", [False, True])
+def test_vtpv_of_the_residuals_is_that_of_the_normal_equations(weighted):
+    case = _exact_case(7, seed=1, weighted=weighted) if not weighted else _noisy_case(7, seed=4)
+    if weighted:
+        case = resection.ResectionCase(case.convention, case.f, case.x0, case.y0,
+                                       [resection.ControlPoint(p.id, p.image, p.object, Fraction(k + 1, 3))
+                                        for k, p in enumerate(case.points)])
+    with working_precision(60):
+        prob = resection._Problem(case)
+        p = prob.closed_form_starts()[0]
+        res = []
+        _, _, vtpv = prob.sums(p, residuals=res)
+        assert prob.vtpv(res) == vtpv
+        assert prob.project(p, M=prob.rotation(p).M)[0] == res    # the residuals _sums_of_last_step publishes
+
+
+def test_statistics_from_the_last_correction_are_those_summed_at_the_solution(monkeypatch):
+    case = _exact_case(6, seed=8)
+    reused = resection.resect_certified(case)
+    with working_precision(60):
+        prob = resection._Problem(case)
+        p = resection.solve(case)[resection.POSE_KEY].value
+        assert resection._sums_of_last_step(prob, [to_mpf(v) for v in p]) is None    # no step taken on this problem
+    calls = []
+    original = resection._sums_of_last_step
+    monkeypatch.setattr(resection, "_sums_of_last_step", lambda prob, p: calls.append(original(prob, p)) and None)
+    summed = resection.resect_certified(case)
+    assert any(c is not None for c in calls)          # the error-free run's statistics would have reused them
+    assert _published(reused) == _published(summed)
+
+
+def test_second_run_takes_gauss_newton_where_the_first_run_residuals_vanish():
+    case = _exact_case(6, seed=9)
+    carry: dict = {}
+    with working_precision(60):
+        low = resection.solve(case, carry=carry)
+    assert carry["residuals_vanish"]
+    noisy = _noisy_case(6)
+    with working_precision(60):
+        p = [to_mpf(v) for v in resection.solve(noisy)[resection.POSE_KEY].value]
+        assert not resection._residuals_vanish(resection._Problem(noisy), p)
+    assert low["iterations"].value == "1"
+    assert _published(resection.resect_certified(case)) == _published(_cold(case, "gauss-newton"))
