@@ -615,36 +615,29 @@ class _Problem:
     def _exact_closed_form_start(self) -> list | None:
         """[the start] of error-free data, found without the general search (``closed_form_starts``), or None.
 
-        On the best-spread triple the quartic's real roots are found in integers (:func:`_real_roots`); a root
-        whose three distances put a fourth control point on its own ray (to 10^(−START_DIGITS/2)) gives the P3P
-        pose, which must meet the search's own test — every point in front, the rms image residual at most
-        10^−EXACT_START of the extent — and its root is refined at the working precision (``p3p_refined``) as
-        there.  Noisy data find no such root (a fourth point misses its ray by the noise): then None, and the
-        search runs as before, bit for bit (its 25-digit start decides the rounding of the published digits).
-        Error-free data are refined at the working precision from either, so this only saves mpmath's
-        polyroots and the other roots' poses."""
+        On the search's first triple (the best spread, chosen at START_DIGITS) the quartic's real roots are found
+        in integers at the working precision (:func:`_real_roots`); a root whose three distances put a fourth
+        control point on its own ray (to 10^(2 − EXACT_START) in direction) gives the P3P pose, taken where it
+        meets the search's test for error-free data — every point in front, the rms image residual at most
+        10^−EXACT_START of the extent.  That pose is the search's refined start (its quartic root at the working
+        precision) but for the last digits of the root.  Noisy data find no such root (a fourth point misses
+        its ray by the noise): then None, and the search runs as before, bit for bit (its 25-digit start decides
+        the rounding of the published digits).  This saves mpmath's polyroots, the other roots' poses and the
+        25-digit pose."""
         with mp.workdps(START_DIGITS):
-            coarse = self._coarse_problem()
-            t = coarse.triples()[0]
-            found = coarse._root_through_a_fourth_point(t)
-            if found is None:
-                return None
-            v, pose = found
-            (behind, vtpv), rms = coarse.fit(pose)
-            if behind or rms > coarse.extent() / 10**EXACT_START:
-                return None
-        refined = self.p3p_refined(t, v)
-        if refined is None:
+            t = self._coarse_problem().triples()[0]
+        found = self._root_through_a_fourth_point(t)
+        if found is None:
             return None
-        got = self.cost(refined)
-        if got[0] != 0 or got[1] > vtpv:
+        (behind, _), rms = self.fit(found)
+        if behind or rms > self.extent() / 10**EXACT_START:
             return None
-        self.exact_start = refined
-        return [refined]
+        self.exact_start = found
+        return [found]
 
-    def _root_through_a_fourth_point(self, t) -> tuple | None:
-        """(v, pose): the first real root v of triple t's quartic whose distances place the first other point
-        on its observed ray, or None.  That point d is fixed to the triangle (a, b, c) by
+    def _root_through_a_fourth_point(self, t) -> list | None:
+        """The pose of the first real root of triple t's quartic whose distances place the first other point
+        on its observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
         P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
         the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
         j, P, k = self._p3p_setup(t)
@@ -662,6 +655,7 @@ class _Problem:
         alpha, beta, gamma = (r1 * g22 - r2 * g12) / det, (r2 * g11 - r1 * g12) / det, _dot(r, nrm) / nn
         jd = self.bearing(d)
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        ray = mpmath.mpf(10) ** (2 - EXACT_START)
         for v in _real_roots(coeffs):
             s = self._p3p_distances(k, v, tiny)
             if s is None:
@@ -670,10 +664,10 @@ class _Problem:
             f1, f2 = _sub(Q[1], Q[0]), _sub(Q[2], Q[0])
             nq = _cross(f1, f2)
             Qd = [Q[0][i] + alpha * f1[i] + beta * f2[i] + gamma * nq[i] for i in range(3)]
-            if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= tiny * _norm(Qd):
+            if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= ray * _norm(Qd):
                 pose = self._p3p_pose(j, P, k, v, tiny)
                 if pose is not None:
-                    return v, pose
+                    return pose
         return None
 
     def rms(self, p):

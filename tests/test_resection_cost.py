@@ -64,7 +64,8 @@ def test_error_free_start_through_a_fourth_point_is_the_searched_start(monkeypat
     monkeypatch.setattr(resection._Problem, "_exact_closed_form_start", lambda self: None)
     with working_precision(60):
         searched = resection._Problem(case).closed_form_starts()[0]
-    assert quick[0] == searched                      # the same refined root, bit for bit
+    with working_precision(60):                      # the same root, refined in mpf by the search
+        assert all(abs(a - b) <= mpmath.mpf(10) ** -55 * (1 + abs(b)) for a, b in zip(quick[0], searched))
 
 
 def test_noisy_data_find_no_start_through_a_fourth_point():
