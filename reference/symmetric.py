@@ -70,37 +70,46 @@ def spd_inverse(A, L=None):
 
 def tridiagonal(A):
     """(d, e): the diagonal and off-diagonal of a tridiagonal matrix similar to the symmetric A
-    (Householder reflections)."""
+    (Householder reflections), computed in integers: every entry with 64 bits beyond the working precision
+    below a power-of-two bound of the largest |A_ij| (exact products and sums, each quotient and square root
+    truncated once), so that the reduction's error is far below the working precision's rounding of ‖A‖ —
+    the backward error that decides the eigenvalues' accuracy."""
     n = len(A)
-    B = [list(r) for r in A]
+    if n == 1:
+        return [A[0][0]], []
+    top = max(abs(x) for r in A for x in r)
+    if top == 0:
+        return [mpmath.mpf(0)] * n, [mpmath.mpf(0)] * (n - 1)
+    k0 = int(mpmath.mag(top))
+    F = mp.prec + 64
+    B = [[_fixed(x, F - k0) for x in r] for r in A]
     d, e = [], []
     for k in range(n - 2):
         x = [B[i][k] for i in range(k + 1, n)]
-        norm = mpmath.sqrt(mpmath.fdot(x, x))
+        norm = math.isqrt(sum(c * c for c in x))
         d.append(B[k][k])
         if norm == 0:
-            e.append(mpmath.mpf(0))
+            e.append(0)
             continue
         alpha = -norm if x[0] > 0 else norm
         v = list(x)
         v[0] -= alpha
-        vv = mpmath.fdot(v, v)
+        vv = sum(c * c for c in v)
         e.append(alpha)
         if vv == 0:
             continue
         m = n - k - 1
         sub = [B[k + 1 + i][k + 1:] for i in range(m)]
-        p = [2 * mpmath.fdot(sub[i], v) / vv for i in range(m)]
-        c = mpmath.fdot(v, p) / vv
-        q = [p[i] - c * v[i] for i in range(m)]
+        p = [((2 * sum(a * b for a, b in zip(sub[i], v))) << F) // vv for i in range(m)]
+        c = (sum(a * b for a, b in zip(v, p)) << F) // vv
+        q = [p[i] - ((c * v[i]) >> F) for i in range(m)]
         for i in range(m):
             row = B[k + 1 + i]
             for j in range(i, m):
-                row[k + 1 + j] = B[k + 1 + j][k + 1 + i] = sub[i][j] - v[i] * q[j] - q[i] * v[j]
-    d.extend([B[n - 2][n - 2], B[n - 1][n - 1]] if n >= 2 else [B[0][0]])
-    if n >= 2:
-        e.append(B[n - 1][n - 2])
-    return d, e
+                row[k + 1 + j] = B[k + 1 + j][k + 1 + i] = sub[i][j] - ((v[i] * q[j] + q[i] * v[j]) >> F)
+    d.extend([B[n - 2][n - 2], B[n - 1][n - 1]])
+    e.append(B[n - 1][n - 2])
+    return ([mpmath.ldexp(mpmath.mpf(c), k0 - F) for c in d], [mpmath.ldexp(mpmath.mpf(c), k0 - F) for c in e])
 
 
 def _fixed(v, shift: int) -> int:

@@ -116,3 +116,20 @@ def test_second_run_takes_gauss_newton_where_the_first_run_residuals_vanish():
         assert not resection._residuals_vanish(resection._Problem(noisy), p)
     assert low["iterations"].value == "1"
     assert _published(resection.resect_certified(case)) == _published(_cold(case, "gauss-newton"))
+
+
+@pytest.mark.parametrize("exponent", [-40, 0, 33])
+def test_eigenvalues_in_integers_at_any_scale_agree_with_eigsy(exponent):
+    """symmetric.tridiagonal and the Laguerre iteration work in integers below a power-of-two bound of the
+    entries: matrices far from unit size (a scatter in mm², a normal matrix in rad⁻²) keep their accuracy."""
+    from eo_reference import symmetric
+
+    rng = random.Random(exponent + 50)
+    with mp.workdps(40):
+        for n in (2, 3, 6):
+            B = [[mpmath.mpf(rng.randint(-999, 999)) / 100 for _ in range(n)] for _ in range(n)]
+            A = [[mpmath.fsum(B[k][i] * B[k][j] for k in range(n)) * mpmath.mpf(10) ** exponent for j in range(n)]
+                 for i in range(n)]
+            ev = sorted(mp.eigsy(mpmath.matrix(A), eigvals_only=True))
+            lo, hi = symmetric.extreme_eigenvalues(A, semidefinite=True)
+            assert abs(lo - ev[0]) <= 100 * mp.eps * ev[-1] and abs(hi - ev[-1]) <= 100 * mp.eps * ev[-1]
