@@ -41,7 +41,8 @@ from typing import Sequence
 
 import mpmath
 from mpmath import mp
-from mpmath.libmp import from_man_exp
+from mpmath.libmp import fone, from_man_exp, fzero, mpf_add, mpf_div, mpf_mul, mpf_mul_int, mpf_neg, mpf_rdiv_int, \
+    mpf_sign, mpf_sqrt, mpf_sub, mpf_sum
 
 from . import rotation, symmetric
 from ._generated import collinearity as gen
@@ -124,7 +125,8 @@ class _Fixed:
 
     @staticmethod
     def of(col, bits: int) -> "_Fixed":
-        raw = [x._mpf_ if hasattr(x, "_mpf_") else mpmath.mpf(x)._mpf_ for x in col]
+        """``col``: mpf, numbers mpf() reads, or mpmath's raw value tuples (``x._mpf_``)."""
+        raw = [x if type(x) is tuple else x._mpf_ if hasattr(x, "_mpf_") else mpmath.mpf(x)._mpf_ for x in col]
         tops = [e + bc for _, man, e, bc in raw if man]
         if not tops:
             return _Fixed([0] * len(raw), 0)
@@ -307,6 +309,9 @@ class _Problem:
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
         self.P = [[to_mpf(v) for v in p.object] for p in case.points]
         self.w = [to_mpf(p.weight) for p in case.points]
+        # the same numbers as mpmath's raw values (sign, mantissa, exponent, bits), for the loops over the points
+        # (project, sums): each operation is the mpf operator's own libmp call, without the mpf objects
+        self._raw = [((x._mpf_, y._mpf_), (P[0]._mpf_, P[1]._mpf_, P[2]._mpf_)) for (x, y), P in zip(self.obs, self.P)]
         self.f, self.x0, self.y0 = to_mpf(case.f), to_mpf(case.x0), to_mpf(case.y0)
         self.u = 9 if case.interior else 6
         n = len(self.P)
@@ -348,17 +353,24 @@ class _Problem:
         M = M or self.camera_rotation(p)
         ix, iy, idp = self.layout
         sign = self.depth_sign
-        k = sign * f
-        S0, S1, S2 = p[:3]
-        Mx, My, Md = M[ix], M[iy], M[idp]
+        k = (sign * f)._mpf_
+        x0, y0 = x0._mpf_, y0._mpf_
+        S0, S1, S2 = (c._mpf_ for c in p[:3])
+        (Mx0, Mx1, Mx2), (My0, My1, My2), (Md0, Md1, Md2) = ([m._mpf_ for m in M[i]] for i in (ix, iy, idp))
+        prec, rnd = mp._prec_rounding
+        MUL, ADD, SUB = mpf_mul, mpf_add, mpf_sub
+        make = mp.make_mpf
         res, front = [], []
-        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
-            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
-            ud = Md[0] * d0 + Md[1] * d1 + Md[2] * d2
-            q = 1 / ud          # the operations of normal(), so that both give the same residuals
-            res.append((x - x0 - k * ((Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q),
-                        y - y0 - k * ((My[0] * d0 + My[1] * d1 + My[2] * d2) * q)))
-            front.append(sign * ud > 0)
+        # the operations of x − x0 − k·((M_ξ·d)·(1/u_δ)) in mpf, one by one (those of sums(): the same residuals)
+        for (x, y), (P0, P1, P2) in self._raw:
+            d0, d1, d2 = SUB(P0, S0, prec, rnd), SUB(P1, S1, prec, rnd), SUB(P2, S2, prec, rnd)
+            ud = ADD(ADD(MUL(Md0, d0, prec, rnd), MUL(Md1, d1, prec, rnd), prec, rnd), MUL(Md2, d2, prec, rnd), prec, rnd)
+            q = mpf_rdiv_int(1, ud, prec, rnd)
+            ux = ADD(ADD(MUL(Mx0, d0, prec, rnd), MUL(Mx1, d1, prec, rnd), prec, rnd), MUL(Mx2, d2, prec, rnd), prec, rnd)
+            uy = ADD(ADD(MUL(My0, d0, prec, rnd), MUL(My1, d1, prec, rnd), prec, rnd), MUL(My2, d2, prec, rnd), prec, rnd)
+            res.append((make(SUB(SUB(x, x0, prec, rnd), MUL(k, MUL(ux, q, prec, rnd), prec, rnd), prec, rnd)),
+                        make(SUB(SUB(y, y0, prec, rnd), MUL(k, MUL(uy, q, prec, rnd), prec, rnd), prec, rnd))))
+            front.append(sign * mpf_sign(ud) > 0)
         return res, front
 
     def residuals(self, p):
@@ -411,49 +423,69 @@ class _Problem:
         M = rot.M
         ix, iy, idp = self.layout
         sign = self.depth_sign
-        k = sign * f
-        S0, S1, S2 = p[:3]
-        Mx, My, Md = M[ix], M[iy], M[idp]
-        nMd = [-m for m in Md]
         interior = self.case.interior
         weighted = not all(w == 1 for w in self.w)
+        # the per-point operations on mpmath's raw values, each the mpf operator's own libmp call (the same
+        # rounding, bit for bit; tests/test_resection_newton.py confirms the sums by independent routes)
+        prec, rnd = mp._prec_rounding
+        MUL, ADD, SUB = mpf_mul, mpf_add, mpf_sub
+        k = (sign * f)._mpf_
+        x0r, y0r = x0._mpf_, y0._mpf_
+        S0, S1, S2 = (c._mpf_ for c in p[:3])
+        (Mx0, Mx1, Mx2), (My0, My1, My2), (Md0, Md1, Md2) = ([m._mpf_ for m in M[i]] for i in (ix, iy, idp))
+        nM0, nM1, nM2 = mpf_neg(Md0), mpf_neg(Md1), mpf_neg(Md2)
         design = []                              # reduced design rows: x of point 1, y of point 1, x of point 2, …
         v = []
         zeta, lam, ds = [], [], []               # Newton: ζ, λ/w (camera axes) and d, per point
-        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
-            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
-            ud = Md[0] * d0 + Md[1] * d1 + Md[2] * d2
-            q = 1 / ud
+        for (x, y), (P0, P1, P2) in self._raw:
+            d0, d1, d2 = SUB(P0, S0, prec, rnd), SUB(P1, S1, prec, rnd), SUB(P2, S2, prec, rnd)
+            ud = ADD(ADD(MUL(Md0, d0, prec, rnd), MUL(Md1, d1, prec, rnd), prec, rnd), MUL(Md2, d2, prec, rnd), prec, rnd)
+            q = mpf_rdiv_int(1, ud, prec, rnd)
             if front is not None:
-                front.append(sign * ud > 0)
-            xh = (Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q
-            yh = (My[0] * d0 + My[1] * d1 + My[2] * d2) * q
-            vx, vy = x - x0 - k * xh, y - y0 - k * yh
-            c = k * q
-            bx0, bx1, bx2 = c * (xh * Md[0] - Mx[0]), c * (xh * Md[1] - Mx[1]), c * (xh * Md[2] - Mx[2])
-            by0, by1, by2 = c * (yh * Md[0] - My[0]), c * (yh * Md[1] - My[1]), c * (yh * Md[2] - My[2])
-            rx = (bx0, bx1, bx2, bx1 * d2 - bx2 * d1, bx2 * d0 - bx0 * d2, bx0 * d1 - bx1 * d0)
-            ry = (by0, by1, by2, by1 * d2 - by2 * d1, by2 * d0 - by0 * d2, by0 * d1 - by1 * d0)
+                front.append(sign * mpf_sign(ud) > 0)
+            xh = MUL(ADD(ADD(MUL(Mx0, d0, prec, rnd), MUL(Mx1, d1, prec, rnd), prec, rnd), MUL(Mx2, d2, prec, rnd),
+                         prec, rnd), q, prec, rnd)
+            yh = MUL(ADD(ADD(MUL(My0, d0, prec, rnd), MUL(My1, d1, prec, rnd), prec, rnd), MUL(My2, d2, prec, rnd),
+                         prec, rnd), q, prec, rnd)
+            vx = SUB(SUB(x, x0r, prec, rnd), MUL(k, xh, prec, rnd), prec, rnd)
+            vy = SUB(SUB(y, y0r, prec, rnd), MUL(k, yh, prec, rnd), prec, rnd)
+            c = MUL(k, q, prec, rnd)
+            bx0 = MUL(c, SUB(MUL(xh, Md0, prec, rnd), Mx0, prec, rnd), prec, rnd)
+            bx1 = MUL(c, SUB(MUL(xh, Md1, prec, rnd), Mx1, prec, rnd), prec, rnd)
+            bx2 = MUL(c, SUB(MUL(xh, Md2, prec, rnd), Mx2, prec, rnd), prec, rnd)
+            by0 = MUL(c, SUB(MUL(yh, Md0, prec, rnd), My0, prec, rnd), prec, rnd)
+            by1 = MUL(c, SUB(MUL(yh, Md1, prec, rnd), My1, prec, rnd), prec, rnd)
+            by2 = MUL(c, SUB(MUL(yh, Md2, prec, rnd), My2, prec, rnd), prec, rnd)
+            rx = (bx0, bx1, bx2, SUB(MUL(bx1, d2, prec, rnd), MUL(bx2, d1, prec, rnd), prec, rnd),
+                  SUB(MUL(bx2, d0, prec, rnd), MUL(bx0, d2, prec, rnd), prec, rnd),
+                  SUB(MUL(bx0, d1, prec, rnd), MUL(bx1, d0, prec, rnd), prec, rnd))
+            ry = (by0, by1, by2, SUB(MUL(by1, d2, prec, rnd), MUL(by2, d1, prec, rnd), prec, rnd),
+                  SUB(MUL(by2, d0, prec, rnd), MUL(by0, d2, prec, rnd), prec, rnd),
+                  SUB(MUL(by0, d1, prec, rnd), MUL(by1, d0, prec, rnd), prec, rnd))
             if interior:                         # ∂/∂(f, x0, y0)
-                rx += (sign * xh, self._one, self._zero)
-                ry += (sign * yh, self._zero, self._one)
+                rx += (mpf_mul_int(xh, sign, prec, rnd), fone, fzero)
+                ry += (mpf_mul_int(yh, sign, prec, rnd), fzero, fone)
             design.append(rx)
             design.append(ry)
             v.append(vx)
             v.append(vy)
             if newton:
-                z0, z1, z2 = nMd[0] * q, nMd[1] * q, nMd[2] * q
-                zeta.append((z0, z1, z2, z1 * d2 - z2 * d1, z2 * d0 - z0 * d2, z0 * d1 - z1 * d0))
-                lx, ly = c * vx, c * vy
+                z0, z1, z2 = MUL(nM0, q, prec, rnd), MUL(nM1, q, prec, rnd), MUL(nM2, q, prec, rnd)
+                zeta.append((z0, z1, z2, SUB(MUL(z1, d2, prec, rnd), MUL(z2, d1, prec, rnd), prec, rnd),
+                             SUB(MUL(z2, d0, prec, rnd), MUL(z0, d2, prec, rnd), prec, rnd),
+                             SUB(MUL(z0, d1, prec, rnd), MUL(z1, d0, prec, rnd), prec, rnd)))
+                lx, ly = MUL(c, vx, prec, rnd), MUL(c, vy, prec, rnd)
                 la = [None] * 3
-                la[ix], la[iy], la[idp] = lx, ly, -(lx * xh + ly * yh)
+                la[ix], la[iy] = lx, ly
+                la[idp] = mpf_neg(ADD(MUL(lx, xh, prec, rnd), MUL(ly, yh, prec, rnd), prec, rnd))
                 lam.append(la)
                 ds.append((d0, d1, d2))
         rows = [list(col) for col in zip(*design)]
         if newton:
             z_cols, lam, dcols = [list(col) for col in zip(*zeta)], [list(col) for col in zip(*lam)], [list(col) for col in zip(*ds)]
         if residuals is not None:     # the residuals (v_x, v_y) of every point, as :meth:`project` computes them
-            residuals.extend(zip(v[0::2], v[1::2]))
+            make = mp.make_mpf
+            residuals.extend((make(a), make(b)) for a, b in zip(v[0::2], v[1::2]))
         u = self.u
         # the sums, in integers (:class:`_Fixed`): weights, products and sums exact, each rounded once
         bits = mp.prec + 64 + 2 * len(v).bit_length()
@@ -859,22 +891,33 @@ NEWTON_TRUST = 2
 def _cholesky_solve(A, b):
     """x with A·x = b for a symmetric positive definite A (lists, Cholesky); None when A is not
     positive definite (a pivot ≤ 0)."""
+    # on mpmath's raw values: each step the mpf expression's own libmp calls, in its order (fsum of the
+    # rounded products: mpf_sum), so the same numbers as (A[j][j] − fsum(L[j][k]·L[j][k] …)) and so on
+    prec, rnd = mp._prec_rounding
+    MUL, SUB, DIV = mpf_mul, mpf_sub, mpf_div
     n = len(b)
-    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    A = [[a._mpf_ for a in row] for row in A]
+    b = [c._mpf_ for c in b]
+    L = [[fzero] * n for _ in range(n)]
     for j in range(n):
-        s = A[j][j] - mpmath.fsum(L[j][k] * L[j][k] for k in range(j))
-        if not s > 0:
+        Lj = L[j]
+        s = SUB(A[j][j], mpf_sum([MUL(Lj[k], Lj[k], prec, rnd) for k in range(j)], prec, rnd), prec, rnd)
+        if mpf_sign(s) <= 0:
             return None
-        L[j][j] = mpmath.sqrt(s)
+        d = Lj[j] = mpf_sqrt(s, prec, rnd)
         for i in range(j + 1, n):
-            L[i][j] = (A[i][j] - mpmath.fsum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
-    y = [mpmath.mpf(0)] * n
+            Li = L[i]
+            Li[j] = DIV(SUB(A[i][j], mpf_sum([MUL(Li[k], Lj[k], prec, rnd) for k in range(j)], prec, rnd), prec, rnd),
+                        d, prec, rnd)
+    y = [fzero] * n
     for i in range(n):
-        y[i] = (b[i] - mpmath.fsum(L[i][k] * y[k] for k in range(i))) / L[i][i]
-    x = [mpmath.mpf(0)] * n
+        y[i] = DIV(SUB(b[i], mpf_sum([MUL(L[i][k], y[k], prec, rnd) for k in range(i)], prec, rnd), prec, rnd),
+                   L[i][i], prec, rnd)
+    x = [fzero] * n
     for i in reversed(range(n)):
-        x[i] = (y[i] - mpmath.fsum(L[k][i] * x[k] for k in range(i + 1, n))) / L[i][i]
-    return x
+        x[i] = DIV(SUB(y[i], mpf_sum([MUL(L[k][i], x[k], prec, rnd) for k in range(i + 1, n)], prec, rnd), prec, rnd),
+                   L[i][i], prec, rnd)
+    return [mp.make_mpf(c) for c in x]
 
 
 def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
