@@ -743,7 +743,23 @@ class _Problem:
                 chosen.append(nxt)
                 nearest = [min(a, dist2(P, self.P[nxt])) for a, P in zip(nearest, self.P)]
         triples = list(itertools.combinations(sorted(chosen), 3))
-        area = lambda t: _norm(_cross(_sub(self.P[t[1]], self.P[t[0]]), _sub(self.P[t[2]], self.P[t[0]])))  # noqa: E731
+        # the area |(P_b − P_a) × (P_c − P_a)| by _norm(_cross(_sub, _sub))'s libmp calls, each difference once
+        prec, rnd = mp._prec_rounding
+        MUL, SUB = mpf_mul, mpf_sub
+        diffs: dict = {}
+
+        def diff(a, b):
+            if (a, b) not in diffs:
+                diffs[a, b] = [SUB(self.P[b][i]._mpf_, self.P[a][i]._mpf_, prec, rnd) for i in range(3)]
+            return diffs[a, b]
+
+        def area(t):
+            (u0, u1, u2), (w0, w1, w2) = diff(t[0], t[1]), diff(t[0], t[2])
+            c0 = SUB(MUL(u1, w2, prec, rnd), MUL(u2, w1, prec, rnd), prec, rnd)
+            c1 = SUB(MUL(u2, w0, prec, rnd), MUL(u0, w2, prec, rnd), prec, rnd)
+            c2 = SUB(MUL(u0, w1, prec, rnd), MUL(u1, w0, prec, rnd), prec, rnd)
+            squares = [MUL(c0, c0, prec, rnd), MUL(c1, c1, prec, rnd), MUL(c2, c2, prec, rnd)]
+            return mp.make_mpf(mpf_sqrt(mpf_sum(squares, prec, rnd), prec, rnd))
         triples.sort(key=lambda t: (-area(t), t))
         return triples[:START_TRIPLES]
 
