@@ -179,17 +179,26 @@ def _congruence(W, X):
     upper triangle is computed (then mirrored), each entry as the rows-then-columns product would give it."""
     u = len(X)
     Y = [list(r) for r in X]
-    X3, X4, X5 = X[3], X[4], X[5]
+    # the mpf expressions' own libmp calls, in their order (the same numbers), on raw values
+    prec, rnd = mp._prec_rounding
+    MUL, ADD = mpf_mul, mpf_add
+    make = mp.make_mpf
+    Xr = [[x._mpf_ for x in r] for r in X]
+    Wr = [[w._mpf_ if hasattr(w, "_mpf_") else mpmath.mpf(w)._mpf_ for w in r] for r in W]   # the rates may be exact ints
+    X3, X4, X5 = Xr[3], Xr[4], Xr[5]
     for k in range(3):
-        w0, w1, w2 = W[k]
+        w0, w1, w2 = Wr[k]
         for i in range(3):                       # positions × angles
-            Xi = X[i]
-            Y[i][3 + k] = Xi[3] * w0 + Xi[4] * w1 + Xi[5] * w2
-        A = [w0 * X3[j] + w1 * X4[j] + w2 * X5[j] for j in range(3, u)]   # row 3+k of T·X, columns 3…
+            Xi = Xr[i]
+            Y[i][3 + k] = make(ADD(ADD(MUL(Xi[3], w0, prec, rnd), MUL(Xi[4], w1, prec, rnd), prec, rnd),
+                                   MUL(Xi[5], w2, prec, rnd), prec, rnd))
+        A = [ADD(ADD(MUL(w0, X3[j], prec, rnd), MUL(w1, X4[j], prec, rnd), prec, rnd), MUL(w2, X5[j], prec, rnd), prec, rnd)
+             for j in range(3, u)]               # row 3+k of T·X, columns 3…
         for l in range(k, 3):                   # angles × angles
-            v0, v1, v2 = W[l]
-            Y[3 + k][3 + l] = A[0] * v0 + A[1] * v1 + A[2] * v2
-        Y[3 + k][6:] = A[3:]                     # angles × interior
+            v0, v1, v2 = Wr[l]
+            Y[3 + k][3 + l] = make(ADD(ADD(MUL(A[0], v0, prec, rnd), MUL(A[1], v1, prec, rnd), prec, rnd),
+                                       MUL(A[2], v2, prec, rnd), prec, rnd))
+        Y[3 + k][6:] = [make(a) for a in A[3:]]  # angles × interior
     for i in range(u):
         for j in range(i):
             Y[i][j] = Y[j][i]
