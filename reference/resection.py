@@ -656,18 +656,21 @@ class _Problem:
     def _exact_closed_form_start(self) -> list | None:
         """[the start] of error-free data, found without the general search (``closed_form_starts``), or None.
 
-        On the search's first triple (the best spread, chosen at START_DIGITS) the quartic's real roots are found
-        in integers at the working precision (:func:`_real_roots`); a root whose three distances put a fourth
-        control point on its own ray (to 10^(2 − EXACT_START) in direction) gives the P3P pose, taken where it
-        meets the search's test for error-free data — every point in front, the rms image residual at most
-        10^−EXACT_START of the extent.  That pose is the search's refined start (its quartic root at the working
-        precision) but for the last digits of the root.  Noisy data find no such root (a fourth point misses
-        its ray by the noise): then None, and the search runs as before, bit for bit (its 25-digit start decides
-        the rounding of the published digits).  This saves mpmath's polyroots, the other roots' poses and the
-        25-digit pose."""
+        On the search's first triple (the best spread) the quartic's real roots are found in integers at
+        START_DIGITS (:func:`_real_roots`); a root whose three distances put a fourth control point on its own
+        ray (to 10^(2 − EXACT_START) in direction) is refined at the working precision as the search refines
+        its exact root (``p3p_refined``), and its pose is taken where it meets the search's test for error-free
+        data — every point in front, the rms image residual at most 10^−EXACT_START of the extent.  Noisy data
+        find no such root (a fourth point misses its ray by the noise): then None, at the cost of one 25-digit
+        quartic whatever the working precision, and the search runs as before, bit for bit (its 25-digit start
+        decides the rounding of the published digits).  This saves mpmath's polyroots and the other roots'
+        poses."""
         with mp.workdps(START_DIGITS):
             t = self._coarse_problem().triples()[0]
-        found = self._root_through_a_fourth_point(t)
+            found = self._coarse_problem()._root_through_a_fourth_point(t)
+        if found is None:
+            return None
+        found = self.p3p_refined(t, found)
         if found is None:
             return None
         (behind, _), rms = self.fit(found)
@@ -676,9 +679,9 @@ class _Problem:
         self.exact_start = found
         return [found]
 
-    def _root_through_a_fourth_point(self, t) -> list | None:
-        """The pose of the first real root of triple t's quartic whose distances place the first other point
-        on its observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
+    def _root_through_a_fourth_point(self, t) -> mpmath.mpf | None:
+        """The first real root of triple t's quartic whose distances place the first other point on its
+        observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
         P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
         the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
         j, P, k = self._p3p_setup(t)
@@ -706,9 +709,7 @@ class _Problem:
             nq = _cross(f1, f2)
             Qd = [Q[0][i] + alpha * f1[i] + beta * f2[i] + gamma * nq[i] for i in range(3)]
             if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= ray * _norm(Qd):
-                pose = self._p3p_pose(j, P, k, v, tiny)
-                if pose is not None:
-                    return pose
+                return v
         return None
 
     def rms(self, p):
@@ -842,7 +843,7 @@ def _real_roots(coeffs) -> list:
     coefficients of y scaled to at most one, as integers with F = prec + 64 fractional bits, every root is
     isolated between consecutive roots of the derivative (recursively; Gauss–Lucas keeps them inside the
     bound) where the polynomial changes sign, and found there by Newton's iteration kept inside the bracket
-    by bisection.  A root of even multiplicity (no sign change) is not found; the caller
+    by bisection, to 2^−prec of the unit (at most :data:`_ROOT_STEPS` steps).  A root of even multiplicity (no sign change) is not found; the caller
     (:meth:`_Problem._exact_closed_form_start`) then falls back to the general search."""
     lead = coeffs[0]
     deg = len(coeffs) - 1
@@ -871,12 +872,18 @@ def _fixed_value(C, x: int, F: int) -> tuple[int, int]:
     return p, q
 
 
+#: Newton's steps (with bisection) per root in :func:`_fixed_roots`: quadratic convergence needs ~log2(bits)
+#: once inside its basin; a root that takes more (a nearly double one) is left where it is — the caller's fit
+#: test then refuses it — so that the cost stays bounded at any precision
+_ROOT_STEPS = 200
+
+
 def _fixed_roots(C, F: int) -> list[int]:
     """The real roots in (−1, 1) of the integer polynomial C (F fractional bits), ascending (:func:`_real_roots`)."""
     deg = len(C) - 1
     if deg < 1:
         return []
-    one = 1 << F
+    one, tol = 1 << F, 1 << (F - mp.prec)
     crit = _fixed_roots([c * (deg - i) for i, c in enumerate(C[:-1])], F) if deg > 1 else []
     pts = [-one] + [x for x in crit if -one < x < one] + [one]
     vals = [_fixed_value(C, x, F)[0] for x in pts]
@@ -889,7 +896,7 @@ def _fixed_roots(C, F: int) -> list[int]:
         if fb == 0 or (fa < 0) == (fb < 0):
             continue
         x = (a + b) // 2
-        for _ in range(4 * F):
+        for _ in range(_ROOT_STEPS):
             fx, dx = _fixed_value(C, x, F)
             if fx == 0:
                 break
@@ -900,7 +907,7 @@ def _fixed_roots(C, F: int) -> list[int]:
             nx = x - (fx << F) // dx if dx != 0 else (a + b) // 2
             if not a < nx < b:
                 nx = (a + b) // 2
-            if abs(nx - x) <= 1 or b - a <= 2:
+            if abs(nx - x) <= tol or b - a <= tol:     # within the working precision of the unit: done
                 x = nx
                 break
             x = nx
