@@ -313,6 +313,7 @@ class _Problem:
         self.exact_start = None          # the closed-form start refined at the working precision (error-free data)
         self._triples = None             # (precision, triples())
         self._coarse = None              # the case at START_DIGITS (closed_form_starts)
+        self._quartics: dict = {}        # _p3p_quartic's answers by (precision, triple)
         self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
@@ -572,6 +573,15 @@ class _Problem:
             p += [self.f, self.x0, self.y0]
         return p
 
+    def _p3p_quartic(self, idx):
+        """(:meth:`_p3p_setup`, the quartic's coefficients) of the triple ``idx``, once per precision (the
+        fourth-point start and the search both solve the first triple)."""
+        key = (mp.prec, tuple(idx))
+        if key not in self._quartics:
+            j, P, k = self._p3p_setup(idx)
+            self._quartics[key] = (j, P, k), tuple(closed.p3p_quartic(*k))
+        return self._quartics[key]
+
     def _p3p_setup(self, idx):
         """The triple's bearings j, points P and the quartic's inputs (a², b², c², cos α, cos β, cos γ)."""
         j = [self.bearing(i) for i in idx]
@@ -607,8 +617,8 @@ class _Problem:
 
     def p3p_poses(self, idx):
         """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v)."""
-        j, P, k = self._p3p_setup(idx)
-        coeffs = list(closed.p3p_quartic(*k))
+        (j, P, k), coeffs = self._p3p_quartic(idx)
+        coeffs = list(coeffs)
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
             coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
         if len(coeffs) < 2:
@@ -629,8 +639,7 @@ class _Problem:
     def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
         """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
         working precision: the root refined by Newton's iteration on the quartic (quadratic from there)."""
-        j, P, k = self._p3p_setup(idx)
-        coeffs = closed.p3p_quartic(*k)
+        (j, P, k), coeffs = self._p3p_quartic(idx)
         v = mpmath.mpf(v)
         last = None
         for _ in range(12):
@@ -684,8 +693,7 @@ class _Problem:
         observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
         P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
         the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
-        j, P, k = self._p3p_setup(t)
-        coeffs = list(closed.p3p_quartic(*k))
+        (j, P, k), coeffs = self._p3p_quartic(t)
         if coeffs[0] == 0:
             return None
         d = next(i for i in range(len(self.P)) if i not in t)
