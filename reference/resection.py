@@ -41,7 +41,8 @@ from typing import Sequence
 
 import mpmath
 from mpmath import mp
-from mpmath.libmp import from_man_exp
+from mpmath.libmp import fone, from_man_exp, fzero, mpf_add, mpf_div, mpf_mul, mpf_mul_int, mpf_neg, mpf_rdiv_int, \
+    mpf_sign, mpf_sqrt, mpf_sub, mpf_sum
 
 from . import rotation, symmetric
 from ._generated import collinearity as gen
@@ -125,7 +126,8 @@ class _Fixed:
 
     @staticmethod
     def of(col, bits: int) -> "_Fixed":
-        raw = [x._mpf_ if hasattr(x, "_mpf_") else mpmath.mpf(x)._mpf_ for x in col]
+        """``col``: mpf, numbers mpf() reads, or mpmath's raw value tuples (``x._mpf_``)."""
+        raw = [x if type(x) is tuple else x._mpf_ if hasattr(x, "_mpf_") else mpmath.mpf(x)._mpf_ for x in col]
         tops = [e + bc for _, man, e, bc in raw if man]
         if not tops:
             return _Fixed([0] * len(raw), 0)
@@ -178,17 +180,26 @@ def _congruence(W, X):
     upper triangle is computed (then mirrored), each entry as the rows-then-columns product would give it."""
     u = len(X)
     Y = [list(r) for r in X]
-    X3, X4, X5 = X[3], X[4], X[5]
+    # the mpf expressions' own libmp calls, in their order (the same numbers), on raw values
+    prec, rnd = mp._prec_rounding
+    MUL, ADD = mpf_mul, mpf_add
+    make = mp.make_mpf
+    Xr = [[x._mpf_ for x in r] for r in X]
+    Wr = [[w._mpf_ if hasattr(w, "_mpf_") else mpmath.mpf(w)._mpf_ for w in r] for r in W]   # the rates may be exact ints
+    X3, X4, X5 = Xr[3], Xr[4], Xr[5]
     for k in range(3):
-        w0, w1, w2 = W[k]
+        w0, w1, w2 = Wr[k]
         for i in range(3):                       # positions × angles
-            Xi = X[i]
-            Y[i][3 + k] = Xi[3] * w0 + Xi[4] * w1 + Xi[5] * w2
-        A = [w0 * X3[j] + w1 * X4[j] + w2 * X5[j] for j in range(3, u)]   # row 3+k of T·X, columns 3…
+            Xi = Xr[i]
+            Y[i][3 + k] = make(ADD(ADD(MUL(Xi[3], w0, prec, rnd), MUL(Xi[4], w1, prec, rnd), prec, rnd),
+                                   MUL(Xi[5], w2, prec, rnd), prec, rnd))
+        A = [ADD(ADD(MUL(w0, X3[j], prec, rnd), MUL(w1, X4[j], prec, rnd), prec, rnd), MUL(w2, X5[j], prec, rnd), prec, rnd)
+             for j in range(3, u)]               # row 3+k of T·X, columns 3…
         for l in range(k, 3):                   # angles × angles
-            v0, v1, v2 = W[l]
-            Y[3 + k][3 + l] = A[0] * v0 + A[1] * v1 + A[2] * v2
-        Y[3 + k][6:] = A[3:]                     # angles × interior
+            v0, v1, v2 = Wr[l]
+            Y[3 + k][3 + l] = make(ADD(ADD(MUL(A[0], v0, prec, rnd), MUL(A[1], v1, prec, rnd), prec, rnd),
+                                       MUL(A[2], v2, prec, rnd), prec, rnd))
+        Y[3 + k][6:] = [make(a) for a in A[3:]]  # angles × interior
     for i in range(u):
         for j in range(i):
             Y[i][j] = Y[j][i]
@@ -299,10 +310,19 @@ class _Problem:
         self.layout = (cam["xi"], cam["eta"], cam["depth"])
         self.depth_sign = cam["depth_sign"]
         self._one, self._zero = mpmath.mpf(1), mpmath.mpf(0)
+        self._projected: dict = {}       # project()'s answers by (precision, pose)
+        self.exact_start = None          # the closed-form start refined at the working precision (error-free data)
+        self._triples = None             # (precision, triples())
+        self._coarse = None              # the case at START_DIGITS (closed_form_starts)
+        self._quartics: dict = {}        # _p3p_quartic's answers by (precision, triple)
+        self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
         self.P = [[to_mpf(v) for v in p.object] for p in case.points]
         self.w = [to_mpf(p.weight) for p in case.points]
+        # the same numbers as mpmath's raw values (sign, mantissa, exponent, bits), for the loops over the points
+        # (project, sums): each operation is the mpf operator's own libmp call, without the mpf objects
+        self._raw = [((x._mpf_, y._mpf_), (P[0]._mpf_, P[1]._mpf_, P[2]._mpf_)) for (x, y), P in zip(self.obs, self.P)]
         self.f, self.x0, self.y0 = to_mpf(case.f), to_mpf(case.x0), to_mpf(case.y0)
         self.u = 9 if case.interior else 6
         n = len(self.P)
@@ -327,26 +347,55 @@ class _Problem:
 
     def project(self, p, M=None) -> tuple[list, list[bool]]:
         """Residuals (v_x, v_y) = observed − computed of every point and whether it lies in front of the
-        camera, by collinearity ([L] Q5, (1)): u = M·(P − S), x = x0 + depth_sign·f·u_ξ/u_δ (M once)."""
+        camera, by collinearity ([L] Q5, (1)): u = M·(P − S), x = x0 + depth_sign·f·u_ξ/u_δ (M once).
+
+        Remembered per pose (and precision): a start, a solution or a rival is projected by several checks
+        (the start's fit, the points in front, the rival starts' comparison) — the same numbers once."""
+        key = (mp.prec, tuple(p)) if M is None else None
+        if key is not None and key in self._projected:
+            return self._projected[key]
+        out = self._project(p, M)
+        if key is not None:
+            self._projected[key] = out
+        return out
+
+    def _project(self, p, M=None) -> tuple[list, list[bool]]:
         f, x0, y0 = self.interior(p)
         M = M or self.camera_rotation(p)
         ix, iy, idp = self.layout
         sign = self.depth_sign
-        k = sign * f
-        S0, S1, S2 = p[:3]
-        Mx, My, Md = M[ix], M[iy], M[idp]
+        k = (sign * f)._mpf_
+        x0, y0 = x0._mpf_, y0._mpf_
+        S0, S1, S2 = (c._mpf_ for c in p[:3])
+        (Mx0, Mx1, Mx2), (My0, My1, My2), (Md0, Md1, Md2) = ([m._mpf_ for m in M[i]] for i in (ix, iy, idp))
+        prec, rnd = mp._prec_rounding
+        MUL, ADD, SUB = mpf_mul, mpf_add, mpf_sub
+        make = mp.make_mpf
         res, front = [], []
-        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
-            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
-            ud = Md[0] * d0 + Md[1] * d1 + Md[2] * d2
-            q = 1 / ud          # the operations of normal(), so that both give the same residuals
-            res.append((x - x0 - k * ((Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q),
-                        y - y0 - k * ((My[0] * d0 + My[1] * d1 + My[2] * d2) * q)))
-            front.append(sign * ud > 0)
+        # the operations of x − x0 − k·((M_ξ·d)·(1/u_δ)) in mpf, one by one (those of sums(): the same residuals)
+        for (x, y), (P0, P1, P2) in self._raw:
+            d0, d1, d2 = SUB(P0, S0, prec, rnd), SUB(P1, S1, prec, rnd), SUB(P2, S2, prec, rnd)
+            ud = ADD(ADD(MUL(Md0, d0, prec, rnd), MUL(Md1, d1, prec, rnd), prec, rnd), MUL(Md2, d2, prec, rnd), prec, rnd)
+            q = mpf_rdiv_int(1, ud, prec, rnd)
+            ux = ADD(ADD(MUL(Mx0, d0, prec, rnd), MUL(Mx1, d1, prec, rnd), prec, rnd), MUL(Mx2, d2, prec, rnd), prec, rnd)
+            uy = ADD(ADD(MUL(My0, d0, prec, rnd), MUL(My1, d1, prec, rnd), prec, rnd), MUL(My2, d2, prec, rnd), prec, rnd)
+            res.append((make(SUB(SUB(x, x0, prec, rnd), MUL(k, MUL(ux, q, prec, rnd), prec, rnd), prec, rnd)),
+                        make(SUB(SUB(y, y0, prec, rnd), MUL(k, MUL(uy, q, prec, rnd), prec, rnd), prec, rnd))))
+            front.append(sign * mpf_sign(ud) > 0)
         return res, front
 
     def residuals(self, p):
         return self.project(p)[0]
+
+    def vtpv(self, residuals) -> mpmath.mpf:
+        """vᵀPv of the residuals [(v_x, v_y), …], summed as :meth:`sums` sums it (exactly, rounded once)."""
+        v = [c for xy in residuals for c in xy]
+        bits = mp.prec + 64 + 2 * len(v).bit_length()
+        V = _Fixed.of(v, bits)
+        if not all(w == 1 for w in self.w):
+            V2 = _Fixed.of([w for w in self.w for _ in (0, 1)], bits).times(V)
+            return V2.dot(V)
+        return V.dot(V)
 
     def in_front(self, p) -> list[bool]:
         return self.project(p)[1]
@@ -357,12 +406,13 @@ class _Problem:
         out = self.sums(p, newton)
         return (mpmath.matrix(out[0]), mpmath.matrix(out[1]), out[2]) + ((mpmath.matrix(out[3]),) if newton else ())
 
-    def sums(self, p, newton: bool = False, residuals: list | None = None):
+    def sums(self, p, newton: bool = False, residuals: list | None = None, front: list | None = None):
         """[L] Q8: the normal matrix N = AᵀPA, the right-hand side g = AᵀPv and vᵀPv at p (lists).
 
         With ``newton``, also H = N − S, the Hessian of vᵀPv/2, S = Σ w·(v_x·∇²x + v_y·∇²y) the
         second-order residual term: returns (N, g, vᵀPv) or (N, g, vᵀPv, H).  A list given as
-        ``residuals`` receives every point's (v_x, v_y) (the numbers of :meth:`project`).
+        ``residuals`` receives every point's (v_x, v_y) (the numbers of :meth:`project`), one given as
+        ``front`` whether each point lies in front of the camera (:meth:`project`'s second answer).
 
         Per iteration, once: M = Rᵀ, its angle derivatives and the angular rates a_k (derived:
         eo_reference._generated.newton).  Per point, only the camera vector u = M·d (d = P − S) and
@@ -384,46 +434,69 @@ class _Problem:
         M = rot.M
         ix, iy, idp = self.layout
         sign = self.depth_sign
-        k = sign * f
-        S0, S1, S2 = p[:3]
-        Mx, My, Md = M[ix], M[iy], M[idp]
-        nMd = [-m for m in Md]
         interior = self.case.interior
         weighted = not all(w == 1 for w in self.w)
+        # the per-point operations on mpmath's raw values, each the mpf operator's own libmp call (the same
+        # rounding, bit for bit; tests/test_resection_newton.py confirms the sums by independent routes)
+        prec, rnd = mp._prec_rounding
+        MUL, ADD, SUB = mpf_mul, mpf_add, mpf_sub
+        k = (sign * f)._mpf_
+        x0r, y0r = x0._mpf_, y0._mpf_
+        S0, S1, S2 = (c._mpf_ for c in p[:3])
+        (Mx0, Mx1, Mx2), (My0, My1, My2), (Md0, Md1, Md2) = ([m._mpf_ for m in M[i]] for i in (ix, iy, idp))
+        nM0, nM1, nM2 = mpf_neg(Md0), mpf_neg(Md1), mpf_neg(Md2)
         design = []                              # reduced design rows: x of point 1, y of point 1, x of point 2, …
         v = []
         zeta, lam, ds = [], [], []               # Newton: ζ, λ/w (camera axes) and d, per point
-        for (x, y), (P0, P1, P2) in zip(self.obs, self.P):
-            d0, d1, d2 = P0 - S0, P1 - S1, P2 - S2
-            q = 1 / (Md[0] * d0 + Md[1] * d1 + Md[2] * d2)
-            xh = (Mx[0] * d0 + Mx[1] * d1 + Mx[2] * d2) * q
-            yh = (My[0] * d0 + My[1] * d1 + My[2] * d2) * q
-            vx, vy = x - x0 - k * xh, y - y0 - k * yh
-            c = k * q
-            bx0, bx1, bx2 = c * (xh * Md[0] - Mx[0]), c * (xh * Md[1] - Mx[1]), c * (xh * Md[2] - Mx[2])
-            by0, by1, by2 = c * (yh * Md[0] - My[0]), c * (yh * Md[1] - My[1]), c * (yh * Md[2] - My[2])
-            rx = (bx0, bx1, bx2, bx1 * d2 - bx2 * d1, bx2 * d0 - bx0 * d2, bx0 * d1 - bx1 * d0)
-            ry = (by0, by1, by2, by1 * d2 - by2 * d1, by2 * d0 - by0 * d2, by0 * d1 - by1 * d0)
+        for (x, y), (P0, P1, P2) in self._raw:
+            d0, d1, d2 = SUB(P0, S0, prec, rnd), SUB(P1, S1, prec, rnd), SUB(P2, S2, prec, rnd)
+            ud = ADD(ADD(MUL(Md0, d0, prec, rnd), MUL(Md1, d1, prec, rnd), prec, rnd), MUL(Md2, d2, prec, rnd), prec, rnd)
+            q = mpf_rdiv_int(1, ud, prec, rnd)
+            if front is not None:
+                front.append(sign * mpf_sign(ud) > 0)
+            xh = MUL(ADD(ADD(MUL(Mx0, d0, prec, rnd), MUL(Mx1, d1, prec, rnd), prec, rnd), MUL(Mx2, d2, prec, rnd),
+                         prec, rnd), q, prec, rnd)
+            yh = MUL(ADD(ADD(MUL(My0, d0, prec, rnd), MUL(My1, d1, prec, rnd), prec, rnd), MUL(My2, d2, prec, rnd),
+                         prec, rnd), q, prec, rnd)
+            vx = SUB(SUB(x, x0r, prec, rnd), MUL(k, xh, prec, rnd), prec, rnd)
+            vy = SUB(SUB(y, y0r, prec, rnd), MUL(k, yh, prec, rnd), prec, rnd)
+            c = MUL(k, q, prec, rnd)
+            bx0 = MUL(c, SUB(MUL(xh, Md0, prec, rnd), Mx0, prec, rnd), prec, rnd)
+            bx1 = MUL(c, SUB(MUL(xh, Md1, prec, rnd), Mx1, prec, rnd), prec, rnd)
+            bx2 = MUL(c, SUB(MUL(xh, Md2, prec, rnd), Mx2, prec, rnd), prec, rnd)
+            by0 = MUL(c, SUB(MUL(yh, Md0, prec, rnd), My0, prec, rnd), prec, rnd)
+            by1 = MUL(c, SUB(MUL(yh, Md1, prec, rnd), My1, prec, rnd), prec, rnd)
+            by2 = MUL(c, SUB(MUL(yh, Md2, prec, rnd), My2, prec, rnd), prec, rnd)
+            rx = (bx0, bx1, bx2, SUB(MUL(bx1, d2, prec, rnd), MUL(bx2, d1, prec, rnd), prec, rnd),
+                  SUB(MUL(bx2, d0, prec, rnd), MUL(bx0, d2, prec, rnd), prec, rnd),
+                  SUB(MUL(bx0, d1, prec, rnd), MUL(bx1, d0, prec, rnd), prec, rnd))
+            ry = (by0, by1, by2, SUB(MUL(by1, d2, prec, rnd), MUL(by2, d1, prec, rnd), prec, rnd),
+                  SUB(MUL(by2, d0, prec, rnd), MUL(by0, d2, prec, rnd), prec, rnd),
+                  SUB(MUL(by0, d1, prec, rnd), MUL(by1, d0, prec, rnd), prec, rnd))
             if interior:                         # ∂/∂(f, x0, y0)
-                rx += (sign * xh, self._one, self._zero)
-                ry += (sign * yh, self._zero, self._one)
+                rx += (mpf_mul_int(xh, sign, prec, rnd), fone, fzero)
+                ry += (mpf_mul_int(yh, sign, prec, rnd), fzero, fone)
             design.append(rx)
             design.append(ry)
             v.append(vx)
             v.append(vy)
             if newton:
-                z0, z1, z2 = nMd[0] * q, nMd[1] * q, nMd[2] * q
-                zeta.append((z0, z1, z2, z1 * d2 - z2 * d1, z2 * d0 - z0 * d2, z0 * d1 - z1 * d0))
-                lx, ly = c * vx, c * vy
+                z0, z1, z2 = MUL(nM0, q, prec, rnd), MUL(nM1, q, prec, rnd), MUL(nM2, q, prec, rnd)
+                zeta.append((z0, z1, z2, SUB(MUL(z1, d2, prec, rnd), MUL(z2, d1, prec, rnd), prec, rnd),
+                             SUB(MUL(z2, d0, prec, rnd), MUL(z0, d2, prec, rnd), prec, rnd),
+                             SUB(MUL(z0, d1, prec, rnd), MUL(z1, d0, prec, rnd), prec, rnd)))
+                lx, ly = MUL(c, vx, prec, rnd), MUL(c, vy, prec, rnd)
                 la = [None] * 3
-                la[ix], la[iy], la[idp] = lx, ly, -(lx * xh + ly * yh)
+                la[ix], la[iy] = lx, ly
+                la[idp] = mpf_neg(ADD(MUL(lx, xh, prec, rnd), MUL(ly, yh, prec, rnd), prec, rnd))
                 lam.append(la)
                 ds.append((d0, d1, d2))
         rows = [list(col) for col in zip(*design)]
         if newton:
             z_cols, lam, dcols = [list(col) for col in zip(*zeta)], [list(col) for col in zip(*lam)], [list(col) for col in zip(*ds)]
         if residuals is not None:     # the residuals (v_x, v_y) of every point, as :meth:`project` computes them
-            residuals.extend(zip(v[0::2], v[1::2]))
+            make = mp.make_mpf
+            residuals.extend((make(a), make(b)) for a, b in zip(v[0::2], v[1::2]))
         u = self.u
         # the sums, in integers (:class:`_Fixed`): weights, products and sums exact, each rounded once
         bits = mp.prec + 64 + 2 * len(v).bit_length()
@@ -501,6 +574,15 @@ class _Problem:
             p += [self.f, self.x0, self.y0]
         return p
 
+    def _p3p_quartic(self, idx):
+        """(:meth:`_p3p_setup`, the quartic's coefficients) of the triple ``idx``, once per precision (the
+        fourth-point start and the search both solve the first triple)."""
+        key = (mp.prec, tuple(idx))
+        if key not in self._quartics:
+            j, P, k = self._p3p_setup(idx)
+            self._quartics[key] = (j, P, k), tuple(closed.p3p_quartic(*k))
+        return self._quartics[key]
+
     def _p3p_setup(self, idx):
         """The triple's bearings j, points P and the quartic's inputs (a², b², c², cos α, cos β, cos γ)."""
         j = [self.bearing(i) for i in idx]
@@ -511,8 +593,9 @@ class _Problem:
         ca, cb, cg = _dot(j[1], j[2]), _dot(j[0], j[2]), _dot(j[0], j[1])
         return j, P, (a2, b2, c2, ca, cb, cg)
 
-    def _p3p_pose(self, j, P, quartic, v, tiny):
-        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+    @staticmethod
+    def _p3p_distances(quartic, v, tiny):
+        """The distances of the triple's points from the centre for the quartic's root v (Grunert's u), or None."""
         a2, b2, c2, ca, cb, cg = quartic
         if v <= 0 or abs(ca * v - cg) <= tiny:
             return None
@@ -521,7 +604,13 @@ class _Problem:
         if u <= 0 or den <= 0:
             return None
         s1 = mpmath.sqrt(c2 / den)
-        s = [s1, u * s1, v * s1]
+        return [s1, u * s1, v * s1]
+
+    def _p3p_pose(self, j, P, quartic, v, tiny):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+        s = self._p3p_distances(quartic, v, tiny)
+        if s is None:
+            return None
         Q = [[s[k] * c for c in j[k]] for k in range(3)]
         R = _triad_rotation(Q, P)
         S = _sub(P[0], _mat_vec(R, Q[0]))
@@ -533,8 +622,8 @@ class _Problem:
         ``near_real``: also the pose of the real part of a complex pair whose imaginary part is at most
         :data:`NEAR_REAL` of its size — near the danger cylinder the true pose is a double root, which the
         data's rounding splits into such a pair (solver fuzz, finding 12)."""
-        j, P, k = self._p3p_setup(idx)
-        coeffs = list(closed.p3p_quartic(*k))
+        (j, P, k), coeffs = self._p3p_quartic(idx)
+        coeffs = list(coeffs)
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
             coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
         if len(coeffs) < 2:
@@ -557,8 +646,7 @@ class _Problem:
     def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
         """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
         working precision: the root refined by Newton's iteration on the quartic (quadratic from there)."""
-        j, P, k = self._p3p_setup(idx)
-        coeffs = closed.p3p_quartic(*k)
+        (j, P, k), coeffs = self._p3p_quartic(idx)
         v = mpmath.mpf(v)
         last = None
         for _ in range(12):
@@ -573,6 +661,71 @@ class _Problem:
             if step <= abs(v) * mp.eps:
                 break
         return self._p3p_pose(j, P, k, v, mpmath.mpf(10) ** (-(mp.dps // 2)))
+
+    def _coarse_problem(self) -> "_Problem":
+        """The case re-read at START_DIGITS (call it there), once: the start's precision (its geometry was checked
+        at the working precision, where a small spread far from the origin still shows)."""
+        if self._coarse is None:
+            self._coarse = _Problem(self.case, checked=True, geometry_checked=True)
+        return self._coarse
+
+    def _exact_closed_form_start(self) -> list | None:
+        """[the start] of error-free data, found without the general search (``closed_form_starts``), or None.
+
+        On the search's first triple (the best spread) the quartic's real roots are found in integers at
+        START_DIGITS (:func:`_real_roots`); a root whose three distances put a fourth control point on its own
+        ray (to 10^(2 − EXACT_START) in direction) is refined at the working precision as the search refines
+        its exact root (``p3p_refined``), and its pose is taken where it meets the search's test for error-free
+        data — every point in front, the rms image residual at most 10^−EXACT_START of the extent.  Noisy data
+        find no such root (a fourth point misses its ray by the noise): then None, at the cost of one 25-digit
+        quartic whatever the working precision, and the search runs as before, bit for bit (its 25-digit start
+        decides the rounding of the published digits).  This saves mpmath's polyroots and the other roots'
+        poses."""
+        with mp.workdps(START_DIGITS):
+            t = self._coarse_problem().triples()[0]
+            found = self._coarse_problem()._root_through_a_fourth_point(t)
+        if found is None:
+            return None
+        found = self.p3p_refined(t, found)
+        if found is None:
+            return None
+        (behind, _), rms = self.fit(found)
+        if behind or rms > self.extent() / 10**EXACT_START:
+            return None
+        self.exact_start = found
+        return [found]
+
+    def _root_through_a_fourth_point(self, t) -> mpmath.mpf | None:
+        """The first real root of triple t's quartic whose distances place the first other point on its
+        observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
+        P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
+        the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
+        (j, P, k), coeffs = self._p3p_quartic(t)
+        if coeffs[0] == 0:
+            return None
+        d = next(i for i in range(len(self.P)) if i not in t)
+        e1, e2, r = _sub(P[1], P[0]), _sub(P[2], P[0]), _sub(self.P[d], P[0])
+        nrm = _cross(e1, e2)
+        g11, g12, g22, nn = _dot(e1, e1), _dot(e1, e2), _dot(e2, e2), _dot(nrm, nrm)
+        det = g11 * g22 - g12 * g12
+        if det <= 0 or nn == 0:
+            return None
+        r1, r2 = _dot(r, e1), _dot(r, e2)
+        alpha, beta, gamma = (r1 * g22 - r2 * g12) / det, (r2 * g11 - r1 * g12) / det, _dot(r, nrm) / nn
+        jd = self.bearing(d)
+        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        ray = mpmath.mpf(10) ** (2 - EXACT_START)
+        for v in _real_roots(coeffs):
+            s = self._p3p_distances(k, v, tiny)
+            if s is None:
+                continue
+            Q = [[s[m] * c for c in j[m]] for m in range(3)]
+            f1, f2 = _sub(Q[1], Q[0]), _sub(Q[2], Q[0])
+            nq = _cross(f1, f2)
+            Qd = [Q[0][i] + alpha * f1[i] + beta * f2[i] + gamma * nq[i] for i in range(3)]
+            if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= ray * _norm(Qd):
+                return v
+        return None
 
     def rms(self, p):
         res = self.residuals(p)
@@ -594,6 +747,11 @@ class _Problem:
         return (behind, mpmath.fsum(w * e for w, e in zip(self.w, sq))), mpmath.sqrt(mpmath.fsum(sq) / len(res))
 
     def triples(self):
+        if self._triples is None or self._triples[0] != mp.prec:
+            self._triples = (mp.prec, self._spread_triples())
+        return self._triples[1]
+
+    def _spread_triples(self):
         n = len(self.P)
         if n <= 7:
             chosen = list(range(n))
@@ -610,7 +768,23 @@ class _Problem:
                 chosen.append(nxt)
                 nearest = [min(a, dist2(P, self.P[nxt])) for a, P in zip(nearest, self.P)]
         triples = list(itertools.combinations(sorted(chosen), 3))
-        area = lambda t: _norm(_cross(_sub(self.P[t[1]], self.P[t[0]]), _sub(self.P[t[2]], self.P[t[0]])))  # noqa: E731
+        # the area |(P_b − P_a) × (P_c − P_a)| by _norm(_cross(_sub, _sub))'s libmp calls, each difference once
+        prec, rnd = mp._prec_rounding
+        MUL, SUB = mpf_mul, mpf_sub
+        diffs: dict = {}
+
+        def diff(a, b):
+            if (a, b) not in diffs:
+                diffs[a, b] = [SUB(self.P[b][i]._mpf_, self.P[a][i]._mpf_, prec, rnd) for i in range(3)]
+            return diffs[a, b]
+
+        def area(t):
+            (u0, u1, u2), (w0, w1, w2) = diff(t[0], t[1]), diff(t[0], t[2])
+            c0 = SUB(MUL(u1, w2, prec, rnd), MUL(u2, w1, prec, rnd), prec, rnd)
+            c1 = SUB(MUL(u2, w0, prec, rnd), MUL(u0, w2, prec, rnd), prec, rnd)
+            c2 = SUB(MUL(u0, w1, prec, rnd), MUL(u1, w0, prec, rnd), prec, rnd)
+            squares = [MUL(c0, c0, prec, rnd), MUL(c1, c1, prec, rnd), MUL(c2, c2, prec, rnd)]
+            return mp.make_mpf(mpf_sqrt(mpf_sum(squares, prec, rnd), prec, rnd))
         triples.sort(key=lambda t: (-area(t), t))
         return triples[:START_TRIPLES]
 
@@ -632,13 +806,17 @@ class _Problem:
         # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
+        if outer > START_DIGITS and len(self.P) > 3 and not every:
+            quick = self._exact_closed_form_start()
+            if quick is not None:
+                return quick
         # ``every`` works at the working precision: near a double root of the quartic (a telephoto plane) a real
         # root's imaginary part at 25 digits exceeds the 10^(−dps/2) that tells it from a complex one, and the
         # pose that fits exactly is lost (solver fuzz, finding 12)
         low = outer if every else min(outer, START_DIGITS)
         with mp.workdps(low):
             # checked at the working precision
-            coarse = self if outer <= low else _Problem(self.case, checked=True, geometry_checked=True)
+            coarse = self if outer <= low else self._coarse_problem()
             candidates, fits, origins = [], [], []
             extent = coarse.extent()
             # error-free data (a pose fits every point to 10^-EXACT_START of the extent: the start's own
@@ -675,8 +853,86 @@ class _Problem:
             if refined is not None:
                 got = self.cost(refined)
                 if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
-                    out[0] = refined
+                    out[0] = self.exact_start = refined
         return out
+
+
+def _real_roots(coeffs) -> list:
+    """The real roots of the polynomial ``coeffs`` (highest degree first, mpf, the first nonzero), ascending, to
+    about the working precision — in integers: with v = 2^k·y (|roots| < 2^k, Fujiwara's bound) and the
+    coefficients of y scaled to at most one, as integers with F = prec + 64 fractional bits, every root is
+    isolated between consecutive roots of the derivative (recursively; Gauss–Lucas keeps them inside the
+    bound) where the polynomial changes sign, and found there by Newton's iteration kept inside the bracket
+    by bisection, to 2^−prec of the unit (at most :data:`_ROOT_STEPS` steps).  A root of even multiplicity (no sign change) is not found; the caller
+    (:meth:`_Problem._exact_closed_form_start`) then falls back to the general search."""
+    lead = coeffs[0]
+    deg = len(coeffs) - 1
+    # Fujiwara's bound |root| ≤ 2·max |a_i/a_0|^(1/i), as a power of two (mag: |x| < 2^mag, within one)
+    k = 2 + max((-(-int(mpmath.mag(c / lead)) // i) for i, c in enumerate(coeffs[1:], 1) if c != 0), default=0)
+    scaled = [mpmath.ldexp(c, k * (deg - i)) for i, c in enumerate(coeffs)]
+    e = int(mpmath.mag(max(abs(c) for c in scaled)))
+    F = mp.prec + 64
+    C = [_to_fixed(c, F - e) for c in scaled]
+    return [mpmath.ldexp(mpmath.mpf(y), k - F) for y in _fixed_roots(C, F)]
+
+
+def _to_fixed(v, shift: int) -> int:
+    """⌊v·2^shift⌋ towards zero (v an mpf)."""
+    sign, man, exp, _ = v._mpf_
+    m = int(man) << (exp + shift) if exp + shift >= 0 else int(man) >> -(exp + shift)
+    return -m if sign else m
+
+
+def _fixed_value(C, x: int, F: int) -> tuple[int, int]:
+    """(p(x), p′(x)) of the integer polynomial C at x, F fractional bits (Horner)."""
+    p, q = C[0], 0
+    for c in C[1:]:
+        q = ((q * x) >> F) + p
+        p = ((p * x) >> F) + c
+    return p, q
+
+
+#: Newton's steps (with bisection) per root in :func:`_fixed_roots`: quadratic convergence needs ~log2(bits)
+#: once inside its basin; a root that takes more (a nearly double one) is left where it is — the caller's fit
+#: test then refuses it — so that the cost stays bounded at any precision
+_ROOT_STEPS = 200
+
+
+def _fixed_roots(C, F: int) -> list[int]:
+    """The real roots in (−1, 1) of the integer polynomial C (F fractional bits), ascending (:func:`_real_roots`)."""
+    deg = len(C) - 1
+    if deg < 1:
+        return []
+    one, tol = 1 << F, 1 << (F - mp.prec)
+    crit = _fixed_roots([c * (deg - i) for i, c in enumerate(C[:-1])], F) if deg > 1 else []
+    pts = [-one] + [x for x in crit if -one < x < one] + [one]
+    vals = [_fixed_value(C, x, F)[0] for x in pts]
+    out = []
+    for a, b, fa, fb in zip(pts, pts[1:], vals, vals[1:]):
+        if fa == 0:
+            if a != -one and (not out or out[-1] != a):
+                out.append(a)
+            continue
+        if fb == 0 or (fa < 0) == (fb < 0):
+            continue
+        x = (a + b) // 2
+        for _ in range(_ROOT_STEPS):
+            fx, dx = _fixed_value(C, x, F)
+            if fx == 0:
+                break
+            if (fx < 0) == (fa < 0):
+                a = x
+            else:
+                b = x
+            nx = x - (fx << F) // dx if dx != 0 else (a + b) // 2
+            if not a < nx < b:
+                nx = (a + b) // 2
+            if abs(nx - x) <= tol or b - a <= tol:     # within the working precision of the unit: done
+                x = nx
+                break
+            x = nx
+        out.append(x)
+    return out
 
 
 #: Newton's step is taken where H is positive definite and the step is at most this many times as long
@@ -687,22 +943,33 @@ NEWTON_TRUST = 2
 def _cholesky_solve(A, b):
     """x with A·x = b for a symmetric positive definite A (lists, Cholesky); None when A is not
     positive definite (a pivot ≤ 0)."""
+    # on mpmath's raw values: each step the mpf expression's own libmp calls, in its order (fsum of the
+    # rounded products: mpf_sum), so the same numbers as (A[j][j] − fsum(L[j][k]·L[j][k] …)) and so on
+    prec, rnd = mp._prec_rounding
+    MUL, SUB, DIV = mpf_mul, mpf_sub, mpf_div
     n = len(b)
-    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    A = [[a._mpf_ for a in row] for row in A]
+    b = [c._mpf_ for c in b]
+    L = [[fzero] * n for _ in range(n)]
     for j in range(n):
-        s = A[j][j] - mpmath.fsum(L[j][k] * L[j][k] for k in range(j))
-        if not s > 0:
+        Lj = L[j]
+        s = SUB(A[j][j], mpf_sum([MUL(Lj[k], Lj[k], prec, rnd) for k in range(j)], prec, rnd), prec, rnd)
+        if mpf_sign(s) <= 0:
             return None
-        L[j][j] = mpmath.sqrt(s)
+        d = Lj[j] = mpf_sqrt(s, prec, rnd)
         for i in range(j + 1, n):
-            L[i][j] = (A[i][j] - mpmath.fsum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
-    y = [mpmath.mpf(0)] * n
+            Li = L[i]
+            Li[j] = DIV(SUB(A[i][j], mpf_sum([MUL(Li[k], Lj[k], prec, rnd) for k in range(j)], prec, rnd), prec, rnd),
+                        d, prec, rnd)
+    y = [fzero] * n
     for i in range(n):
-        y[i] = (b[i] - mpmath.fsum(L[i][k] * y[k] for k in range(i))) / L[i][i]
-    x = [mpmath.mpf(0)] * n
+        y[i] = DIV(SUB(b[i], mpf_sum([MUL(L[i][k], y[k], prec, rnd) for k in range(i)], prec, rnd), prec, rnd),
+                   L[i][i], prec, rnd)
+    x = [fzero] * n
     for i in reversed(range(n)):
-        x[i] = (y[i] - mpmath.fsum(L[k][i] * x[k] for k in range(i + 1, n))) / L[i][i]
-    return x
+        x[i] = DIV(SUB(y[i], mpf_sum([MUL(L[k][i], x[k], prec, rnd) for k in range(i + 1, n)], prec, rnd), prec, rnd),
+                   L[i][i], prec, rnd)
+    return [mp.make_mpf(c) for c in x]
 
 
 def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
@@ -720,16 +987,49 @@ def linearised_step(prob: "_Problem", p: list, newton: bool = False) -> tuple:
 def _step(prob: "_Problem", p: list, newton: bool = False, residuals: list | None = None) -> tuple:
     """:func:`linearised_step` on lists (N, g, vᵀPv, δ, p + δ): the iteration's own form (``residuals``: as
     :meth:`_Problem.sums`)."""
-    out = prob.sums(p, newton=newton, residuals=residuals)
+    res = residuals if residuals is not None else []
+    out = prob.sums(p, newton=newton, residuals=res)
     N, g, vtpv = out[:3]
+    delta = _solved(N, g, out[3] if newton else None)
+    nxt = [a + d for a, d in zip(p, delta)]
+    prob.last_step = (mp.prec, tuple(nxt), N, vtpv, res, max(abs(x) for x in delta))
+    return N, g, vtpv, delta, nxt
+
+
+def _solved(N, g, H=None) -> list:
+    """The Gauss–Newton correction N·δ = g, or with H Newton's H·δ = g where H is positive definite and that
+    step is at most :data:`NEWTON_TRUST` times as long (:func:`linearised_step`)."""
     delta = _cholesky_solve(N, g)
     if delta is None:
         raise EOError("degenerate-geometry", "the normal matrix is singular: the points do not determine the pose")
-    if newton:
-        step = _cholesky_solve(out[3], g)
+    if H is not None:
+        step = _cholesky_solve(H, g)
         if step is not None and max(abs(x) for x in step) <= NEWTON_TRUST * max(abs(x) for x in delta):
             delta = step
-    return N, g, vtpv, delta, [a + d for a, d in zip(p, delta)]
+    return delta
+
+
+def _confirm_step(prob: "_Problem", p: list, newton: bool, residuals: list, front: list) -> tuple:
+    """One correction of the certification's higher run (:func:`gauss_newton` ``confirm``), which starts at the
+    lower run's solution: (N, vᵀPv, δ, p + δ, L).
+
+    Newton's step (``newton``, the first correction) is taken where H is positive definite and the step is
+    within 10^(−dps/4) of the scale — from the lower run's least-squares pose it is of the order of that run's
+    rounding, so the comparison with the Gauss–Newton step (:func:`_step`'s trust rule, a second solve) is not
+    needed; anything else takes :func:`_step`'s route.  A Gauss–Newton correction is solved with the Cholesky
+    factor L of N (symmetric.cholesky), which the statistics reuse for N⁻¹ (L None: :func:`_cholesky_solve`)."""
+    out = prob.sums(p, newton=newton, residuals=residuals, front=front)
+    N, g, vtpv = out[:3]
+    L = None
+    if newton:
+        delta = _cholesky_solve(out[3], g)
+        near = mpmath.mpf(10) ** (-(mp.dps // 4)) * (1 + max(abs(a) for a in p))
+        if delta is None or max(abs(x) for x in delta) > near:
+            delta = _solved(N, g, out[3])
+    else:
+        L = symmetric.cholesky(N)
+        delta = symmetric.cholesky_solve(L, g) if L is not None else _solved(N, g)
+    return N, vtpv, delta, [a + d for a, d in zip(p, delta)], L
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
@@ -744,14 +1044,17 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
     ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
     the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
     error, far below what the lower run can certify, where the two steps differ by less than that — and the
-    list receives the last correction's (N, vᵀPv, residuals) for the statistics (:func:`_statistics`).
+    list receives the last correction's (N, vᵀPv, residuals, the Cholesky factor of N or None, the points in
+    front) for the statistics (:func:`_statistics`) and the final check (:func:`_warm`): :func:`_confirm_step`.
     ``keep`` (a list) receives the normal matrix N of the last correction (at the pose before the last step)."""
     history = []
     for it in range(1, MAX_ITERATIONS + 1):
-        res = [] if confirm is not None else None
-        N, _, vtpv, delta, p = _step(prob, p, newton and (confirm is None or it == 1), res)
         if confirm is not None:
-            confirm[:] = [(N, vtpv, res)]
+            res, front = [], []
+            N, vtpv, delta, p, L = _confirm_step(prob, p, newton and it == 1, res, front)
+            confirm[:] = [(N, vtpv, res, L, front)]
+        else:
+            N, _, vtpv, delta, p = _step(prob, p, newton)
         if keep is not None:
             keep[:] = [N]
         step = max(abs(delta[i]) for i in range(prob.u))
@@ -767,26 +1070,37 @@ def _unknown_names(prob: _Problem) -> list[str]:
 
 
 def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None = None) -> dict:
-    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals) already
-    computed (at p, or at a pose closer to it than the working precision resolves in what is published);
+    """σ0, covariance, correlations, condition number, residuals at p.  ``sums``: (N, vᵀPv, residuals[, the
+    Cholesky factor of N or None]) already computed (at p, or at a pose closer to it than the working precision
+    resolves in what is published);
     ``carry`` (:func:`solve`'s): receives the extreme eigenvalues of the scaled N under ``"spectrum"``, and
     where it holds them (the lower run's) the iteration for them starts beside them."""
+    L = None
+    if sums is None:
+        sums = _sums_of_last_step(prob, p)
     if sums is None:
         res = []
         N, _, vtpv = prob.sums(p, residuals=res)
     else:
-        N, vtpv, res = sums
+        N, vtpv, res = sums[:3]
+        L = sums[3] if len(sums) > 3 else None
     n = len(prob.P)
     r = 2 * n - prob.u
     try:
-        Q = symmetric.spd_inverse(N)
+        Q = symmetric.spd_inverse(N, L)
     except ZeroDivisionError:       # converged, but the normal matrix is singular there (e.g. f, x0, y0 from a plane)
         raise _rank_verdict(prob, p, "at the solution") from None
     sigma0 = mpmath.sqrt(vtpv / r) if r > 0 else None
     names = _unknown_names(prob)
     std = {k: sigma0 * mpmath.sqrt(Q[i][i]) for i, k in enumerate(names)} if sigma0 is not None else None
     std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
-    corr = {a: {b: Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
+    # Q is exactly symmetric, so (i, j) and (j, i) are the same operations: the upper triangle, mirrored
+    u = len(names)
+    rho = [[None] * u for _ in range(u)]
+    for i in range(u):
+        for j in range(i, u):
+            rho[i][j] = rho[j][i] = Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j])
+    corr = {a: {b: rho[i][j] for j, b in enumerate(names)} for i, a in enumerate(names)}
     d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
     scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
     smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True,
@@ -798,6 +1112,24 @@ def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,
         "residuals": {pid: {"vx": vx, "vy": vy} for pid, (vx, vy) in zip(prob.ids, res)},
     }
+
+
+def _sums_of_last_step(prob: _Problem, p) -> tuple | None:
+    """(N, vᵀPv, residuals) for the statistics at p: N of the correction that reached p (:func:`_step`) where that
+    correction was at most 10^(3 − dps) of the scale — p then differs from the pose N was summed at by a few
+    units of the working precision's last place, and N (hence N⁻¹, the correlations, the condition number) by a
+    relative 10^(3 − dps), less than its own rounding moves the published statistics; the residuals and vᵀPv,
+    which change to first order with the pose, at p itself (:meth:`_Problem.project` with the rotation of
+    :meth:`_Problem.sums`, and :meth:`_Problem.vtpv`: the numbers sums() would give).
+    Error-free data: one correction from the refined closed-form start.  None otherwise (noisy data end with a
+    correction of the square of the previous error, ~10⁻⁵⁰: everything is summed at p)."""
+    last = prob.last_step
+    if last is None or last[0] != mp.prec or last[1] != tuple(p):
+        return None
+    if last[5] > mpmath.mpf(10) ** (3 - mp.dps) * (1 + max(abs(a) for a in p)):
+        return None
+    res = prob.project(p, M=prob.rotation(p).M)[0]     # with sums()'s M: its residuals, bit for bit
+    return last[2], prob.vtpv(res), res
 
 
 def _pose_result(prob: _Problem, p) -> dict:
@@ -866,6 +1198,8 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     start, p, it, hist, notes = _warm(prob, warm, carry if confirm else None) if warm is not None else (None,) * 5
     if start is None:
         start, p, it, hist, notes = _refine(prob)
+    if carry is not None and not confirm:
+        carry["residuals_vanish"] = _residuals_vanish(prob, p)
     if method == "gauss-newton":
         out = _assemble(prob, p, it, hist, method, full, carry)
     else:
@@ -884,6 +1218,15 @@ def solve(case: ResectionCase, method: str = "gauss-newton", warm: list | None =
     return out
 
 
+def _residuals_vanish(prob: _Problem, p) -> bool:
+    """Whether every residual at p is at most 10^(5 − dps) of the image extent: then Newton's second-order
+    term S (proportional to the residuals) changes a correction δ of the next precision's run, started at p,
+    by at most ~10^(5 − dps)·|δ| — below that run's own rounding for |δ| ≈ 10^(−dps) — so that run's
+    Gauss–Newton step is Newton's (:func:`_warm`)."""
+    bound = mpmath.mpf(10) ** (5 - mp.dps) * prob.extent()
+    return all(abs(vx) <= bound and abs(vy) <= bound for vx, vy in prob.residuals(p))
+
+
 #: the key under which :func:`solve` leaves its least-squares pose (exact rationals, an :class:`Info`
 #: leaf: not published) for a warm start at the next precision
 POSE_KEY = "_pose"
@@ -895,14 +1238,17 @@ def _warm(prob: _Problem, warm: list, carry: dict | None = None):
     ``carry``: the certification's second run (:func:`solve`); it receives the last correction's sums."""
     start = [to_mpf(v) for v in warm]
     last = [] if carry is not None else None
+    newton = not (carry or {}).get("residuals_vanish", False)
     try:
-        p, it, hist, ok = gauss_newton(prob, start, confirm=last)
+        p, it, hist, ok = gauss_newton(prob, start, newton=newton, confirm=last)
     except EOError:
         return (None,) * 5
-    if not ok or not all(prob.in_front(p)):
+    # the points in front: at p (the certification's second run: at the last correction's pose, whose sums
+    # decided it; the correction is far below the first run's rounding, which found every point in front)
+    if not ok or not all(last[0][4] if last else prob.in_front(p)):
         return (None,) * 5
     if last:
-        carry["sums"] = last[0]
+        carry["sums"] = last[0][:4]
     return start, p, it, hist, []
 
 
@@ -1060,7 +1406,9 @@ def _closed_route(prob: _Problem):
     start = closed[0]
     last = []
     try:
-        p, it, hist, ok = gauss_newton(prob, start, keep=last)
+        # from the refined start of error-free data Gauss–Newton's step is Newton's (the second-order term is
+        # proportional to the residuals, ≤ 10^-17 of the image there), and costs half as much
+        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start, keep=last)
     except EOError as exc:
         if exc.code != "degenerate-geometry":
             raise

@@ -12,6 +12,8 @@ the inverse against mpmath's LU inverse.
 
 from __future__ import annotations
 
+import math
+
 import mpmath
 from mpmath import mp
 
@@ -33,10 +35,23 @@ def cholesky(A):
     return L
 
 
-def spd_inverse(A):
+def cholesky_solve(L, b):
+    """x with L·Lᵀ·x = b, L from :func:`cholesky` (forward and back substitution)."""
+    n = len(b)
+    y = [None] * n
+    for i in range(n):
+        y[i] = (b[i] - mpmath.fdot(L[i][:i], y[:i])) / L[i][i]
+    x = [None] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - mpmath.fdot([L[k][i] for k in range(i + 1, n)], x[i + 1:])) / L[i][i]
+    return x
+
+
+def spd_inverse(A, L=None):
     """A⁻¹ of a symmetric positive definite A (lists) from its Cholesky factor: A⁻¹ = L⁻ᵀ·L⁻¹ (exactly
-    symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse)."""
-    L = cholesky(A)
+    symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse).
+    ``L``: :func:`cholesky` of A, if already computed."""
+    L = L if L is not None else cholesky(A)
     if L is None:
         raise ZeroDivisionError("matrix is numerically singular")
     n = len(A)
@@ -55,66 +70,108 @@ def spd_inverse(A):
 
 def tridiagonal(A):
     """(d, e): the diagonal and off-diagonal of a tridiagonal matrix similar to the symmetric A
-    (Householder reflections)."""
+    (Householder reflections), computed in integers: every entry with 64 bits beyond the working precision
+    below a power-of-two bound of the largest |A_ij| (exact products and sums, each quotient and square root
+    truncated once), so that the reduction's error is far below the working precision's rounding of ‖A‖ —
+    the backward error that decides the eigenvalues' accuracy."""
     n = len(A)
-    B = [list(r) for r in A]
+    if n == 1:
+        return [A[0][0]], []
+    top = max(abs(x) for r in A for x in r)
+    if top == 0:
+        return [mpmath.mpf(0)] * n, [mpmath.mpf(0)] * (n - 1)
+    k0 = int(mpmath.mag(top))
+    F = mp.prec + 64
+    B = [[_fixed(x, F - k0) for x in r] for r in A]
     d, e = [], []
     for k in range(n - 2):
         x = [B[i][k] for i in range(k + 1, n)]
-        norm = mpmath.sqrt(mpmath.fdot(x, x))
+        norm = math.isqrt(sum(c * c for c in x))
         d.append(B[k][k])
         if norm == 0:
-            e.append(mpmath.mpf(0))
+            e.append(0)
             continue
         alpha = -norm if x[0] > 0 else norm
         v = list(x)
         v[0] -= alpha
-        vv = mpmath.fdot(v, v)
+        vv = sum(c * c for c in v)
         e.append(alpha)
         if vv == 0:
             continue
         m = n - k - 1
         sub = [B[k + 1 + i][k + 1:] for i in range(m)]
-        p = [2 * mpmath.fdot(sub[i], v) / vv for i in range(m)]
-        c = mpmath.fdot(v, p) / vv
-        q = [p[i] - c * v[i] for i in range(m)]
+        p = [((2 * sum(a * b for a, b in zip(sub[i], v))) << F) // vv for i in range(m)]
+        c = (sum(a * b for a, b in zip(v, p)) << F) // vv
+        q = [p[i] - ((c * v[i]) >> F) for i in range(m)]
         for i in range(m):
             row = B[k + 1 + i]
             for j in range(i, m):
-                row[k + 1 + j] = B[k + 1 + j][k + 1 + i] = sub[i][j] - v[i] * q[j] - q[i] * v[j]
-    d.extend([B[n - 2][n - 2], B[n - 1][n - 1]] if n >= 2 else [B[0][0]])
-    if n >= 2:
-        e.append(B[n - 1][n - 2])
-    return d, e
+                row[k + 1 + j] = B[k + 1 + j][k + 1 + i] = sub[i][j] - ((v[i] * q[j] + q[i] * v[j]) >> F)
+    d.extend([B[n - 2][n - 2], B[n - 1][n - 1]])
+    e.append(B[n - 1][n - 2])
+    return ([mpmath.ldexp(mpmath.mpf(c), k0 - F) for c in d], [mpmath.ldexp(mpmath.mpf(c), k0 - F) for c in e])
+
+
+def _fixed(v, shift: int) -> int:
+    """⌊v·2^shift⌋ towards zero, an integer (v an mpf)."""
+    sign, man, exp, _ = v._mpf_
+    k = exp + shift
+    m = int(man) << k if k >= 0 else int(man) >> -k
+    return -m if sign else m
+
+
+def _characteristic(D, E, X, F: int) -> tuple:
+    """p, p′, p″ of det(T − x·I) for the tridiagonal T (diagonal D, squared off-diagonal E) at x, all as
+    integers with F fractional bits (D, X: ·2^F; E: ·2^F in the squared unit): the three-term recurrence
+    p_i = t_i·p_(i−1) − e²_(i−1)·p_(i−2) and its derivatives, in exact integer products, each truncated once
+    to F bits (an absolute error of ~n·2^−F in the unit, far below the working precision's rounding of the
+    same recurrence in floating point, where its terms cancel near an eigenvalue)."""
+    one = 1 << F
+    p0, p1 = one, D[0] - X                  # p_i = det of the leading i×i block of T − x·I
+    q0, q1 = 0, -one                        # p_i'
+    r0, r1 = 0, 0                           # p_i''
+    for i in range(1, len(D)):
+        t, s = D[i] - X, E[i - 1]
+        p0, p1 = p1, (t * p1 - s * p0) >> F
+        q0, q1 = q1, ((t * q1 - s * q0) >> F) - p0
+        r0, r1 = r1, ((t * r1 - s * r0) >> F) - 2 * q0
+    return p1, q1, r1
 
 
 def _laguerre(d, e2, x, sign):
     """The eigenvalue of the tridiagonal (d, e² = e2) nearest to x, x outside the spectrum on the side
     ``sign`` (+1 above, −1 below): Laguerre's iteration, monotone from there.  None when the first step
-    leaves the side (x was not outside)."""
+    leaves the side (x was not outside).
+
+    The characteristic polynomial and its derivatives are evaluated in integers (:func:`_characteristic`) in
+    the unit c = 2^k above every |d_i|, |e_i| and |x| (so that every t_i and e²_i is at most a few units),
+    with 64 bits more than the working precision, and Laguerre's step from them in the same integers (in the
+    unit c it is c⁻¹ times the step in x, exactly: a power of two); x moves in mpf."""
     n = len(d)
     big = max(abs(x), max(abs(v) for v in d))
+    top = max([big] + [mpmath.sqrt(v) for v in e2])
+    if top == 0:
+        return x
+    k = int(mpmath.mag(top))
+    F = mp.prec + 64
+    D = [_fixed(v, F - k) for v in d]
+    E = [_fixed(v, F - 2 * k) for v in e2]
     for it in range(200):
-        p0, p1 = mpmath.mpf(1), d[0] - x            # p_i = det of the leading i×i block of T − x·I
-        q0, q1 = mpmath.mpf(0), mpmath.mpf(-1)      # p_i'
-        r0, r1 = mpmath.mpf(0), mpmath.mpf(0)       # p_i''
-        for i in range(1, n):
-            t, s = d[i] - x, e2[i - 1]
-            p0, p1 = p1, t * p1 - s * p0
-            q0, q1 = q1, t * q1 - p0 - s * q0
-            r0, r1 = r1, t * r1 - 2 * q0 - s * r0
-        if p1 == 0:
+        P, Q, R = _characteristic(D, E, _fixed(x, F - k), F)
+        if P == 0:
             return x
-        G = q1 / p1
-        H = G * G - r1 / p1
-        disc = (n - 1) * (n * H - G * G)
-        root = mpmath.sqrt(disc) if disc > 0 else mpmath.mpf(0)
+        # Laguerre's step n/(G ± √((n−1)(n·H − G²))), G = p′/p, H = G² − p″/p, in the same integers
+        G = (Q << F) // P
+        G2 = (G * G) >> F
+        disc = (n - 1) * (n * (G2 - (R << F) // P) - G2)
+        root = math.isqrt(disc << F) if disc > 0 else 0
         den = G + root if G > 0 else G - root
         if den == 0:
             return x
-        step = n / den
-        if step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
+        fixed_step = (n << (2 * F)) // den
+        if fixed_step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
             return None if it == 0 else x
+        step = mpmath.ldexp(mpmath.mpf(fixed_step), k - F)
         x = x - step
         if abs(step) <= big * mp.eps:
             return x
