@@ -45,14 +45,14 @@ from pathlib import Path
 
 from .errors import EOError
 from .golden import binary64, in_tier
-from .golden.families import UNITS
-from .golden.manifest import family_lines, read_manifest
+from .golden.names import UNITS
+from .golden.manifest import family_entry, family_lines, read_manifest
 from .reading import JsonNumber, decimal_parts, decode, loads_line, parse_decimal, read_bytes
 
 #: longest candidate output line read (characters); a longer line is malformed
 MAX_LINE_CHARS = 1 << 20
 #: longest number text judged (the reading layer's limit: the exact decimal of any binary64 fits)
-from .reading import MAX_NUMBER_CHARS  # noqa: E402
+from .reading import MAX_EXPONENT, MAX_NUMBER_CHARS  # noqa: E402
 #: binary exponents beyond ±1100 are outside binary64 (and not read); decimal ones: reading.MAX_EXPONENT
 MAX_BINARY_EXPONENT = 1100
 #: most bytes read from a candidate's stdout (and kept of its stderr)
@@ -65,6 +65,9 @@ DRAIN_SECONDS = 2
 
 #: C99 hex text, with the blanks decimal text may have around it too (" \t\r\n")
 _HEX = re.compile(r"[ \t\r\n]*([+-]?)0[xX]([0-9a-fA-F]*)(?:\.([0-9a-fA-F]*))?(?:[pP]([+-]?)([0-9]+))?[ \t\r\n]*")
+#: the common spelling of a decimal (sign, ASCII digits, a point, an exponent of at most 3 digits), read in one
+#: step by :func:`_decimal`; every other text goes to ``reading.decimal_parts``, which gives the same integers
+_PLAIN = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?")
 
 
 class ConformError(Exception):
@@ -168,10 +171,31 @@ def _parts(x) -> tuple[int, int, int]:
     if t.lstrip("+-")[:2].lower() == "0x":
         raise ValueError("malformed hex")
     try:
-        n, p10 = decimal_parts(t)     # ASCII digits, length and exponent checked before conversion
+        n, p10 = _decimal(t)          # ASCII digits, length and exponent checked before conversion
     except EOError:
         raise ValueError("not a decimal") from None
     return n, 0, p10
+
+
+def _decimal(text: str) -> tuple[int, int]:
+    """``reading.decimal_parts(text)`` — the same ``(n, k)``, the same refusals —, with its common spelling
+    (:data:`_PLAIN`: the golden decimals, JSON numbers) read in one regular-expression match: the length
+    limit and the exponent bound are checked on the text before ``int()`` as there; anything else (blanks,
+    a decimal comma, ``.5``, a longer exponent, any refusal) is read by ``decimal_parts`` itself."""
+    m = _PLAIN.fullmatch(text) if len(text) <= MAX_NUMBER_CHARS else None
+    if m is None:
+        return decimal_parts(text)
+    sign, whole, frac, exp = m.groups()
+    if frac:
+        n, k = int(whole + frac), -len(frac)
+    else:
+        n, k = int(whole), 0
+    if exp is not None:
+        e = int(exp)
+        if e > MAX_EXPONENT or e < -MAX_EXPONENT:
+            return decimal_parts(text)            # its too-large refusal
+        k += e
+    return (-n if sign == "-" else n), k
 
 
 def _exponent(digits: str) -> int:
@@ -185,10 +209,21 @@ def _target(expected: str, tol: str, memo: dict) -> tuple[int, int, int, int]:
     ``b ≥ 0`` that makes both integers (the decimals of the tolerance texts, which repeat, are read once)."""
     t = memo.get(tol)
     if t is None:
-        t = memo[tol] = decimal_parts(tol)
-    (en, ek), (tn, tk) = decimal_parts(expected), t
+        t = memo[tol] = _decimal(tol)
+    (en, ek), (tn, tk) = _decimal(expected), t
     b = -min(0, ek, tk)
-    return en * 10 ** (ek + b), tn * 10 ** (tk + b), b, 10**b
+    return en * _pow10(ek + b), tn * _pow10(tk + b), b, _pow10(b)
+
+
+_POW10: dict[int, int] = {}
+
+
+def _pow10(k: int) -> int:
+    """``10**k`` (k ≥ 0), each power computed once per process (a run uses a few dozen)."""
+    p = _POW10.get(k)
+    if p is None:
+        p = _POW10[k] = 10**k
+    return p
 
 
 def _error(g: tuple[int, int, int], target: tuple[int, int, int, int], angle: bool) -> tuple[int, int, int]:
@@ -240,25 +275,42 @@ def run_candidate(cmd: str, cases: list[dict], timeout: float, cwd: Path | None 
     The candidate is a new session (its own process group); when it exits — or the deadline
     passes — the whole group is killed, so nothing it started outlives the run.
     """
-    words = command_words(cmd)
     deadline = deadline if deadline is not None else time.monotonic() + check_timeout(timeout)
+    return finish_candidate(start_candidate(cmd, cwd), cases, timeout, deadline)
+
+
+def start_candidate(cmd: str, cwd: Path | None = None) -> subprocess.Popen:
+    """The candidate's process, started as a new session (its own process group), its pipes open; it waits
+    for its input while the runner reads the golden data.  Every start is ended by :func:`finish_candidate`
+    or, when the run fails before that, by :func:`end_candidate`."""
+    words = command_words(cmd)
     try:
-        proc = subprocess.Popen(words, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        return subprocess.Popen(words, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 cwd=cwd, start_new_session=True)
     except (OSError, ValueError) as exc:
         raise ConformError(f"cannot start the candidate: {exc}") from None
+
+
+def end_candidate(proc: subprocess.Popen) -> None:
+    """Kill the candidate's whole process group, close its pipes and reap it."""
+    _kill_group(proc)
+    for pipe in (proc.stdin, proc.stdout, proc.stderr):
+        try:
+            pipe.close()
+        except OSError:
+            pass
+    if proc.poll() is None:
+        proc.kill()
+    proc.wait()
+
+
+def finish_candidate(proc: subprocess.Popen, cases: list[dict], timeout, deadline: float) -> str:
+    """Feed a started candidate the cases and read its stdout (see :func:`run_candidate`); the process group
+    is ended in every case."""
     try:
         out, err, finished = _exchange(proc, _payload(cases), deadline)
     finally:
-        _kill_group(proc)
-        for pipe in (proc.stdin, proc.stdout, proc.stderr):
-            try:
-                pipe.close()
-            except OSError:
-                pass
-        if proc.poll() is None:
-            proc.kill()
-        proc.wait()
+        end_candidate(proc)
     if finished == "timeout":
         raise ConformError(f"the candidate did not finish within {timeout} s (its process group was killed)")
     if finished == "too-much":
@@ -562,13 +614,23 @@ def _conform(family: str, tier: str, cmd: str | None, outputs: Path | None, time
         command_words(cmd)
     deadline = time.monotonic() + timeout
     data = read_outputs_file(outputs) if outputs is not None else None
-    manifest = _manifest(folder) if len(names) > 1 else None
-    per_family = {name: load_cases(name, tier, folder, manifest) for name in names}
-    cases = [c for name in names for c in per_family[name]]
-    if not cases:
-        raise ConformError("zero cases selected: nothing was judged")
-    if cmd is not None:
-        text = run_candidate(cmd, cases, timeout, cwd, deadline)    # one candidate run for every family asked for
+    manifest = _manifest(folder)
+    for name in names:
+        family_entry(manifest, name)             # golden-missing unless listed, before the candidate starts
+    # the candidate starts once the manifest lists every family asked for, and starts up (its interpreter, its
+    # imports) while the family files are read and checked; a run that fails before it is fed ends it
+    proc = start_candidate(cmd, cwd) if cmd is not None else None
+    try:
+        per_family = {name: load_cases(name, tier, folder, manifest) for name in names}
+        cases = [c for name in names for c in per_family[name]]
+        if not cases:
+            raise ConformError("zero cases selected: nothing was judged")
+    except BaseException:
+        if proc is not None:
+            end_candidate(proc)
+        raise
+    if proc is not None:
+        text = finish_candidate(proc, cases, timeout, deadline)    # one candidate run for every family asked for
     else:
         text = _text(data, f"--outputs {outputs}")
     if len(names) == 1:

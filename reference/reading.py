@@ -28,6 +28,7 @@ from __future__ import annotations
 import codecs
 import json.decoder
 import re
+from itertools import accumulate
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Iterator
@@ -332,6 +333,7 @@ _DECODERS: dict = {}
 
 _STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
 _NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+_DEPTH_STEP = {"[": 1, "{": 1, "]": -1, "}": -1}
 
 
 def needs_exact_reader(raw: str) -> bool:
@@ -340,14 +342,12 @@ def needs_exact_reader(raw: str) -> bool:
         return True
     if raw.count("[") + raw.count("{") <= MAX_NESTING:
         return False
-    depth = deepest = 0                       # brackets outside strings, by the C regex and translate
-    for c in _NOT_BRACKET.sub("", _STRING.sub("", raw)):
-        if c in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        else:
-            depth -= 1
-    return deepest > MAX_NESTING
+    # brackets outside strings: with no backslash and an even number of quotes every '"' delimits a string, so the
+    # text outside strings is every other piece between quotes (str.split: ~10x faster than the regular expression)
+    plain = "\\" not in raw and raw.count('"') % 2 == 0
+    outside = "".join(raw.split('"')[::2]) if plain else _STRING.sub("", raw)
+    brackets = _NOT_BRACKET.sub("", outside)
+    return max(accumulate(map(_DEPTH_STEP.__getitem__, brackets)), default=0) > MAX_NESTING   # deepest prefix
 
 
 def loads_line(raw: str, where: str, parse_int=None) -> Any:
@@ -359,6 +359,12 @@ def loads_line(raw: str, where: str, parse_int=None) -> Any:
     (default: :class:`JsonNumber` like every number)."""
     if needs_exact_reader(raw):
         return loads(raw, where)
+    return scan_line(raw, where, parse_int)
+
+
+def scan_line(raw: str, where: str, parse_int=None) -> Any:
+    """:func:`loads_line` for a line :func:`needs_exact_reader` has already passed (the caller tested it: a
+    line is not tested twice); every other rule of :func:`loads_line` holds."""
     short = len(raw) <= MAX_NUMBER_CHARS
     decoder = _DECODERS.get((parse_int, short))
     if decoder is None:

@@ -20,19 +20,30 @@ from fractions import Fraction
 from typing import Callable
 
 import mpmath
-from mpmath import mp
+from mpmath import libmp, mp
 
 from .. import casefile, plane, rotation, tacheometer
 from .._generated import collinearity as gen
 from ..angles import direction_from_increments, format_dms, parse_dms
 from ..errors import EOError
 from ..numbers import parse_decimal
+from ..reading import decimal_parts
 from ..precision import to_mpf
 from .. import resection as res
+from . import names as _names
 
 
 def _v(text: str, field: str = "value") -> mpmath.mpf:
-    return to_mpf(parse_decimal(text, field))
+    """``to_mpf(parse_decimal(text, field))`` — the same mpf, the same refusals — without the Fraction: the
+    decimal's integers ``n·10**k`` (reading.decimal_parts) rounded once by mpmath's correctly rounded
+    division (what to_mpf does with the reduced fraction; the quotient does not depend on the reduction).
+    Every input of every evaluation passes here, three perturbed evaluations a golden line included."""
+    if not isinstance(text, str):
+        return to_mpf(parse_decimal(text, field))      # an exact number passes through, as there
+    n, k = decimal_parts(text, field)
+    if k >= 0:
+        return mp.make_mpf(libmp.from_int(n * 10**k, mp.prec, "n"))
+    return mp.make_mpf(libmp.from_rational(n, 10**-k, mp.prec, "n"))
 
 
 def _deg(rad: mpmath.mpf) -> mpmath.mpf:
@@ -247,23 +258,12 @@ FAMILIES: dict[str, Callable[[dict], dict]] = {
 from . import convert_family as _convert_family  # noqa: E402  (the convert family: reference/golden/convert_family.py)
 FAMILIES["convert"] = _convert_family.compute
 
-_ANGLES = ("alpha", "omega", "phi", "kappa")   # a tuple: the schema files must not depend on hash order
-UNITS: dict[str, dict[str, str]] = {
-    "dms": {"deg": "deg", "dms": "text"},
-    "direction": {"rhumb": "deg", "direction": "angle", "quarter": "text", "axis": "text"},
-    "plane": {"A": "1", "B": "1", "C": "1", "D": "m", "max_abs_residual": "m"},
-    "nadir": {"distance": "m", "X": "m", "Y": "m", "Z": "m"},
-    "tacheometer": {**{f"{k}_S": "m" for k in "XYZ"}, **{f"{k}_N": "m" for k in "XYZ"}, "distance": "m",
-                    "rhumb": "deg", "gamma_Y": "angle", "gamma_YV": "angle", "alpha": "angle", "nu": "deg",
-                    "omega": "deg", "kappa": "deg", "quarter": "text"},
-    "rotation": {**{f"m{i}{j}": "1" for i in (1, 2, 3) for j in (1, 2, 3)},
-                 "angle1": "angle", "angle2": "angle", "angle3": "angle", "gimbal": "text"},
-    "collinearity": {"x": "image", "y": "image", "X": "m", "Y": "m", "Z": "m"},
-    "jacobian": {f"d{c}_d{p}": "mixed" for c in "xy" for p in JACOBIAN_PARAMETERS},
-    "resection": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
-    "separate": {"X_S": "m", "Y_S": "m", "Z_S": "m", **{a: "angle" for a in _ANGLES}, "sigma0": "image"},
-    "convert": _convert_family.UNITS,
-}
+if (JACOBIAN_PARAMETERS, _convert_family.UNITS) != (_names.JACOBIAN_PARAMETERS, _names.CONVERT_UNITS):
+    raise ImportError("golden/names.py spells the Jacobian parameters or the convert fields differently from "
+                      "_generated.collinearity / convert_family: update names.py")
+if tuple(FAMILIES) != _names.FAMILY_NAMES:
+    raise ImportError("golden/names.py's FAMILY_NAMES differ from the families computed here")
+UNITS = _names.UNITS
 
 
 def compute(family: str, inputs: dict) -> dict:

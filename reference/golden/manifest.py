@@ -23,10 +23,10 @@ from pathlib import Path
 from .. import reading
 from ..errors import EOError
 from . import TIERS, canonical, golden_dir
-from .families import FAMILIES
+from .names import FAMILY_NAMES
 
 #: the families every complete golden set holds (compared with the manifest's ``families``)
-REQUIRED = tuple(sorted(FAMILIES))
+REQUIRED = tuple(sorted(FAMILY_NAMES))
 MANIFEST = "MANIFEST.json"
 #: largest golden file read (bytes); the committed files are a few MB each
 MAX_FILE_BYTES = 256 << 20
@@ -88,7 +88,7 @@ def read_line(raw: str, where: str):
     17 MB of golden data."""
     if reading.needs_exact_reader(raw):
         return _plain(reading.loads(raw, where))      # the exact nesting count (and its refusal)
-    return reading.loads_line(raw, where, parse_int=_big_int)
+    return reading.scan_line(raw, where, parse_int=_big_int)     # needs_exact_reader was just tested
 
 
 def _check_entry(family: str, info) -> None:
