@@ -150,3 +150,45 @@ def test_polar_newton_is_nearest_rotations_polar_factor():
     with working_precision(30), pytest.raises(Exception) as slow_error:
         rotation.nearest_rotation([[to_mpf(Fraction(x)) for x in r] for r in bad], mpmath.mpf(10) ** -9)
     assert str(fast_error.value) == str(slow_error.value)
+
+
+def _fraction_route(text, x, angle):
+    """verify's check of one published value by Fractions (the route _published_check replaces)."""
+    value = fraction_of(x)
+    published = Fraction(Decimal(text))
+    if angle:
+        value += 360 * round((published - value) / 360)
+    place = verify._place(text)
+    return (verify._rounds_to(text, value, place, verify.RESOLUTION * (1 + abs(published))), value,
+            abs(value - published), place, published)
+
+
+def test_published_check_in_integers_is_the_fraction_route():
+
+    rnd = random.Random(23)
+    texts = ["0.0", "-0.0", "359.99999", "0.5", "-180.25"]
+    for _ in range(70):
+        digits = rnd.randint(1, 55)
+        texts.append(f"{rnd.choice(('', '-'))}{rnd.randint(0, 10**rnd.randint(0, 6))}.{rnd.randint(0, 10**digits):0{digits}d}")
+    seen = {True: 0, False: 0}
+    for text in texts:
+        place = Fraction(1, 10 ** len(text.split(".")[1]))
+        for shift in (Fraction(0), place * Fraction(rnd.randint(-200, 200), 1000), place / 10, -place / 10,
+                      360 * rnd.choice((-1, 1)) + place / 10):
+            for dps in (30, 60):
+                with working_precision(dps):
+                    x = to_mpf(Fraction(Decimal(text)) + shift)
+                for angle in (False, True):
+                    fast = verify._published_check(text, x, angle)
+                    assert fast == _fraction_route(text, x, angle), (text, shift, angle)
+                    seen[fast[0]] += 1
+    assert seen[True] > 150 and seen[False] > 150          # both verdicts exercised
+    for text in ("0", "12", "1.5e3", "1,5", " 1.5", "١.٥"):           # other spellings: the Fraction route decides
+        assert verify._published_check(text, mpmath.mpf(1), False) is None
+
+
+def test_ulp_from_the_rounding_integers_is_math_ulp():
+    rnd = random.Random(31)
+    for _ in range(3000):
+        q = Fraction(rnd.randint(-10**20, 10**20) or 1, rnd.randint(1, 10**20)) * Fraction(2) ** rnd.randint(-1090, 950)
+        assert binary64.ulp(q) == Fraction(math.ulp(float(q))), q

@@ -62,8 +62,12 @@ def ulp(q: Fraction) -> Fraction:
     """Spacing of binary64 numbers at |q| (the quantum of its binade)."""
     if q == 0:
         return Fraction(1, 1 << (MANT - EMIN))
-    x = abs(nearest(q)) or abs(Fraction(q))
-    s = max(_log2(x.numerator, x.denominator), EMIN) - MANT
+    q = Fraction(q)
+    n, s = _rounded(q)                      # x = nearest(q) = ±n·2**s: its binade from the integers of the rounding
+    if n:
+        s = max(n.bit_length() - 1 + s, EMIN) - MANT
+    else:                                   # q rounds to 0: the binade of q itself (the subnormal quantum)
+        s = max(_log2(abs(q.numerator), q.denominator), EMIN) - MANT
     return Fraction(1 << s) if s >= 0 else Fraction(1, 1 << -s)
 
 

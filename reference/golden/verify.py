@@ -36,6 +36,7 @@ Checks, in order (docs/golden-integrity.md):
 from __future__ import annotations
 
 import json
+import re
 from concurrent.futures import ProcessPoolExecutor
 from fractions import Fraction
 from pathlib import Path
@@ -44,7 +45,8 @@ import jsonschema
 
 from ..errors import EOError
 from ..numbers import last_place, parse_decimal
-from ..precision import fraction_of, to_mpf, working_precision
+from ..precision import _round_half_even, fraction_of, to_mpf, working_precision
+from ..reading import MAX_NUMBER_CHARS
 from . import TIERS, case_id, golden_dir, in_tier
 from . import binary64
 from .families import UNITS, compute, distance, polar_newton, warm_start
@@ -108,13 +110,18 @@ def _check_case(item: tuple[str, dict]) -> str | None:
             if got.get(field) != text:
                 return f"{case['id']}: {field} is {text!r} in the file, {got.get(field)!r} now"
             continue
-        value = fraction_of(got[field])
-        published = parse_decimal(text)
-        if units[field] == "angle":            # the same turn as the published angle
-            value += 360 * round((published - value) / 360)
-        diff = abs(value - published)
-        place = _place(text)
-        if not _rounds_to(text, value, place, RESOLUTION * (1 + abs(published))):
+        checked = _published_check(text, got[field], units[field] == "angle")
+        if checked is None:                    # the general route (texts with an exponent or a comma, "0", …)
+            value = fraction_of(got[field])
+            published = parse_decimal(text)
+            if units[field] == "angle":            # the same turn as the published angle
+                value += 360 * round((published - value) / 360)
+            diff = abs(value - published)
+            place = _place(text)
+            ok = _rounds_to(text, value, place, RESOLUTION * (1 + abs(published)))
+        else:
+            ok, value, diff, place, published = checked
+        if not ok:
             return (f"{case['id']}: {field} = {text} is not the correct rounding at its last place of the recomputed "
                     "value (which the 120-digit value it was rounded from lies within a tenth of a unit of)")
         reference[field] = value
@@ -144,6 +151,48 @@ def _rounds_to(text: str, value: Fraction, place: Fraction, resolution: Fraction
     low_n, high_n = (-_round_half_even(-v.numerator, v.denominator) if v < 0 else _round_half_even(v.numerator, v.denominator)
                      for v in (low, high))
     return low_n <= published / place <= high_n
+
+
+#: the generator's spelling of a published value: sign, ASCII digits, a point and at least one decimal
+_PLAIN_DECIMAL = re.compile(r"(-?)([0-9]+)\.([0-9]+)")
+_TEN_52 = 10**52
+assert RESOLUTION == Fraction(1, _TEN_52)
+
+
+def _published_check(text: str, x, angle: bool) -> tuple | None:
+    """The recomputed value ``x`` (an mpf) against the published ``text`` as :func:`_rounds_to` checks it, in
+    integers: ``(ok, value, |value − published|, place, published)`` — value the exact x (on the published turn
+    for an angle), place the last published place —, for the generator's spelling ``[-]digits.digits`` (N·10⁻ᵈ); None
+    for any other text (the Fraction route decides it).  tests/test_golden_verify_cuts.py compares the two."""
+    m = _PLAIN_DECIMAL.fullmatch(text) if isinstance(text, str) and len(text) <= MAX_NUMBER_CHARS else None
+    if m is None:
+        return None
+    sign, whole, frac = m.groups()
+    d = len(frac)
+    N = int(whole + frac)
+    N = -N if sign else N
+    xs, man, exp, _ = x._mpf_
+    if not man:
+        if exp:                          # inf or nan: the Fraction route raises as before
+            return None
+        a, s = 0, 0
+    elif exp >= 0:
+        a, s = man << exp, 0
+    else:
+        a, s = man, -exp
+    a = -a if xs else a
+    two_s, ten_d = 1 << s, 10**d
+    # value = a / 2**s exactly; published = N / 10**d; the place 10**-d
+    if angle:                            # value += 360·round((published − value)/360), half-even as round()
+        num, den = N * two_s - a * ten_d, 360 * ten_d * two_s
+        a += 360 * _round_half_even(num, den) * two_s
+    av = a * ten_d                       # value·10**d·2**s
+    width = two_s * (_TEN_52 // 10) + (ten_d + abs(N)) * two_s    # (place/10 + resolution)/place · 2**s·10**52
+    L = two_s * _TEN_52
+    centre = av * _TEN_52
+    low_n, high_n = _round_half_even(centre - width, L), _round_half_even(centre + width, L)
+    ok = low_n <= N <= high_n
+    return ok, Fraction(a, two_s), Fraction(abs(av - N * two_s), two_s * ten_d), Fraction(1, ten_d), Fraction(N, ten_d)
 
 
 def _place(text: str) -> Fraction:
