@@ -25,7 +25,9 @@ Nothing the candidate writes can crash or hang the runner (docs/conform-hardenin
   the candidate exits or the deadline passes, so a child holding stdout open neither survives
   nor makes the runner wait; its output is capped at :data:`MAX_OUTPUT_BYTES`;
 * ``--report`` is checked before anything runs (not onto an input, its folder exists) and
-  written atomically.
+  written atomically;
+* the candidate is started once the manifest is read and lists every family asked for, and starts up
+  while the family files are hashed and read; a failure before it is fed ends its process group.
 """
 
 from __future__ import annotations
