@@ -258,6 +258,32 @@ time.sleep(120)
     assert not _alive(marker)
 
 
+def test_a_candidate_started_before_a_failing_golden_read_is_ended(g, tmp_path):
+    """The candidate starts while the family files are read (performance): an altered file still fails the run
+    at once, and the candidate and what it started are killed, not left waiting for input."""
+    marker = f"early-marker-{os.getpid()}-{time.monotonic_ns()}"
+    cmd = script(tmp_path, "early", f"""import subprocess, sys, time
+subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)", "{marker}"])
+time.sleep(120)
+""")
+    with (g / "dms.jsonl").open("ab") as fh:            # sha256 no longer the manifest's
+        fh.write(b"\n")
+    t = time.monotonic()
+    status, out, err = conform_cmd(g, cmd, "60")
+    assert status == 1 and "altered" in out + err
+    assert time.monotonic() - t < 20
+    time.sleep(0.2)
+    assert not _alive(marker)
+
+
+def test_a_family_the_manifest_lacks_does_not_start_the_candidate(g, tmp_path):
+    flag = tmp_path / "started"
+    cmd = script(tmp_path, "flag", f"open({str(flag)!r}, 'w').close()\n" + ECHO)
+    status, _, err = run("conform", "--family", "plane", "--tier", "smoke", "--dir", str(g), "--cmd", cmd)
+    assert status == 2 and "golden-missing" in err
+    assert not flag.exists()
+
+
 @pytest.mark.parametrize("body,message", [
     ("import sys; sys.stdout.buffer.write(b'\\xff\\xfe garbage\\n')", "not UTF-8"),
     ("import sys; sys.stdout.buffer.write(b'\\x80\\x81\\n')", "not UTF-8"),
