@@ -1107,6 +1107,8 @@ def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None
                                                       near=carry.get("spectrum") if carry else None)
     if carry is not None:
         carry["spectrum"] = (smallest, largest)
+    if not smallest > 0:            # N positive definite to its Cholesky test, yet a smallest eigenvalue of 0
+        raise _rank_verdict(prob, p, "at the solution")
     cond = largest / smallest
     return {
         "sigma0": sigma0, "redundancy": str(r), "std": std, "std_arcsec": std_arcsec, "correlations": corr, "condition_number": cond,

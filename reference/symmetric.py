@@ -158,8 +158,9 @@ def _laguerre(d, e2, x, sign):
     E = [_fixed(v, F - 2 * k) for v in e2]
     for it in range(200):
         P, Q, R = _characteristic(D, E, _fixed(x, F - k), F)
-        if P == 0:
-            return x
+        if abs(P).bit_length() < mp.prec + 8 + n.bit_length():   # p(x) not known to the working precision
+            found = _laguerre_mpf(d, e2, x, sign)
+            return x if found is None and it > 0 else found
         # Laguerre's step n/(G ± √((n−1)(n·H − G²))), G = p′/p, H = G² − p″/p, in the same integers
         G = (Q << F) // P
         G2 = (G * G) >> F
@@ -172,6 +173,41 @@ def _laguerre(d, e2, x, sign):
         if fixed_step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
             return None if it == 0 else x
         step = mpmath.ldexp(mpmath.mpf(fixed_step), k - F)
+        x = x - step
+        if abs(step) <= big * mp.eps:
+            return x
+    return x
+
+
+def _laguerre_mpf(d, e2, x, sign):
+    """:func:`_laguerre` in mpf (relative precision), where the integers' absolute resolution leaves the
+    characteristic polynomial too few bits: its value at x is a product of n factors, and a normal matrix
+    whose eigenvalues are 10⁻¹⁷…1 of the unit has det(N − 0·I) ≈ 10⁻⁶⁰, below 2^−(prec+64) at 40 digits,
+    although its smallest eigenvalue is resolved (solver fuzz: the integer route returned 0 for it, and the
+    condition number divided by it)."""
+    n = len(d)
+    big = max(abs(x), max(abs(v) for v in d))
+    for it in range(200):
+        p0, p1 = mpmath.mpf(1), d[0] - x            # p_i = det of the leading i×i block of T − x·I
+        q0, q1 = mpmath.mpf(0), mpmath.mpf(-1)      # p_i'
+        r0, r1 = mpmath.mpf(0), mpmath.mpf(0)       # p_i''
+        for i in range(1, n):
+            t, s = d[i] - x, e2[i - 1]
+            p0, p1 = p1, t * p1 - s * p0
+            q0, q1 = q1, t * q1 - p0 - s * q0
+            r0, r1 = r1, t * r1 - 2 * q0 - s * r0
+        if p1 == 0:
+            return x
+        G = q1 / p1
+        H = G * G - r1 / p1
+        disc = (n - 1) * (n * H - G * G)
+        root = mpmath.sqrt(disc) if disc > 0 else mpmath.mpf(0)
+        den = G + root if G > 0 else G - root
+        if den == 0:
+            return x
+        step = n / den
+        if step * sign < 0:      # monotone from outside the spectrum: a step back is rounding noise there
+            return None if it == 0 else x
         x = x - step
         if abs(step) <= big * mp.eps:
             return x

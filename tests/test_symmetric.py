@@ -111,3 +111,22 @@ def test_geometry_check_decides_as_the_eigenvalues_do():
             except EOError as exc:
                 got = "coincide" if "coincide" in exc.message else "collinear"
             assert got == _geometry_by_eigsy(P), (trial, width, spread)
+
+
+
+def test_the_smallest_eigenvalue_is_found_where_the_determinant_is_below_the_integer_resolution():
+    """Found by the solver fuzz (an `internal` ZeroDivisionError): a scaled normal matrix with eigenvalues
+    10⁻¹⁷…1 has det ≈ 10⁻⁶⁰, below the integer route's 2^−(prec+64) at 40 digits; from x = 0 its characteristic
+    polynomial rounded to 0 and 0 came back as the smallest eigenvalue.  Confirmed against mpmath's eigsy on a
+    rotated diagonal (so the tridiagonal form is not trivial)."""
+    from eo_reference import symmetric
+
+    with mpmath.workdps(40):
+        rnd = random.Random(7)
+        values = [mpmath.mpf(10) ** -e for e in (17, 15, 14, 12, 1, 0)]
+        Q = mpmath.qr(mpmath.matrix([[rnd.uniform(-1, 1) for _ in range(6)] for _ in range(6)]))[0]
+        A = Q * mpmath.diag(values) * Q.T
+        A = [[(A[i, j] + A[j, i]) / 2 for j in range(6)] for i in range(6)]
+        low, high = symmetric.extreme_eigenvalues(A, semidefinite=True)
+        ev = sorted(mpmath.eigsy(mpmath.matrix(A), eigvals_only=True))
+        assert low > 0 and abs(low - ev[0]) <= mpmath.mpf(10) ** -36 and abs(high - ev[-1]) <= mpmath.mpf(10) ** -36
