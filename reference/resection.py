@@ -1391,11 +1391,14 @@ def _refine(prob: _Problem):
 
 def _better_fit(prob: _Problem, a, b) -> bool:
     """Whether vᵀPv = ``a`` is a better fit than ``b``: lower by at least 10⁻⁶ of ``b`` and by more than the
-    rounding floor 10^(−dps)·Σw·extent² in vᵀPv's own unit (weights × image units²).  Below the floor both are
+    rounding floor 10^(−3·dps/2)·Σw·extent² in vᵀPv's own unit (weights × image units²).  Below the floor both are
     exact fits to the working precision and their difference is rounding noise: an absolute 10^(−dps) accepted
     any pose with weights of 1e-300, a relative test alone swapped an exact fit for a distant P3P pose's
     (solver fuzz, findings 11 and 12)."""
-    floor = mpmath.mpf(10) ** (-mp.dps) * mpmath.fsum(prob.w) * prob.extent() ** 2
+    # residuals are computed to ~10^(−dps) of the image extent, so vᵀPv to ~10^(−2·dps)·Σw·extent²; the floor
+    # 10^(−3·dps/2) lies between that noise and a fit to half the digits (10^(−dps), used before, let a local
+    # minimum of 1e-25 stand for an exact fit with Σw = 1e12 at 40 digits: solver fuzz, finding 15)
+    floor = mpmath.mpf(10) ** (-(3 * mp.dps) // 2) * mpmath.fsum(prob.w) * prob.extent() ** 2
     return a < b * (1 - mpmath.mpf(10) ** -6) and b - a > floor
 
 

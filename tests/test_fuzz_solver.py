@@ -756,7 +756,7 @@ def test_better_fit_needs_both_the_relative_and_the_floor_margin():
     case = resection_case(_data("separate_rounding_ties.jsonl")[1]["case"])
     with mpmath.workdps(40):
         prob = resection._Problem(case)
-        floor = mpmath.mpf(10) ** -40 * mpmath.fsum(prob.w) * prob.extent() ** 2
+        floor = mpmath.mpf(10) ** -60 * mpmath.fsum(prob.w) * prob.extent() ** 2   # 10^(−3·dps/2) at 40 digits
         assert not resection._better_fit(prob, floor / 10, floor / 2)              # both below the floor: a tie
         assert resection._better_fit(prob, floor, 3 * floor)                       # apart by more than the floor
         assert not resection._better_fit(prob, 1000 * floor * (1 - mpmath.mpf(10) ** -7), 1000 * floor)  # < 10⁻⁶ relative
