@@ -619,7 +619,7 @@ class _Problem:
     def p3p_poses(self, idx, near_real: bool = False):
         """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v).
 
-        ``near_real``: also the pose of the real part of a complex pair whose imaginary part is at most
+        ``near_real`` (every search of the closed-form starts): also the pose of the real part of a complex pair whose imaginary part is at most
         :data:`NEAR_REAL` of its size — near the danger cylinder the true pose is a double root, which the
         data's rounding splits into such a pair (solver fuzz, finding 12)."""
         (j, P, k), coeffs = self._p3p_quartic(idx)
@@ -826,7 +826,7 @@ class _Problem:
             refine = outer > START_DIGITS and len(coarse.P) > 3 and not every
             exact = None
             for t in coarse.triples():
-                for pose, v in coarse.p3p_poses(t, near_real=every):
+                for pose, v in coarse.p3p_poses(t, near_real=True):
                     candidates.append(pose)
                     origins.append((t, v))
                     fits.append(coarse.fit(pose))
