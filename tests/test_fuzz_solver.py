@@ -699,13 +699,12 @@ def test_a_user_start_minimum_is_compared_in_the_unit_of_the_weights(tmp_path):
     assert _reprojects(TINY_WEIGHTS_CASE, out, Fraction(1, 10**25)) and "start-replaced" in [w["code"] for w in out["warnings"]]
 
 
-def _local_minima_cases():
-    path = os.path.join(os.path.dirname(__file__), "data", "local_minima.jsonl")
-    with open(path, encoding="utf-8") as f:
+def _data(name: str) -> list:
+    with open(os.path.join(os.path.dirname(__file__), "data", name), encoding="utf-8") as f:
         return [json.loads(line) for line in f]
 
 
-@pytest.mark.parametrize("entry", _local_minima_cases(), ids=lambda e: e["info"]["kind"] + "-" + e["info"]["start"])
+@pytest.mark.parametrize("entry", _data("local_minima.jsonl"), ids=lambda e: e["info"]["kind"] + "-" + e["info"]["start"])
 def test_hard_configurations_reach_the_exact_fit_not_a_local_minimum(entry):
     """Finding 12 of the solver fuzz: exact data (images to 15 or 40 digits) of hard configurations, published
     at a local minimum 10¹³–10⁵⁰ above the exact fit.  The fit reached must be at the level of the images'
@@ -724,11 +723,6 @@ def test_hard_configurations_reach_the_exact_fit_not_a_local_minimum(entry):
         # pose; allowed: 10^(digits/2) above that (the local minima were 10^13 and more above the exact fit)
         floor = mpmath.fsum(prob.w) * prob.extent() ** 2 * mpmath.mpf(10) ** (-(3 * digits) // 2)
     assert behind == 0 and vtpv <= floor, (entry["why"], vtpv, floor)
-
-
-def _data(name: str) -> list:
-    with open(os.path.join(os.path.dirname(__file__), "data", name), encoding="utf-8") as f:
-        return [json.loads(line) for line in f]
 
 
 @pytest.mark.parametrize("entry", _data("separate_rounding_ties.jsonl"), ids=lambda e: e["info"]["start"])
