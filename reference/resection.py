@@ -1584,38 +1584,48 @@ def q9_normal(P, rays, S) -> tuple[list, list]:
 
     — the same estimator as the literal pair loop (tests/test_separate_linear.py compares them),
     at O(n) cost instead of O(n²)."""
+    # on mpmath's raw values: each operation the mpf expression's own libmp call, in its order (products
+    # rounded, then added; a dot product fsum's exact sum of the rounded products, rounded once), so the
+    # numbers are those of the mpf expressions bit for bit (tests/test_separate_linear.py)
+    prec, rnd = mp._prec_rounding
+    MUL, ADD, SUB, SUM = mpf_mul, mpf_add, mpf_sub, mpf_sum
     R3 = range(3)
-    zero = mpmath.mpf(0)
-    U = [[zero] * 3 for _ in R3]
-    M = [[zero] * 3 for _ in R3]
-    T = [[[zero] * 3 for _ in R3] for _ in R3]
+
+    def dot(a, b):
+        return SUM([MUL(x, y, prec, rnd) for x, y in zip(a, b)], prec, rnd)
+    U = [[fzero] * 3 for _ in R3]
+    M = [[fzero] * 3 for _ in R3]
+    T = [[[fzero] * 3 for _ in R3] for _ in R3]
     per_point = []
-    for A, r in zip(P, rays):
-        q = closed.q9_point(*S, *A)
-        u, J = q[:3], (q[3:6], q[6:9], q[9:12])
+    for A, ray in zip(P, rays):
+        q = [x._mpf_ for x in closed.q9_point(*S, *A)]
+        u, J, r = q[:3], (q[3:6], q[6:9], q[9:12]), [x._mpf_ for x in ray]
         for i in R3:
             ui, Ui, Mi, Ti, Ji = u[i], U[i], M[i], T[i], J[i]
             for j in R3:
-                Ui[j] += ui * u[j]
-                Mi[j] += ui * r[j]
+                Ui[j] = ADD(Ui[j], MUL(ui, u[j], prec, rnd), prec, rnd)
+                Mi[j] = ADD(Mi[j], MUL(ui, r[j], prec, rnd), prec, rnd)
                 Jij, Tij = Ji[j], Ti[j]
                 for l in R3:
-                    Tij[l] += Jij * u[l]
+                    Tij[l] = ADD(Tij[l], MUL(Jij, u[l], prec, rnd), prec, rnd)
         per_point.append((u, J, r))
-    N = [[zero] * 3 for _ in R3]
-    g = [zero] * 3
+    N = [[fzero] * 3 for _ in R3]
+    g = [fzero] * 3
+    columns = [[U[k][j] for k in R3] for j in R3]
     for u, J, r in per_point:
-        w = [_dot(M[i], r) - _dot(U[i], u) for i in R3]
-        JU = [[_dot(J[i], [U[k][j] for k in R3]) for j in R3] for i in R3]
+        w = [SUB(dot(M[i], r), dot(U[i], u), prec, rnd) for i in R3]
+        JU = [[dot(J[i], columns[j]) for j in R3] for i in R3]
         for i in R3:
-            g[i] += _dot(J[i], w)
+            g[i] = ADD(g[i], dot(J[i], w), prec, rnd)
             for k in range(i, 3):
-                N[i][k] += _dot(JU[i], J[k])          # (J·U·J)_ik, J symmetric: column k of J is row k
+                N[i][k] = ADD(N[i][k], dot(JU[i], J[k]), prec, rnd)     # (J·U·J)_ik, J symmetric: column k of J is row k
     for i in R3:
         for k in range(i, 3):
-            N[i][k] += mpmath.fsum(T[i][j][l] * T[k][l][j] for j in R3 for l in R3)
+            N[i][k] = ADD(N[i][k], SUM([MUL(T[i][j][l], T[k][l][j], prec, rnd) for j in R3 for l in R3], prec, rnd),
+                          prec, rnd)
             N[k][i] = N[i][k]
-    return N, g
+    make = mp.make_mpf
+    return [[make(x) for x in row] for row in N], [make(x) for x in g]
 
 
 def _off_the_points(prob: _Problem, S, spread, it: int) -> list:

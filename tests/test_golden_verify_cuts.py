@@ -192,3 +192,47 @@ def test_ulp_from_the_rounding_integers_is_math_ulp():
     for _ in range(3000):
         q = Fraction(rnd.randint(-10**20, 10**20) or 1, rnd.randint(1, 10**20)) * Fraction(2) ** rnd.randint(-1090, 950)
         assert binary64.ulp(q) == Fraction(math.ulp(float(q))), q
+
+
+def test_tolerance_check_on_the_grid_is_the_rounded_check():
+    """verify compares the rule's unrounded ends with the published grid point (and the one below it); the same
+    verdict as rounding both ends up with generate._round_up and comparing the Fractions."""
+    rnd = random.Random(31)
+    checked = {True: 0, False: 0}
+    for _ in range(3000):
+        k = rnd.randint(-40, 5)
+        n = rnd.choice((100, 101, 999, rnd.randint(100, 999)))
+        text = f"{n}e{k}"
+        t = Fraction(n) * Fraction(10) ** k
+        ends = []
+        for _ in range(2):
+            pick = rnd.random()
+            if pick < 0.2:
+                ends.append(t * Fraction(rnd.choice((-1, 0, 1)), 10**rnd.randint(0, 3)) + t)   # at or near t
+            elif pick < 0.3:
+                ends.append(Fraction(-rnd.randint(0, 5), 10**40))                              # ≤ 0: "0"
+            else:
+                ends.append(t * Fraction(rnd.randint(1, 3000), 1000))
+        low, high = min(ends), max(ends)
+        grid = verify._grid_neighbours(text)
+        fast = low <= grid[0] and high > grid[1]
+        slow = Fraction(generate._round_up(low)) <= t <= Fraction(generate._round_up(high))
+        assert fast == slow, (text, low, high)
+        checked[fast] += 1
+    assert min(checked.values()) > 300
+    for text in ("0", "1.5e-3", "1000e-3", "99e-2", "123e", "123E-4", "0123e-5", "١٢٣e-4"):   # not _round_up's spelling
+        assert verify._grid_neighbours(text) is None
+
+
+def test_sensitivity_distances_in_integers_are_the_fraction_distances():
+    rnd = random.Random(37)
+    for _ in range(2000):
+        angle = rnd.random() < 0.5
+        with working_precision(rnd.choice((30, 60))):
+            x = to_mpf(Fraction(rnd.randint(-10**30, 10**30), 10**rnd.randint(0, 40)) + 360 * rnd.randint(-3, 3))
+        with working_precision(120):
+            b = fraction_of(to_mpf(Fraction(rnd.randint(-10**40, 10**40), 10**rnd.randint(0, 45))))
+        if rnd.random() < 0.1:
+            b = fraction_of(x) + 360 * rnd.randint(-2, 2)        # the same angle, whole turns apart
+        n, e = generate._dyadic_distance(angle, x, generate._dyadic(b))
+        assert Fraction(n, 1 << e) == families.distance("angle" if angle else "m", fraction_of(x), b)

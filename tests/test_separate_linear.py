@@ -47,6 +47,51 @@ def _gap(A, B):
     return max(abs(x - y) for x, y in zip(a, b)) / max(abs(y) for y in b)
 
 
+def per_point_mpf(P, rays, S):
+    """q9_normal's per-point sums as mpf expressions (its libmp calls must give these numbers bit for bit)."""
+    R3 = range(3)
+    dot = lambda a, b: mpmath.fsum(x * y for x, y in zip(a, b))  # noqa: E731
+    U, M = ([[mpmath.mpf(0)] * 3 for _ in R3] for _ in "UM")
+    T = [[[mpmath.mpf(0)] * 3 for _ in R3] for _ in R3]
+    per_point = []
+    for A, r in zip(P, rays):
+        q = closed.q9_point(*S, *A)
+        u, J = q[:3], (q[3:6], q[6:9], q[9:12])
+        for i, j in itertools.product(R3, R3):
+            U[i][j] += u[i] * u[j]
+            M[i][j] += u[i] * r[j]
+            for l in R3:
+                T[i][j][l] += J[i][j] * u[l]
+        per_point.append((u, J, r))
+    N = [[mpmath.mpf(0)] * 3 for _ in R3]
+    g = [mpmath.mpf(0)] * 3
+    for u, J, r in per_point:
+        w = [dot(M[i], r) - dot(U[i], u) for i in R3]
+        JU = [[dot(J[i], [U[k][j] for k in R3]) for j in R3] for i in R3]
+        for i in R3:
+            g[i] += dot(J[i], w)
+            for k in range(i, 3):
+                N[i][k] += dot(JU[i], J[k])
+    for i in R3:
+        for k in range(i, 3):
+            N[i][k] += mpmath.fsum(T[i][j][l] * T[k][l][j] for j in R3 for l in R3)
+            N[k][i] = N[i][k]
+    return N, g
+
+
+@pytest.mark.parametrize("dps", [30, 60])
+def test_per_point_sums_on_raw_values_are_the_mpf_expressions_bit_for_bit(dps):
+    rnd = random.Random(dps)
+    for n in (3, 4, 9, 20):
+        with working_precision(dps):
+            P = [[to_mpf(Fraction(rnd.randint(-10**9, 10**9), 7 * 10**6)) for _ in range(3)] for _ in range(n)]
+            rays = [_unit([to_mpf(Fraction(rnd.randint(-1000, 1000), 997)) for _ in range(3)]) for _ in range(n)]
+            S = [to_mpf(Fraction(rnd.randint(-10**7, 10**7), 3 * 10**5)) for _ in range(3)]
+            (N0, g0), (N1, g1) = per_point_mpf(P, rays, S), resection.q9_normal(P, rays, S)
+        assert [[x._mpf_ for x in row] for row in N1] == [[x._mpf_ for x in row] for row in N0]
+        assert [x._mpf_ for x in g1] == [x._mpf_ for x in g0]
+
+
 @pytest.mark.parametrize("seed,n", [(0, 4), (1, 7), (2, 15), pytest.param(3, 40, marks=pytest.mark.slow)])
 def test_per_point_sums_equal_the_pair_loop(seed, n):
     rnd = random.Random(seed)

@@ -46,7 +46,7 @@ from ..numbers import parse_decimal
 from ..precision import Certified, certify, decimal_digits, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64, distribution
-from .families import FAMILIES, UNITS, compute, distance
+from .families import FAMILIES, UNITS, compute
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
 COUNTS = {
@@ -172,7 +172,11 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
     refuses is skipped).  ``inputs`` must be in generation key order (the order decides which input
     each random bit moves).  ``prepare`` may amend each perturbed input (verify adds a start)."""
     units = UNITS[family]
-    sens = {k: Fraction(0) for k in reference}
+    # the largest distance so far per field, as integers (numerator, e) meaning numerator / 2**e: the references
+    # are dyadic (exact mpf values, or those plus whole turns) and so are the moved values, so the distances are
+    # exact; a Fraction is made once per field at the end (the same value as distance(…, fraction_of(…), b))
+    refs = {k: _dyadic(b) for k, b in reference.items()}
+    worst = {k: (0, 0) for k in reference}
     rnd = random.Random(perturbation_seed(cid))
     for moved_inputs in _perturbations(inputs, rnd, PERTURBATIONS):
         if prepare is not None:
@@ -182,16 +186,59 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
                 moved = compute(family, moved_inputs)
         except EOError:
             continue
-        for k, b in reference.items():
+        for k, ref in refs.items():
             if k in moved and isinstance(moved[k], mpmath.mpf):
-                sens[k] = max(sens[k], distance(units[k], fraction_of(moved[k]), b))
-    return sens
+                d = _dyadic_distance(units[k] == "angle", moved[k], ref)
+                if _dyadic_greater(d, worst[k]):
+                    worst[k] = d
+    return {k: Fraction(n, 1 << e) for k, (n, e) in worst.items()}
+
+
+def _dyadic(b: Fraction | int) -> tuple[int, int]:
+    """(n, e) with b = n / 2**e, e ≥ 0 (b dyadic: ValueError otherwise)."""
+    b = Fraction(b)
+    e = b.denominator.bit_length() - 1
+    if b.denominator != 1 << e:
+        raise ValueError(f"{b} is not a dyadic rational")
+    return b.numerator, e
+
+
+def _dyadic_greater(a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Whether a > b for (n, e) = n / 2**e with e ≥ 0."""
+    (na, ea), (nb, eb) = a, b
+    return (na << eb) > (nb << ea) if ea != eb else na > nb
+
+
+def _dyadic_distance(angle: bool, x: mpmath.mpf, ref: tuple[int, int]) -> tuple[int, int]:
+    """distance(unit, fraction_of(x), ref) in integers: (n, e), n / 2**e (``angle``: on the circle, mod 360)."""
+    sign, man, exp, _ = x._mpf_
+    if not man and exp:
+        raise ValueError(f"not a finite number: {x}")
+    m, rn, e = (-int(man) if sign else int(man)), ref[0], ref[1]
+    if exp >= -e:                      # x = m·2**exp on the denominator 2**e
+        d = abs((m << (exp + e)) - rn)
+    else:                              # both on 2**-exp
+        d, e = abs(m - (rn << (-exp - e))), -exp
+    if angle:
+        turn = 360 << e
+        d %= turn
+        d = min(d, turn - d)
+    return d, e
 
 
 def tolerance_value(sens: Fraction, value: Fraction, scale: Fraction) -> Fraction:
     """The exact tolerance before rounding: 128·S + 8·ulp(value) + 16·ulp(scale)."""
-    return (SENSITIVITY_FACTOR * sens + 8 * binary64.ulp(binary64.nearest(value))
-            + (16 * binary64.ulp(binary64.nearest(scale)) if scale else 0))
+    return SENSITIVITY_FACTOR * sens + value_ulps(value) + scale_ulps(scale)
+
+
+def value_ulps(value: Fraction) -> Fraction:
+    """The rule's final-rounding term, 8·ulp(value)."""
+    return 8 * binary64.ulp(binary64.nearest(value))
+
+
+def scale_ulps(scale: Fraction) -> Fraction:
+    """The rule's cancellation term, 16·ulp(scale) (0 for a field without a scale)."""
+    return 16 * binary64.ulp(binary64.nearest(scale)) if scale else Fraction(0)
 
 
 def statistic_cap(family: str, field: str, expected: dict[str, Fraction]) -> Fraction | None:

@@ -21,12 +21,15 @@ Checks, in order (docs/golden-integrity.md):
    Newton's steps, stopped as soon as the next would be below gauss_newton's rule with a margin of 10⁴,
    families._newton_from: one step from the 50-digit pose; separate: the equal-angle iteration from the
    pose, without the Gauss–Newton solve whose only use is the unpublished difference from it; the pose
-   and σ0, no statistics);
+   and σ0, no statistics); a rotation from a matrix by the polar factor's Newton iteration
+   (families.polar_newton, ~1e-58 from the SVD's at 60 digits) instead of mpmath's SVD;
 5. every tolerance, re-derived by the generator's own rule (with its relative cap on the statistics of
    noise-free cases, generate.statistic_cap): the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
    the distance between the 60-digit value and the 120-digit one the generator used, and the
-   published tolerance required to lie between the rule's results at the two ends.  Where the
+   published tolerance required to lie between the rule's results at the two ends (compared, for the
+   generator's spelling NNNeK, as the unrounded ends against that grid point and the one below it,
+   :func:`_grid_neighbours`: the same verdict without rounding either end).  Where the
    perturbed evaluations take another route to the same numbers (:func:`_other_route`: resection and
    separate from the published pose, one Newton step from a 1-ulp move; a rotation from a matrix by the
    polar factor's Newton iteration, families.polar_newton, instead of an SVD) the bracket is widened by
@@ -78,7 +81,10 @@ def _published_pose(case: dict) -> list | None:
 
 
 def _recompute(family: str, case: dict) -> dict:
-    with warm_start(_published_pose(case)):
+    """The oracle's values at the working precision (VERIFY_DIGITS): resection and separate from the published
+    pose; a rotation from a matrix by the polar factor's Newton iteration (families.polar_newton), which at 60
+    digits agrees with mpmath's SVD to ~1e-58, far inside the 1e-52 the published check resolves."""
+    with warm_start(_published_pose(case)), polar_newton():
         return compute(family, case["inputs"])
 
 
@@ -202,26 +208,54 @@ def _place(text: str) -> Fraction:
 
 def tolerance_problem(family: str, case: dict, reference: dict[str, Fraction], slack: dict[str, Fraction]) -> str | None:
     """Re-derive each tolerance by the generator's rule (generate.sensitivity); None if all agree."""
-    from .generate import SENSITIVITY_FACTOR, _round_up, _scales, capped_tolerance, sensitivity, tolerance_value
+    from .generate import SENSITIVITY_FACTOR, _round_up, _scales, capped_tolerance, scale_ulps, sensitivity, value_ulps
 
     inputs = generation_order(family, case["inputs"])
     with warm_start(_published_pose(case)), polar_newton():
         sens = sensitivity(family, inputs, case["id"], reference)
     scales = _scales(inputs)
     published = {k: parse_decimal(case["expected"][k]) for k in case["tolerance"]}
+    cancellation: dict = {}              # the rule's scale term of each kind, once per line
     for field, tol in case["tolerance"].items():
         value = published[field]
-        scale = scales[UNITS[family][field]]
+        kind = UNITS[family][field]
+        if kind not in cancellation:
+            cancellation[kind] = scale_ulps(scales[kind])
+        base = value_ulps(value) + cancellation[kind]        # tolerance_value(0, value, scale)
 
-        base = tolerance_value(Fraction(0), value, scale)        # the rule's ulp terms, once per field
-
-        def rule(s: Fraction) -> str:        # the generator's rule (tolerance_value), with its cap on statistics
-            return _round_up(capped_tolerance(family, field, published, SENSITIVITY_FACTOR * s + base))
-        low, high = rule(max(Fraction(0), sens[field] - slack[field])), rule(sens[field] + slack[field])
-        if not Fraction(low) <= parse_decimal(tol["abs"]) <= Fraction(high):
-            want = rule(sens[field])
+        def rule_exact(s: Fraction) -> Fraction:    # the generator's rule before rounding up, with its cap
+            return capped_tolerance(family, field, published, SENSITIVITY_FACTOR * s + base)
+        low, high = rule_exact(max(Fraction(0), sens[field] - slack[field])), rule_exact(sens[field] + slack[field])
+        grid = _grid_neighbours(tol["abs"])
+        if grid is not None:     # the published text on the rule's grid: compare the unrounded ends with it
+            ok = low <= grid[0] and high > grid[1]
+        else:
+            ok = Fraction(_round_up(low)) <= parse_decimal(tol["abs"]) <= Fraction(_round_up(high))
+        if not ok:
+            want = _round_up(rule_exact(sens[field]))
             return f"{case['id']}: tolerance of {field} is {tol['abs']}, the generator's rule gives {want}"
     return None
+
+
+_GRID_TEXT = re.compile(r"([1-9][0-9][0-9])e(-?[0-9]{1,4})")
+
+
+def _grid_neighbours(text: str) -> tuple[Fraction, Fraction] | None:
+    """For a tolerance spelt as generate._round_up spells one, ``NNNeK`` with 100 ≤ NNN ≤ 999 (a point t of
+    the grid G of 3-significant-digit numbers): (t, the point of G below t); None for any other text.
+
+    _round_up(A) is the least point of G ≥ A (A > 0; "0" for A ≤ 0), so for t in G
+    _round_up(A) ≤ t ⟺ A ≤ t, and t ≤ _round_up(B) ⟺ B > the point of G below t — the check
+    _round_up(low) ≤ t ≤ _round_up(high) without rounding (tests/test_golden_verify_cuts.py compares them)."""
+    m = _GRID_TEXT.fullmatch(text) if isinstance(text, str) else None
+    if m is None:
+        return None
+    n, k = int(m.group(1)), int(m.group(2))
+    below = (n - 1, k) if n > 100 else (999, k - 1)
+
+    def point(nk):
+        return Fraction(nk[0] * 10 ** nk[1]) if nk[1] >= 0 else Fraction(nk[0], 10 ** -nk[1])
+    return point((n, k)), point(below)
 
 
 def fields_problem(family: str, case: dict, reference_version: str, draws: bool = True) -> str | None:
