@@ -19,6 +19,7 @@ from .angles import parse_angle
 from .errors import EOError
 from .reading import locate, parse_decimal, read_json, where
 from .tacheometer import MAX_CONTROL_POINTS, MODELS, TacheometerCase
+from .validator import compile_schema
 
 _NUMBER = {"type": "string"}
 _TRIPLE = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
@@ -108,19 +109,31 @@ def _field(path: Any) -> str:
 _VALIDATORS: dict[int, Any] = {}
 
 
-def _validator(key: int, schema: dict):
-    """One compiled validator per schema object (they are module constants)."""
+def _validators(key: int, schema: dict):
+    """(the compiled verdict, jsonschema's validator) once per schema object (they are module constants); a
+    schema with a keyword outside the compiled subset is judged by jsonschema alone (verdict None)."""
     if key not in _VALIDATORS or _VALIDATORS[key][0] is not schema:
-        import jsonschema          # here, not at the top: commands that read no case file do not pay its ~0.1 s import
-
-        _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(schema))
-    return _VALIDATORS[key][1]
+        try:
+            valid = compile_schema(schema)
+        except ValueError:
+            valid = None
+        _VALIDATORS[key] = (schema, valid, None)
+    return _VALIDATORS[key]
 
 
 def validate(data: Any, schema: dict) -> None:
-    """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``."""
-    validator = _validator(id(schema), schema)
-    errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
+    """Raise ``bad-case`` naming the offending field if ``data`` violates ``schema``.  The verdict is the compiled
+    validator's (eo_reference.validator: jsonschema's verdict at a few µs); a violation is found and named by
+    jsonschema itself."""
+    _, valid, slow = _validators(id(schema), schema)
+    if valid is not None and valid(data):
+        return
+    if slow is None:
+        import jsonschema          # here, not at the top: only a case that fails pays its ~0.1 s import
+
+        slow = jsonschema.Draft202012Validator(schema)
+        _VALIDATORS[id(schema)] = (schema, valid, slow)
+    errors = sorted(slow.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:
         import jsonschema.exceptions
 

@@ -67,6 +67,36 @@ def test_compiled_schema_agrees_with_jsonschema(family):
             assert fast(edited) == slow.is_valid(edited), json.dumps(edited)[:300]
 
 
+@pytest.mark.parametrize("family,schema_name", [("tacheometer", "TACHEOMETER_SCHEMA"), ("resection", "RESECTION_SCHEMA"),
+                                                ("separate", "RESECTION_SCHEMA")])
+def test_compiled_case_schema_agrees_with_jsonschema(family, schema_name):
+    """casefile.validate's verdict (the compiled validator) on the golden cases' inputs and edits of them."""
+    from eo_reference import casefile
+
+    schema = getattr(casefile, schema_name)
+    slow, fast = jsonschema.Draft202012Validator(schema), compile_schema(schema)
+    rnd = random.Random(schema_name + family)
+    checked = {True: 0, False: 0}
+    for case in _committed(family, 6):
+        assert fast(case["inputs"]) and slow.is_valid(case["inputs"])
+        for edited in _edits(case["inputs"], rnd, 150):
+            assert fast(edited) == slow.is_valid(edited), json.dumps(edited)[:300]
+            checked[fast(edited)] += 1
+    assert min(checked.values()) > 50
+
+
+def test_case_validation_names_the_field_as_jsonschema_does():
+    from eo_reference import casefile
+    from eo_reference.errors import EOError
+
+    case = _committed("resection", 1)[0]["inputs"]
+    bad = copy.deepcopy(case)
+    bad["points"][1]["image"] = ["1", "2", "3"]
+    with pytest.raises(EOError) as exc:
+        casefile.validate(bad, casefile.RESECTION_SCHEMA)
+    assert exc.value.code == "bad-case" and "points[1].image" in exc.value.message
+
+
 def test_compiled_schema_refuses_keywords_it_does_not_implement():
     with pytest.raises(ValueError, match="unsupported"):
         compile_schema({"type": "object", "patternProperties": {"^a": {}}})
