@@ -1564,8 +1564,10 @@ def _assemble(prob, p, iterations, history, method, full: bool = True, carry: di
     sums = carry.get("sums") if carry else None
     if full:
         out.update(_statistics(prob, p, sums, carry))
-    else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more)
-        vtpv = sums[1] if sums else prob.normal(p)[2]
+    else:   # σ0 alone, by the same operations as in _statistics (the golden families compare no more); vᵀPv
+        # from the residuals alone, not the normal matrix: with sums()' M, sums()' numbers bit for bit
+        # (Problem.project, Problem.vtpv; tests/test_resection_cost.py)
+        vtpv = sums[1] if sums else prob.vtpv(prob.project(p, M=prob.rotation(p).M)[0])
         r = 2 * len(prob.P) - prob.u
         out.update(sigma0=mpmath.sqrt(vtpv / r) if r > 0 else None, redundancy=str(r))
     out["unknowns"] = _unknown_names(prob)
