@@ -23,6 +23,7 @@ import importlib.util
 import json
 import os
 import platform
+import resource
 import shlex
 import statistics
 import subprocess
@@ -60,23 +61,30 @@ def load() -> list[float]:
     return [round(x, 2) for x in os.getloadavg()]
 
 
-def paired(jobs: dict, rounds: int, warm: bool = True) -> dict:
+def paired(jobs: dict, rounds: int, warm: bool = True, children: bool = False) -> dict:
     """Run every job once per round (order rotated each round); per job: median, min, max seconds and
     the per-round times of the wall clock, and under ``cpu`` the same of this process's CPU time (all its
     threads, user + system: on a loaded machine the wall clock also counts the time other processes held the
-    cores).  ``warm``: one untimed run of each first (imports, caches, compilation)."""
+    cores); with ``children``, of the child processes the job waited for (a command's own process and workers).
+    ``warm``: one untimed run of each first (imports, caches, compilation)."""
     names = list(jobs)
     if warm:
         for n in names:
             jobs[n]()
     times = {n: [] for n in names}
     cpu = {n: [] for n in names}
+
+    def cpu_now() -> float:
+        if not children:
+            return time.process_time()
+        use = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return use.ru_utime + use.ru_stime
     for r in range(rounds):
         order = names[r % len(names):] + names[:r % len(names)]
         for n in order:
-            t, c = time.perf_counter(), time.process_time()
+            t, c = time.perf_counter(), cpu_now()
             jobs[n]()
-            cpu[n].append(time.process_time() - c)
+            cpu[n].append(cpu_now() - c)
             times[n].append(time.perf_counter() - t)
     return {n: {**stats(ts), "cpu": stats(cpu[n])} for n, ts in times.items()}
 
@@ -417,12 +425,19 @@ def conform_stages_markdown(result: dict) -> str:
 
 # --- golden verify, conform -------------------------------------------------------------------------------
 def golden_verify(rounds: int, tiers: list[str]) -> dict:
-    from eo_reference.golden import golden_dir, verify
-
-    jobs = {f"eo-reference golden verify --tier {t} --jobs 2 (every family; manifest, schema, fields, draws, values "
-            f"recomputed, tolerances re-derived)": (lambda t=t: verify.verify(None, t, 2, golden_dir(), progress=False))
-            for t in tiers}
-    return paired(jobs, rounds, warm=False)
+    """`eo-reference golden verify --tier T --jobs 2` as a user runs it: a fresh process (its start-up, imports and
+    pool included), not a call inside this process, whose state (the float64 section's numpy and OpenCV, caches of
+    earlier rounds) is not the user's.  CPU time: that of the command and its workers (the children's rusage)."""
+    def job(t):
+        def run():
+            r = subprocess.run([PY, "-m", "eo_reference", "golden", "verify", "--tier", t, "--jobs", "2", "--no-progress"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+            if r.returncode != 0:
+                raise RuntimeError(f"golden verify failed: status {r.returncode}: {r.stdout[-300:]} {r.stderr[-300:]}")
+        return run
+    jobs = {f"eo-reference golden verify --tier {t} --jobs 2 (a fresh process; every family; manifest, schema, fields, "
+            f"draws, values recomputed, tolerances re-derived)": job(t) for t in tiers}
+    return paired(jobs, rounds, warm=False, children=True)
 
 
 def echo_answers(cases: list[dict]) -> str:
