@@ -30,6 +30,7 @@ from mpmath import mp
 from .angles import parse_dms
 from .catalogue import Catalogue
 from .errors import EOError
+from .exercise import localise, symbol
 from .numbers import parse_decimal
 from .precision import to_mpf, working_precision
 
@@ -357,7 +358,46 @@ class _AsRadians:
 
 # --- the command -----------------------------------------------------------------------------
 
-def check(key: dict, answers: dict, tol: dict) -> list[dict]:
+def _plain(name: str) -> str:
+    """An answer's name as compared: no spaces, an ASCII hyphen read as the sheet's minus (``r_(S-N)``)."""
+    return "".join(str(name).split()).replace("-", "−")
+
+
+def answer_names(problem: dict) -> dict[str, str]:
+    """Every name an answer may go by, plain (:func:`_plain`), → the key's own name: the key's
+    (``rhumb``, ``quarter``, ``dX``) and the sheet's in either language (``r_(S−N)``, ``четверть``,
+    ``ΔX^(S−N)``; ``σ0`` for ``σ0, мкм``)."""
+    from .catalogue import LANGUAGES
+
+    names = {}
+    for n in problem["ask"]:
+        shown = [n] + [Catalogue(lang).t("sym." + n) for lang in LANGUAGES if "sym." + n in Catalogue(lang).messages]
+        for text in shown + [t.split(",")[0] for t in shown]:
+            if names.setdefault(_plain(text), n) != n:
+                raise EOError("internal", f"problem {problem['id']!r}: {text!r} names both {names[_plain(text)]} and {n}")
+    return names
+
+
+def _by_key_names(problem: dict, given: dict, cat: Catalogue) -> dict:
+    """The student's answers under the key's names; an unknown or repeated name is refused (bad-case)."""
+    names = answer_names(problem)
+    out, unknown = {}, []
+    for name, value in given.items():
+        n = names.get(_plain(name))
+        if n is None:
+            unknown.append(name)
+        elif n in out:
+            raise EOError("bad-case", f"--answers: problem {problem['id']!r}: {name} is given twice (as another name too)")
+        else:
+            out[n] = value
+    if unknown:
+        sheet = ", ".join(symbol(cat, n) for n in problem["ask"])
+        raise EOError("bad-case", f"--answers: problem {problem['id']!r}: {', '.join(unknown)} not asked; "
+                                  f"the names on the sheet: {sheet}")
+    return out
+
+
+def check(key: dict, answers: dict, tol: dict, lang: str = "en") -> list[dict]:
     if not isinstance(key, dict) or "problems" not in key:
         raise EOError("bad-case", "--key: not an exercise key (no problems)")
     given = answers.get("problems") if isinstance(answers, dict) else None
@@ -371,9 +411,7 @@ def check(key: dict, answers: dict, tol: dict) -> list[dict]:
         if not isinstance(ans, dict):
             raise EOError("bad-case", f"--answers: problem {pid!r}: expected an object of answers")
         p = by_id[pid]
-        unknown = [n for n in ans if n not in p["ask"]]
-        if unknown:
-            raise EOError("bad-case", f"--answers: problem {pid!r}: {', '.join(unknown)} not asked")
+        ans = _by_key_names(p, ans, Catalogue(lang))
         rows = check_chain(p, ans, tol) if p["kind"] == "tacheometer" else check_against_key(p, ans, tol)
         first = next((r for r in rows if not r["ok"]), None)
         out.append({"problem": pid, "steps": rows, "first_wrong": first["name"] if first else None,
@@ -389,17 +427,15 @@ def command(args):
     answers = casefile.read_json(args.answers)
     tol = parse_tolerances(args.tolerance)
     cat = Catalogue(args.lang)
-    results = check(key, answers, tol)
+    results = check(key, answers, tol, args.lang)
     lines = []
     for res in results:
         lines.append(cat.t("check.problem", id=res["problem"]))
         for r in res["steps"]:
-            sym = cat.t("sym." + r["name"]) if "sym." + r["name"] in cat.messages else r["name"]
-            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=sym, given=r["given"],
-                                      expected=cat.point(r["expected"]) if cat.lang == "ru" else r["expected"]))
+            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=symbol(cat, r["name"]), given=r["given"],
+                                      expected=localise(cat, r["expected"])))
         if res["first_wrong"]:
-            sym = cat.t("sym." + res["first_wrong"]) if "sym." + res["first_wrong"] in cat.messages else res["first_wrong"]
-            lines.append("  " + cat.t("check.first", name=sym))
+            lines.append("  " + cat.t("check.first", name=symbol(cat, res["first_wrong"])))
             if res["cause"]:
                 lines.append("  " + cat.t("check.cause", cause=cat.t(res["cause"])))
         else:

@@ -42,6 +42,8 @@ CHAIN_ANSWERS = {
     "dY": ("len", 4), "rhumb": ("ang", 1), "quarter": ("text", 0), "gamma_Y": ("ang", 1), "gamma_YV": ("ang", 1),
     "alpha": ("ang", 1), "nu": ("ang", 1), "omega": ("ang", 1), "kappa": ("ang", 1),
 }
+#: the problem kinds solved from a case file (``<topic>-v<k>-p<n>.json``); rotation and dms problems have none
+CASE_FILE_KINDS = ("tacheometer", "projection", "resection")
 PLANE_NAMES = ("A", "B", "C", "D", "X_S", "Y_S", "Z_S", "l", "X_N", "Y_N", "Z_N")
 
 
@@ -55,6 +57,11 @@ def _mm(r: random.Random, lo: int, hi: int) -> Fraction:
 
 def _angle_text(degrees: Fraction, places: int = 1) -> str:
     return format_dms(degrees, places)
+
+
+def _arg(degrees: Fraction) -> str:
+    """An angle as a shell word of a solution command: DMS with the primes ′ ″, which need no quoting."""
+    return format_dms(degrees, 1).replace("'", "′").replace('"', "″")
 
 
 def _rand_angle(r: random.Random, lo_deg: int, hi_deg: int) -> Fraction:
@@ -202,12 +209,14 @@ def _problems(topic: str, r: random.Random) -> list[dict]:
                         "ask": ["rhumb", "quarter", "direction"], "key": key,
                         "exact": {"rhumb": exact["rhumb"]["deg"], "quarter": exact["quarter"],
                                   "direction": exact["direction"]["deg"]},
-                        "solve": "python: eo_reference.angles.direction_from_increments(dX, dY) — paper (4)"})
+                        "solve": f"python: eo_reference.angles.direction_from_increments(mpf('{_dec(dX, 3)}'), "
+                                 f"mpf('{_dec(dY, 3)}')) — paper (4)"})
         a = _rand_angle(r, 0, 359)
         exact = render(certify(lambda: {"deg": to_mpf(a), "rad": to_mpf(a) * mp.pi / 180}))
         out.append({"id": "5", "kind": "dms", "case": {"angle": format_dms(a, 1)}, "ask": ["deg", "rad"],
                     "key": {"deg": _dec(a, 7), "rad": _dec(Fraction(exact["rad"]), 8)}, "exact": exact,
-                    "solve": "eo-reference rotation --convention sxyz --angles {angle} 0° 0° --unit dms --json (angles.ai)"})
+                    "solve": f"eo-reference rotation --convention sxyz --angles {_arg(a)} 0° 0° --unit dms --json",
+                    "read": "angles.ai.deg, angles.ai.rad"})
         return out
     if topic == "rotation":
         angles = [_angle_text(_rand_angle(r, -5, 5)), _angle_text(_rand_angle(r, -5, 5)), _angle_text(_rand_angle(r, 0, 359))]
@@ -217,9 +226,10 @@ def _problems(topic: str, r: random.Random) -> list[dict]:
         entries = [_dec(Fraction(v), 9) for row in M for v in row]
         m2 = _rotation_key("matrix", entries)
         return [{"id": "1", **m1, "case": {"convention": "lecture-first-system", "angles": angles, "unit": "dms"},
-                 "solve": "eo-reference rotation --convention lecture-first-system --angles {angles} --unit dms --steps"},
+                 "solve": "eo-reference rotation --convention lecture-first-system --angles "
+                          f"{' '.join(_arg(parse_dms(t)) for t in angles)} --unit dms --steps"},
                 {"id": "2", **m2, "case": {"convention": "lecture-first-system", "matrix": entries, "tolerance": "1e-8"},
-                 "solve": "eo-reference rotation --convention lecture-first-system --matrix {matrix} --tolerance 1e-8 --steps"}]
+                 "solve": f"eo-reference rotation --convention lecture-first-system --matrix {' '.join(entries)} --tolerance 1e-8 --steps"}]
     if topic == "collinearity":
         from . import project
 
@@ -349,16 +359,22 @@ def sheet_markdown(sheet: dict, cat: Catalogue, with_key: bool) -> str:
         lines += [f"    {line}" for line in _given_lines(cat, p)]
         lines += ["", cat.t("ex.find"), ""]
         for n in p["ask"]:
-            sym = cat.t("sym." + n) if "sym." + n in cat.messages else n
-            value = _localise(cat, p["key"][n]) if with_key else "…"
-            lines.append(f"- {sym} = {value}")
+            value = localise(cat, p["key"][n]) if with_key else "…"
+            lines.append(f"- {symbol(cat, n)} = {value}")
         if with_key:
-            lines += ["", cat.t("ex.solve", cmd=p["solve"])]
+            lines += ["", cat.t("ex.solve_read", cmd=p["solve"], read=p["read"]) if "read" in p else cat.t("ex.solve", cmd=p["solve"])]
         lines.append("")
     return "\n".join(lines)
 
 
-def _localise(cat: Catalogue, text: str) -> str:
+def symbol(cat: Catalogue, name: str) -> str:
+    """How the sheet names the answer ``name`` (``r_(S−N)`` for ``rhumb``; the name itself without a symbol)."""
+    return cat.t("sym." + name) if "sym." + name in cat.messages else name
+
+
+def localise(cat: Catalogue, text: str) -> str:
+    """A key's value as the language shows it: Russian DMS in the seeds' style (``342°41'46",16``),
+    quarters as ``III четверть``, a decimal comma; English unchanged."""
     if cat.lang != "ru":
         return text
     if '"' in text:
@@ -366,6 +382,16 @@ def _localise(cat: Catalogue, text: str) -> str:
     if text in ("I", "II", "III", "IV"):
         return cat.quarter(text)
     return cat.point(text)
+
+
+def _make_folder(out: Path) -> None:
+    """``--out``: an existing folder, or one created here with its parents; a file there stays refused."""
+    if out.exists() and not out.is_dir():
+        raise EOError("output-path", f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise EOError("output-path", f"--out {out}: cannot create the folder ({exc.strerror or exc})") from None
 
 
 def command(args) -> tuple[dict, str]:
@@ -376,8 +402,7 @@ def command(args) -> tuple[dict, str]:
     if not (1 <= args.variants <= 200):
         raise EOError("out-of-range", "--variants must lie in 1…200")
     out: Path = args.out
-    if not out.is_dir():
-        raise EOError("output-path", f"--out {out}: not an existing folder")
+    _make_folder(out)
     cat = Catalogue(args.lang)
     written = []
     for t in topics:
@@ -385,10 +410,10 @@ def command(args) -> tuple[dict, str]:
             sheet = generate(t, args.seed, v)
             stem = f"{t}-v{v}"
             for p in sheet["problems"]:
-                name = out / f"{stem}-p{p['id']}.json"
-                p["file"] = name.name
-                p["solve"] = p["solve"].replace("{file}", name.name)
-                if p["kind"] in ("tacheometer", "projection", "resection"):
+                if p["kind"] in CASE_FILE_KINDS:   # the others' data are on their solution command line
+                    name = out / f"{stem}-p{p['id']}.json"
+                    p["file"] = name.name
+                    p["solve"] = p["solve"].replace("{file}", name.name)
                     write_atomic(name, dumps(p["case"]) + "\n")
                     written.append(name.name)
             public = {**sheet, "problems": [{k: v for k, v in p.items() if k not in ("key", "exact")} for p in sheet["problems"]]}

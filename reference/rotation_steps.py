@@ -44,6 +44,7 @@ def rotation_steps(name: str, angles=None, matrix=None, tolerance=None, lang: st
     cat = Catalogue(lang)
     conv = rotation.convention(name)
     names = [_sym(cat, n) for n in conv["angles"]]
+    maps = cat.t("maps." + conv["maps"].replace(" ← ", "_from_"))   # "object ← image" → maps.object_from_image
     places = rounding.places if rounding.mode == "places" else 9
     arc = rounding.arc_places if rounding.mode == "places" else 2
 
@@ -73,7 +74,7 @@ def rotation_steps(name: str, angles=None, matrix=None, tolerance=None, lang: st
                 raise EOError("internal", f"{name}: the elementary factors do not compose to the registry matrix")
             product = " · ".join(f"M_{names[int(c) - 1]}" for c in order.split("·"))
             entries = ", ".join(f"{_label(name, i, j)} = {cat.num(M[i][j], places)}" for i in range(3) for j in range(3))
-            out.append(rec("product", product=product, maps=conv["maps"], matrix=_matrix(cat, M, places), entries=entries))
+            out.append(rec("product", product=product, maps=maps, matrix=_matrix(cat, M, places), entries=entries))
             R = M
         else:
             exact = [[to_mpf(matrix[3 * i + j]) for j in range(3)] for i in range(3)]
@@ -106,4 +107,4 @@ def rotation_steps(name: str, angles=None, matrix=None, tolerance=None, lang: st
         return out
 
     recs = certified_render(build)
-    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": steps_text(recs, cat, cat.t("rot.heading", conv=name, maps=conv["maps"]))}
+    return {"lang": lang, "round": rounding.mode, "steps": recs, "text": steps_text(recs, cat, cat.t("rot.heading", conv=name, maps=maps))}
