@@ -135,27 +135,28 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
             arrow.arrow_patch.set_gid(f"residual-{pid}")
         ax.annotate(cat.t("fig.residual_scale", k=cat.num(scale, 0)), (_n("0.02"), _n("0.02")), xycoords="axes fraction", fontsize=8,
                     color="tab:red")
-        for gid, P, label, colour in (("station", I, cat.t("fig.station"), "k"), ("S", S, "S", "tab:green"),
-                                      ("N", N, "N", "tab:purple")):
+        # S lies a few cm from the station: its label goes above left, the station's below right
+        for gid, P, label, colour, offset in (("station", I, cat.t("fig.station"), "k", (4, -10)), ("S", S, "S", "tab:green", (-10, 4)),
+                                              ("N", N, "N", "tab:purple", (4, -10))):
             m = ax.scatter([_n(P[1])], [_n(P[0])], color=colour, s=30, zorder=4, marker="^" if gid == "station" else "o")
             m.set_gid(gid)
-            ax.annotate(label, (_n(P[1]), _n(P[0])), fontsize=9, xytext=(4, -10), textcoords="offset points", color=colour)
+            ax.annotate(label, (_n(P[1]), _n(P[0])), fontsize=9, xytext=offset, textcoords="offset points", color=colour)
         R = l * mpmath.mpf("0.35")
-        for gid, theta, length, label, colour in (("X_Y-axis", mpmath.mpf(0), R * mpmath.mpf("1.3"), "X_Y", "k"),
-                                                  ("Y-axis", gY, l, "Y", "tab:purple"),
+        for gid, theta, length, label, colour in (("X_Y-axis", mpmath.mpf(0), R * mpmath.mpf("1.3"), "$X_Y$", "k"),
+                                                  ("Y-axis", gY, l * mpmath.mpf("1.15"), "Y", "tab:purple"),
                                                   ("line-of-sight", gamma, l * mpmath.mpf("1.05"), "V′", "tab:orange"),
                                                   ("optical-axis", gY + alpha, l * mpmath.mpf("0.75"), cat.t("fig.optical"), "tab:green")):
             du, dv = _dir(theta, length)
             _arrow(ax, (_n(S[1]), _n(S[0])), (_n(S[1] + du), _n(S[0] + dv)), label, colour, gid)
         centre = (S[1], S[0])
         _arc(ax, centre, 0, gamma, R * mpmath.mpf("0.5"), "angle-gamma", "γ", "tab:orange")
-        _arc(ax, centre, 0, gY, R * mpmath.mpf("0.7"), "angle-gamma_Y", "γ_Y", "tab:purple")
+        _arc(ax, centre, 0, gY, R * mpmath.mpf("0.7"), "angle-gamma_Y", r"$\gamma_Y$", "tab:purple")
         yv = (gamma - gY) % (2 * mp.pi)
-        _arc(ax, centre, gY, gY + yv, R * mpmath.mpf("0.9"), "angle-gamma_YV", "γ_(Y−V)", "tab:brown")
+        _arc(ax, centre, gY, gY + yv, R * mpmath.mpf("0.9"), "angle-gamma_YV", r"$\gamma_{Y-V}$", "tab:brown")
         _arc(ax, centre, gY, gY + alpha, R * mpmath.mpf("1.1"), "angle-alpha", "α", "tab:green")
         ax.set_aspect("equal")
-        ax.set_xlabel("Y_Y, " + cat.t("unit.m"))
-        ax.set_ylabel("X_Y, " + cat.t("unit.m"))
+        ax.set_xlabel("$Y_Y$, " + cat.t("unit.m"))     # mathtext: subscripts, not literal underscores
+        ax.set_ylabel("$X_Y$, " + cat.t("unit.m"))
         ax.legend(loc="lower right", fontsize=8)
 
         ax = axes[1]
@@ -202,7 +203,7 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
         ax.set_xlim(-_n("1.2"), _n("1.2"))
         ax.set_ylim(-_n("1.2"), _n("1.2"))
         ax.set_aspect("equal")
-        ax.legend(loc="lower right", fontsize=8)
+        ax.legend(loc="upper center", bbox_to_anchor=(_n("0.5"), -_n("0.08")), fontsize=8)   # below the tick labels, clear of the κ text
         fig.tight_layout()
     _save(fig, path)
     plt.close(fig)

@@ -366,8 +366,9 @@ def test_rounded_keys_pass_and_a_wrong_quarter_is_caught_in_every_quarter(tmp_pa
 def test_exercise_refuses_bad_requests(capsys, tmp_path):
     status, _, err = cli(capsys, "exercise", "--topic", "optics", "--seed", "1", "--out", str(tmp_path))
     assert status == 2 and "usage" in err
-    status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--out", str(tmp_path / "missing"))
-    assert status == 2 and "output-path" in err
+    (tmp_path / "a-file").write_text("")
+    status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--out", str(tmp_path / "a-file"))
+    assert status == 2 and "output-path" in err and "not a folder" in err
     status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--variants", "0", "--out", str(tmp_path))
     assert status == 2 and "out-of-range" in err
 
@@ -430,3 +431,110 @@ def test_degrees_given_for_radians_are_named(sheets, capsys, tmp_path):
     ans = {"deg": p["key"]["deg"].replace(".", ","), "rad": p["key"]["deg"]}
     status, res = _check(capsys, sheets / "dms-v1-key.json", _answers(tmp_path, "d.json", {p["id"]: ans}))
     assert status == 1 and res[0]["first_wrong"] == "rad" and res[0]["cause"] == "cause.deg_as_rad"
+
+
+# --- the review's coursework findings (session 5) ------------------------------------------
+
+def test_exercise_creates_a_missing_out_folder_with_its_parents(capsys, tmp_path):
+    """Review finding 3: README's `exercise … --out sheets/` failed unless the folder existed."""
+    out = tmp_path / "lab" / "sheets"
+    status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--out", str(out) + "/")
+    assert status == 0, err
+    assert sorted(f.name for f in out.iterdir()) == ["dms-v1-key.json", "dms-v1-key.md", "dms-v1-sheet.md"]
+
+
+@pytest.mark.parametrize("lang", ["ru", "en"])
+def test_check_accepts_the_names_the_sheet_shows(sheets, capsys, tmp_path, lang):
+    """Review finding 1: `check` refused r_(S−N), четверть, ΔX^(S−N) — the only names a student sees."""
+    key = json.loads((sheets / "tacheometer-v1-key.json").read_text())
+    p = key["problems"][0]
+    cat = catalogue.Catalogue(lang)
+    ans = {exercise.symbol(cat, n): v for n, v in p["key"].items()}
+    assert {"r_(S−N)", "ΔX^(S−N)", "γ_(Y−V)"} <= set(ans) and ("четверть" if lang == "ru" else "quarter") in ans
+    ans["r_(S-N)"] = ans.pop("r_(S−N)")                 # typed with an ASCII hyphen
+    status, res = _check(capsys, sheets / "tacheometer-v1-key.json", _answers(tmp_path, f"s-{lang}.json", {"1": ans}))
+    assert status == 0 and res[0]["passed"] and len(res[0]["steps"]) == len(p["ask"])
+
+
+def test_check_names_the_sheets_names_when_an_answer_name_is_unknown(sheets, capsys, tmp_path):
+    status, _, err = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"), "--lang", "ru",
+                         "--answers", _answers(tmp_path, "u.json", {"1": {"румб": "1°"}}))
+    assert status == 2 and err.count("\n") == 1 and "bad-case" in err
+    assert "румб not asked" in err and "r_(S−N), четверть, γ_Y" in err
+    status, _, err = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"),
+                         "--answers", _answers(tmp_path, "d.json", {"1": {"rhumb": "1°", "r_(S−N)": "1°"}}))
+    assert status == 2 and "given twice" in err
+
+
+def test_the_keys_solution_commands_run_as_printed(sheets, capsys):
+    """Review finding 2: rotation and dms keys printed `--angles {angles}` and named case files never written."""
+    import shlex
+
+    for t in ("rotation", "dms"):
+        key = json.loads((sheets / f"{t}-v1-key.json").read_text())
+        md = (sheets / f"{t}-v1-key.md").read_text()
+        for p in key["problems"]:
+            assert "{" not in p["solve"] and "file" not in p, p["solve"]
+            assert f"`{p['solve']}`" in md
+            if p["kind"] == "direction":
+                continue                                    # a Python call, with its values filled in
+            argv = shlex.split(p["solve"])
+            assert argv[0] == "eo-reference"
+            d = _solve_json(capsys, *[a for a in argv[1:] if a != "--json"])
+            ex = p["exact"]
+            if p["kind"] == "rotation-angles":
+                assert d["matrix"] == ex["matrix"]
+            elif p["kind"] == "rotation-matrix":
+                assert all(d["angles"][n]["deg"] == ex[n] for n in ("alpha", "omega", "kappa"))
+            else:
+                assert d["angles"]["ai"]["deg"] == ex["deg"] and d["angles"]["ai"]["rad"] == ex["rad"]
+    for f in sheets.glob("*-key.json"):
+        for p in json.loads(f.read_text())["problems"]:
+            assert "file" not in p or (sheets / p["file"]).is_file()
+
+
+def test_rotation_steps_in_russian_name_the_mapping_in_russian(capsys):
+    """Review finding 18: the Russian heading said `(object ← image)`."""
+    status, out, err = cli(capsys, "rotation", "--convention", "lecture-first-system", "--angles", "2°", "-1°30'", "100°",
+                           "--unit", "dms", "--steps", "--lang", "ru")
+    assert status == 0, err
+    assert "←" in out and not re.search(r"(object|image|camera|body|fixed) ←|← (object|image|camera|body)", out)
+    assert out.splitlines()[0] == "Матрица поворота, lecture-first-system (объект ← снимок)"
+
+
+def test_check_in_russian_shows_dms_in_the_seeds_style(sheets, capsys, tmp_path):
+    """Review finding 18: `check --lang ru` showed 194°04'12,80" where --steps shows 194°04'12",80."""
+    status, out, _ = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"), "--lang", "ru",
+                         "--answers", _answers(tmp_path, "w.json", {"1": {"r_(S−N)": "1°", "γ_Y": "2°"}}))
+    assert status == 1
+    shown = re.findall(r"\d+°\d\d'\d\d[^ )]*", out)
+    assert len(shown) == 2 and all(re.fullmatch(r"\d+°\d\d'\d\d\",\d+", v) for v in shown), shown
+
+
+def test_tacheometer_figure_labels_do_not_collide(monkeypatch, tmp_path):
+    """Review finding 18: the legend covered the κ text, `X_Y, м` showed literal underscores, and the
+    station's label was drawn over S (S lies a few cm from the station) and the Y axis's under the N marker."""
+    pytest.importorskip("matplotlib")
+    from eo_reference import casefile, figures
+
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, path: drawn.append(fig))
+    figures.tacheometer_figure(casefile.tacheometer_case(casefile.read_json(EXAMPLE_357)), tmp_path / "f.svg", "ru")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = drawn[0]
+    canvas = FigureCanvasAgg(fig)                        # pyplot closed it: draw on a fresh Agg canvas
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    texts = [t for ax in fig.axes for t in ax.texts + [ax.xaxis.label, ax.yaxis.label]]
+    for t in texts:                                      # an underscore only as mathtext, inside $…$
+        assert "_" not in re.sub(r"\$[^$]*\$", "", t.get_text()), t.get_text()
+    plan, _, camera = fig.axes
+    kappa = next(t for t in camera.texts if t.get_text().startswith("κ ="))
+    box = lambda a: a.get_window_extent(renderer)  # noqa: E731
+    assert not box(camera.get_legend()).overlaps(box(kappa))
+    label = {t.get_text(): t for t in plan.texts}
+    assert not box(label["S"]).overlaps(box(label["станция I"]))
+    N = next(c for c in plan.collections if c.get_gid() == "N")
+    at_N = plan.transData.transform(N.get_offsets()[0])
+    assert not box(label[" Y"]).padded(4).contains(*at_N)      # the Y axis runs on past N (marker radius ~3 px)
