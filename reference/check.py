@@ -3,8 +3,9 @@
 Conventions
 -----------
 * The key is an ``exercise`` key (JSON: problems with their ``case``, ``key`` and oracle ``exact``).
-  The answers file: ``{"problems": {"<id>": {"<name>": "<value>", …}}}`` — names as on the sheet
-  (``A``, ``X_N``, ``rhumb``, ``quarter``, ``gamma_Y``, ``alpha``, ``a1``, ``x_1``, …).  Values are
+  The answers file: ``{"problems": {"<id>": {"<name>": "<value>", …}}}`` — names as on the sheet,
+  in either language (``A``, ``X_N``, ``r_(S−N)``, ``четверть``, ``γ_Y``, ``α``, ``a1``, ``x_1``, …),
+  or the key's own (``rhumb``, ``quarter``, ``gamma_Y``, ``alpha``): :func:`answer_names`.  Values are
   decimal text (a decimal comma is accepted) or, for angles, DMS text (``342°41'46",2``,
   ``342 41 46.2``) or decimal degrees.
 * Tolerances (``--tolerance kind=value``, repeatable): ``length`` in metres (default 0.0005),

@@ -13,9 +13,11 @@ Conventions
   values of GNSS/INS size (10–20 cm, 3–4′, lecture Q7).  All data are decimal text.
 * Every key value is computed by the oracle (reference.tacheometer, angles, rotation, project,
   resection), certified, and shown rounded for a hand computation; the certified text is kept in
-  the key's ``exact``.  Each problem carries its ``case`` (the input file of the command that
-  solves it) and ``solve`` (that command line), so a key can be re-derived independently.
-* Files written to ``--out`` (never over an existing file of another name): ``<topic>-v<k>-sheet.<md|json>``,
+  the key's ``exact``.  Each problem carries its ``case`` and ``solve`` (the command line that
+  solves it, filled with the problem's values so that it runs as printed), so a key can be
+  re-derived independently; the :data:`CASE_FILE_KINDS` read their case from a file (the key's ``file``),
+  the rotation and dms problems have their data on the command line and no file.
+* Files written to ``--out`` (a folder, created with its parents if missing): ``<topic>-v<k>-sheet.<md|json>``,
   ``<topic>-v<k>-key.<md|json>`` and ``<topic>-v<k>-p<n>.json`` (the case files).
 """
 
