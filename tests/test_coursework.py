@@ -538,3 +538,15 @@ def test_tacheometer_figure_labels_do_not_collide(monkeypatch, tmp_path):
     N = next(c for c in plan.collections if c.get_gid() == "N")
     at_N = plan.transData.transform(N.get_offsets()[0])
     assert not box(label[" Y"]).padded(4).contains(*at_N)      # the Y axis runs on past N (marker radius ~3 px)
+
+
+def test_every_topics_sheet_names_lead_back_to_the_keys_names(sheets):
+    """Review finding 1, every topic: each name a sheet shows (either language) is accepted and means its own answer."""
+    from eo_reference import check
+
+    for t in exercise.TOPICS:
+        for p in json.loads((sheets / f"{t}-v1-key.json").read_text())["problems"]:
+            names = check.answer_names(p)
+            for lang in ("ru", "en"):
+                cat = catalogue.Catalogue(lang)
+                assert {names[check._plain(exercise.symbol(cat, n))] for n in p["ask"]} == set(p["ask"])
