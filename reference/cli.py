@@ -44,7 +44,7 @@ def _common(p: argparse.ArgumentParser, digits: bool = True) -> None:
     """``--json`` for every command; ``--digits`` only for the commands that compute with it."""
     p.add_argument("--json", action="store_true", help="machine output (JSON, numbers as decimal strings)")
     if digits:
-        p.add_argument("--digits", type=_count("--digits", MIN_DIGITS, MAX_DIGITS), default=DEFAULT_DIGITS,
+        p.add_argument("--digits", type=_count("--digits", MIN_DIGITS, MAX_DIGITS), default=None,
                        help=f"significant decimal digits sought (default {DEFAULT_DIGITS}); certified by a second, higher precision")
 
 
@@ -108,8 +108,8 @@ def build_parser() -> argparse.ArgumentParser:
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("--angles", type=_tokens(3), metavar="A B C", help="three angles")
     what.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="nine entries, by rows")
-    p.add_argument("--unit", choices=["dms", "deg", "rad", "gon"], default="deg", help="unit of --angles (default deg)")
-    p.add_argument("--tolerance", default="1e-9", help="largest |MᵀM − I| accepted for --matrix (default 1e-9)")
+    p.add_argument("--unit", choices=["dms", "deg", "rad", "gon"], default=None, help="unit of --angles (default deg)")
+    p.add_argument("--tolerance", default=None, help="largest |MᵀM − I| accepted for --matrix (default 1e-9)")
     _coursework(p, figure=False, paper_rounding=False)
     _common(p)
 
@@ -150,8 +150,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--angles", help="with --matrix-expr: the angle names it uses, e.g. a,w,k")
     p.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="a numeric matrix (with --angle-values): which composition made it")
     p.add_argument("--angle-values", type=_tokens(3), metavar="A B C", help="with --matrix: the three angles it was made from")
-    p.add_argument("--unit", choices=["deg", "rad", "gon"], default="deg", help="unit the --angle-values are given in (all are searched)")
-    p.add_argument("--tolerance", default="1e-9", help="with --matrix: largest entry deviation of a match")
+    p.add_argument("--unit", choices=["deg", "rad", "gon"], default=None,
+                   help="with --matrix: unit the --angle-values are given in (default deg; all are searched)")
+    p.add_argument("--tolerance", default=None, help="with --matrix: largest entry deviation of a match (default 1e-9)")
     _common(p, digits=False)
 
     p = sub.add_parser("golden", help="write or re-check the golden files")
@@ -160,7 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tier", choices=["smoke", "ci", "full"], default=None,
                    help="generate: up to this tier (default full); verify: check this tier (default full)")
     p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=1, help="worker processes")
-    p.add_argument("--engine", choices=["mpmath", "arb"], default="mpmath",
+    p.add_argument("--engine", choices=["mpmath", "arb"], default=None,
                    help="verify: recompute with mpmath (default) or certify with Arb balls (python-flint)")
     p.add_argument("--dir", type=Path, default=None, help="golden folder (default: $EO_GOLDEN_DIR, else the installed golden data)")
     p.add_argument("--no-progress", action="store_true")
@@ -356,8 +357,6 @@ def _conventions(args) -> tuple[object, str]:
         from .convert_cli import list_profiles
         return list_profiles()
     if args.action == "list":
-        if "--digits" in sys.argv[1:] or args.input is not None:
-            raise EOError("usage", "conventions list takes no --digits or --input (they belong to identify)")
         data = [{"name": n, **{k: v for k, v in c.items() if k not in ("extraction", "matrix_function")}}
                 for n, c in rotation.REGISTRY.items()]
         text = "\n".join(f"{d['name']:22s} {', '.join(d['angles']):20s} {d['maps']:16s} {d['description']}" for d in data)
@@ -393,22 +392,55 @@ def _audit(args) -> tuple[object, str]:
     return data, "\n".join(lines)
 
 
+#: what each golden action imports beyond the core, and the extra that brings it (pyproject.toml)
+_GOLDEN_NEEDS = {"generate": (("sympy", "flint"), "golden"), "verify arb": (("flint",), "arb")}
+
+
+def _require(modules: tuple[str, ...], extra: str, what: str) -> None:
+    """``missing-extra`` before any work when one of ``modules`` is not installed."""
+    import importlib.util
+
+    missing = [m for m in modules if importlib.util.find_spec(m) is None]
+    if missing:
+        names = " and ".join("python-flint" if m == "flint" else m for m in missing)
+        raise EOError("missing-extra", f"{what} needs {names}: pip install 'eo-reference[{extra}]'")
+
+
+def _golden_families(given: list[str] | None) -> list[str] | None:
+    """``--family`` as conform reads it (a name, names joined by commas, or all), repeatable; None: all."""
+    from .conform import family_names
+
+    if not given or "all" in given:
+        return None
+    names = [name for spec in given for name in family_names(spec)]
+    if len(set(names)) != len(names):
+        raise EOError("usage", f"--family {','.join(given)!r} names a family twice")
+    return names
+
+
 def _golden(args) -> tuple[object, str]:
     from .golden import generate, verify
 
+    families = _golden_families(args.family)
+    progress = not args.no_progress and sys.stderr.isatty()   # a bar only on a terminal
     if args.action == "generate":
-        manifest = generate.generate(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress)
+        _require(*_GOLDEN_NEEDS["generate"], "golden generate")
+        manifest = generate.generate(families, args.tier or "full", args.jobs, args.dir, progress)
         text = "\n".join(f"{k}: {v['cases']} ({v['bytes']} bytes)" for k, v in manifest["files"].items())
         return manifest, text
+    if args.engine == "arb":
+        _require(*_GOLDEN_NEEDS["verify arb"], "golden verify --engine arb")
     try:
-        counts = verify.verify(args.family, args.tier or "full", args.jobs, args.dir, not args.no_progress, args.engine)
+        counts = verify.verify(families, args.tier or "full", args.jobs, args.dir, progress, args.engine)
     except verify.VerifyError as exc:
         raise EOError("golden-altered", exc.message) from None
     total = sum(counts.values())
     notes = verify.toolchain_differences(args.dir)
-    text = "\n".join(f"{k}: {n} cases verified" for k, n in counts.items()) + f"\n{total} cases verified"
+    text = "\n".join(f"{k}: {n} cases verified" for k, n in counts.items())
+    if len(counts) > 1:
+        text += f"\n{total} cases verified"
     text += "".join(f"\nnote: {n} (values re-verify; regenerated bytes may differ)" for n in notes)
-    return {"verified": counts, "cases": str(total), "toolchain_differences": notes}, text
+    return {"verified": counts, "cases": total, "toolchain_differences": notes}, text
 
 
 class _Exit(Exception):
@@ -463,8 +495,42 @@ COMMANDS = {"project": _project, "exercise": _exercise, "check": _check, "golden
 
 
 #: optional dependencies -> the pip extra that brings them (pyproject.toml)
-OPTIONAL = {"hypothesis": "golden", "sympy": "derive", "numpy": "candidate", "matplotlib": "figures",
+OPTIONAL = {"sympy": "audit", "numpy": "candidate", "matplotlib": "figures",
             "flint": "arb", "scipy": "peers", "cv2": "peers", "transforms3d": "peers"}
+
+
+#: DESIGN.md "Command line": no command accepts an option it does not use.  Each rule is
+#: (command, "the options go unused here" on the parsed arguments, the options' dests, why);
+#: the options of a rule default to None so that one given is told from one left out.
+_UNUSED = (
+    ("rotation", lambda a: a.matrix is None, ("tolerance",), "--tolerance applies to --matrix"),
+    ("rotation", lambda a: a.matrix is not None, ("unit",), "--unit is the unit of --angles"),
+    ("conventions", lambda a: a.action != "identify", ("digits", "input"), "--digits and --input belong to identify"),
+    ("audit", lambda a: a.matrix is None, ("tolerance", "unit", "angle_values"),
+     "--tolerance, --unit and --angle-values go with --matrix"),
+    ("audit", lambda a: a.matrix_expr is None, ("angles",), "--angles goes with --matrix-expr"),
+    ("golden", lambda a: a.action == "generate", ("engine",), "--engine applies to golden verify"),
+)
+
+#: (command, dest) -> the default of an option that defaults to None for :data:`_UNUSED`
+_DEFAULTS = {("rotation", "tolerance"): "1e-9", ("rotation", "unit"): "deg", ("audit", "tolerance"): "1e-9",
+             ("audit", "unit"): "deg", ("golden", "engine"): "mpmath"}
+
+
+def _refuse_unused(args) -> None:
+    """Refuse (``usage``) an option its command does not use here; then fill the defaults."""
+    for command, unused, dests, why in _UNUSED:
+        if args.command != command or not unused(args):
+            continue
+        given = ["--" + d.replace("_", "-") for d in dests if getattr(args, d, None) is not None]
+        if given:
+            what = f"{command} {args.action}" if hasattr(args, "action") else command
+            raise EOError("usage", f"{what} does not use {', '.join(given)} ({why})")
+    for (command, dest), value in _DEFAULTS.items():
+        if args.command == command and getattr(args, dest) is None:
+            setattr(args, dest, value)
+    if getattr(args, "digits", 0) is None:
+        args.digits = DEFAULT_DIGITS
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -483,6 +549,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _run(argv: list[str], want_json: bool) -> int:
     try:
         args = _parser().parse_args(_gather(_gather(_gather(argv, "--angles", 3), "--matrix", 9), "--angle-values", 3))
+        _refuse_unused(args)
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)

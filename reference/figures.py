@@ -11,7 +11,7 @@ Conventions
   X_Y-axis, Y-axis, line-of-sight, optical-axis, angle-gamma, angle-gamma_Y, angle-gamma_YV,
   angle-alpha, angle-nu, angle-omega, angle-kappa, camera-x, camera-z, image-point-<id>,
   image-residual-<id>.
-* matplotlib is the optional extra ``figures``; without it ``--figure`` is refused (``usage``).
+* matplotlib is the optional extra ``figures``; without it ``--figure`` is refused (``missing-extra``).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def _pyplot():
     try:
         import matplotlib
     except ImportError:
-        raise EOError("usage", "--figure needs matplotlib: pip install 'eo-reference[figures]'") from None
+        raise EOError("missing-extra", "--figure needs matplotlib: pip install 'eo-reference[figures]'") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -55,21 +55,10 @@ def _save(fig, path) -> None:
         matplotlib.rcParams["svg.hashsalt"] = "eo-reference"
         buf = io.StringIO()
         fig.savefig(buf, format="svg", metadata={"Date": None})
-        write_atomic(path, buf.getvalue())
     else:
-        import os
-        import tempfile
-
-        if not path.parent.resolve().is_dir():
-            raise EOError("output-path", f"the folder of {path} does not exist")
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
-        os.close(fd)
-        try:
-            fig.savefig(tmp, format="png", dpi=120, metadata={"Software": None})
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=120, metadata={"Software": None})
+    write_atomic(path, buf.getvalue())
 
 
 def _dir(theta, r=1):

@@ -49,8 +49,9 @@ def short_dms(deg_text: str, places: int = 4) -> str:
     return format_dms(decimal_fraction(deg_text), places)
 
 
-def write_atomic(path, text: str, inputs=()) -> None:
-    """Write ``text`` to ``path`` atomically (a temporary file beside it, then a rename).
+def write_atomic(path, text: str | bytes, inputs=()) -> None:
+    """Write ``text`` (UTF-8; or ``bytes`` as they are, e.g. a PNG) to ``path`` atomically (a temporary
+    file beside it, then a rename), with the mode a new file gets from the umask (or the file's own).
 
     Refused with ``output-path`` when the folder is missing, the path is a folder, or the path is
     one of ``inputs`` (a command never writes over what it reads).
@@ -68,7 +69,7 @@ def write_atomic(path, text: str, inputs=()) -> None:
     except OSError as exc:
         raise EOError("output-path", f"{path} cannot be written: {exc.strerror or exc}") from None
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+        with (os.fdopen(fd, "wb") if isinstance(text, bytes) else os.fdopen(fd, "w", encoding="utf-8", newline="")) as fh:
             fh.write(text)
         os.chmod(tmp, _mode_for(target))   # mkstemp makes 0600; keep the file's mode, or the umask's default
         os.replace(tmp, target)

@@ -28,6 +28,7 @@ from pathlib import Path
 import pytest
 
 from .golden import TIERS, cases
+from .golden.names import UNITS
 
 FAMILY_MARKER = "eo_golden"
 
@@ -50,6 +51,12 @@ def pytest_generate_tests(metafunc):
         raise pytest.UsageError(f"{metafunc.definition.nodeid}: @pytest.mark.{FAMILY_MARKER} needs a family name")
     family = marker.args[0]
     tier = marker.kwargs.get("tier") or metafunc.config.getoption("--eo-tier")
+    where = f"{metafunc.definition.nodeid}: @pytest.mark.{FAMILY_MARKER}"
+    # a typo is the test file's usage error: one line at collection, no traceback into eo-reference
+    if family not in UNITS:
+        pytest.fail(f"{where}: unknown family {family!r}; families: {', '.join(UNITS)}", pytrace=False)
+    if tier not in TIERS:
+        pytest.fail(f"{where}: unknown tier {tier!r}; tiers: {', '.join(TIERS)}", pytrace=False)
     folder = metafunc.config.getoption("--eo-golden-dir")
     selected = list(cases(family, tier, folder))
     if not selected:   # an empty family is a failure, never a silently empty suite
@@ -71,6 +78,12 @@ def check(case: dict, outputs: dict | None = None, error: str | None = None) -> 
 
     if (outputs is None) == (error is None):
         raise TypeError("give exactly one of outputs and error")
+    if not isinstance(case, dict) or "id" not in case:
+        raise TypeError(f"golden_check(case, …): case must be a golden case (the golden_case fixture), got {type(case).__name__}")
+    if outputs is not None and not isinstance(outputs, dict):
+        raise TypeError(f"golden_check(case, outputs): outputs must be a dict of field -> value, got {type(outputs).__name__}")
+    if error is not None and not isinstance(error, str):
+        raise TypeError(f"golden_check(case, error=…): error must be an error code (str), got {type(error).__name__}")
     if outputs is not None:   # a Python float is a binary64: judged exactly, through its hex form
         outputs = {k: (v.hex() if isinstance(v, float) else v) for k, v in outputs.items()}
     answer = {"error": error} if error is not None else {"outputs": outputs}

@@ -149,14 +149,15 @@ def test_error_codes_are_documented():
 
 
 def test_a_missing_optional_dependency_names_its_extra():
-    """`golden generate` needs python-flint (it records Arb certificates); without it: missing-extra, exit 2."""
+    """`golden generate` needs python-flint (it records Arb certificates); without it: missing-extra, exit 2,
+    naming the `golden` extra, which holds it with sympy (pyproject.toml; review finding 5: it named `arb`)."""
     code = ("import sys; sys.modules['flint'] = None; from eo_reference.cli import main; "
             "sys.exit(main(['golden', 'generate', '--family', 'dms', '--tier', 'smoke', '--dir', sys.argv[1], '--no-progress']))")
     import tempfile
     with tempfile.TemporaryDirectory() as d:
         r = subprocess.run([sys.executable, "-c", code, d], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
-    assert r.stderr.startswith("error: missing-extra:") and "eo-reference[arb]" in r.stderr
+    assert r.stderr.startswith("error: missing-extra:") and "eo-reference[golden]" in r.stderr
 
 
 def test_a_closed_pipe_ends_quietly():
