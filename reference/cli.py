@@ -550,6 +550,8 @@ def _run(argv: list[str], want_json: bool) -> int:
     try:
         args = _parser().parse_args(_gather(_gather(_gather(argv, "--angles", 3), "--matrix", 9), "--angle-values", 3))
         _refuse_unused(args)
+        if getattr(args, "figure", None) is not None:   # before the computation, not after it
+            _require(("matplotlib",), "figures", "--figure")
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)

@@ -3,7 +3,8 @@
 Installed with eo-reference (entry point ``pytest11``), it gives any project:
 
 * the marker ``@pytest.mark.eo_golden("rotation")`` (optionally ``tier="smoke"``): the test is
-  parametrized over the family's golden cases, one test per case, named by the case id;
+  parametrized over the family's golden cases, one test per case, named by the case id (an unknown
+  family or tier fails the collection with one line naming the choices);
 * the fixture ``golden_case``: the case (``inputs``, ``expected``, ``expected_error``,
   ``tolerance`` …), exactly as in the golden file (numbers are decimal strings);
 * the fixture ``golden_check``: ``golden_check(case, outputs)`` or
@@ -18,7 +19,8 @@ Example (``examples/implementer/`` is a complete project doing this)::
 
     @pytest.mark.eo_golden("direction")
     def test_direction(golden_case, golden_check):
-        golden_check(golden_case, my_direction(golden_case["inputs"]))
+        inputs = golden_case["inputs"]                # numbers as decimal strings
+        golden_check(golden_case, my_direction(float(inputs["dX"]), float(inputs["dY"])))
 """
 
 from __future__ import annotations

@@ -234,3 +234,51 @@ def test_the_readme_commands_run():
 @pytest.mark.parametrize("name", ["tacheometer-357.json", "resection-aerial.json", "pairs.json"])
 def test_the_readme_names_every_shipped_example(name):
     assert f"examples/{name}" in (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+# --- counts of the golden data -------------------------------------------------------------------
+
+def test_the_family_and_case_counts_in_the_docs_are_the_manifests():
+    """Review finding 14: README and DESIGN said "ten families", "10,000 cases" and docs/conventions.md
+    "800" convert cases after the convert family (1,200 cases) had made it 11 families, 11,200 cases."""
+    files = json.loads((ROOT / "golden/MANIFEST.json").read_text(encoding="utf-8"))["files"]
+    families, total = len(files), sum(f["cases"]["full"] for f in files.values())
+    readme, design, conventions = ((ROOT / name).read_text(encoding="utf-8")
+                                   for name in ("README.md", "DESIGN.md", "docs/conventions.md"))
+    assert f"{total:,} golden cases in {families} families" in readme
+    assert f"for {families} families" in design and f"({total:,} cases in the full tier" in design
+    assert f"`golden/convert.jsonl` ({files['convert']['cases']['full']:,} cases" in conventions
+    for name, text in (("README.md", readme), ("DESIGN.md", design), ("docs/conventions.md", conventions)):
+        stated = re.findall(r"\b(\d+|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve) families\b", text)
+        assert all(n == str(families) for n in stated), f"{name} states {stated} families, the manifest {families}"
+        assert all(family in text for family in files) or name != "DESIGN.md", f"{name} does not name every family"
+
+
+def test_the_digits_limits_are_stated_alike_and_are_the_codes():
+    """Review finding 8: DESIGN.md said `--digits` "at least 15" for identify and `out-of-range` below 30,
+    docs/limits.md 30..10000 with `usage` (the code's answer)."""
+    from eo_reference.cli import MIN_DIGITS
+    from eo_reference.reading import MAX_DIGITS
+
+    design = (ROOT / "DESIGN.md").read_text(encoding="utf-8")
+    limits = (ROOT / "docs/limits.md").read_text(encoding="utf-8")
+    assert f"| `--digits` | ASCII digits, {MIN_DIGITS} ≤ N ≤ **{MAX_DIGITS}**" in limits and "| `usage` |" in limits
+    assert f"`--digits` outside {MIN_DIGITS}..{MAX_DIGITS} is refused (`usage`" in design
+    assert "at least 15" not in design and "`--digits` below" not in design
+    for digits in (str(MIN_DIGITS - 1), str(MAX_DIGITS + 1)):
+        r = subprocess.run([sys.executable, "-m", "eo_reference", "conventions", "identify", "--input", "examples/pairs.json",
+                            "--digits", digits], cwd=ROOT, capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and r.stderr.startswith("error: usage: "), r.stderr
+
+
+def test_the_extras_table_is_pyprojects():
+    """Review finding 5: DESIGN.md's extras table left out `figures`, `arb` and `audit` and gave `golden`
+    as hypothesis and sympy (pyproject.toml: sympy and python-flint)."""
+    import tomllib
+
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["optional-dependencies"]
+    want = {name: sorted(re.match(r"[A-Za-z0-9_.-]+", d).group(0) for d in deps) for name, deps in extras.items()}
+    design = (ROOT / "DESIGN.md").read_text(encoding="utf-8")
+    table = design[design.index("| extra | holds | for |"):].split("\n\n")[0].splitlines()[2:]
+    got = {row.split("|")[1].strip(" `"): sorted(h.strip() for h in row.split("|")[2].split(",")) for row in table}
+    assert got == want

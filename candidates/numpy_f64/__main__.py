@@ -7,7 +7,7 @@ Resection cases take the batch fast path (candidates/numpy_f64/batch.py: all of 
 import importlib.util
 import sys
 
-if importlib.util.find_spec("numpy") is None:   # one line and status 2, as eo-reference refuses (DESIGN.md, Error codes)
+if importlib.util.find_spec("numpy") is None:   # one line and status 2, as eo-reference refuses (DESIGN.md, "Error codes and exit statuses")
     sys.stderr.write("error: missing-extra: the numpy candidate needs numpy: pip install 'eo-reference[candidate]'\n")
     raise SystemExit(2)
 
