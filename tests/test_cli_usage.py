@@ -48,12 +48,13 @@ def assert_refused(r: subprocess.CompletedProcess, code: str, *words: str) -> No
     (["audit", "--angles", "a,w,k"], "--angles"),
     (["audit", "--angle-values", "1", "2", "3"], "--angle-values"),
     (["audit", "--matrix-expr", "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]", "--angles", "a", "--tolerance", "1e-3"], "--tolerance"),
-    (["golden", "generate", "--family", "dms", "--engine", "arb", "--dir", "unused"], "--engine"),
+    (["golden", "generate", "--family", "dms", "--tier", "smoke", "--engine", "arb", "--dir", "{tmp}"], "--engine"),
 ])
-def test_an_option_the_command_does_not_use_is_refused(args, option):
+def test_an_option_the_command_does_not_use_is_refused(args, option, tmp_path):
     """Review finding 12: `rotation --angles … --tolerance`, `conventions profiles --digits`, `audit --tolerance`
     were accepted silently (exit 0)."""
-    assert_refused(run_cli(*args), "usage", option)
+    assert_refused(run_cli(*(a.replace("{tmp}", str(tmp_path)) for a in args)), "usage", option)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_the_options_still_work_where_they_are_used():
