@@ -122,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--topic", required=True, help="dms, plane, tacheometer, rotation, collinearity, resection or all")
     p.add_argument("--seed", type=int, required=True)
     p.add_argument("--variants", type=int, default=1)
-    p.add_argument("--lang", choices=["ru", "en"], default="en")
+    p.add_argument("--lang", choices=["ru", "en"], default=None, help="language of the Markdown sheets (default en)")
     p.add_argument("--format", choices=["md", "json"], default="md")
     p.add_argument("--out", type=Path, required=True, help="folder for the sheets and keys")
     _common(p, digits=False)
@@ -510,11 +510,12 @@ _UNUSED = (
      "--tolerance, --unit and --angle-values go with --matrix"),
     ("audit", lambda a: a.matrix_expr is None, ("angles",), "--angles goes with --matrix-expr"),
     ("golden", lambda a: a.action == "generate", ("engine",), "--engine applies to golden verify"),
+    ("exercise", lambda a: a.format == "json", ("lang",), "--lang is the language of the Markdown sheets"),
 )
 
 #: (command, dest) -> the default of an option that defaults to None for :data:`_UNUSED`
 _DEFAULTS = {("rotation", "tolerance"): "1e-9", ("rotation", "unit"): "deg", ("audit", "tolerance"): "1e-9",
-             ("audit", "unit"): "deg", ("golden", "engine"): "mpmath"}
+             ("audit", "unit"): "deg", ("golden", "engine"): "mpmath", ("exercise", "lang"): "en"}
 
 
 def _refuse_unused(args) -> None:

@@ -49,6 +49,7 @@ def assert_refused(r: subprocess.CompletedProcess, code: str, *words: str) -> No
     (["audit", "--angle-values", "1", "2", "3"], "--angle-values"),
     (["audit", "--matrix-expr", "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]", "--angles", "a", "--tolerance", "1e-3"], "--tolerance"),
     (["golden", "generate", "--family", "dms", "--tier", "smoke", "--engine", "arb", "--dir", "{tmp}"], "--engine"),
+    (["exercise", "--topic", "dms", "--seed", "1", "--format", "json", "--lang", "ru", "--out", "{tmp}"], "--lang"),
 ])
 def test_an_option_the_command_does_not_use_is_refused(args, option, tmp_path):
     """Review finding 12: `rotation --angles … --tolerance`, `conventions profiles --digits`, `audit --tolerance`
