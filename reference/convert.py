@@ -12,6 +12,11 @@ Conventions
 * Angles are read in the profile's unit unless ``unit`` overrides it (deg, rad, gon, dms); the
   answer gives both Euler solutions (or the gimbal-lock family), the canonical quaternion and
   rotation vector (other sign / half turn flagged), and is certified at two precisions.
+* Euler angles are answered in degrees (and radians, DMS) *and* in the target profile's own
+  unit (``unit``, ``solutions_in_unit``): a gon profile (patb-opk, 400 gon = 360°) gets its
+  angles in gon, labelled as such, beside the degrees.  The gon values are the certified degrees
+  times 10/9, certified with the degrees' own disagreement scaled by 10/9.  (The golden convert
+  family publishes degrees for every target; golden/README.md says so.)
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from . import rotation
 from .angles import angle_value, parse_angle
 from .errors import EOError
 from .numbers import parse_decimal
-from .precision import certify, to_mpf
+from .precision import GUARD_DIGITS, Certified, certify, certify_leaf, to_mpf, working_precision
 from .profiles import profiles
 
 MATRIX_TOLERANCE = Fraction(1, 10**6)
@@ -152,7 +157,33 @@ def convert(source_name: str, target_name: str, rotation_texts: Sequence[str], p
     if len(position_texts) != 3:
         raise EOError("usage", f"the position has 3 components, got {len(position_texts)}")
     position = [parse_decimal(t, f"position[{i}]") for i, t in enumerate(position_texts)]
-    return certify(lambda: convert_exact(source, target, values, position, explain), digits)
+    result = certify(lambda: convert_exact(source, target, values, position, explain), digits)
+    pose = result["pose"]
+    if pose["representation"] == "euler":
+        pose["unit"] = target["unit"]
+        pose["solutions_in_unit"] = [[_in_unit(a, target["unit"], digits) for a in s] for s in pose["solutions"]]
+    return result
+
+
+#: one degree in each profile unit (exact)
+_PER_DEGREE = {"gon": Fraction(10, 9)}
+
+
+def _in_unit(angle: dict, unit: str, digits: int) -> Certified:
+    """A certified angle (``{"deg", "rad"}`` of Certified) in a profile ``unit`` (deg, rad, gon).
+
+    gon = deg × 10/9 exactly: the high-precision degrees and their two-precision disagreement are
+    both scaled, then certified as one value again (so no digit is published that the degrees did
+    not certify).
+    """
+    if unit in ("deg", "rad"):
+        return angle[unit]
+    deg = angle["deg"]
+    with working_precision(2 * (digits + GUARD_DIGITS)):
+        k = to_mpf(_PER_DEGREE[unit])
+        high = deg.value * k
+        low = (deg.value + deg.err) * k
+    return certify_leaf(low, high, digits, f"angle in {unit}")
 
 
 def render_text(result: dict) -> str:
@@ -166,9 +197,18 @@ def render_text(result: dict) -> str:
             if "vector" in step:
                 lines.append("    (" + ", ".join(_short(v) for v in step["vector"]) + ")")
     if pose["representation"] == "euler":
-        for k, sol in enumerate(pose["solutions"]):
-            lines.append(f"{'solution' if k == 0 else 'other solution'}: " + ", ".join(
-                f"{n} = {a['deg']}°" for n, a in zip(pose["angle_names"], sol)))
+        unit = pose["unit"]
+        for k, (sol, in_unit) in enumerate(zip(pose["solutions"], pose["solutions_in_unit"])):
+            label = "solution" if k == 0 else "other solution"
+            if unit == "gon":     # the profile's own unit first, then the degrees
+                lines.append(f"{label} (gon, the profile's unit): " + ", ".join(
+                    f"{n} = {v} gon" for n, v in zip(pose["angle_names"], in_unit)))
+                label = " " * len(label) + " (degrees)"
+            elif unit == "rad":
+                lines.append(f"{label} (rad, the profile's unit): " + ", ".join(
+                    f"{n} = {v} rad" for n, v in zip(pose["angle_names"], in_unit)))
+                label = " " * len(label) + " (degrees)"
+            lines.append(f"{label}: " + ", ".join(f"{n} = {a['deg']}°" for n, a in zip(pose["angle_names"], sol)))
         if pose["gimbal_lock"]:
             lines.append(f"gimbal lock: only {pose['gimbal_lock']} is determined")
     elif pose["representation"] == "rotation-vector":

@@ -230,3 +230,37 @@ def test_cli_audit_numeric_matrix_names_the_composition(capsys):
     assert main(["audit", "--matrix", *entries, "--angle-values", "10", "-20", "35", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert any(e["convention"] == "pix4d-opk" and e["changes"] == 0 for e in out["explanations"])
+
+
+def test_convert_to_a_gon_profile_gives_gon_beside_degrees(capsys):
+    """Regression (review finding 6): `convert --to patb-opk` (a gon profile) printed only degrees, so a
+    PATB file written from it got degrees where PATB wants gon.  The target's own unit is now given,
+    labelled, beside the degrees; checked against gon = deg × 400/360 computed here from the inputs."""
+    from eo_reference.cli import main
+
+    args = ["convert", "--from", "wolf-opk", "--to", "patb-opk", "--rotation", "12.5", "-7.25", "131",
+            "--position", "1200.5", "-340.25", "812"]
+    assert main(args + ["--json"]) == 0
+    pose = json.loads(capsys.readouterr().out)["pose"]
+    assert pose["unit"] == "gon"
+    # patb-opk is pix4d-opk's matrix (= wolf-opk's here) in gon: the same angles, times 400/360
+    for got, deg in zip(pose["solutions_in_unit"][0], ("12.5", "-7.25", "131")):
+        assert abs(mpmath.mpf(got) - mpmath.mpf(deg) * 400 / 360) < mpmath.mpf("1e-40")
+    assert pose["solutions"][0][0]["deg"].startswith("12.5000")          # the degrees are still there
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "solution (gon, the profile's unit): omega = 13.8888" in text and " gon," in text
+    assert "(degrees): omega = 12.5000" in text and "°" in text
+
+
+def test_convert_to_a_degree_profile_names_its_unit_and_prints_degrees_only(capsys):
+    from eo_reference.cli import main
+
+    assert main(["convert", "--from", "patb-opk", "--to", "wolf-opk", "--rotation", "100", "0", "0",
+                 "--position", "0", "0", "0", "--json"]) == 0
+    pose = json.loads(capsys.readouterr().out)["pose"]
+    assert pose["unit"] == "deg" and pose["solutions_in_unit"][0][0] == pose["solutions"][0][0]["deg"]
+    assert pose["solutions"][0][0]["deg"].startswith("90.000")        # 100 gon read as gon: 90°
+    assert main(["convert", "--from", "patb-opk", "--to", "wolf-opk", "--rotation", "100", "0", "0",
+                 "--position", "0", "0", "0"]) == 0
+    assert "gon" not in capsys.readouterr().out

@@ -10,6 +10,8 @@ from .families import UNITS
 UNIT_TEXT = {"deg": "degrees", "angle": "degrees, compared on the circle (mod 360°)", "m": "object length unit (m)",
              "image": "image length unit (mm)", "1": "dimensionless", "mixed": "image unit per unit of the parameter",
              "text": "text, compared exactly"}
+#: the ``unit`` codes a tolerance can carry (every numeric unit; text fields have no tolerance)
+TOLERANCE_UNITS = ("angle", "deg", "1", "m", "image", "mixed")
 
 INPUT_TEXT = {
     "dms": "`text` DMS text (seed style `241°20'44\",7`, `241°20'44.7\"`, `241 20 44.7`, `241d20m44.7s`), `places` "
@@ -149,14 +151,16 @@ CHOICES = {
         "Quaternions are Hamilton (R(q)·v = q·v·q̄) in the profile's order (scalar first or last), canonical sign "
         "w > 0, and at w = 0 (a half turn) the first non-zero component positive; rotation vectors r = θ·n with "
         "0 ≤ θ ≤ π, at θ = π the sign with the first non-zero component positive.",
-        "Angles are in the target profile's unit (degrees, or gon for PATB), rotation vectors in radians.",
+        "Euler angles are published in degrees for every target, a gon profile (patb-opk) included: its angle in gon "
+        "is the published degrees × 10/9 (400 gon = 360°; `eo-reference convert` prints both). Rotation vectors are in "
+        "radians.",
     ],
 }
 
 COMMON_CHOICES = [
     "Inputs are exact decimals; outputs are the exact result rounded **half-even** at the last certified place "
     "(computed at 60 and 120 digits, at most 50 significant digits published, only digits on which both agree).",
-    "Angles are published in degrees; `angle` fields are compared on the circle (mod 360°), `deg` fields are not.",
+    "Angles are published in degrees in every family (the convert family's gon target, patb-opk, too); `angle` fields are compared on the circle (mod 360°), `deg` fields are not.",
     "P (the working precision in the thresholds below) is 60 and 120 digits; a discrete answer (a quarter, a gimbal "
     "branch, an error) must be the same at both, or the case is not published.",
 ]
@@ -186,7 +190,11 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "change of the field over three ±1-ulp perturbations of all numeric inputs (the case's own conditioning, "
         "measured by the oracle) + 16 ulp of the largest input of the field's kind (the rounding floor of results "
         "found by cancellation) + 8 ulp of the value; `norm` circular for angles.  A statistic of a noise-free case "
-        "(σ0 of resection and separate, where σ0 ≤ 1e-6) has at most a quarter of its own size as tolerance.",
+        "(σ0 of resection and separate, where σ0 ≤ 1e-6) has at most a quarter of its own size as tolerance.  "
+        "`abs` is in the field's unit, which `unit` names by the same codes as the per-family tables: "
+        + "; ".join(f"`{code}` {UNIT_TEXT[code]}" for code in TOLERANCE_UNITS)
+        + " (`eo-reference conform` prints these words, not the codes).  `norm` is `circular` (the error is "
+        "the distance on the circle, mod 360°) for `angle` fields and `absolute` (|got − expected|) for the others.",
         "- `certificates` — per numeric field, how its digits are certified: `two-precision` (the 60- and 120-digit "
         "evaluations agree on every published digit; every field has this), `ball` (in addition, an independent Arb "
         "ball evaluation — python-flint, reference/golden/arb.py — lies inside the last-place interval d ± u/2, so "
