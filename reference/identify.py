@@ -12,6 +12,15 @@ Conventions
   = diag(±1, ±1, ±1) (both proper, or both improper so that M stays a rotation).  Every
   composition whose worst entry deviation over all pairs is within the tolerance is reported,
   simplest first (fewest changes from the convention as published).
+* Each distinct matrix is reported once.  Compositions that give the same matrix for every angle
+  triple are one explanation, spelled the simplest way (fewest changes, then fewest flipped axes):
+  (D_L, D_R) and (−D_L, −D_R) always coincide (−I commutes with everything, so
+  −I·X·−I = X and diag(−1, 1, 1)·X·diag(−1, −1, −1) = diag(1, −1, −1)·X), and two registry
+  conventions may publish the same matrix (wolf-opk = rxyz transposed).  The other conventions
+  of a group are kept under ``same_matrix`` (and named in ``composition``); respellings of the
+  same convention (another flip pair, order or sign) are dropped.  "The same for every triple"
+  is decided on two fixed generic probe triples (:data:`PROBES`) to 12 digits: distinct
+  compositions of these trigonometric products differ there by far more.
 * Screening runs at 20 digits, and a survivor is confirmed at the working precision.
 * Every matrix is checked first: ``not-rotation`` if max |MᵀM − I| exceeds max(tolerance, 1e-3) (rounded matrices pass)
   or det M ≤ 0.
@@ -43,6 +52,10 @@ PROPER = ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))
 IMPROPER = tuple(tuple(-v for v in d) for d in PROPER)
 FLIPS = tuple((a, b) for a in PROPER for b in PROPER) + tuple((a, b) for a in IMPROPER for b in IMPROPER)
 LETTERS = ("a", "b", "c")
+#: angle triples (in each composition's unit) on which two compositions are compared: generic values, no
+#: symmetry (no zero, no right angle, no two equal magnitudes), far from every pole in deg, rad and gon
+PROBES = ((Fraction(3711, 100), Fraction(-6137, 100), Fraction(12373, 100)),
+          (Fraction(1193, 100), Fraction(7331, 100), Fraction(-15217, 100)))
 
 
 def _to_rad(value: Fraction, unit: str) -> mpmath.mpf:
@@ -213,7 +226,7 @@ def identify_file(path, digits: int = 30) -> dict:
     out = identify(data["pairs"], tol, data.get("unit", "deg"), digits=max(30, min(digits, 60)))
     # the registry entries that match exactly as published (or transposed), in the given unit and order
     out["matches"] = [{"convention": e["convention"], "variant": "transposed" if e["transposed"] else "as published"}
-                      for e in out["explanations"]
+                      for head in out["explanations"] for e in [head, *head["same_matrix"]]
                       if e["order"] == [0, 1, 2] and e["signs"] == [1, 1, 1] and e["unit"] == data.get("unit", "deg")
                       and e["left_flip"] == [1, 1, 1] and e["right_flip"] == [1, 1, 1]]
     return out
@@ -253,14 +266,52 @@ def identify(pairs: Sequence[dict], tolerance: Fraction, given_unit: str = "deg"
         for e in screened:
             got = _explanations(e["convention"], pairs_rad, targets, tol, (e["order"],), (e["signs"],), (e["flip"],), given_unit, work)
             confirmed += [g for g in got if g["unit"] == e["unit"] and g["transposed"] == e["transposed"] and g["target"] == e["target"]]
-        confirmed.sort(key=lambda e: (e["changes"], e["residual"], e["convention"]))
+        confirmed.sort(key=lambda e: (e["changes"], _flipped_axes(e), e["residual"], e["convention"]))
         flags = _flags(pairs_rad, confirmed, tol, given_unit)
         nearest = [] if confirmed else _nearest(names, pairs_rad, targets, given_unit)
         return {"tolerance": mpmath.nstr(tol, 3), "pairs": len(pairs),
-                "explanations": [_public(e) for e in confirmed],
+                "explanations": _distinct(confirmed),
                 "flags": flags,
                 "discriminating_pairs": [i for i, f in enumerate(flags) if not f],
                 "nearest": nearest}
+
+
+def _flipped_axes(e: dict) -> int:
+    return sum(v < 0 for d in e["flip"] for v in d)
+
+
+def _probe_matrix(e: dict) -> tuple:
+    """The composition's matrix on :data:`PROBES`, its entries to 12 digits (a hashable key)."""
+    key = []
+    with working_precision(30):
+        for probe in PROBES:
+            a = [_to_rad(v, e["unit"]) for v in probe]
+            R = rotation.matrix_from_angles(e["convention"], [s * a[k] for k, s in zip(e["order"], e["signs"])])
+            M = _variant_matrix(rep.transpose(R) if e["transposed"] else R, e["flip"], False)
+            key += [mpmath.nstr(v, 12, min_fixed=-1, max_fixed=1) if abs(v) > mpmath.mpf("1e-20") else "0"
+                    for row in M for v in row]
+    return tuple(key)
+
+
+def _distinct(confirmed: list[dict]) -> list[dict]:
+    """One public explanation per distinct matrix (``confirmed`` is sorted simplest first): the first of each
+    group, with the simplest spelling of every other convention of the group under ``same_matrix``."""
+    groups: dict[tuple, list[dict]] = {}
+    for e in confirmed:
+        groups.setdefault((e["target"], _probe_matrix(e)), []).append(e)
+    out = []
+    for members in groups.values():
+        head, seen = _public(members[0]), {(members[0]["convention"], members[0]["transposed"])}
+        same = []
+        for e in members[1:]:
+            if (e["convention"], e["transposed"]) not in seen:
+                seen.add((e["convention"], e["transposed"]))
+                same.append(_public(e))
+        head["same_matrix"] = same
+        if same:
+            head["composition"] += "; the same matrix as " + "; ".join(x["composition"] for x in same)
+        out.append(head)
+    return out
 
 
 def _public(e: dict) -> dict:

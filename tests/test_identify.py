@@ -50,14 +50,19 @@ def _independent(expl, angles_deg):
 
 
 def _check_no_false(result, pairs):
-    for e in result["explanations"]:
+    for e in _spellings(result):
         for p in pairs:
             M = np.array([[float(v) for v in row] for row in p["matrix"]])
             assert np.abs(_independent(e, p["angles"]) - M).max() < 1e-9, e["composition"]
 
 
+def _spellings(result):
+    """Every listed spelling: each explanation and the other conventions with the same matrix."""
+    return [x for e in result["explanations"] for x in [e, *e["same_matrix"]]]
+
+
 def _plain(result, name, transposed=False):
-    return [e for e in result["explanations"] if e["convention"] == name and e["order"] == [0, 1, 2]
+    return [e for e in _spellings(result) if e["convention"] == name and e["order"] == [0, 1, 2]
             and e["signs"] == [1, 1, 1] and e["unit"] == "deg" and e["left_flip"] == [1, 1, 1]
             and e["right_flip"] == [1, 1, 1] and e["transposed"] == transposed]
 
@@ -106,7 +111,7 @@ def test_pix4d_opk_and_its_calibrated_matrix():
     _check_no_false(result, pairs)
     calibrated = _pairs(lambda a: np.diag([1, -1, -1]) @ pix4d(a).T, seed=3)
     result = idf.identify(calibrated, TOL)
-    assert [e for e in result["explanations"] if e["convention"] == "wolf-opk" and e["left_flip"] == [1, -1, -1]
+    assert [e for e in _spellings(result) if e["convention"] == "wolf-opk" and e["left_flip"] == [1, -1, -1]
             and e["right_flip"] == [1, 1, 1] and not e["transposed"] and e["changes"] == 1]
     _check_no_false(result, calibrated)
 
@@ -181,3 +186,26 @@ def test_cli_identify_file(tmp_path):
     path = tmp_path / "p.json"
     path.write_text(json.dumps({"unit": "deg", "tolerance": "1e-11", "pairs": pairs}), encoding="utf-8")
     assert main(["conventions", "identify", "--input", str(path)]) == 0
+
+
+def test_each_distinct_matrix_is_listed_once():
+    """Regression (review finding 11): the list doubled — diag(−1,−1,−1)·X·diag(−1,−1,−1) (= X) beside X,
+    diag(1,−1,−1)·X beside diag(−1,1,1)·X·diag(−1,−1,−1).  Now no two explanations have the same matrix,
+    checked with scipy on angle triples other than the module's probes; the other conventions of the same
+    matrix are kept under same_matrix (wolf-opk's as rxyz transposed, the README's example)."""
+    from tests.conftest import ROOT
+
+    with open(ROOT / "examples" / "pairs.json", encoding="utf-8") as fh:
+        data = json.load(fh)
+    result = idf.identify(data["pairs"], Fraction(1, 10**9))
+    expl = result["explanations"]
+    rng = random.Random(4)
+    probes = [[str(round(rng.uniform(-170, 170), 2)) for _ in range(3)] for _ in range(3)]
+    for e, f in itertools.combinations(expl, 2):
+        assert max(np.abs(_independent(e, p) - _independent(f, p)).max() for p in probes) > 1e-6, (e["composition"], f["composition"])
+    for e in expl:
+        for other in e["same_matrix"]:         # the kept spellings really are the same matrix
+            assert max(np.abs(_independent(e, p) - _independent(other, p)).max() for p in probes) < 1e-12
+    assert not [x for x in _spellings(result) if x["left_flip"] == [-1, -1, -1] and x["right_flip"] == [-1, -1, -1]]
+    assert expl[0]["convention"] == "wolf-opk" and _plain(result, "rxyz", transposed=True)
+    _check_no_false(result, data["pairs"])
