@@ -12,7 +12,17 @@ number or a decimal string is taken as written, a ``0x…p…`` string as binary
 It fails — never passes — on: zero cases, a golden file that is unreadable or differs from
 its manifest, a missing, duplicated or unknown id, a malformed line, a candidate crash or
 timeout, an error where a value was expected, a value where an error was expected, and a
-missing output field.  Exit status 0 all pass, 1 any failure, 2 misuse.
+missing output field, and an output field the family does not have (or a key on the answer line
+besides ``id``, ``outputs``, ``error``): the protocol is strict, so a misspelt field is a failure
+of its case, never silently ignored.  Exit status 0 all pass, 1 any failure, 2 misuse.
+
+A failure of the run itself (no candidate, a crash or timeout, malformed output, unanswered
+cases, unreadable golden data) is not counted as one failed case: :func:`conform` returns the
+summary of the run with ``run_error`` (the reason) and the cases of the tier, how many were
+answered, judged, passed, failed and unanswered.  Only a run whose output is complete in itself
+— every line well-formed, the candidate finished with status 0 — but leaves cases unanswered
+has its answered cases judged; otherwise nothing is judged.  Every case that did not pass counts
+as failed (``failed = cases − passed``), so a failed run never exits 0.
 
 Nothing the candidate writes can crash or hang the runner (docs/conform-hardening.md):
 
@@ -73,7 +83,22 @@ _PLAIN = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?")
 
 
 class ConformError(Exception):
-    """The run itself failed (not a per-case failure): it is reported and the run fails."""
+    """The run itself failed (not a per-case failure): it is reported and the run fails.
+
+    ``output``: the candidate's stdout when it was read before the failure (a crash or a timeout), so
+    that the summary can say how many cases it answered.
+    """
+
+    def __init__(self, message: str, output: bytes | None = None) -> None:
+        super().__init__(message)
+        self.output = output
+
+
+#: the ``unit`` codes of the golden data (golden.names.UNITS) as the words the runner prints; golden/README.md
+#: (reference/golden/readme.py) uses the same words for its tables and its list of the tolerance units
+UNIT_WORDS = {"deg": "degrees", "angle": "degrees, compared on the circle (mod 360°)", "m": "object length unit (m)",
+              "image": "image length unit (mm)", "1": "dimensionless", "mixed": "image unit per unit of the parameter",
+              "text": "text, compared exactly"}
 
 
 # --- arguments ---------------------------------------------------------------------------------
@@ -314,12 +339,12 @@ def finish_candidate(proc: subprocess.Popen, cases: list[dict], timeout, deadlin
     finally:
         end_candidate(proc)
     if finished == "timeout":
-        raise ConformError(f"the candidate did not finish within {timeout} s (its process group was killed)")
+        raise ConformError(f"the candidate did not finish within {timeout} s (its process group was killed)", out)
     if finished == "too-much":
         raise ConformError(f"the candidate wrote more than {MAX_OUTPUT_BYTES} bytes (its process group was killed)")
     if proc.returncode != 0:
         tail = err.decode("utf-8", "replace").strip().splitlines()[-1:]
-        raise ConformError(f"the candidate exited with status {proc.returncode}" + (f": {tail[0][:300]}" if tail else ""))
+        raise ConformError(f"the candidate exited with status {proc.returncode}" + (f": {tail[0][:300]}" if tail else ""), out)
     return _text(out, "the candidate's output")
 
 
@@ -459,10 +484,72 @@ def judge(family: str, cases: list[dict], output_text: str | None, deadline: flo
         else:
             passed += 1
     return {
-        "family": family, "cases": len(by_id), "passed": passed, "failed": len(failures),
+        "family": family, "cases": len(by_id), "answered": len(by_id), "judged": len(by_id), "passed": passed,
+        "failed": len(failures), "unanswered": 0,
         "fields": {k: _field_summary(v) for k, v in fields.items()},
         "failures": failures,
     }
+
+
+def _judge_answered(family: str, cases: list[dict], answers: dict, deadline: float | None) -> dict:
+    """The summary of one family whose answers are incomplete: the answered cases judged, the others
+    unanswered (and failed)."""
+    answered = [c for c in cases if c["id"] in answers]
+    if answered:
+        s = judge(family, answered, None, deadline, answers)
+    else:
+        s = {"family": family, "passed": 0, "fields": {}, "failures": []}
+    return {**s, "cases": len(cases), "answered": len(answered), "judged": len(answered),
+            "failed": len(cases) - s["passed"], "unanswered": len(cases) - len(answered)}
+
+
+def _not_judged(family: str, cases: list[dict], answered: int) -> dict:
+    return {"family": family, "cases": len(cases), "answered": answered, "judged": 0, "passed": 0,
+            "failed": len(cases), "unanswered": len(cases) - answered, "fields": {}, "failures": []}
+
+
+def _answered_ids(output: bytes | str | None, by_id: dict) -> set[str]:
+    """The cases a failed run's output answers: the known ids of lines that read as answers (read
+    leniently, for the summary only: nothing here is judged)."""
+    if not output:
+        return set()
+    text = output if isinstance(output, str) else output.decode("utf-8", "replace")
+    ids = set()
+    for line in text.splitlines():
+        if not line.strip() or len(line) > MAX_LINE_CHARS:
+            continue
+        try:
+            obj = loads_line(line, "candidate output")
+        except EOError:
+            continue
+        if isinstance(obj, dict) and isinstance(obj.get("id"), str) and obj["id"] in by_id:
+            ids.add(obj["id"])
+    return ids
+
+
+def _failed_run(family: str, names: list[str], per_family: dict, reason: str, answered: dict | None = None,
+                answers: dict | None = None, deadline: float | None = None) -> dict:
+    """The summary of a run that failed as a whole (``run_error``); see the module doc.
+
+    ``answers`` (the lines read, when the output was well-formed) are judged; otherwise ``answered``
+    gives each family's count of answered cases and nothing is judged.
+    """
+    summaries = {}
+    for name in names:
+        cases = per_family.get(name, [])
+        if answers is not None:
+            summaries[name] = _judge_answered(name, cases, answers, deadline)
+        else:
+            summaries[name] = _not_judged(name, cases, (answered or {}).get(name, 0))
+    if len(names) == 1:
+        return {**summaries[names[0]], "run_error": reason}
+    return {"family": family, "families": summaries, **_totals(summaries), "fields": {},
+            "failures": [f for v in summaries.values() for f in v["failures"]], "run_error": reason}
+
+
+def _totals(summaries: dict) -> dict:
+    return {k: sum(v[k] for v in summaries.values()) for k in ("cases", "answered", "judged", "passed", "failed",
+                                                                  "unanswered")}
 
 
 def _field_summary(stat: list) -> dict:
@@ -488,6 +575,9 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict 
     """
     units = UNITS[case["family"]]
     problems = []
+    if len(ans) > 2:     # id and one of outputs, error: anything else on the line is refused, not ignored
+        problems += [("(answer)", f"unknown key {_show(k)} on the answer line (it holds id and outputs or error)")
+                     for k in ans if k not in ("id", "outputs", "error")]
     if case["expected_error"] is not None:
         if "error" not in ans:
             problems.append(("(error)", f"expected error {case['expected_error']}, got a value"))
@@ -497,6 +587,9 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict 
     if "error" in ans:
         return [("(error)", f"expected a value, got error {_show(ans['error'])}")]
     outputs = ans["outputs"]
+    unknown = [k for k in outputs if k not in units]
+    if unknown:
+        problems += [(_show(k), f"unknown field: family {case['family']} has no output {_show(k)}") for k in unknown]
     tolerance = case["tolerance"]
     if memo is None:
         memo = {}
@@ -528,9 +621,21 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict 
                 if err * stat[4] > stat[3] * D:    # a new worst case (exact: err/D > worst/D_worst)
                     stat[3:] = err, D, case["id"], expected
         if failed:
-            problems.append((field, f"got {_show(got)}, expected {expected}: error {_sci(Fraction(err, D))} {unit} "
-                                    f"> tolerance {tol}"))
+            problems.append((field, f"got {_as_written(got, g)}, expected {expected}: error {_sci(Fraction(err, D))} "
+                                    f"> tolerance {tol} (unit: {UNIT_WORDS[unit]})"))
     return problems
+
+
+def _as_written(got: str, parts: tuple[int, int, int]) -> str:
+    """The candidate's value as it wrote it; a binary64 hex text also as its shortest decimal (the ``repr``
+    of the float it spells), so that ``0x1.0000000000000p+0`` reads as 1.0."""
+    n, p2, _ = parts
+    if p2 == 0 and not _HEX.fullmatch(got):
+        return _show(got)
+    try:
+        return f"{_show(got)} (= {float(Fraction(n) * Fraction(2) ** p2)!r})"
+    except OverflowError:
+        return _show(got)
 
 
 def _sci(q: Fraction) -> str:
@@ -542,19 +647,37 @@ def _sci(q: Fraction) -> str:
         return mpmath.nstr(to_mpf(q), 3)
 
 
-def summary_text(s: dict) -> str:
+def _counts(s: dict, failed_run: bool) -> str:
+    """The counts of a summary; a failed run also says how many cases were answered, judged, unanswered."""
+    if not failed_run:
+        return f"{s['cases']} cases, {s['passed']} passed, {s['failed']} failed"
+    why = [f"{s['unanswered']} unanswered"] if s["unanswered"] else []
+    why += [f"{s['answered'] - s['judged']} answered but not judged"] if s["answered"] > s["judged"] else []
+    return (f"{s['cases']} cases, {s['answered']} answered, {s['judged']} judged, {s['passed']} passed, "
+            f"{s['failed']} failed" + (f" ({', '.join(why)})" if why else ""))
+
+
+def summary_text(s: dict, failed_run: bool | None = None) -> str:
+    """The summary as text; a failed run (``run_error``) opens with its reason."""
+    top = failed_run is None
+    failed_run = "run_error" in s if top else failed_run
+    head = [f"conformance, family {s['family']}: FAILED: {s['run_error']}"] if top and failed_run else []
     if "families" in s:          # several families judged in one run
-        parts = [summary_text(v) for v in s["families"].values()]
-        return "\n\n".join(parts + [f"all {len(s['families'])} families: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed"])
-    lines = [f"conformance, family {s['family']}: {s['cases']} cases, {s['passed']} passed, {s['failed']} failed", "",
-             f"{'field':22s} {'unit':6s} {'cases':>6s} {'failed':>6s} {'worst error':>12s} {'worst ulps':>11s}  worst case"]
+        parts = [summary_text(v, failed_run) for v in s["families"].values()]
+        return "\n\n".join(head + parts + [f"all {len(s['families'])} families: {_counts(s, failed_run)}"])
+    lines = head + [f"conformance, family {s['family']}: {_counts(s, failed_run)}"]
+    if s["fields"]:
+        lines += ["", f"{'field':22s} {'cases':>6s} {'failed':>6s} {'worst error':>12s} {'worst ulps':>11s}  "
+                      f"{'worst case':28s}  unit"]
     for k, v in s["fields"].items():
-        lines.append(f"{k:22s} {v['unit']:6s} {v['cases']:6d} {v['failed']:6d} {v['worst_error']:>12s} {v['worst_ulps']:>11s}  {v['worst_case']}")
+        lines.append(f"{k:22s} {v['cases']:6d} {v['failed']:6d} {v['worst_error']:>12s} {v['worst_ulps']:>11s}  "
+                     f"{v['worst_case']:28s}  {UNIT_WORDS[v['unit']]}")
     for f in s["failures"][:20]:
         lines.append(f"FAIL {f['id']}: " + "; ".join(f"{p['field']}: {p['message']}" for p in f["problems"]))
     if len(s["failures"]) > 20:
         lines.append(f"… and {len(s['failures']) - 20} more failures")
-    lines.append(f"{s['passed']} passed, {s['failed']} failed")
+    if top:
+        lines.append(f"{s['passed']} passed, {s['failed']} failed" + (" (the run failed)" if failed_run else ""))
     return "\n".join(lines)
 
 
@@ -615,38 +738,74 @@ def _conform(family: str, tier: str, cmd: str | None, outputs: Path | None, time
     if cmd is not None:
         command_words(cmd)
     deadline = time.monotonic() + timeout
-    data = read_outputs_file(outputs) if outputs is not None else None
-    manifest = _manifest(folder)
+    early_failure = None
+    try:
+        data = read_outputs_file(outputs) if outputs is not None else None
+    except ConformError as exc:          # the cases are still read, so that the summary can count them
+        data, early_failure = None, str(exc)
+    per_family: dict[str, list[dict]] = {}
+    try:
+        manifest = _manifest(folder)
+    except ConformError as exc:
+        return _failed_run(family, names, per_family, str(exc))
     for name in names:
         family_entry(manifest, name)             # golden-missing unless listed, before the candidate starts
     # the candidate starts once the manifest lists every family asked for, and starts up (its interpreter, its
     # imports) while the family files are read and checked; a run that fails before it is fed ends it
-    proc = start_candidate(cmd, cwd) if cmd is not None else None
     try:
-        per_family = {name: load_cases(name, tier, folder, manifest) for name in names}
+        proc = start_candidate(cmd, cwd) if cmd is not None else None
+    except ConformError as exc:
+        proc, early_failure = None, str(exc)
+    try:
+        for name in names:
+            per_family[name] = load_cases(name, tier, folder, manifest)
         cases = [c for name in names for c in per_family[name]]
         if not cases:
             raise ConformError("zero cases selected: nothing was judged")
+    except ConformError as exc:
+        if proc is not None:
+            end_candidate(proc)
+        return _failed_run(family, names, per_family, str(exc))
     except BaseException:
         if proc is not None:
             end_candidate(proc)
         raise
-    if proc is not None:
-        text = finish_candidate(proc, cases, timeout, deadline)    # one candidate run for every family asked for
-    else:
-        text = _text(data, f"--outputs {outputs}")
-    if len(names) == 1:
-        summary = judge(family, cases, text, deadline)
-        if score:
-            from .score import score as accuracy
-            summary["score"] = accuracy(family, cases, text)
-        return summary
+    if early_failure is not None:                      # the candidate did not start, or the outputs file is too big
+        return _failed_run(family, names, per_family, early_failure)
     by_id = {c["id"]: c for c in cases}
-    answers = parse_answers(text, by_id, deadline)
+    try:
+        if proc is not None:
+            text = finish_candidate(proc, cases, timeout, deadline)    # one candidate run for every family asked for
+        else:
+            text = _text(data, f"--outputs {outputs}")
+    except ConformError as exc:
+        return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(exc.output, per_family))
+    try:
+        answers = parse_answers(text, by_id, deadline)
+    except ConformError as exc:
+        return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(text, per_family))
     missing = [cid for cid in by_id if cid not in answers]
     if missing:
-        raise ConformError(f"{len(missing)} case(s) unanswered, e.g. {missing[0]}")
-    summaries = {name: judge(name, per_family[name], None, deadline, answers) for name in names if per_family[name]}
-    return {"family": family, "families": summaries, "cases": len(cases),
-            "passed": sum(v["passed"] for v in summaries.values()), "failed": sum(v["failed"] for v in summaries.values()),
+        try:
+            return _failed_run(family, names, per_family, f"{len(missing)} case(s) unanswered, e.g. {missing[0]}",
+                               answers=answers, deadline=deadline)
+        except ConformError as exc:               # the judging ran out of time
+            return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(answers, per_family))
+    try:
+        if len(names) == 1:
+            summary = judge(family, cases, None, deadline, answers)
+            if score:
+                from .score import score as accuracy
+                summary["score"] = accuracy(family, cases, text)
+            return summary
+        summaries = {name: judge(name, per_family[name], None, deadline, answers) for name in names if per_family[name]}
+    except ConformError as exc:                   # the judging ran out of time
+        return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(answers, per_family))
+    return {"family": family, "families": summaries, **_totals(summaries),
             "fields": {}, "failures": [f for v in summaries.values() for f in v["failures"]]}
+
+
+def _answered_by_family(output, per_family: dict) -> dict:
+    """Each family's count of answered cases in a failed run's output (or in the answers already read)."""
+    ids = output if isinstance(output, dict) else _answered_ids(output, {c["id"]: c for v in per_family.values() for c in v})
+    return {name: sum(c["id"] in ids for c in cases) for name, cases in per_family.items()}

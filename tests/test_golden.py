@@ -202,20 +202,29 @@ def test_runner_fails_on_error_for_value_and_value_for_error():
     assert s["failed"] == 2
 
 
+def _run_failed(s, reason, cases):
+    """A run-level failure: its reason, and every case of the tier counted (none as "1 failed")."""
+    assert reason in s["run_error"] and s["cases"] == cases and s["failed"] == cases - s["passed"] > 0, s
+    assert s["answered"] == s["cases"] - s["unanswered"]
+
+
 def test_runner_fails_on_crash_and_timeout(tmp_path):
     fam = "dms"
-    with pytest.raises(conform.ConformError, match="exited with status"):
-        conform.conform(fam, "smoke", f"{sys.executable} -c 'import sys; sys.exit(3)'")
-    with pytest.raises(conform.ConformError, match="did not finish"):
-        conform.conform(fam, "smoke", f"{sys.executable} -c 'import time; time.sleep(30)'", timeout=1)
+    n = len(list(cases(fam, "smoke")))
+    s = conform.conform(fam, "smoke", f"{sys.executable} -c 'import sys; sys.exit(3)'")
+    _run_failed(s, "exited with status 3", n)
+    assert s["answered"] == s["judged"] == s["passed"] == 0
+    s = conform.conform(fam, "smoke", f"{sys.executable} -c 'import time; time.sleep(30)'", timeout=1)
+    _run_failed(s, "did not finish", n)
 
 
 def test_runner_fails_on_an_altered_golden_file(tmp_path):
     g = _copy_golden(tmp_path)
     with open(g / "dms.jsonl", "a", encoding="utf-8") as fh:
         fh.write("\n")
-    with pytest.raises(conform.ConformError, match="altered"):
-        conform.conform("dms", "smoke", CANDIDATE, folder=g, cwd=ROOT)
+    s = conform.conform("dms", "smoke", CANDIDATE, folder=g, cwd=ROOT)
+    assert "altered" in s["run_error"] and s["cases"] == s["passed"] == 0 and s["failed"] == 0
+    assert "FAILED" in conform.summary_text(s)
 
 
 def test_conform_cli_exit_codes_and_report(tmp_path):

@@ -7,9 +7,7 @@ from pathlib import Path
 from . import TIERS
 from .families import UNITS
 
-UNIT_TEXT = {"deg": "degrees", "angle": "degrees, compared on the circle (mod 360°)", "m": "object length unit (m)",
-             "image": "image length unit (mm)", "1": "dimensionless", "mixed": "image unit per unit of the parameter",
-             "text": "text, compared exactly"}
+from ..conform import UNIT_WORDS as UNIT_TEXT     # the unit codes in words, as `eo-reference conform` prints them
 #: the ``unit`` codes a tolerance can carry (every numeric unit; text fields have no tolerance)
 TOLERANCE_UNITS = ("angle", "deg", "1", "m", "image", "mixed")
 
