@@ -229,7 +229,8 @@ def test_cli_audit_numeric_matrix_names_the_composition(capsys):
         entries = [mpmath.nstr(v, 25) for row in M for v in row]
     assert main(["audit", "--matrix", *entries, "--angle-values", "10", "-20", "35", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert any(e["convention"] == "pix4d-opk" and e["changes"] == 0 for e in out["explanations"])
+    spellings = [x for e in out["explanations"] for x in [e, *e["same_matrix"]]]     # one entry per distinct matrix
+    assert any(e["convention"] == "pix4d-opk" and e["changes"] == 0 for e in spellings)
 
 
 def test_convert_to_a_gon_profile_gives_gon_beside_degrees(capsys):
