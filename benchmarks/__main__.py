@@ -53,8 +53,16 @@ def machine() -> dict:
         gmpy = gmpy2.version()
     except ImportError:
         gmpy = None
+    from importlib import metadata
+
+    def version(dist: str) -> str | None:
+        try:
+            return metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            return None
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "platform": platform.platform(),
-            "mpmath_backend": mpmath.libmp.BACKEND, "gmpy2": gmpy}
+            "mpmath_backend": mpmath.libmp.BACKEND, "gmpy2": gmpy,
+            "versions": {d: version(d) for d in ("mpmath", "numpy", "scipy", "opencv-python-headless")}}
 
 
 def load() -> list[float]:

@@ -296,7 +296,9 @@ def performance_markdown(r: dict) -> str:
     m = r.get("machine", {})
     lines = [f"Machine: {m.get('cpu')}, {m.get('cores')} cores, Python {m.get('python')}, {m.get('platform')}; "
              f"shared with other work: load averages (1, 5, 15 min) "
-             + "; ".join(f"{k}: {v}" for k, v in r.get("load_average_1_5_15_min", {}).items()) + ".",
+             + "; ".join(f"{k}: {v}" for k, v in r.get("load_average_1_5_15_min", {}).items()) + "."
+             + ("" if not m.get("versions") else " Versions: "
+                + ", ".join(f"{k} {v}" for k, v in m["versions"].items() if v) + "."),
              "",
              f"Every figure is the median over {r.get('rounds')} paired rounds (each round runs every job of its table "
              "once, in an order rotated from round to round), with the spread (fastest–slowest round) in "

@@ -111,3 +111,21 @@ def test_paper_formula_3_needs_a_unit_normal():
         coeffs = [mpmath.mpf(2), mpmath.mpf(0), mpmath.mpf(0), mpmath.mpf(-2)]   # the plane X = 1
         N = plane.foot_paper(coeffs, [mpmath.mpf(3), 0, 0])
         assert N[0] == -1   # paper (3) literally; the true foot is X = 1
+
+
+def test_numpy_candidates_rank_test_does_not_depend_on_the_lapack_build():
+    """The float64 candidate refuses points collinear up to float64 rounding — whatever noise the LAPACK build leaves
+    in the scatter matrix's small eigenvalues (~1e-17 relative for [0,0,0], [1,1,1], [2,2,2] with numpy 2.4) — and
+    keeps the thinnest plane of the golden data (s1/s0 ≈ 3e-7)."""
+    np = pytest.importorskip("numpy")
+    from eo_reference.candidates.numpy_f64.families import Refusal, fit_plane
+
+    towards = np.array([0.0, 0.0, 1.0])
+    lines = [np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]]),
+             np.array([[t * 0.1, t * 0.2 + 1e-17, t * 0.3] for t in range(7)]) + 1234.5]
+    for pts in lines:
+        with pytest.raises(Refusal):
+            fit_plane(pts, towards)
+    thin = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 3e-7, 0.0], [3.0, 0.0, 1e-3]])
+    n, _ = fit_plane(thin, towards)
+    assert abs(np.linalg.norm(n) - 1) < 1e-15

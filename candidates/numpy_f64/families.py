@@ -111,17 +111,27 @@ def direction(inp):
 
 
 # ---- plane, nadir -------------------------------------------------------------------------
+#: the rank test on the centred points' singular values s0 ≥ s1 ≥ s2: coincident when s0 ≤ 1e-12 of the coordinates'
+#: size, collinear when s1 ≤ RANK_RTOL·s0.  float64 leaves an exactly collinear set at s1 ≈ n·eps·s0 (~1e-15·s0,
+#: whatever LAPACK build numpy brings); the thinnest plane of the golden data has s1 ≈ 3e-7·s0.  (The eigenvalues of
+#: the scatter matrix, the squares, were tested against 1e-24 before: an exact collinear set's noise there,
+#: ~1e-17, sits above that with some LAPACK builds and below it with others.)
+RANK_RTOL = 1e-10
+
+
 def fit_plane(points: np.ndarray, towards: np.ndarray):
     if len(points) < 3:
         raise Refusal("too-few-points")
     c = points.mean(axis=0)
     d = points - c
-    w, V = np.linalg.eigh(d.T @ d)
-    scale = max(1.0, float(np.abs(points).max())) ** 2
-    if w[2] <= scale * 1e-24:
+    s = np.linalg.svd(d, compute_uv=False)
+    if s[0] <= 1e-12 * max(1.0, float(np.abs(points).max())):
         raise Refusal("degenerate-plane")
-    if w[1] <= w[2] * 1e-24:
+    if s[1] <= s[0] * RANK_RTOL:
         raise Refusal("degenerate-plane")
+    # the normal: the scatter matrix's eigenvector (on the golden camera-near-plane cases it is the more accurate of
+    # the two here, ~1e-16 against the SVD's ~5e-15, and those cases' angles amplify the normal's error)
+    _, V = np.linalg.eigh(d.T @ d)
     n = V[:, 0] / np.linalg.norm(V[:, 0])
     D = -float(n @ c)
     if n @ towards + D < 0:
