@@ -387,7 +387,7 @@ def _audit(args) -> tuple[object, str]:
         return run(args)
     data = entries()
     lines = [f"{e['ref']:34s} {e['verdict'] + ('' if e.get('basis', 'computed') == 'computed' else ' (reader)'):42s} "
-             f"{e['correction'][:70]}" for e in data]
+             f"{e['correction']}" for e in data]
     lines += ["", ", ".join(f"{v}: {n}" for v, n in counts().items())]
     return data, "\n".join(lines)
 

@@ -109,3 +109,10 @@ def test_reader_judgements_are_few_and_give_their_reason():
     from eo_reference.audit import judgements
     refs = {e["ref"] for e in judgements()}
     assert refs == {"paper.(5)", "paper.(6)", "paper.(8)"}
+
+
+def test_the_human_table_prints_every_correction_whole():
+    out = run_cli("audit")
+    assert out.returncode == 0
+    for e in AUDIT:
+        assert e["correction"] in out.stdout, e["ref"]

@@ -216,3 +216,36 @@ def test_hex_of_spells_as_float_hex():
     for x in xs:
         if x == x and abs(x) != float("inf") and x != 0:
             assert binary64.hex_of(Fraction(x)) == x.hex()
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_the_progress_bar_counts_the_cases_of_the_tier_verified(monkeypatch, jobs):
+    from eo_reference.golden import verify
+
+    bars = []
+
+    class Bar:
+        def __init__(self, total):
+            self.total, self.ticks, self.closed = total, 0, False
+
+        def update(self, n):
+            self.ticks += n
+
+        def close(self):
+            self.closed = True
+    monkeypatch.setattr(verify, "_bar", lambda total, family, progress: bars.append(Bar(total)) or bars[-1])
+    verify.verify(["dms"], "smoke", jobs, golden_dir(), progress=True)
+    assert [(b.total, b.ticks, b.closed) for b in bars] == [(10, 10, True)]
+
+
+def test_the_toolchain_note_reads_for_a_missing_tool(tmp_path):
+    import shutil
+
+    from eo_reference.golden import verify
+
+    shutil.copytree(golden_dir(), tmp_path / "g")
+    manifest = json.loads((tmp_path / "g" / "MANIFEST.json").read_text(encoding="utf-8"))
+    manifest["generator"]["no-such-tool-xyz"] = "1.0"
+    (tmp_path / "g" / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
+    notes = verify.toolchain_differences(tmp_path / "g")
+    assert "no-such-tool-xyz: the golden data was made with 1.0, which is not installed" in notes

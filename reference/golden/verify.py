@@ -456,7 +456,10 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
             _DRAWS[family] = (upto, seen)
     recomputed = []
     seen_ids: set = set()
-    for n, case in _bar(lines, len(lines), family, progress):
+    # one tick per case of the tier asked for, when its recomputation is done (in the pool: with its line checks)
+    bar = _bar(sum(1 for _, c in lines if isinstance(c, dict) and c.get("tier") in TIERS and in_tier(c["tier"], tier)),
+               family, progress)
+    for n, case in lines:
         if not in_tier(case["tier"], tier):
             # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
             # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
@@ -465,6 +468,8 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
             seen_ids.add(case.get("id"))
             continue
         line_problem, value_problem = next(results)
+        if submitted is not None:
+            bar.update(1)
         if line_problem is not None and line_problem[0] == "crash":
             raise line_problem[1]
         if line_problem is not None and line_problem[0] == "schema":
@@ -488,11 +493,17 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
         from . import distribution
         if distribution.summary([case for _, case in lines]) != info["distribution"]:
             raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
-    values = recomputed if submitted is not None else (_value_problem(*item) for item in recomputed)
+    values = recomputed if submitted is not None else (_ticked(bar, _value_problem(*item)) for item in recomputed)
     bad = next((r for r in values if r), None)
+    bar.close()
     if bad:
         raise VerifyError(bad)
     return len(recomputed)
+
+
+def _ticked(bar, value):
+    bar.update(1)
+    return value
 
 
 _VALIDATORS: dict = {}
@@ -576,14 +587,24 @@ def toolchain_differences(folder: Path | None = None) -> list[str]:
             try:
                 installed = importlib.metadata.version(tool)
             except importlib.metadata.PackageNotFoundError:
-                installed = "not installed"
+                installed = None
         if installed != version:
-            notes.append(f"{tool}: the golden data was made with {version}, {installed} is installed")
+            notes.append(f"{tool}: the golden data was made with {version}, "
+                         + ("which is not installed" if installed is None else f"{installed} is installed"))
     return notes
 
 
-def _bar(iterable, total, family, progress):
+class _NoBar:
+    def update(self, n):
+        pass
+
+    def close(self):
+        pass
+
+
+def _bar(total, family, progress):
+    """A progress bar of ``total`` cases (tqdm), or one that shows nothing."""
     if not progress:
-        return iterable
+        return _NoBar()
     from tqdm import tqdm
-    return tqdm(iterable, total=total, desc=f"verify {family}", unit="case", leave=False)
+    return tqdm(total=total, desc=f"verify {family}", unit="case", leave=False)
