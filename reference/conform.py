@@ -627,15 +627,16 @@ def case_problems(case: dict, ans: dict, fields: dict | None = None, memo: dict 
 
 
 def _as_written(got: str, parts: tuple[int, int, int]) -> str:
-    """The candidate's value as it wrote it; a binary64 hex text also as its shortest decimal (the ``repr``
-    of the float it spells), so that ``0x1.0000000000000p+0`` reads as 1.0."""
+    """The candidate's value as it wrote it; a binary64 hex text also as a decimal of 17 significant digits
+    (exact rational → mpf → text, no float), so that ``0x1.0000000000000p+0`` reads as 1.0."""
     n, p2, _ = parts
     if p2 == 0 and not _HEX.fullmatch(got):
         return _show(got)
-    try:
-        return f"{_show(got)} (= {float(Fraction(n) * Fraction(2) ** p2)!r})"
-    except OverflowError:
-        return _show(got)
+    import mpmath
+
+    from .precision import to_mpf, working_precision
+    with working_precision(30):
+        return f"{_show(got)} (= {mpmath.nstr(to_mpf(Fraction(n) * Fraction(2) ** p2), 17)})"
 
 
 def _sci(q: Fraction) -> str:

@@ -440,7 +440,8 @@ def test_exercise_creates_a_missing_out_folder_with_its_parents(capsys, tmp_path
     out = tmp_path / "lab" / "sheets"
     status, _, err = cli(capsys, "exercise", "--topic", "dms", "--seed", "1", "--out", str(out) + "/")
     assert status == 0, err
-    assert sorted(f.name for f in out.iterdir()) == ["dms-v1-key.json", "dms-v1-key.md", "dms-v1-sheet.md"]
+    assert sorted((f.stem, f.suffix) for f in out.iterdir()) == [("dms-v1-key", ".json"), ("dms-v1-key", ".md"),
+                                                                  ("dms-v1-sheet", ".md")]
 
 
 @pytest.mark.parametrize("lang", ["ru", "en"])

@@ -46,7 +46,7 @@ from ..numbers import parse_decimal
 from ..precision import Certified, certify, decimal_digits, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64, distribution
-from .families import FAMILIES, UNITS, compute
+from .families import FAMILIES, UNITS, compute, distance
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
 COUNTS = {
@@ -176,7 +176,20 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
     # are dyadic (exact mpf values, or those plus whole turns) and so are the moved values, so the distances are
     # exact; a Fraction is made once per field at the end (the same value as distance(…, fraction_of(…), b))
     refs = {k: _dyadic(b) for k, b in reference.items()}
+    if any(r is None for r in refs.values()):        # a reference that is not dyadic: the Fraction route
+        return _sensitivity_fractions(family, inputs, cid, reference, prepare)
     worst = {k: (0, 0) for k in reference}
+    for moved in _moved_values(family, inputs, cid, prepare):
+        for k, ref in refs.items():
+            if k in moved and isinstance(moved[k], mpmath.mpf):
+                d = _dyadic_distance(units[k] == "angle", moved[k], ref)
+                if _dyadic_greater(d, worst[k]):
+                    worst[k] = d
+    return {k: Fraction(n, 1 << e) for k, (n, e) in worst.items()}
+
+
+def _moved_values(family: str, inputs: dict, cid: str, prepare=None):
+    """The oracle's values (at SENSITIVITY_DIGITS) at each seeded perturbation of ``inputs`` it does not refuse."""
     rnd = random.Random(perturbation_seed(cid))
     for moved_inputs in _perturbations(inputs, rnd, PERTURBATIONS):
         if prepare is not None:
@@ -186,21 +199,25 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
                 moved = compute(family, moved_inputs)
         except EOError:
             continue
-        for k, ref in refs.items():
+        yield moved
+
+
+def _sensitivity_fractions(family: str, inputs: dict, cid: str, reference: dict[str, Fraction], prepare=None):
+    """:func:`sensitivity` by Fractions, for references that are not all dyadic (the generator's and verify's are)."""
+    units = UNITS[family]
+    sens = {k: Fraction(0) for k in reference}
+    for moved in _moved_values(family, inputs, cid, prepare):
+        for k, b in reference.items():
             if k in moved and isinstance(moved[k], mpmath.mpf):
-                d = _dyadic_distance(units[k] == "angle", moved[k], ref)
-                if _dyadic_greater(d, worst[k]):
-                    worst[k] = d
-    return {k: Fraction(n, 1 << e) for k, (n, e) in worst.items()}
+                sens[k] = max(sens[k], distance(units[k], fraction_of(moved[k]), b))
+    return sens
 
 
-def _dyadic(b: Fraction | int) -> tuple[int, int]:
-    """(n, e) with b = n / 2**e, e ≥ 0 (b dyadic: ValueError otherwise)."""
+def _dyadic(b: Fraction | int) -> tuple[int, int] | None:
+    """(n, e) with b = n / 2**e, e ≥ 0; None if b is not dyadic."""
     b = Fraction(b)
     e = b.denominator.bit_length() - 1
-    if b.denominator != 1 << e:
-        raise ValueError(f"{b} is not a dyadic rational")
-    return b.numerator, e
+    return (b.numerator, e) if b.denominator == 1 << e else None
 
 
 def _dyadic_greater(a: tuple[int, int], b: tuple[int, int]) -> bool:
