@@ -557,3 +557,15 @@ def test_verify_reports_its_failure_with_the_case_through_the_library(g):
     cid = _edit(g, "nadir", _numeric, EDITS["tolerance-1e300"][1])
     with pytest.raises(verify.VerifyError, match=cid):
         verify.verify(["nadir"], "smoke", 1, g, progress=False)
+
+
+@pytest.mark.parametrize("text", ["1E310", "-1e309", "2e308"])
+def test_a_published_value_beyond_binary64_is_golden_altered(g, text):
+    """Slow fuzz tier, session 5: an expected value edited to 1E310 (re-hashed) ended in `internal` (OverflowError of
+    its binary64 twin); now the line is altered."""
+    lines = lines_of(g, "dms")
+    k = next(i for i, c in enumerate(lines) if c["expected"] is not None)
+    field = next(iter(lines[k]["expected"]))
+    lines[k]["expected"][field] = text
+    rehash(g, "dms", lines)
+    assert "beyond the largest binary64 value" in _expect(g, "golden-altered")

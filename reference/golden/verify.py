@@ -94,6 +94,8 @@ def check_case(item: tuple[str, dict]) -> str | None:
         return _check_case(item)
     except EOError as exc:               # a published number the reading layer refuses
         return f"{item[1]['id']}: {exc.code}: {exc.message}"
+    except OverflowError:                # a published number beyond binary64 (its ulp terms)
+        return f"{item[1]['id']}: {BEYOND_BINARY64}"
 
 
 def _check_case(item: tuple[str, dict]) -> str | None:
@@ -556,7 +558,13 @@ def _line_problem(family: str, n: int, case: dict, version: str) -> tuple | None
         problem = fields_problem(family, case, version, draws=False)
     except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
         problem = f"{case['id']}: {exc.code}: {exc.message}"
+    except OverflowError:             # binary64.nearest of a number no generated line holds
+        problem = f"{case['id']}: {BEYOND_BINARY64}"
     return ("fields", problem) if problem else None
+
+
+#: a published number whose binary64 twin cannot exist (the generator publishes none: its values are float64 answers)
+BEYOND_BINARY64 = "a number of the line lies beyond the largest binary64 value"
 
 
 def _draw_block(family: str, start: int, stop: int) -> list:
