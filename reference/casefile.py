@@ -129,7 +129,7 @@ def validate(data: Any, schema: dict) -> None:
     if valid is not None and valid(data):
         return
     if slow is None:
-        import jsonschema          # here, not at the top: only a case that fails pays its ~0.1 s import
+        import jsonschema          # here: a case judged by the compiled validator and valid never pays its ~0.1 s import
 
         slow = jsonschema.Draft202012Validator(schema)
         _VALIDATORS[id(schema)] = (schema, valid, slow)

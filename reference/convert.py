@@ -31,7 +31,7 @@ from . import rotation
 from .angles import angle_value, parse_angle
 from .errors import EOError
 from .numbers import parse_decimal
-from .precision import GUARD_DIGITS, Certified, certify, certify_leaf, to_mpf, working_precision
+from .precision import GUARD_DIGITS, MIN_CERTIFIED_DIGITS, Certified, certify, certify_leaf, to_mpf, working_precision
 from .profiles import profiles
 
 MATRIX_TOLERANCE = Fraction(1, 10**6)
@@ -183,7 +183,9 @@ def _in_unit(angle: dict, unit: str, digits: int) -> Certified:
         k = to_mpf(_PER_DEGREE[unit])
         high = deg.value * k
         low = (deg.value + deg.err) * k
-    return certify_leaf(low, high, digits, f"angle in {unit}")
+    # ×10/9 can move the disagreement into the next decade while the value stays in its own, one digit fewer:
+    # the degrees passed the minimum, so the gon value may publish one digit less than they did, never fail
+    return certify_leaf(low, high, digits, f"angle in {unit}", minimum=min(MIN_CERTIFIED_DIGITS, max(1, deg.digits - 1)))
 
 
 def render_text(result: dict) -> str:

@@ -249,3 +249,18 @@ def test_the_toolchain_note_reads_for_a_missing_tool(tmp_path):
     (tmp_path / "g" / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
     notes = verify.toolchain_differences(tmp_path / "g")
     assert "no-such-tool-xyz: the golden data was made with 1.0, which is not installed" in notes
+
+
+def test_a_case_schema_the_compiled_validator_refuses_is_judged_by_jsonschema():
+    """identify's schema has a type list with 'number', outside the compiled subset: casefile.validate falls back
+    to jsonschema for the verdict, and still refuses what jsonschema refuses."""
+    from eo_reference import casefile, identify
+    from eo_reference.errors import EOError
+
+    with pytest.raises(ValueError):
+        compile_schema(identify.SCHEMA)
+    good = {"pairs": [{"angles": ["1", "2", "3"], "matrix": [["1", "0", "0"], ["0", "1", "0"], ["0", "0", "1"]]}]}
+    casefile.validate(good, identify.SCHEMA)
+    with pytest.raises(EOError) as exc:
+        casefile.validate({"pairs": [{"angles": ["1", "2"], "matrix": good["pairs"][0]["matrix"]}]}, identify.SCHEMA)
+    assert exc.value.code == "bad-case" and "pairs[0].angles" in exc.value.message

@@ -236,3 +236,12 @@ def test_sensitivity_distances_in_integers_are_the_fraction_distances():
             b = fraction_of(x) + 360 * rnd.randint(-2, 2)        # the same angle, whole turns apart
         n, e = generate._dyadic_distance(angle, x, generate._dyadic(b))
         assert Fraction(n, 1 << e) == families.distance("angle" if angle else "m", fraction_of(x), b)
+
+
+def test_a_grid_tolerance_beyond_the_readers_limits_is_refused_as_before():
+    """'100e500' matches the grid spelling but the reading layer refuses its exponent, on either route."""
+    from eo_reference.errors import EOError
+
+    with pytest.raises(EOError) as exc:
+        verify._grid_neighbours("100e500")
+    assert exc.value.code == "too-large"

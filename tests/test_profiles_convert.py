@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import json
 import random
+from fractions import Fraction
 
 import mpmath
 import pytest
@@ -265,3 +266,19 @@ def test_convert_to_a_degree_profile_names_its_unit_and_prints_degrees_only(caps
     assert main(["convert", "--from", "patb-opk", "--to", "wolf-opk", "--rotation", "100", "0", "0",
                  "--position", "0", "0", "0"]) == 0
     assert "gon" not in capsys.readouterr().out
+
+
+def test_gon_angles_never_fail_where_the_degrees_were_certified():
+    """×10/9 can move the two precisions' disagreement into the next decade (9.5e-31 → 1.06e-30) while the value stays
+    in its own: the gon value then publishes one digit fewer than the degrees, it does not raise `uncertified`."""
+    from eo_reference import convert
+    from eo_reference.precision import MIN_CERTIFIED_DIGITS, certify_leaf, working_precision
+
+    with working_precision(140):
+        high = mpmath.mpf(5) + mpmath.mpf(1) / 7
+        low = high + mpmath.mpf("9.5e-31")
+        deg = certify_leaf(low, high, 50, "angle")
+    assert deg.digits == MIN_CERTIFIED_DIGITS
+    gon = convert._in_unit({"deg": deg, "rad": deg}, "gon", 50)
+    assert gon.digits == MIN_CERTIFIED_DIGITS - 1
+    assert abs(Fraction(gon.text) - Fraction(deg.text) * Fraction(10, 9)) < Fraction(1, 10**27)

@@ -22,7 +22,8 @@ Checks, in order (docs/golden-integrity.md):
    families._newton_from: one step from the 50-digit pose; separate: the equal-angle iteration from the
    pose, without the Gauss–Newton solve whose only use is the unpublished difference from it; the pose
    and σ0, no statistics); a rotation from a matrix by the polar factor's Newton iteration
-   (families.polar_newton, ~1e-58 from the SVD's at 60 digits) instead of mpmath's SVD;
+   (families.polar_newton: within 7e-54 of the SVD's angles at 60 digits on the 983 committed cases, more
+   near gimbal lock, inside the 1e-52 of the field's scale the published check resolves) instead of mpmath's SVD;
 5. every tolerance, re-derived by the generator's own rule (with its relative cap on the statistics of
    noise-free cases, generate.statistic_cap): the same seeded ±1-ulp perturbations
    (generate.sensitivity, inputs restored to generation key order), the sensitivity bracketed by
@@ -94,8 +95,6 @@ def check_case(item: tuple[str, dict]) -> str | None:
         return _check_case(item)
     except EOError as exc:               # a published number the reading layer refuses
         return f"{item[1]['id']}: {exc.code}: {exc.message}"
-    except OverflowError:                # a published number beyond binary64 (its ulp terms)
-        return f"{item[1]['id']}: {BEYOND_BINARY64}"
 
 
 def _check_case(item: tuple[str, dict]) -> str | None:
@@ -252,12 +251,10 @@ def _grid_neighbours(text: str) -> tuple[Fraction, Fraction] | None:
     m = _GRID_TEXT.fullmatch(text) if isinstance(text, str) else None
     if m is None:
         return None
+    t = parse_decimal(text)          # the reading layer's limits, as on the rounding route (too-large, …)
     n, k = int(m.group(1)), int(m.group(2))
-    below = (n - 1, k) if n > 100 else (999, k - 1)
-
-    def point(nk):
-        return Fraction(nk[0] * 10 ** nk[1]) if nk[1] >= 0 else Fraction(nk[0], 10 ** -nk[1])
-    return point((n, k)), point(below)
+    below = Fraction(n - 1) * Fraction(10) ** k if n > 100 else Fraction(999) * Fraction(10) ** (k - 1)
+    return t, below
 
 
 def fields_problem(family: str, case: dict, reference_version: str, draws: bool = True) -> str | None:
@@ -456,11 +453,19 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
                 for cid, tags in f.result():
                     seen.setdefault(cid, tags)
             _DRAWS[family] = (upto, seen)
-    recomputed = []
-    seen_ids: set = set()
     # one tick per case of the tier asked for, when its recomputation is done (in the pool: with its line checks)
     bar = _bar(sum(1 for _, c in lines if isinstance(c, dict) and c.get("tier") in TIERS and in_tier(c["tier"], tier)),
                family, progress)
+    try:
+        return _checked_family(family, lines, info, tier, engine, submitted, results, bar)
+    finally:
+        bar.close()
+
+
+def _checked_family(family, lines, info, tier, engine, submitted, results, bar) -> int:
+    """The body of :func:`_verify_family`: the lines' checks, the layout, the distribution, then the values."""
+    recomputed = []
+    seen_ids: set = set()
     for n, case in lines:
         if not in_tier(case["tier"], tier):
             # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
@@ -497,7 +502,6 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
             raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
     values = recomputed if submitted is not None else (_ticked(bar, _value_problem(*item)) for item in recomputed)
     bad = next((r for r in values if r), None)
-    bar.close()
     if bad:
         raise VerifyError(bad)
     return len(recomputed)
