@@ -114,7 +114,7 @@ def test_paper_formula_3_needs_a_unit_normal():
 
 
 def test_numpy_candidates_rank_test_does_not_depend_on_the_lapack_build():
-    """The float64 candidate refuses points collinear up to float64 rounding — whatever noise the LAPACK build leaves
+    """The float64 candidate refuses points collinear up to float64 rounding — whatever noise the LAPACK kernels leave
     in the scatter matrix's small eigenvalues (~1e-17 relative for [0,0,0], [1,1,1], [2,2,2] with numpy 2.4) — and
     keeps the thinnest plane of the golden data (s1/s0 ≈ 3e-7)."""
     np = pytest.importorskip("numpy")

@@ -113,9 +113,9 @@ def direction(inp):
 # ---- plane, nadir -------------------------------------------------------------------------
 #: the rank test on the centred points' singular values s0 ≥ s1 ≥ s2: coincident when s0 ≤ 1e-12 of the coordinates'
 #: size, collinear when s1 ≤ RANK_RTOL·s0.  float64 leaves an exactly collinear set at s1 ≈ n·eps·s0 (~1e-15·s0,
-#: whatever LAPACK build numpy brings); the thinnest plane of the golden data has s1 ≈ 3e-7·s0.  (The eigenvalues of
+#: whatever LAPACK kernels numpy's OpenBLAS picks on the CPU); the thinnest plane of the golden data has s1 ≈ 3e-7·s0.  (The eigenvalues of
 #: the scatter matrix, the squares, were tested against 1e-24 before: an exact collinear set's noise there,
-#: ~1e-17, sits above that with some LAPACK builds and below it with others.)
+#: ~1e-17, sat above that on one machine and below it on another, with the same numpy.)
 RANK_RTOL = 1e-10
 
 
