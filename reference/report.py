@@ -343,8 +343,52 @@ def performance_markdown(r: dict) -> str:
                   "", f"Overhead per 10,000 cases (end to end − candidate alone, per round): {o['median']} s "
                       f"({o['min']}–{o['max']}).", ""]
     if "targets" in r:
-        lines += ["Targets: " + "; ".join(f"{k} {v}" for k, v in r["targets"].items()) + "."]
+        rows = target_rows(r)
+        lines += ["Targets (issue 13), each against the figure above that decides it:", "",
+                  _table(["target", "measured", "met"], rows), ""]
     return "\n".join(lines).rstrip()
+
+
+def target_rows(r: dict) -> list[list[str]]:
+    """[target, the measured figure, yes/no/—] for each of ``r['targets']`` (— where this run did not measure it)."""
+    def job(section: str, start: str):
+        return next((v for k, v in (r.get(section) or {}).get("gmpy2", {}).items() if k.startswith(start)), None)
+
+    def median(v):
+        return None if v is None else v["median_s"]
+    solvers = (r.get("float64_resection") or {}).get("solvers", {})
+    batch = next((v for k, v in solvers.items() if k.startswith("batch")), None)
+    sqpnp = next((v for k, v in solvers.items() if "SQPnP" in k), None)
+    verify = next(iter((r.get("golden_verify") or {}).values()), None)
+    overhead = (r.get("conform") or {}).get("overhead per 10,000 cases (end to end − candidate alone), s")
+    noisy = [(v["60-digit run (closed-form start)"], v["120-digit run, warm (from the 60-digit pose)"])
+             for k, v in (r.get("iterations") or {}).items() if "noisy" in k]
+    checks = {
+        "batch resection per problem": None if not (batch and sqpnp) else (
+            f"{batch['per_problem_us']} µs against {sqpnp['per_problem_us']} µs, "
+            f"{batch['answers']['wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)']} wrong poses",
+            batch["per_problem_us"] < sqpnp["per_problem_us"]
+            and batch["answers"]["wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)"] == 0),
+        "resection 1,000 noisy points certified at 50 digits": (lambda m: None if m is None else (f"{m:.3g} s", m <= 3))(
+            median(job("oracle", "resection, 1000 noisy points: certified"))),
+        "resection 6 points certified at 50 digits": (lambda a, b: None if a is None or b is None else (
+            f"{a * 1000:.3g} ms error-free, {b * 1000:.3g} ms noisy", "yes" if b <= 0.020 else
+            "error-free yes, noisy no" if a <= 0.020 else "no"))(
+            median(job("oracle", "resection, 6 error-free points: certified")),
+            median(job("oracle", "resection, 6 noisy points: certified"))),
+        "conform --cmd overhead per 10,000 cases": None if overhead is None else (f"{overhead['median']} s", overhead["median"] <= 2),
+        "golden verify, tier full": None if verify is None else (f"{verify['median_s']} s", verify["median_s"] <= 14),
+    }
+    rows = []
+    for target, want in r["targets"].items():
+        got = checks.get(target)
+        verdict = "—" if got is None else got[1] if isinstance(got[1], str) else ("yes" if got[1] else "no")
+        rows.append([f"{target} {want}", "—" if got is None else got[0], verdict])
+    if noisy:
+        worst = max(noisy, key=max)
+        rows.append(["iterations of each run on noisy data ≤ 6", f"{worst[0]} (60 digits), {worst[1]} (120 digits, warm) at most",
+                     "yes" if max(worst) <= 6 else "no"])
+    return rows
 
 
 def certification_section(digits: int) -> str:
