@@ -6,6 +6,7 @@ differs from what this module writes, so the report can never drift from the cod
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 from mpmath import mp
@@ -372,8 +373,8 @@ def target_rows(r: dict) -> list[list[str]]:
         "resection 1,000 noisy points certified at 50 digits": (lambda m: None if m is None else (f"{m:.3g} s", m <= 3))(
             median(job("oracle", "resection, 1000 noisy points: certified"))),
         "resection 6 points certified at 50 digits": (lambda a, b: None if a is None or b is None else (
-            f"{a * 1000:.3g} ms error-free, {b * 1000:.3g} ms noisy", "yes" if b <= 0.020 else
-            "error-free yes, noisy no" if a <= 0.020 else "no"))(
+            f"{a * 1000:.3g} ms error-free, {b * 1000:.3g} ms noisy", "yes" if b <= Fraction(20, 1000) else
+            "error-free yes, noisy no" if a <= Fraction(20, 1000) else "no"))(
             median(job("oracle", "resection, 6 error-free points: certified")),
             median(job("oracle", "resection, 6 noisy points: certified"))),
         "conform --cmd overhead per 10,000 cases": None if overhead is None else (f"{overhead['median']} s", overhead["median"] <= 2),
