@@ -59,7 +59,12 @@ def section(root: Path) -> str:
         "Each candidate reads the golden inputs and is judged per field against the golden tolerance "
         f"(`eo-reference conform`; tier {data['tier']}; written by `make conformance` into "
         "benchmarks/conformance.json, on the golden data whose sha256 MANIFEST.json records, rendered here). "
-        "A failure is counted per case; the last column counts failing fields.",
+        "A failure is counted per case; the last column counts failing fields. The tolerance is float64-level: "
+        "128 × the field's change under ±1-ulp perturbations of the inputs + 16 ulp of the largest input of its "
+        "kind + 8 ulp of the value (golden/README.md) — far tighter than any photogrammetric accuracy, so a peer "
+        "that \"fails\" may stop short of the exact least-squares optimum by a fraction of a millimetre; the worst "
+        "errors below say by how much. Units: m — object units; angle — degrees, compared on the circle; image — "
+        "image units (mm); 1 — dimensionless.",
         "",
         _table(["candidate", "family", "passed", "seconds", "failing fields"], rows),
         "",
@@ -98,7 +103,12 @@ def score_part(judged: list[dict]) -> list[str]:
             "rounded binary64 value of the expected result (0: the correctly rounded float64; 1: a neighbour; angles "
             "on the circle). Median and 99th percentile by nearest rank over the cases scored; the worst case ids "
             "are the largest errors, largest first. A case whose expected value is exactly 0 has no ulp of its own: "
-            "it is counted apart with its largest absolute error. Cases answered by an error are not scored.", "",
+            "it is counted apart with its largest absolute error. Cases answered by an error are not scored. "
+            "Ulps are relative to the expected value itself: where it is nearly 0 (matrix entries near a half turn or "
+            "gimbal lock, σ0 and residuals of noise-free data) an absolute error of 1e-16 is millions of ulps and "
+            "still inside the absolute tolerance, so a large count here is not a failure. 'scored' counts the cases "
+            "with a non-zero expected value; '; n zero-valued (max abs error e)' adds those whose expected value is "
+            "exactly 0 and their largest absolute error, in the field's unit.", "",
             _table(["candidate", "family", "field", "scored", "median", "p99", "max", "worst cases"], rows), ""]
 
 

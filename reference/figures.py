@@ -244,7 +244,7 @@ def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
 def report_section() -> str:
     """The REPORT.md section on the figures of image 357 (docs/figures/, drawn by ``--figure``)."""
     return "\n".join([
-        "## Figures of image No. 357",
+        "### Figures of image No. 357",
         "",
         "Drawn by `eo-reference solve tacheometer --input examples/tacheometer-357.json --figure docs/figures/image-357.svg`"
         " (add `--lang ru` for the Russian labels): the plan in the conditional system (station I, the façade plane's"

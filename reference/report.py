@@ -57,6 +57,10 @@ def paper_section(digits: int) -> str:
     model_rows = []
     with working_precision(40):
         nu_text = decimal_text(ex["nu"]["deg"].value, -1)
+        d_alpha = to_mpf(parse_dms(paper.T5["d_alpha"])) * 3600          # Table 5's Δα, arc seconds
+        nu_rad = ex["nu"]["deg"].value * mp.pi / 180
+        kappa_approx = decimal_text(-d_alpha * mp.sin(nu_rad), -1) + '"'
+        alpha_approx = decimal_text(d_alpha * (1 / mp.cos(nu_rad) - 1), -1) + '"'
         for k in ("alpha", "omega", "kappa"):
             diff = (rg[k]["deg"].value - ex[k]["deg"].value) * 3600
             model_rows.append([k, short_dms(ex[k]["deg"].text, 3), short_dms(rg[k]["deg"].text, 3), f'{decimal_text(diff, -3)}"'])
@@ -64,7 +68,8 @@ def paper_section(digits: int) -> str:
         "## 1. The paper's image No. 357, reproduced",
         "",
         "The paper (Mikheeva, Yaltykhov, Volkov) works one image of a Leica Nova MS50 overview camera "
-        "through Tables 1–7. We computed it twice:",
+        "through Tables 1–7; SOURCES.md describes it and the lecture on single-image photogrammetry, the two "
+        "sources of this project, with every number and formula label. We computed it twice:",
         "",
         "- **exact** — the whole chain from the paper's inputs only (Table 1's control points, Table 3's "
         "offsets, Table 5's calibration, Table 6's circle readings), every digit certified;",
@@ -74,7 +79,21 @@ def paper_section(digits: int) -> str:
         "",
         f"A figure is *reproduced* when the replayed value, rounded to the digits the paper printed, equals "
         f"the printed figure. **{n_ok} of {len(rows)} printed figures are reproduced.** "
-        f"The {len(differs)} that are not are findings about the paper, explained below.",
+        f"The {len(differs)} that are not are findings about the paper, explained below. Reproduced means the "
+        "paper's arithmetic is consistent with its own earlier rounded figures, not that the figure is exact: "
+        "compare the exact column for that (α, for one, is reproduced and still inherits the slip in γ_(Y−V); "
+        "ν, ω and κ follow from the inputs by one subtraction). The exact column shows a few digits more than "
+        "were printed; `--json` gives every certified digit.",
+        "",
+        "Notation (the paper's): I — the instrument station, origin of the local (the paper's \"conditional\") "
+        "system X_Y, Y_Y, Z_Y, Z up; S — the camera's projection centre; N — the foot of the perpendicular from S "
+        "on the façade plane (1) (the paper's \"nadir\"); γ — a horizontal circle reading; ν — the vertical angle, "
+        "90° − the zenith distance; r_(S−N) — the reduced (quadrant) bearing of the line S → N (Russian румб, "
+        "kept here as \"rhumb\") with its quarter I–IV; ΔX^(S−N), ΔY^(S−N) — the increments along that line, "
+        "X_N − X_S and Y_N − Y_S; γ_Y — the grid bearing (дирекционный угол) of the object Y axis; γ_(Y−V) — "
+        "the horizontal angle from that axis to the line of sight V; α, ω, κ — the image's angles: the azimuth "
+        "of the optical axis from Y, its elevation, and the swing of the image. Numbers in brackets, such as "
+        "(1) or (5), are the paper's equations.",
         "",
         _table(["figure", "printed", "replayed", "exact", "verdict"],
                [[r["ref"], r["printed"], r["replayed"], r["exact"], r["verdict"]] for r in rows]),
@@ -139,9 +158,11 @@ def paper_section(digits: int) -> str:
         "",
         _table(["angle", "additive (the paper's)", "rigid", "rigid − additive"], model_rows),
         "",
-        "The difference in κ is the roll an azimuth offset acquires when the telescope is tilted "
-        "(about Δα·sin ν); in α it is about Δα·(1/cos ν − 1). Which model the instrument follows is a question "
-        "for its calibration, which the paper does not describe; a user should know the two differ by this much.",
+        f"With Table 5's Δα = {paper.T5['d_alpha']}: the difference in κ is the roll an azimuth offset acquires "
+        f"when the telescope is tilted, to first order −Δα·sin ν = {kappa_approx} (the exact difference above "
+        f"includes the higher-order terms); in α it is about Δα·(1/cos ν − 1) = {alpha_approx}. Which model the "
+        "instrument follows is a question for its calibration, which the paper does not describe; a user should "
+        "know the two differ by this much.",
         "",
         "The paper also states that the four coefficients of (1) need four points. They are fixed only up to a "
         "common factor, so three points in general position determine the plane; the paper's "
@@ -162,7 +183,7 @@ def audit_section() -> str:
     rows = [[e["ref"], e["verdict"], e["correction"] or "—"] for e in AUDIT]
     wrong = [e for e in AUDIT if e["verdict"] not in ("holds",)]
     out = [
-        "## 2. Every formula of the seeds, audited",
+        "## 2. Every formula of the two sources, audited",
         "",
         "Each formula the two sources print was transcribed exactly as printed (derivations/seed_formulas.py, "
         "transcription damage noted, never repaired) and held against the derivation: rotation matrices built "
@@ -171,6 +192,14 @@ def audit_section() -> str:
         "assignment of the angles, small-angle forms by series with a proved truncation bound "
         f"(majorant series, stated for |α|, |ω|, |κ| ≤ {SMALL_ANGLE_RANGE_DEG}°), the paper's arithmetic in exact "
         "rationals. `eo-reference audit` prints this table; `--json` adds what was printed, what was derived and why.",
+        "",
+        "A formula is named source.place.name: `lecture.Q5.inverse` is the inverse form in Question 5 of the "
+        "lecture (the lecture numbers its formulas afresh in each question), `paper.(4)` the paper's equation (4) "
+        "(SOURCES.md lists them all). R_X(θ), R_Y(θ), R_Z(θ) are the active right-handed elementary rotations, "
+        "e.g. R_Z(θ) = [cos θ, −sin θ, 0; sin θ, cos θ, 0; 0, 0, 1]; the passive matrices of many photogrammetry "
+        "texts are their transposes. Registry names such as sxyz/rxyz are Euler sequences about static "
+        "(extrinsic) or rotating (intrinsic) axes; `eo-reference conventions list` describes every one. "
+        "ℵ is the transcription's rendering of the lecture's κ.",
         "",
         "Verdicts: " + ", ".join(f"{v} {n}" for v, n in c.items()) + ".",
         "",
@@ -204,7 +233,9 @@ def resection_section(digits: int) -> str:
         "## 4. Space resection",
         "",
         "`eo-reference resect` solves the single-image resection by the linearised least squares of lecture "
-        "Q7–Q8 (Gauss–Newton on the collinearity equations, Jacobians generated by SymPy) and by the lecture's "
+        "Q7–Q8 on the collinearity equations (Jacobians generated by SymPy; iterated by Gauss–Newton as in the "
+        "lecture and, once the quadratic model is trusted, by Newton's step with the derived second-order residual "
+        "term: the same optimum in fewer iterations, section 7) and by the lecture's "
         "separate determination Q9 (centre from the equal-angle equations (9.1) over all pairs, rotation as the "
         "orthogonal best fit (9.3), angles by the derived formulas). No initial guess is needed: the start is "
         "Grunert's P3P (quartic derived by resultant) on the best-spread triples.",
@@ -212,13 +243,16 @@ def resection_section(digits: int) -> str:
         f"The example `examples/resection-aerial.json` ({len(examples.POINTS)} points, image coordinates rounded to "
         f"{examples.IMAGE_DIGITS} significant digits, made by reference/examples.py from "
         + ", ".join(f"{k}_S = {v}" for k, v in zip("XYZ", examples.CENTRE)) + " m, "
-        + ", ".join(f"{n} = {degrees_text(a)}°" for n, a in zip(("α", "ω", "κ"), examples.ANGLES_DEG)) + "):",
+        + ", ".join(f"{n} = {degrees_text(a)}°" for n, a in zip(("α", "ω", "κ"), examples.ANGLES_DEG))
+        + f"; convention {examples.CONVENTION}, f = {examples.FOCAL_TEXT} mm, x0 = y0 = 0):",
         "",
         _table(["unknown", "Gauss–Newton", "separate (Q9)"], rows),
         "",
-        f"σ0 = {brief(gn['sigma0'], 3)} mm with redundancy {gn['redundancy']} (the rounding of the image coordinates); "
-        f"the two methods differ by {brief(d['position'], 3)} m in position and {brief(d['angles'], 3)} rad in angle — "
-        "different estimators on the same rounded data. " + recovery_text(),
+        f"The a-posteriori standard deviation of unit weight, σ0 = √(vᵀPv / r) (unit weights, so in image "
+        f"millimetres), is {brief(gn['sigma0'], 3)} mm with redundancy r = {gn['redundancy']}: what the rounding of "
+        f"the image coordinates leaves. The two methods differ by {brief(d['position'], 3)} m in the position of S and "
+        f"{brief(d['angles'], 3)} rad in the largest angle difference (2·|sin(Δ/2)| of α, ω, κ): they are different "
+        "estimators on the same rounded data, so they need not agree exactly. " + recovery_text(),
         "",
         f"With only three of the points the problem is ambiguous: {len(amb['solutions'])} poses fit them exactly "
         "and all are returned, flagged `ambiguous`. Near the danger cylinder the normal matrix becomes singular; "
@@ -345,7 +379,7 @@ def performance_markdown(r: dict) -> str:
                       f"({o['min']}–{o['max']}).", ""]
     if "targets" in r:
         rows = target_rows(r)
-        lines += ["Targets (issue 13), each against the figure above that decides it:", "",
+        lines += ["Targets set for this release, each against the figure above that decides it:", "",
                   _table(["target", "measured", "met"], rows), ""]
     return "\n".join(lines).rstrip()
 
@@ -397,9 +431,10 @@ def certification_section(digits: int) -> str:
         "## 3. How the digits are certified",
         "",
         f"Every number eo-reference publishes is computed from the exact decimal inputs at p + {GUARD_DIGITS} "
-        f"significant digits, p being the digits asked for (default {DEFAULT_DIGITS}), and again at twice that. "
-        "Only the digits on which both "
-        "agree are published: the value at 2p is rounded, exactly and half-even, to the last decimal place "
+        f"significant digits, p being the digits asked for (default {DEFAULT_DIGITS}), and again at twice that, "
+        f"2·(p + {GUARD_DIGITS}) ({DEFAULT_DIGITS + GUARD_DIGITS} and {2 * (DEFAULT_DIGITS + GUARD_DIGITS)} working "
+        "digits by default). Only the digits on which both "
+        "agree are published: the value of the second run is rounded, exactly and half-even, to the last decimal place "
         "whose unit is at least ten times the disagreement. A value must keep at least "
         f"{MIN_CERTIFIED_DIGITS} significant digits, or — near zero — a last place of at most "
         f"1e{ABSOLUTE_FLOOR_EXPONENT} in its own unit; otherwise the computation is refused "
@@ -473,7 +508,7 @@ def hardening_section() -> str:
     if not rows:
         raise EOError("report-needs-checkout", "docs/fuzz-results.json is missing: run the slow fuzz tier first")
     return "\n".join([
-        "## Hostile and careless input",
+        "## 4a. Hostile and careless input",
         "",
         "Every entry point reads its input through one reading layer (UTF-8, JSON without duplicate keys and "
         "with a nesting limit, ASCII decimals with length and exponent limits; docs/limits.md). The slow fuzz "
@@ -487,6 +522,14 @@ def hardening_section() -> str:
         "",
         _table(["entry point", *(label for _, label in FUZZ_COLUMNS), "other outcomes", "most frequent codes"], rows),
         "",
+        "For the runner and golden-verify rows a success is a verdict equal to the independent judge's, so it "
+        "may be exit 1 (the candidate rightly failed). The solver rows draw valid cases with a known pose, many "
+        "deliberately extreme (weights of 10^±300, starts far away or behind the points, near-degenerate "
+        "configurations: \"hard\"); \"drawn pose\": exit 0 with the drawn pose; \"start replaced\": the given "
+        "start was discarded for the closed-form one; \"warned …\": published with an `ill-conditioned` warning; "
+        "\"uncertified: X\": refused because the two precisions agreed on too few digits of X, with the advice "
+        "to raise `--digits` — an honest refusal, not an error.",
+        "",
     ])
 
 
@@ -494,11 +537,12 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
     parts = [
         "# eo-reference — verification report",
         "",
-        f"Written by `eo-reference report` (eo-reference {__version__}) from live computation at "
-        f"{digits} working digits; a test fails when this file is stale. Do not edit by hand.",
+        f"Written by `eo-reference report` (eo-reference {__version__}) from live computation, certified to "
+        f"{digits} significant digits (evaluated at {digits + GUARD_DIGITS} and {2 * (digits + GUARD_DIGITS)} working "
+        "digits, section 3); a test fails when this file is stale. Do not edit by hand.",
         "",
         paper_section(digits),
-        figures_report_section(),
+        figures_report_section() + "\n",
         audit_section(),
         certification_section(digits),
         resection_section(digits),
