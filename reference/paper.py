@@ -247,9 +247,10 @@ def figures(exact: dict, replay: dict) -> list[dict]:
     add("paper text after Table 2", "largest discrepancy of a control point from the plane (m)",
         "≤ 0.005", mx, _len_text(ex["plane"]["max_abs_residual"], 8),
         fraction_of(rp["plane"]["max_abs_residual"].value) <= parse_decimal(ROUGHNESS_CLAIM),
-        f"signed distances (2) of Table 1's points from the printed plane: point {worst_id} lies "
+        f"the signed distances (the paper's eq. (2)) of Table 1's points from the printed plane: point {worst_id} lies "
         f"{_len_text(rp['plane']['residuals'][worst_id], 5)} m off, {len(over)} of {len(TABLE_1)} points exceed 5 mm "
-        f"({', '.join(over)}); even the rms is {_len_text(replay['rms_residual'], 5)} m: the claim does not hold")
+        f"({', '.join(over)}); even the root mean square of the {len(TABLE_1)} distances (divided by {len(TABLE_1)}, "
+        f"not by the redundancy) is {_len_text(replay['rms_residual'], 5)} m: the claim does not hold")
     # Table 1's S and Table 7's S from Table 3.
     frames = replay["frames"]
     for row, texts, pl in (("Table 1 S", TABLE_1_S, 4), ("Table 7", tuple(T7[k] for k in ("X_S", "Y_S", "Z_S")), 6)):
