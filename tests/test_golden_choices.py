@@ -11,6 +11,7 @@ the same text.
 
 from __future__ import annotations
 
+import random
 import re
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from fractions import Fraction
@@ -401,3 +402,98 @@ def test_the_polar_factor_decides_digits():
             (a1, _, _), _, _ = _angles(c["inputs"]["convention"], raw, mpmath.mpf(10) ** -30)
             differ += not _same(a1, c["expected"]["angle1"])
     assert differ > len(items) // 2, (differ, len(items))
+
+
+# --- golden/README.md's convention, camera and profile tables, evaluated as printed -------------------------------
+_FACTOR = re.compile(r"R_([xyz])\((−?)([a-z]+)\)")
+
+
+def _elementary(axis: str, t):
+    c, s = mpmath.cos(t), mpmath.sin(t)
+    return {"x": mpmath.matrix([[1, 0, 0], [0, c, -s], [0, s, c]]),
+            "y": mpmath.matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+            "z": mpmath.matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+
+
+def _evaluate(formula: str, names, values):
+    """The matrix a table's formula text means, for the named angles' values (radians)."""
+    by_name = dict(zip(names, values))
+    M = mpmath.eye(3)
+    for axis, minus, name in _FACTOR.findall(formula):
+        M = M * _elementary(axis, -by_name[name] if minus else by_name[name])
+    return M.T if formula.endswith(")ᵀ") else M
+
+
+def _rows(table):
+    return [[c.strip() for c in row.strip("|").split("|")] for row in table[2:]]
+
+
+def test_the_readme_convention_table_is_every_registry_matrix_and_gimbal_text():
+    from eo_reference import rotation
+    from eo_reference.golden import readme
+
+    rnd = random.Random(5)
+    rows = _rows(readme.convention_table())
+    assert len(rows) == len(rotation.ALL)
+    with mpmath.workdps(40):
+        for name, angles, formula, _, gimbal in rows:
+            names = [a.strip() for a in angles.split(",")]
+            values = [mpmath.mpf(rnd.uniform(-3, 3)) for _ in range(3)]
+            want = rotation.matrix_from_angles(name, values)
+            got = _evaluate(formula, names, values)
+            assert max(abs(got[i, j] - want[i][j]) for i in range(3) for j in range(3)) < mpmath.mpf(10) ** -35, name
+            proper = rotation.ALL[name]["extraction"]["proper"]
+            texts = re.findall(r"`([^`]+)`", gimbal)
+            for pole, text in zip((0, 1), texts):
+                middle = (mpmath.mpf(0) if pole == 0 else mpmath.pi) if proper else (mpmath.pi / 2 if pole == 0 else -mpmath.pi / 2)
+                M = rotation.matrix_from_angles(name, [values[0], middle, values[2]])
+                assert rotation.angles_from_matrix(name, M).gimbal_lock == text, (name, pole)
+
+
+def test_the_readme_camera_table_is_each_conventions_collinearity():
+    from eo_reference import rotation
+    from eo_reference._generated import collinearity as gen
+    from eo_reference.golden import readme
+
+    rnd = random.Random(6)
+    with mpmath.workdps(40):
+        for name, which, x_text, y_text, plane in _rows(readme.camera_table()):
+            conv = rotation.REGISTRY[name]
+            S = [mpmath.mpf(rnd.uniform(-5, 5)) for _ in range(3)]
+            ang = [mpmath.mpf(rnd.uniform(-0.3, 0.3)) for _ in range(3)]
+            f, x0, y0 = mpmath.mpf("153.2"), mpmath.mpf("0.01"), mpmath.mpf("-0.02")
+            P = [S[i] + mpmath.mpf(rnd.uniform(-10, 10)) for i in range(3)]
+            axis = "XYZ".index(plane[0])
+            P[axis] = S[axis] + (-100 if conv["camera"]["depth_sign"] < 0 and axis == 2 else 100)
+            R = mpmath.matrix(rotation.matrix_from_angles(name, ang))
+            M = R if which == "the published matrix" else R.T
+            u = M * mpmath.matrix([P[i] - S[i] for i in range(3)])
+
+            def value(text, origin):
+                sign, num, den = re.fullmatch(r"[xy]0 ([+−]) f·u(\d)/u(\d)", text).groups()
+                q = u[int(num) - 1] / u[int(den) - 1]
+                return origin + (f * q if sign == "+" else -f * q)
+            want = getattr(gen, f"image_from_object_{name.replace('-', '_')}")(*S, *ang, f, x0, y0, *P)
+            assert abs(value(x_text, x0) - want[0]) < mpmath.mpf(10) ** -30, name
+            assert abs(value(y_text, y0) - want[1]) < mpmath.mpf(10) ** -30, name
+
+
+def test_the_readme_profile_table_is_every_profile():
+    from eo_reference import rotation
+    from eo_reference.golden import readme
+    from eo_reference.profiles import profiles
+
+    rows = {r[0]: r for r in _rows(readme.profile_table())}
+    assert set(rows) == set(profiles())
+    rnd = random.Random(7)
+    with mpmath.workdps(40):
+        for name, p in profiles().items():
+            row = rows[name]
+            assert row[4] == p["maps"] and row[7] == p["position"]
+            if p["representation"] == "euler":
+                formula, names = row[2].split(" of (")
+                names = [n.strip() for n in names.rstrip(")").split(",")]
+                values = [mpmath.mpf(rnd.uniform(-3, 3)) for _ in range(3)]
+                want = rotation.matrix_from_angles(p.get("convention", name), values)
+                got = _evaluate(formula, names, values)
+                assert max(abs(got[i, j] - want[i][j]) for i in range(3) for j in range(3)) < mpmath.mpf(10) ** -35, name

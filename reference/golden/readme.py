@@ -52,6 +52,8 @@ CHOICES = {
         "`0°00'00.000\"`).",
         "Text form: `-` for a negative angle, degrees without padding, `°`, minutes 2 digits, `'`, seconds 2 digits, "
         "`.` and exactly `places` decimals (none and no point when places is 0), `\"` (ASCII ' and \").",
+        "A negative angle that rounds to zero is written without `-` (−0.0004\" at places 3 → `0°00'00.000\"`); a "
+        "bare number (`241`) is not DMS text (`dms-syntax`).",
     ],
     "direction": [
         "rhumb r = atan(|dY| / |dX|) in degrees, in [0°, 90°]; quarter by the signs (geodetic rule, paper (4)): "
@@ -68,7 +70,12 @@ CHOICES = {
         "Orientation: (A, B, C, D) is negated if needed so that A·x + B·y + C·z + D > 0 at `towards`.",
         "`max_abs_residual` = max over the points of |A·x + B·y + C·z + D| (orthogonal distances).",
         "Fewer than 3 points: `too-few-points`; scatter eigenvalues at the rounding level (coincident points: largest "
-        "≤ 10^−P/2·max|coordinate|²; collinear: middle ≤ 10^−P/2·largest, P the working digits): `degenerate-plane`.",
+        "≤ 10^−P/2·max|coordinate|²; collinear: middle ≤ 10^−P/2·largest, P the working digits): `degenerate-plane`.  "
+        "In the published data every `degenerate-plane` case is exactly collinear or coincident, and the thinnest "
+        "other plane has middle/largest = 8.3e−14 (its centred points' singular values s1/s0 = 2.9e−7): a float64 "
+        "rank test above binary64's rounding noise (~1e−16 of the largest eigenvalue, ~1e−15·s0) and below those "
+        "figures — e.g. middle/largest ≤ 1e−15, or s1/s0 ≤ 1e−10 — reproduces the branch; the common 1e−12 on "
+        "middle/largest refuses a published plane.",
     ],
     "nadir": [
         "The plane is first divided by |(A, B, C)| with its sign kept (no reorientation); `distance` l = n·P + d is signed "
@@ -93,7 +100,10 @@ CHOICES = {
         "matrix-to-angles: (1) refuse with `not-rotation` if max|MᵀM − I| > 1e−9 or det M ≤ 0; (2) **replace M by its "
         "polar factor** R = U·Vᵀ (M = U·Σ·Vᵀ, the nearest rotation in the Frobenius norm) — the 40-digit input entries "
         "are not orthogonal to 40 digits, and atan2 of the raw entries differs beyond the last published place; "
-        "(3) read the angles off R by the registry's extraction recipe.",
+        "(3) read the angles off R by the registry's extraction recipe.  **For a float64 implementation** step (2) "
+        "does harm: binary64 inputs are orthogonal far below their own resolution, and a float64 SVD's polar factor "
+        "moves the ~1e−6 entries of the near-gimbal-lock cases by ~1e−16, beyond their tolerance — read the angles "
+        "from the given entries (after the check of step (1)).",
         "Principal solution: g = √(s1² + c1²) of the recipe's first-angle entries; middle = atan2(g, m) (proper Euler, "
         "in [0°, 180°]) or atan2(m, g) (Tait–Bryan, in [−90°, 90°]); first = atan2(s1, c1), third = atan2(s3, c3), "
         "both wrapped to (−180°, 180°].",
@@ -143,8 +153,12 @@ CHOICES = {
         "and W (world axes) — docs/conventions.md.",
         "Position: a profile that gives a translation publishes t = −R·C with its own R; one that gives a centre "
         "publishes C in its world axes.",
-        "Euler targets publish the principal solution of the registry convention (the first of `rotation`'s "
-        "solutions); at gimbal lock (middle angle at its pole) the third angle is reported as 0 and `gimbal` names "
+        "Sources: a quaternion must have |q| within 1e−6 of 1 (it is not normalised; else `not-rotation`); a matrix "
+        "must have max |MᵀM − I| ≤ 1e−6 and det M > 0 (else `not-rotation`) and is replaced by its polar factor; a "
+        "rotation or position with the wrong number of components is `usage`; Euler angles are read in the source "
+        "profile's unit (gon for patb-opk, degrees for every other).",
+        "Euler targets publish the principal solution of the target's Euler product (the profile table above; the "
+        "ranges of `rotation`: the first of its solutions); at gimbal lock (middle angle at its pole) the third angle is reported as 0 and `gimbal` names "
         "the combination that is determined.",
         "Quaternions are Hamilton (R(q)·v = q·v·q̄) in the profile's order (scalar first or last), canonical sign "
         "w > 0, and at w = 0 (a half turn) the first non-zero component positive; rotation vectors r = θ·n with "
@@ -229,6 +243,29 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "",
     ] + [f"- {c}" for c in COMMON_CHOICES] + [
         "",
+        "## Conventions, camera models and profiles",
+        "",
+        "Rendered from the registry the oracle computes with (reference/_generated/rotation.py, reference/profiles), "
+        f"so that an implementation needs nothing else. {ELEMENTARY}. A static (extrinsic) sequence turns about the "
+        "fixed axes, the first angle first; a rotating (intrinsic) one about the turned axes. `maps` says which way "
+        "the published matrix takes coordinates. At gimbal lock `gimbal` is exactly the text in the last column "
+        "(first and third angle names joined by ` + ` or ` − `, the latter U+2212 MINUS SIGN).",
+        "",
+    ] + convention_table() + [
+        "",
+        "Collinearity (the camera conventions only; any other registry convention is `bad-case`): with d = P − S "
+        "and u = M·d (u1, u2, u3 its components),",
+        "",
+    ] + camera_table() + [
+        "",
+        "image-to-object intersects the ray S + λ·Mᵀ·c with the plane named in the last column; c is the camera "
+        "vector with x − x0 and y − y0 at the positions of u's numerators and s·f at its denominator's (s = −1 where "
+        "the row reads x0 − f·…, +1 where it reads x0 + f·…).",
+        "",
+        "Profiles of the convert family (docs/conventions.md explains the fields; R_c = Pᵀ·R_src·W, R_dst = P·R_c·Wᵀ):",
+        "",
+    ] + profile_table() + [
+        "",
         "## Families", "",
     ]
     for family, units in UNITS.items():
@@ -244,3 +281,79 @@ def write_readme(folder: Path, manifest: dict) -> None:
     g = manifest.get("generator", {})
     lines += ["## Made by", "", ", ".join(f"{k} {v}" for k, v in g.items()) + ".", ""]
     (folder / "README.md").write_text("\n".join(lines), encoding="utf-8")
+
+
+# --- the registry's conventions and profiles, as tables (from the data the oracle runs on, never typed) ------------
+#: what a published matrix is, per convention: the product of elementary rotations that the registry's
+#: axes, frame, signs and transpose define (tests/test_golden_choices.py evaluates every formula against the oracle)
+ELEMENTARY = ("R_x(t) = [1, 0, 0; 0, cos t, −sin t; 0, sin t, cos t], R_y(t) = [cos t, 0, sin t; 0, 1, 0; −sin t, 0, cos t], "
+              "R_z(t) = [cos t, −sin t, 0; sin t, cos t, 0; 0, 0, 1]: active right-handed rotations of column vectors")
+
+
+def matrix_formula(conv: dict) -> str:
+    """The published matrix of a registry convention as a product of elementary rotations of its named angles."""
+    names, axes, signs = conv["angles"], conv["axes"], conv["signs"]
+    factors = [f"R_{axis}({'' if s > 0 else '−'}{name})" for axis, s, name in zip(axes, signs, names)]
+    if conv["frame"] == "static":            # extrinsic: the first rotation about a fixed axis acts first
+        factors = factors[::-1]
+    product = "·".join(factors)
+    return f"({product})ᵀ" if conv["transpose"] else product
+
+
+def gimbal_texts(conv: dict) -> tuple[str, str]:
+    """The exact `gimbal` texts at the middle angle's two poles (+90°/0° and −90°/180°): first and third angle
+    names joined by ' + ' or ' − ' (U+2212), as rotation.angles_from_matrix writes them."""
+    a, _, c = conv["angles"]
+    return tuple(f"{a} {'+' if k > 0 else '−'} {c}" for k in conv["extraction"]["lock_combination"])
+
+
+def convention_table() -> list[str]:
+    from .. import rotation
+
+    rows = ["| convention | angles | published matrix | maps | `gimbal` at the middle angle's first pole, second pole |",
+            "|---|---|---|---|---|"]
+    for name, conv in rotation.ALL.items():
+        poles = "+90°, −90°" if not conv["extraction"]["proper"] else "0°, 180°"
+        first, second = gimbal_texts(conv)
+        rows.append(f"| {name} | {', '.join(conv['angles'])} | {matrix_formula(conv)} | {conv.get('maps', '')} | "
+                    f"`{first}`, `{second}` ({poles}) |")
+    return rows
+
+
+def camera_table() -> list[str]:
+    from .. import rotation
+
+    axis = "XYZ"
+    rows = ["| convention | camera ← object matrix M | x | y | image-to-object plane |", "|---|---|---|---|---|"]
+    for name, conv in rotation.REGISTRY.items():
+        cam = conv.get("camera")
+        if not cam:
+            continue
+        M = "the published matrix" if conv["transpose"] else "the published matrix transposed"
+        s = "" if cam["depth_sign"] > 0 else "−"
+        xi, eta, dep = (f"u{cam[k] + 1}" for k in ("xi", "eta", "depth"))
+        rows.append(f"| {name} | {M} | x0 {'+' if s == '' else '−'} f·{xi}/{dep} | y0 {'+' if s == '' else '−'} f·{eta}/{dep} "
+                    f"| {axis[cam['plane_axis']]} = `plane` |")
+    return rows
+
+
+def profile_table() -> list[str]:
+    from .. import rotation
+    from ..profiles import profiles
+
+    def perm(m):
+        return "[" + "; ".join(", ".join(str(v) for v in row) for row in m) + "]"
+    rows = ["| profile | representation | rotation | unit | maps | P (camera_from_photogrammetric) | W (world_from_object) | position |",
+            "|---|---|---|---|---|---|---|---|"]
+    for name, p in profiles().items():
+        rep = p["representation"]
+        if rep == "euler":
+            conv = rotation.ALL[p.get("convention", name)]
+            how = f"{matrix_formula(conv)} of ({', '.join(conv['angles'])})"
+        elif rep == "quaternion":
+            how = f"unit quaternion, {p['quaternion']}"
+        else:
+            how = {"rotation-vector": "rotation vector θ·n (radians)", "matrix": "the 3×3 matrix, by rows"}[rep]
+        rows.append(f"| {name} | {rep} | {how} | {p.get('unit', '—')} | {p['maps']} | {perm(p['camera_from_photogrammetric'])} | "
+                    f"{perm(p['world_from_object'])} | {p['position']} |")
+    return rows
