@@ -557,8 +557,10 @@ def _field_summary(stat: list) -> dict:
     error times D, D, worst case, its expected text]``; the worst error also in ulps of the expected value's binary64."""
     unit, cases, failed, err, D, worst_case, expected = stat
     worst = Fraction(err, D)
-    ulps = worst / binary64.ulp(binary64.nearest(parse_decimal(expected)))
-    return {"unit": unit, "cases": cases, "failed": failed, "worst_error": _sci(worst), "worst_ulps": _sci(ulps),
+    value = parse_decimal(expected)
+    # an expected 0 has no ulp of its own (the subnormal spacing would print ~1e310): no figure, as --score does
+    ulps = "—" if value == 0 else _sci(worst / binary64.ulp(binary64.nearest(value)))
+    return {"unit": unit, "cases": cases, "failed": failed, "worst_error": _sci(worst), "worst_ulps": ulps,
             "worst_case": worst_case}
 
 

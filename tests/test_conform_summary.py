@@ -87,3 +87,13 @@ def test_unknown_fields_and_keys_fail_their_case_and_hex_is_echoed_with_its_valu
     assert "got '0x1.0000000000000p+0' (= 1.0)" in message and "(unit: dimensionless)" in message
     assert " 1 > tolerance" not in message and s["failed"] == 3 and "run_error" not in s
     assert "dimensionless" in conform.summary_text(s)
+
+
+def test_a_field_whose_worst_case_expects_zero_has_no_ulp_figure():
+    from fractions import Fraction
+
+    from eo_reference import conform
+
+    zero = conform._field_summary(["m", 10, 0, 227, 10**15, "plane-x", "0"])
+    assert zero["worst_ulps"] == "—" and zero["worst_error"] == conform._sci(Fraction(227, 10**15))
+    assert conform._field_summary(["m", 10, 0, 1, 2**52, "plane-y", "1"])["worst_ulps"] == conform._sci(Fraction(1))
