@@ -148,7 +148,8 @@ CHOICES = {
     ],
     "convert": [
         "The pose passes through one hub: R_c (object → photogrammetric camera, x right, y up, z backwards) and the "
-        "centre C in the object frame. R_src is the source's matrix M or Mᵀ as its profile's `maps` says; "
+        "centre C in the object frame. R_src (camera ← world) is the source's published matrix M where its profile "
+        "`maps` camera ← world, and Mᵀ where it maps world ← camera; a target publishes R_dst or R_dstᵀ alike; "
         "R_c = P_srcᵀ·R_src·W_src and R_dst = P_dst·R_c·W_dstᵀ with each profile's signed permutations P (camera axes) "
         "and W (world axes) — docs/conventions.md.",
         "Position: a profile that gives a translation publishes t = −R·C with its own R; one that gives a centre "
@@ -179,6 +180,8 @@ COMMON_CHOICES = [
 
 
 def write_readme(folder: Path, manifest: dict) -> None:
+    from .. import rotation
+
     lines = [
         "# Golden data of eo-reference", "",
         "One case a line in `<family>.jsonl`; `schema/<family>.json` is the strict JSON Schema of a line; "
@@ -248,7 +251,10 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "Rendered from the registry the oracle computes with (reference/_generated/rotation.py, reference/profiles), "
         f"so that an implementation needs nothing else. {ELEMENTARY}. A static (extrinsic) sequence turns about the "
         "fixed axes, the first angle first; a rotating (intrinsic) one about the turned axes. `maps` says which way "
-        "the published matrix takes coordinates. At gimbal lock `gimbal` is exactly the text in the last column "
+        f"the published matrix takes coordinates. The first {len(rotation.REGISTRY)} "
+        "rows are the registry (the names the rotation, collinearity and resection families and "
+        "`eo-reference conventions list` take); the rest are the convert profiles' own Euler products, used through "
+        "the profile table below. At gimbal lock `gimbal` is exactly the text in the last column "
         "(first and third angle names joined by ` + ` or ` − `, the latter U+2212 MINUS SIGN).",
         "",
     ] + convention_table() + [
