@@ -497,3 +497,35 @@ def test_the_readme_profile_table_is_every_profile():
                 want = rotation.matrix_from_angles(p.get("convention", name), values)
                 got = _evaluate(formula, names, values)
                 assert max(abs(got[i, j] - want[i][j]) for i in range(3) for j in range(3)) < mpmath.mpf(10) ** -35, name
+
+
+def test_the_readme_extraction_table_reads_every_conventions_angles_back():
+    from eo_reference import rotation
+    from eo_reference.golden import readme
+
+    def entry(text, M):
+        sign, r, k = re.fullmatch(r"(−?)m(\d)(\d)", text).groups()
+        v = M[int(r) - 1][int(k) - 1]
+        return -v if sign else v
+
+    def atan2_of(text, M):
+        y, x = re.fullmatch(r"atan2\(([^,]+), ([^)]+)\)", text).groups()
+        return mpmath.atan2(entry(y, M), entry(x, M))
+
+    rnd = random.Random(8)
+    with mpmath.workdps(40):
+        for name, m_text, first, third, lock1, lock2 in _rows(readme.extraction_table()):
+            proper = rotation.ALL[name]["extraction"]["proper"]
+            values = [mpmath.mpf(rnd.uniform(-3, 3)), mpmath.mpf(rnd.uniform(0.2, 1.3)), mpmath.mpf(rnd.uniform(-3, 3))]
+            M = rotation.matrix_from_angles(name, values)
+            m = entry(m_text, M)
+            g = mpmath.hypot(*(entry(t, M) for t in re.fullmatch(r"atan2\(([^,]+), ([^)]+)\)", first).groups()))
+            got = (atan2_of(first, M), mpmath.atan2(g, m) if proper else mpmath.atan2(m, g), atan2_of(third, M))
+            want = rotation.angles_from_matrix(name, M).solutions[0]
+            assert all(abs(a - b) < mpmath.mpf(10) ** -30 for a, b in zip(got, want)), name
+            for pole, lock in ((0, lock1), (1, lock2)):
+                middle = (mpmath.mpf(0) if pole == 0 else mpmath.pi) if proper else (mpmath.pi / 2 if pole == 0 else -mpmath.pi / 2)
+                L = rotation.matrix_from_angles(name, [values[0], middle, values[2]])
+                assert (entry(m_text, L) > 0) == (pole == 0), (name, pole)
+                want = rotation.angles_from_matrix(name, L).solutions[0][0]
+                assert abs(atan2_of(lock, L) - want) < mpmath.mpf(10) ** -30, (name, pole)

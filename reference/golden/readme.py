@@ -100,7 +100,7 @@ CHOICES = {
         "matrix-to-angles: (1) refuse with `not-rotation` if max|MᵀM − I| > 1e−9 or det M ≤ 0; (2) **replace M by its "
         "polar factor** R = U·Vᵀ (M = U·Σ·Vᵀ, the nearest rotation in the Frobenius norm) — the 40-digit input entries "
         "are not orthogonal to 40 digits, and atan2 of the raw entries differs beyond the last published place; "
-        "(3) read the angles off R by the registry's extraction recipe.  **For a float64 implementation** step (2) "
+        "(3) read the angles off R by the registry's extraction recipe (the table \"Reading the angles back\" above).  **For a float64 implementation** step (2) "
         "does harm: binary64 inputs are orthogonal far below their own resolution, and a float64 SVD's polar factor "
         "moves the ~1e−6 entries of the near-gimbal-lock cases by ~1e−16, beyond their tolerance — read the angles "
         "from the given entries (after the check of step (1)).",
@@ -259,6 +259,14 @@ def write_readme(folder: Path, manifest: dict) -> None:
         "",
     ] + convention_table() + [
         "",
+        "Reading the angles back (matrix-to-angles, and every Euler target): with g = √(s1² + c1²) of the first "
+        "angle's two entries, the middle angle is atan2(g, m) for a proper Euler sequence (in [0°, 180°]) and "
+        "atan2(m, g) for a Tait–Bryan one (in [−90°, 90°]); the first and third as below. At gimbal lock (g ≤ the "
+        "threshold of the rotation family) the middle angle is at its pole — the first pole where m > 0 — the third "
+        "is 0, and the first is read from the lock entries of that pole:",
+        "",
+    ] + extraction_table() + [
+        "",
         "Collinearity (the camera conventions only; any other registry convention is `bad-case`): with d = P − S "
         "and u = M·d (u1, u2, u3 its components),",
         "",
@@ -362,4 +370,25 @@ def profile_table() -> list[str]:
             how = {"rotation-vector": "rotation vector θ·n (radians)", "matrix": "the 3×3 matrix, by rows"}[rep]
         rows.append(f"| {name} | {rep} | {how} | {p.get('unit', '—')} | {p['maps']} | {perm(p['camera_from_photogrammetric'])} | "
                     f"{perm(p['world_from_object'])} | {p['position']} |")
+    return rows
+
+
+def _entry(spec) -> str:
+    r, k, s = spec
+    return f"{'' if s > 0 else '−'}m{r + 1}{k + 1}"
+
+
+def extraction_table() -> list[str]:
+    """How the oracle reads a convention's angles back from its published matrix M = (m_ij): the registry's
+    extraction recipe (rotation.angles_from_matrix), entry by entry."""
+    from .. import rotation
+
+    rows = ["| convention | middle entry m | first = atan2(·, ·) | third = atan2(·, ·) | at lock, first pole | at lock, second pole |",
+            "|---|---|---|---|---|---|"]
+    for name, conv in rotation.ALL.items():
+        e = conv["extraction"]
+        (a, b), (c, d) = e["first"], e["third"]
+        lock = [f"atan2({_entry(x)}, {_entry(y)})" for x, y in e["lock_first"]]
+        rows.append(f"| {name} | {_entry(e['middle'])} | atan2({_entry(a)}, {_entry(b)}) | atan2({_entry(c)}, {_entry(d)}) | "
+                    f"{lock[0]} | {lock[1]} |")
     return rows
