@@ -154,7 +154,8 @@ CHOICES = {
         "and W (world axes) — docs/conventions.md.",
         "Position: a profile that gives a translation publishes t = −R·C with its own R; one that gives a centre "
         "publishes C in its world axes.",
-        "Sources: a quaternion must have |q| within 1e−6 of 1 (it is not normalised; else `not-rotation`); a matrix "
+        "Sources: a quaternion must have |q| within 1e−6 of 1 (else `not-rotation`) and is read by the homogeneous "
+        "formula, each entry divided by |q|² (so a near-unit q gives an exact rotation); a matrix "
         "must have max |MᵀM − I| ≤ 1e−6 and det M > 0 (else `not-rotation`) and is replaced by its polar factor; a "
         "rotation or position with the wrong number of components is `usage`; Euler angles are read in the source "
         "profile's unit (gon for patb-opk, degrees for every other).",
