@@ -215,7 +215,8 @@ def lecture_q2() -> list[dict]:
                      "" if same(P, A) else ("label it as the ω-φ-κ product R_X(ω)·R_Y(α)·R_Z(κ) (α in φ's place), or use a1…c3 "
                                             "for A_α·A_ω·A_κ" if xyz else "use a1…c3 for A_α·A_ω·A_κ"),
                      (f"a proper rotation, but not A_α·A_ω·A_κ: it equals {', '.join(hits)}"
-                      + (", i.e. R_X(ω)·R_Y(α)·R_Z(κ) — ω applied first, about the fixed X: the ω-φ-κ product of Pix4D, "
+                      + (", i.e. R_X(ω)·R_Y(α)·R_Z(κ) — rotating axes: ω about X first, then α about the once-turned Y, "
+                         "κ about the twice-turned Z (the same as κ, α, ω about the fixed Z, Y, X) — the ω-φ-κ product of Pix4D, "
                          "Metashape and PATB with α for φ" if xyz else "")
                       + (". It is not the lecture's second system (direction angle, tilt, swing: "
                          "lecture-second-system), which the search finds no match for" if not second_system else

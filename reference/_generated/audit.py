@@ -125,10 +125,12 @@ AUDIT = ({'ref': 'lecture.Q2.Pi_alpha',
   'correction': "label it as the ω-φ-κ product R_X(ω)·R_Y(α)·R_Z(κ) (α in φ's place), or use a1…c3 for "
                 'A_α·A_ω·A_κ',
   'detail': 'a proper rotation, but not A_α·A_ω·A_κ: it equals szyx(κ, α, ω), rxyz(ω, α, κ), '
-            'metashape-opk(ω, α, κ), patb-opk(ω, α, κ), pix4d-opk(ω, α, κ), i.e. R_X(ω)·R_Y(α)·R_Z(κ) — ω '
-            'applied first, about the fixed X: the ω-φ-κ product of Pix4D, Metashape and PATB with α for φ. '
-            "It is not the lecture's second system (direction angle, tilt, swing: lecture-second-system), "
-            'which the search finds no match for. It is printed beside a1…c3 without saying so.',
+            'metashape-opk(ω, α, κ), patb-opk(ω, α, κ), pix4d-opk(ω, α, κ), i.e. R_X(ω)·R_Y(α)·R_Z(κ) — '
+            'rotating axes: ω about X first, then α about the once-turned Y, κ about the twice-turned Z (the '
+            'same as κ, α, ω about the fixed Z, Y, X) — the ω-φ-κ product of Pix4D, Metashape and PATB with '
+            "α for φ. It is not the lecture's second system (direction angle, tilt, swing: "
+            'lecture-second-system), which the search finds no match for. It is printed beside a1…c3 without '
+            'saying so.',
   'basis': 'computed'},
  {'ref': 'lecture.Q2.aij_list_second',
   'printed': 'a11 = cos α·cos α; a12 = −cos α·sin α; … (second printing)',
