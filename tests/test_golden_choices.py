@@ -529,3 +529,28 @@ def test_the_readme_extraction_table_reads_every_conventions_angles_back():
                 assert (entry(m_text, L) > 0) == (pole == 0), (name, pole)
                 want = rotation.angles_from_matrix(name, L).solutions[0][0]
                 assert abs(atan2_of(lock, L) - want) < mpmath.mpf(10) ** -30, (name, pole)
+
+
+def test_the_camera_centre_from_the_readmes_telescope_axes():
+    """golden/README.md, tacheometer: S = station + ΔZ·e_sight + ΔY·e_axis + ΔX·e_up, with the axes as printed there;
+    the centre wins where a case also gives camera_centre."""
+    checked = 0
+    with mpmath.workdps(40):
+        for case in _valued("tacheometer"):
+            inp, exp = case["inputs"], case["expected"]
+            if inp.get("camera_centre"):
+                S = [mpmath.mpf(v) for v in inp["camera_centre"]]
+            else:
+                deg = (_dms_parse(inp["horizontal_angle"]) if inp.get("angle_unit", "dms") == "dms"
+                       else Fraction(inp["horizontal_angle"]))
+                g = mpmath.radians(mpmath.mpf(deg.numerator) / deg.denominator)
+                nu = mpmath.radians(mpmath.mpf(exp["nu"]))
+                dX, dY, dZ = (mpmath.mpf(v) for v in inp["camera_offset"])
+                sight = (mpmath.cos(g) * mpmath.cos(nu), mpmath.sin(g) * mpmath.cos(nu), mpmath.sin(nu))
+                axis = (-mpmath.sin(g), mpmath.cos(g), 0)
+                up = (-mpmath.cos(g) * mpmath.sin(nu), -mpmath.sin(g) * mpmath.sin(nu), mpmath.cos(nu))
+                S = [mpmath.mpf(inp["station"][i]) + dZ * sight[i] + dY * axis[i] + dX * up[i] for i in range(3)]
+            for i, k in enumerate(("X_S", "Y_S", "Z_S")):
+                assert abs(S[i] - mpmath.mpf(exp[k])) < mpmath.mpf(10) ** -25, (case["id"], k)
+            checked += 1
+    assert checked > 700

@@ -84,12 +84,18 @@ CHOICES = {
     ],
     "tacheometer": [
         "ν = Mz − θ (paper (7)) with **0° < θ < 180°** strictly (θ = 0° or 180°: `out-of-range`).",
-        "S = `camera_centre` if given, else station + the camera offset turned by γ and ν (the telescope derivation, "
-        "paper Table 3).",
+        "S = `camera_centre` if given (it wins over a `camera_offset` given too; `eo-reference solve tacheometer` "
+        "refuses a case file with both, docs/limits.md), else station + ΔZ·e_sight + ΔY·e_axis + ΔX·e_up with the "
+        "telescope's axes e_sight = (cos γ·cos ν, sin γ·cos ν, sin ν), e_axis = (−sin γ, cos γ, 0), e_up = "
+        "(−cos γ·sin ν, −sin γ·sin ν, cos ν) — the columns of T(γ, ν) = R_Z(γ)·R_Y(−ν), γ the horizontal circle "
+        "reading, ν the vertical angle, ΔX, ΔY, ΔZ the case's `camera_offset` (paper Table 3; it reproduces Table 7's "
+        "S: X_S −0.002732, Y_S −0.038100, Z_S 0.073941 m).",
         "The façade plane is the orthogonal fit of the `plane` family, oriented so that S is on its positive side; "
         "l = signed distance of S.  l ≤ 10^−P/2·(largest |coordinate|, at least 1): `camera-on-plane`.",
-        "N = S − l·n; the direction S → N by the `direction` family's rule (its quarter rule included); a horizontal "
-        "component ≤ 10^−P/2·l: `undefined-direction` (a horizontal façade).",
+        "N = S − l·n; the direction S → N by the `direction` family's rule (its quarter rule included), on the "
+        "increments N − S = −l·n (in float64 take them as −l·n, or the direction of −n: N − S by subtraction loses "
+        "digits when the camera is near the façade); a horizontal component ≤ 10^−P/2·l: `undefined-direction` (a "
+        "horizontal façade).",
         "γ_(Y−V) = (γ − γ_Y) reduced to [0°, 360°) (paper (5)); additive model: α = (γ_(Y−V) + Δα) reduced to "
         "[0°, 360°) (6), ω = ν − Δω (8), κ = Δκ (Table 7); ν, ω, κ and the rhumb are not reduced.",
         "Angles are read in `angle_unit` (deg: decimal degrees; dms: the `dms` family's parser).",
@@ -122,10 +128,14 @@ CHOICES = {
         "(image unit per radian; divide by 180/π for per degree); lengths per object unit; f, x0, y0 per image unit.",
     ],
     "resection": [
-        "Gauss–Newton on the unweighted collinearity residuals v = observed − computed of all points (x and y), "
+        "Gauss–Newton on the unweighted collinearity residuals (the golden cases carry no weights; a case file's "
+        "weights would multiply the squared residuals) v = observed − computed of all points (x and y), "
         "unknowns X_S, Y_S, Z_S and the three angles; the published pose is the least-squares minimiser facing the "
         "points (a minimiser with points behind the camera is `degenerate-geometry`).",
-        "Angles are the principal solution of the convention (read off the final matrix as in `rotation`).",
+        "Angles are the principal solution of the convention (read off the final matrix as in `rotation`), published "
+        "under the convention's own three names (alpha, omega, kappa; omega, phi, kappa for wolf-opk): the field table "
+        "below lists every name a camera convention uses, and a case answers the three of its own.  A convention "
+        "without a camera model is `bad-case`.",
         "σ0 = √(vᵀv / (2n − 6)) in image units at the minimiser.  Noise-free cases (tag `noise-free`) add no noise: "
         "their images are the exact projections rounded to 9 decimals (mm), so σ0 ≈ 1e-10 mm, far above what binary64 "
         "inputs resolve; generic cases are noisy (0.5–5 µm).",
@@ -138,7 +148,8 @@ CHOICES = {
         "that gives answers up to 2.9e8 × the tolerance away on noisy cases.)",
         "The rotation object ← camera is the **equal-weight** orthogonal fit (Kabsch) of the unit object rays "
         "(P − S)/|P − S| to the unit image rays: H = Σ p·qᵀ, R = U·diag(1, 1, det(U·W))·W for H = U·Σ·W; the "
-        "published matrix is R, or Rᵀ where the convention publishes the transpose; angles as in `rotation`.",
+        "published matrix is R, or Rᵀ where the convention publishes the transpose; angles as in `rotation`, under the "
+        "convention's own names as in `resection`.",
         "σ0 = √(vᵀv / (2n − 6)) of the collinearity residuals at that pose (not minimised at it).",
         "The sums over the n(n−1)/2 pairs need not be formed pair by pair: with u_a = (P_a − S)/|P_a − S|, "
         "J_a = ∂u_a/∂S and F_ab = r_a·r_b − u_a·u_b, the Gauss–Newton normal equations are "
