@@ -13,14 +13,9 @@ Installed with eo-reference (entry point ``pytest11``), it gives any project:
 * the options ``--eo-tier smoke|ci|full`` (default ``ci``; a marker's ``tier`` wins) and
   ``--eo-golden-dir DIR`` (default: the golden data installed with eo-reference).
 
-Example (``examples/implementer/`` is a complete project doing this)::
-
-    import pytest
-
-    @pytest.mark.eo_golden("direction")
-    def test_direction(golden_case, golden_check):
-        inputs = golden_case["inputs"]                # numbers as decimal strings
-        golden_check(golden_case, my_direction(float(inputs["dX"]), float(inputs["dY"])))
+A test marked with a family receives each case's ``inputs`` (numbers as decimal strings), runs the
+implementation under test on them and passes its outputs to ``golden_check``: the README's section on
+validating an implementation shows it, and ``examples/implementer/`` is a complete project doing it.
 """
 
 from __future__ import annotations
