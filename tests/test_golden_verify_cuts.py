@@ -234,8 +234,10 @@ def test_sensitivity_distances_in_integers_are_the_fraction_distances():
             b = fraction_of(to_mpf(Fraction(rnd.randint(-10**40, 10**40), 10**rnd.randint(0, 45))))
         if rnd.random() < 0.1:
             b = fraction_of(x) + 360 * rnd.randint(-2, 2)        # the same angle, whole turns apart
-        n, e = generate._dyadic_distance(angle, x, generate._dyadic(b))
-        assert Fraction(n, 1 << e) == families.distance("angle" if angle else "m", fraction_of(x), b)
+        elif rnd.random() < 0.2:
+            b = Fraction(rnd.randint(-10**20, 10**20), 10**rnd.randint(0, 25))   # a decimal reference (not dyadic)
+        n, d = generate._exact_distance(angle, x, (b.numerator, b.denominator))
+        assert Fraction(n, d) == families.distance("angle" if angle else "m", fraction_of(x), b)
 
 
 def test_a_grid_tolerance_beyond_the_readers_limits_is_refused_as_before():

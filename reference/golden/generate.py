@@ -46,7 +46,7 @@ from ..numbers import parse_decimal
 from ..precision import Certified, certify, decimal_digits, fraction_of, working_precision
 from . import DATA_VERSION, SCHEMA_VERSION, TIERS, canonical, case_id, golden_dir
 from . import binary64, distribution
-from .families import FAMILIES, UNITS, compute, distance
+from .families import FAMILIES, UNITS, compute
 
 #: cases per family and tier (cumulative counts: smoke ⊂ ci ⊂ full)
 COUNTS = {
@@ -172,24 +172,10 @@ def sensitivity(family: str, inputs: dict, cid: str, reference: dict[str, Fracti
     refuses is skipped).  ``inputs`` must be in generation key order (the order decides which input
     each random bit moves).  ``prepare`` may amend each perturbed input (verify adds a start)."""
     units = UNITS[family]
-    # the largest distance so far per field, as integers (numerator, e) meaning numerator / 2**e: the references
-    # are dyadic (exact mpf values, or those plus whole turns) and so are the moved values, so the distances are
-    # exact; a Fraction is made once per field at the end (the same value as distance(…, fraction_of(…), b))
-    refs = {k: _dyadic(b) for k, b in reference.items()}
-    if any(r is None for r in refs.values()):        # a reference that is not dyadic: the Fraction route
-        return _sensitivity_fractions(family, inputs, cid, reference, prepare)
-    worst = {k: (0, 0) for k in reference}
-    for moved in _moved_values(family, inputs, cid, prepare):
-        for k, ref in refs.items():
-            if k in moved and isinstance(moved[k], mpmath.mpf):
-                d = _dyadic_distance(units[k] == "angle", moved[k], ref)
-                if _dyadic_greater(d, worst[k]):
-                    worst[k] = d
-    return {k: Fraction(n, 1 << e) for k, (n, e) in worst.items()}
-
-
-def _moved_values(family: str, inputs: dict, cid: str, prepare=None):
-    """The oracle's values (at SENSITIVITY_DIGITS) at each seeded perturbation of ``inputs`` it does not refuse."""
+    # the largest distance so far per field as integers (numerator, denominator): a moved value is an exact
+    # mpf and a reference an exact rational, so the distance is exact; one Fraction per field at the end
+    refs = {k: (Fraction(b).numerator, Fraction(b).denominator) for k, b in reference.items()}
+    worst = {k: (0, 1) for k in reference}
     rnd = random.Random(perturbation_seed(cid))
     for moved_inputs in _perturbations(inputs, rnd, PERTURBATIONS):
         if prepare is not None:
@@ -199,48 +185,31 @@ def _moved_values(family: str, inputs: dict, cid: str, prepare=None):
                 moved = compute(family, moved_inputs)
         except EOError:
             continue
-        yield moved
-
-
-def _sensitivity_fractions(family: str, inputs: dict, cid: str, reference: dict[str, Fraction], prepare=None):
-    """:func:`sensitivity` by Fractions, for references that are not all dyadic (the generator's and verify's are)."""
-    units = UNITS[family]
-    sens = {k: Fraction(0) for k in reference}
-    for moved in _moved_values(family, inputs, cid, prepare):
-        for k, b in reference.items():
+        for k, ref in refs.items():
             if k in moved and isinstance(moved[k], mpmath.mpf):
-                sens[k] = max(sens[k], distance(units[k], fraction_of(moved[k]), b))
-    return sens
+                (n, d), (wn, wd) = _exact_distance(units[k] == "angle", moved[k], ref), worst[k]
+                if n * wd > wn * d:
+                    worst[k] = (n, d)
+    return {k: Fraction(n, d) for k, (n, d) in worst.items()}
 
 
-def _dyadic(b: Fraction | int) -> tuple[int, int] | None:
-    """(n, e) with b = n / 2**e, e ≥ 0; None if b is not dyadic."""
-    b = Fraction(b)
-    e = b.denominator.bit_length() - 1
-    return (b.numerator, e) if b.denominator == 1 << e else None
-
-
-def _dyadic_greater(a: tuple[int, int], b: tuple[int, int]) -> bool:
-    """Whether a > b for (n, e) = n / 2**e with e ≥ 0."""
-    (na, ea), (nb, eb) = a, b
-    return (na << eb) > (nb << ea) if ea != eb else na > nb
-
-
-def _dyadic_distance(angle: bool, x: mpmath.mpf, ref: tuple[int, int]) -> tuple[int, int]:
-    """distance(unit, fraction_of(x), ref) in integers: (n, e), n / 2**e (``angle``: on the circle, mod 360)."""
+def _exact_distance(angle: bool, x: mpmath.mpf, ref: tuple[int, int]) -> tuple[int, int]:
+    """families.distance(unit, fraction_of(x), n/d) for ref = (n, d), as (numerator, denominator) in integers
+    (``angle``: on the circle, mod 360)."""
     sign, man, exp, _ = x._mpf_
     if not man and exp:
         raise ValueError(f"not a finite number: {x}")
-    m, rn, e = (-int(man) if sign else int(man)), ref[0], ref[1]
-    if exp >= -e:                      # x = m·2**exp on the denominator 2**e
-        d = abs((m << (exp + e)) - rn)
-    else:                              # both on 2**-exp
-        d, e = abs(m - (rn << (-exp - e))), -exp
+    m = -int(man) if sign else int(man)
+    rn, den = ref
+    if exp >= 0:                       # x = m·2**exp over den
+        diff = abs((m << exp) * den - rn)
+    else:                              # both over den·2**-exp
+        diff, den = abs(m * den - (rn << -exp)), den << -exp
     if angle:
-        turn = 360 << e
-        d %= turn
-        d = min(d, turn - d)
-    return d, e
+        turn = 360 * den
+        diff %= turn
+        diff = min(diff, turn - diff)
+    return diff, den
 
 
 def tolerance_value(sens: Fraction, value: Fraction, scale: Fraction) -> Fraction:
