@@ -39,6 +39,7 @@ Checks, in order (docs/golden-integrity.md):
 
 from __future__ import annotations
 
+import contextlib
 import json
 import re
 from concurrent.futures import ProcessPoolExecutor
@@ -84,7 +85,7 @@ def _published_pose(case: dict) -> list | None:
 def _recompute(family: str, case: dict) -> dict:
     """The oracle's values at the working precision (VERIFY_DIGITS): resection and separate from the published
     pose; a rotation from a matrix by the polar factor's Newton iteration (families.polar_newton), which at 60
-    digits agrees with mpmath's SVD to ~1e-58, far inside the 1e-52 the published check resolves."""
+    digits agrees with mpmath's SVD within 7e-54 of the angles, inside the 1e-52 the published check resolves."""
     with warm_start(_published_pose(case)), polar_newton():
         return compute(family, case["inputs"])
 
@@ -454,57 +455,49 @@ def _verify_family(family: str, manifest: dict, version: str, tier: str, engine:
                     seen.setdefault(cid, tags)
             _DRAWS[family] = (upto, seen)
     # one tick per case of the tier asked for, when its recomputation is done (in the pool: with its line checks)
-    bar = _bar(sum(1 for _, c in lines if isinstance(c, dict) and c.get("tier") in TIERS and in_tier(c["tier"], tier)),
-               family, progress)
-    try:
-        return _checked_family(family, lines, info, tier, engine, submitted, results, bar)
-    finally:
-        bar.close()
-
-
-def _checked_family(family, lines, info, tier, engine, submitted, results, bar) -> int:
-    """The body of :func:`_verify_family`: the lines' checks, the layout, the distribution, then the values."""
-    recomputed = []
-    seen_ids: set = set()
-    for n, case in lines:
-        if not in_tier(case["tier"], tier):
-            # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
-            # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
-            if not isinstance(case.get("provenance"), dict) or case.get("id") in seen_ids:
-                raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: no provenance object, or a repeated id")
-            seen_ids.add(case.get("id"))
-            continue
-        line_problem, value_problem = next(results)
-        if submitted is not None:
-            bar.update(1)
-        if line_problem is not None and line_problem[0] == "crash":
-            raise line_problem[1]
-        if line_problem is not None and line_problem[0] == "schema":
-            raise VerifyError(line_problem[1])
-        if (line_problem is not None and line_problem[0] == "id") or case["id"] in seen_ids:
-            raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
-        seen_ids.add(case["id"])
-        problem = line_problem[1] if line_problem is not None else None
-        if problem is None and case["provenance"]["strategy"].startswith("strategies."):   # generate.provenance: drawn
-            try:
-                problem = _prefixed(case["id"], drawn_tags_problem(family, case))
-            except EOError as exc:
-                problem = f"{case['id']}: {exc.code}: {exc.message}"
+    with contextlib.closing(_bar(sum(1 for _, c in lines if isinstance(c, dict) and c.get("tier") in TIERS
+                                     and in_tier(c["tier"], tier)), family, progress)) as bar:
+        recomputed = []
+        seen_ids: set = set()
+        for n, case in lines:
+            if not in_tier(case["tier"], tier):
+                # the lines of other tiers are covered by the manifest's sha256 and the layout check below;
+                # the schema, id and field rules are checked on the tier asked for (`--tier smoke` reads 10 of 10,000)
+                if not isinstance(case.get("provenance"), dict) or case.get("id") in seen_ids:
+                    raise VerifyError(f"{family}.jsonl:{n} ({case.get('id')}): schema: no provenance object, or a repeated id")
+                seen_ids.add(case.get("id"))
+                continue
+            line_problem, value_problem = next(results)
+            if submitted is not None:
+                bar.update(1)
+            if line_problem is not None and line_problem[0] == "crash":
+                raise line_problem[1]
+            if line_problem is not None and line_problem[0] == "schema":
+                raise VerifyError(line_problem[1])
+            if (line_problem is not None and line_problem[0] == "id") or case["id"] in seen_ids:
+                raise VerifyError(f"{family}.jsonl:{n}: id {case['id']} does not match its inputs, or repeats")
+            seen_ids.add(case["id"])
+            problem = line_problem[1] if line_problem is not None else None
+            if problem is None and case["provenance"]["strategy"].startswith("strategies."):   # generate.provenance: drawn
+                try:
+                    problem = _prefixed(case["id"], drawn_tags_problem(family, case))
+                except EOError as exc:
+                    problem = f"{case['id']}: {exc.code}: {exc.message}"
+            if problem:
+                raise VerifyError(f"{family}.jsonl:{n}: {problem}")
+            recomputed.append(value_problem if submitted is not None else (family, case, engine))
+        problem = layout_problem(family, lines, info)
         if problem:
-            raise VerifyError(f"{family}.jsonl:{n}: {problem}")
-        recomputed.append(value_problem if submitted is not None else (family, case, engine))
-    problem = layout_problem(family, lines, info)
-    if problem:
-        raise VerifyError(problem)
-    if "distribution" in info:   # the stated mix (generic share, tags, errors, certificates) is recomputed too
-        from . import distribution
-        if distribution.summary([case for _, case in lines]) != info["distribution"]:
-            raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
-    values = recomputed if submitted is not None else (_ticked(bar, _value_problem(*item)) for item in recomputed)
-    bad = next((r for r in values if r), None)
-    if bad:
-        raise VerifyError(bad)
-    return len(recomputed)
+            raise VerifyError(problem)
+        if "distribution" in info:   # the stated mix (generic share, tags, errors, certificates) is recomputed too
+            from . import distribution
+            if distribution.summary([case for _, case in lines]) != info["distribution"]:
+                raise VerifyError(f"{MANIFEST}: the distribution of {family} differs from its lines")
+        values = recomputed if submitted is not None else (_ticked(bar, _value_problem(*item)) for item in recomputed)
+        bad = next((r for r in values if r), None)
+        if bad:
+            raise VerifyError(bad)
+        return len(recomputed)
 
 
 def _ticked(bar, value):
@@ -563,12 +556,8 @@ def _line_problem(family: str, n: int, case: dict, version: str) -> tuple | None
     except EOError as exc:            # a number the reading layer refuses (too long, bad exponent)
         problem = f"{case['id']}: {exc.code}: {exc.message}"
     except OverflowError:             # binary64.nearest of a number no generated line holds
-        problem = f"{case['id']}: {BEYOND_BINARY64}"
+        problem = f"{case['id']}: a number of the line lies beyond the largest binary64 value"
     return ("fields", problem) if problem else None
-
-
-#: a published number whose binary64 twin cannot exist (the generator publishes none: its values are float64 answers)
-BEYOND_BINARY64 = "a number of the line lies beyond the largest binary64 value"
 
 
 def _draw_block(family: str, start: int, stop: int) -> list:
