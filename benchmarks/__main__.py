@@ -579,7 +579,8 @@ def main(argv=None) -> int:
         "targets": {"batch resection per problem": "below OpenCV SQPnP's, 0 wrong poses",
                     "resection 1,000 noisy points certified at 50 digits": "≤ 3 s",
                     "resection 6 points certified at 50 digits": "≤ 20 ms",
-                    "conform --cmd overhead per 10,000 cases": "≤ 2 s", "golden verify, tier full": "≤ 14 s"},
+                    "conform --cmd overhead per 10,000 cases": "≤ 2 s", "golden verify, tier full": "≤ 14 s",
+                    "iterations of each run on noisy data": "≤ 6"},
     })
     result["load_average_1_5_15_min"][f"end ({', '.join(sections)})"] = load()
     path.write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")

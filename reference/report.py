@@ -6,6 +6,7 @@ differs from what this module writes, so the report can never drift from the cod
 
 from __future__ import annotations
 
+import re
 from fractions import Fraction
 from pathlib import Path
 
@@ -384,13 +385,17 @@ def performance_markdown(r: dict) -> str:
     return "\n".join(lines).rstrip()
 
 
-def target_rows(r: dict) -> list[list[str]]:
-    """[target, the measured figure, yes/no/—] for each of ``r['targets']`` (— where this run did not measure it)."""
-    def job(section: str, start: str):
-        return next((v for k, v in (r.get(section) or {}).get("gmpy2", {}).items() if k.startswith(start)), None)
+def _limit(want: str) -> Fraction | None:
+    """The number of a target's text ("≤ 20 ms" → 1/50 s, "≤ 6" → 6), or None for a target without one."""
+    m = re.fullmatch(r"≤ ([0-9.]+) ?(ms|s)?", want)
+    return None if m is None else Fraction(m.group(1)) / (1000 if m.group(2) == "ms" else 1)
 
-    def median(v):
-        return None if v is None else v["median_s"]
+
+def target_rows(r: dict) -> list[list[str]]:
+    """[target, the measured figure, yes/no/—] for each of ``r['targets']``, judged against the limit its own text
+    states (— where this run did not measure it)."""
+    def median(section: str, start: str):
+        return next((v["median_s"] for k, v in (r.get(section) or {}).get("gmpy2", {}).items() if k.startswith(start)), None)
     solvers = (r.get("float64_resection") or {}).get("solvers", {})
     batch = next((v for k, v in solvers.items() if k.startswith("batch")), None)
     sqpnp = next((v for k, v in solvers.items() if "SQPnP" in k), None)
@@ -398,31 +403,38 @@ def target_rows(r: dict) -> list[list[str]]:
     overhead = (r.get("conform") or {}).get("overhead per 10,000 cases (end to end − candidate alone), s")
     noisy = [(v["60-digit run (closed-form start)"], v["120-digit run, warm (from the 60-digit pose)"])
              for k, v in (r.get("iterations") or {}).items() if "noisy" in k]
-    checks = {
-        "batch resection per problem": None if not (batch and sqpnp) else (
-            f"{batch['per_problem_us']} µs against {sqpnp['per_problem_us']} µs, "
-            f"{batch['answers']['wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)']} wrong poses",
-            batch["per_problem_us"] < sqpnp["per_problem_us"]
-            and batch["answers"]["wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)"] == 0),
-        "resection 1,000 noisy points certified at 50 digits": (lambda m: None if m is None else (f"{m:.3g} s", m <= 3))(
-            median(job("oracle", "resection, 1000 noisy points: certified"))),
-        "resection 6 points certified at 50 digits": (lambda a, b: None if a is None or b is None else (
-            f"{a * 1000:.3g} ms error-free, {b * 1000:.3g} ms noisy", "yes" if b <= Fraction(20, 1000) else
-            "error-free yes, noisy no" if a <= Fraction(20, 1000) else "no"))(
-            median(job("oracle", "resection, 6 error-free points: certified")),
-            median(job("oracle", "resection, 6 noisy points: certified"))),
-        "conform --cmd overhead per 10,000 cases": None if overhead is None else (f"{overhead['median']} s", overhead["median"] <= 2),
-        "golden verify, tier full": None if verify is None else (f"{verify['median_s']} s", verify["median_s"] <= 14),
-    }
+
+    def seconds(value, limit):
+        return None if value is None else (f"{value:.3g} s", value <= limit)
+
+    def judged(target: str, limit):
+        if target == "batch resection per problem":
+            if not (batch and sqpnp):
+                return None
+            wrong = batch["answers"]["wrong pose (off by more than 1e-3 of the scene or 1e-3 rad)"]
+            return (f"{batch['per_problem_us']} µs against {sqpnp['per_problem_us']} µs, {wrong} wrong poses",
+                    batch["per_problem_us"] < sqpnp["per_problem_us"] and wrong == 0)
+        if target == "resection 1,000 noisy points certified at 50 digits":
+            return seconds(median("oracle", "resection, 1000 noisy points: certified"), limit)
+        if target == "resection 6 points certified at 50 digits":
+            a, b = (median("oracle", f"resection, 6 {kind} points: certified") for kind in ("error-free", "noisy"))
+            if a is None or b is None:
+                return None
+            return (f"{a * 1000:.3g} ms error-free, {b * 1000:.3g} ms noisy",
+                    "yes" if b <= limit else "error-free yes, noisy no" if a <= limit else "no")
+        if target == "conform --cmd overhead per 10,000 cases":
+            return None if overhead is None else (f"{overhead['median']} s", overhead["median"] <= limit)
+        if target == "golden verify, tier full":
+            return None if verify is None else (f"{verify['median_s']} s", verify["median_s"] <= limit)
+        if target == "iterations of each run on noisy data" and noisy:
+            worst = max(noisy, key=max)
+            return f"{worst[0]} (60 digits), {worst[1]} (120 digits, warm) at most", max(worst) <= limit
+        return None
     rows = []
     for target, want in r["targets"].items():
-        got = checks.get(target)
+        got = judged(target, _limit(want))
         verdict = "—" if got is None else got[1] if isinstance(got[1], str) else ("yes" if got[1] else "no")
         rows.append([f"{target} {want}", "—" if got is None else got[0], verdict])
-    if noisy:
-        worst = max(noisy, key=max)
-        rows.append(["iterations of each run on noisy data ≤ 6", f"{worst[0]} (60 digits), {worst[1]} (120 digits, warm) at most",
-                     "yes" if max(worst) <= 6 else "no"])
     return rows
 
 

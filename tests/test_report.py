@@ -11,12 +11,16 @@ def test_report_is_fresh():
 
 
 def test_the_targets_table_judges_each_target_by_its_figure():
+    from fractions import Fraction
+
+    from eo_reference import report
     from eo_reference.report import target_rows
 
     def job(s):
         return {"median_s": s}
     r = {"targets": {"resection 6 points certified at 50 digits": "≤ 20 ms", "golden verify, tier full": "≤ 14 s",
-                     "conform --cmd overhead per 10,000 cases": "≤ 2 s", "resection 1,000 noisy points certified at 50 digits": "≤ 3 s"},
+                     "conform --cmd overhead per 10,000 cases": "≤ 2 s", "resection 1,000 noisy points certified at 50 digits": "≤ 3 s",
+                     "iterations of each run on noisy data": "≤ 6"},
          "oracle": {"gmpy2": {"resection, 6 error-free points: certified at 50 digits": job(0.013),
                               "resection, 6 noisy points: certified at 50 digits": job(0.027),
                               "resection, 1000 noisy points: certified at 50 digits": job(3.5)}},
@@ -28,3 +32,5 @@ def test_the_targets_table_judges_each_target_by_its_figure():
                    "golden verify, tier full ≤ 14 s": "yes", "conform --cmd overhead per 10,000 cases ≤ 2 s": "no",
                    "resection 1,000 noisy points certified at 50 digits ≤ 3 s": "no",
                    "iterations of each run on noisy data ≤ 6": "no"}
+    assert report._limit("≤ 20 ms") == Fraction(1, 50) and report._limit("≤ 6") == 6
+    assert report._limit("below OpenCV SQPnP's, 0 wrong poses") is None
