@@ -356,10 +356,9 @@ def camera_table() -> list[str]:
         if not cam:
             continue
         M = "the published matrix" if conv["transpose"] else "the published matrix transposed"
-        s = "" if cam["depth_sign"] > 0 else "−"
+        op = "+" if cam["depth_sign"] > 0 else "−"
         xi, eta, dep = (f"u{cam[k] + 1}" for k in ("xi", "eta", "depth"))
-        rows.append(f"| {name} | {M} | x0 {'+' if s == '' else '−'} f·{xi}/{dep} | y0 {'+' if s == '' else '−'} f·{eta}/{dep} "
-                    f"| {axis[cam['plane_axis']]} = `plane` |")
+        rows.append(f"| {name} | {M} | x0 {op} f·{xi}/{dep} | y0 {op} f·{eta}/{dep} | {axis[cam['plane_axis']]} = `plane` |")
     return rows
 
 
