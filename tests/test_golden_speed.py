@@ -239,15 +239,12 @@ def test_the_progress_bar_counts_the_cases_of_the_tier_verified(monkeypatch, job
 
 
 def test_the_toolchain_note_reads_for_a_missing_tool(tmp_path):
-    import shutil
-
     from eo_reference.golden import verify
 
-    shutil.copytree(golden_dir(), tmp_path / "g")
-    manifest = json.loads((tmp_path / "g" / "MANIFEST.json").read_text(encoding="utf-8"))
+    manifest = json.loads((golden_dir() / "MANIFEST.json").read_text(encoding="utf-8"))   # all the note reads
     manifest["generator"]["no-such-tool-xyz"] = "1.0"
-    (tmp_path / "g" / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
-    notes = verify.toolchain_differences(tmp_path / "g")
+    (tmp_path / "MANIFEST.json").write_text(json.dumps(manifest), encoding="utf-8")
+    notes = verify.toolchain_differences(tmp_path)
     assert "no-such-tool-xyz: the golden data was made with 1.0, which is not installed" in notes
 
 
