@@ -393,7 +393,7 @@ def _audit(args) -> tuple[object, str]:
 
 
 #: what each golden action imports beyond the core, and the extra that brings it (pyproject.toml)
-_GOLDEN_NEEDS = {"generate": (("sympy", "flint"), "golden"), "verify arb": (("flint",), "arb")}
+_GOLDEN_NEEDS = {"generate": (("sympy", "flint"), "golden")}
 
 
 def _require(modules: tuple[str, ...], extra: str, what: str) -> None:
@@ -410,12 +410,7 @@ def _golden_families(given: list[str] | None) -> list[str] | None:
     """``--family`` as conform reads it (a name, names joined by commas, or all), repeatable; None: all."""
     from .conform import family_names
 
-    if not given or "all" in given:
-        return None
-    names = [name for spec in given for name in family_names(spec)]
-    if len(set(names)) != len(names):
-        raise EOError("usage", f"--family {','.join(given)!r} names a family twice")
-    return names
+    return None if not given or "all" in given else family_names(",".join(given))
 
 
 def _golden(args) -> tuple[object, str]:
@@ -428,8 +423,6 @@ def _golden(args) -> tuple[object, str]:
         manifest = generate.generate(families, args.tier or "full", args.jobs, args.dir, progress)
         text = "\n".join(f"{k}: {v['cases']} ({v['bytes']} bytes)" for k, v in manifest["files"].items())
         return manifest, text
-    if args.engine == "arb":
-        _require(*_GOLDEN_NEEDS["verify arb"], "golden verify --engine arb")
     try:
         counts = verify.verify(families, args.tier or "full", args.jobs, args.dir, progress, args.engine)
     except verify.VerifyError as exc:

@@ -390,6 +390,9 @@ def verify(families: list[str] | None = None, tier: str = "full", jobs: int = 1,
     values in order), however the work is spread: with ``jobs`` > 1 one pool for the whole run takes every
     line's checks and recomputation and the strategies' draws, the costliest families first, while this
     process reads the next family; the findings are then read in that order."""
+    if engine == "arb":
+        from . import arb
+        arb._ctx()                       # missing-extra before any line is read, not a failure of every line
     manifest = read_manifest(folder)
     if not families:
         require_complete(manifest)
