@@ -202,13 +202,9 @@ def render_text(result: dict) -> str:
         unit = pose["unit"]
         for k, (sol, in_unit) in enumerate(zip(pose["solutions"], pose["solutions_in_unit"])):
             label = "solution" if k == 0 else "other solution"
-            if unit == "gon":     # the profile's own unit first, then the degrees
-                lines.append(f"{label} (gon, the profile's unit): " + ", ".join(
-                    f"{n} = {v} gon" for n, v in zip(pose["angle_names"], in_unit)))
-                label = " " * len(label) + " (degrees)"
-            elif unit == "rad":
-                lines.append(f"{label} (rad, the profile's unit): " + ", ".join(
-                    f"{n} = {v} rad" for n, v in zip(pose["angle_names"], in_unit)))
+            if unit != "deg":     # the profile's own unit first, then the degrees
+                lines.append(f"{label} ({unit}, the profile's unit): " + ", ".join(
+                    f"{n} = {v} {unit}" for n, v in zip(pose["angle_names"], in_unit)))
                 label = " " * len(label) + " (degrees)"
             lines.append(f"{label}: " + ", ".join(f"{n} = {a['deg']}°" for n, a in zip(pose["angle_names"], sol)))
         if pose["gimbal_lock"]:

@@ -247,7 +247,7 @@ def test_convert_to_a_gon_profile_gives_gon_beside_degrees(capsys):
     assert pose["unit"] == "gon"
     # patb-opk is pix4d-opk's matrix (= wolf-opk's here) in gon: the same angles, times 400/360
     for got, deg in zip(pose["solutions_in_unit"][0], ("12.5", "-7.25", "131")):
-        assert abs(mpmath.mpf(got) - mpmath.mpf(deg) * 400 / 360) < mpmath.mpf("1e-40")
+        assert abs(Fraction(got) - Fraction(deg) * Fraction(400, 360)) < Fraction(1, 10**40)     # exact, not at 15 digits
     assert pose["solutions"][0][0]["deg"].startswith("12.5000")          # the degrees are still there
     assert main(args) == 0
     text = capsys.readouterr().out
