@@ -543,8 +543,13 @@ def _failed_run(family: str, names: list[str], per_family: dict, reason: str, an
             summaries[name] = _not_judged(name, cases, (answered or {}).get(name, 0))
     if len(names) == 1:
         return {**summaries[names[0]], "run_error": reason}
+    return {**_several(family, summaries), "run_error": reason}
+
+
+def _several(family: str, summaries: dict) -> dict:
+    """The summary of several families judged in one run: each family's, and the totals beside them."""
     return {"family": family, "families": summaries, **_totals(summaries), "fields": {},
-            "failures": [f for v in summaries.values() for f in v["failures"]], "run_error": reason}
+            "failures": [f for v in summaries.values() for f in v["failures"]]}
 
 
 def _totals(summaries: dict) -> dict:
@@ -788,13 +793,10 @@ def _conform(family: str, tier: str, cmd: str | None, outputs: Path | None, time
     except ConformError as exc:
         return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(text, per_family))
     missing = [cid for cid in by_id if cid not in answers]
-    if missing:
-        try:
+    try:
+        if missing:
             return _failed_run(family, names, per_family, f"{len(missing)} case(s) unanswered, e.g. {missing[0]}",
                                answers=answers, deadline=deadline)
-        except ConformError as exc:               # the judging ran out of time
-            return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(answers, per_family))
-    try:
         if len(names) == 1:
             summary = judge(family, cases, None, deadline, answers)
             if score:
@@ -804,8 +806,7 @@ def _conform(family: str, tier: str, cmd: str | None, outputs: Path | None, time
         summaries = {name: judge(name, per_family[name], None, deadline, answers) for name in names if per_family[name]}
     except ConformError as exc:                   # the judging ran out of time
         return _failed_run(family, names, per_family, str(exc), answered=_answered_by_family(answers, per_family))
-    return {"family": family, "families": summaries, **_totals(summaries),
-            "fields": {}, "failures": [f for v in summaries.values() for f in v["failures"]]}
+    return _several(family, summaries)
 
 
 def _answered_by_family(output, per_family: dict) -> dict:
