@@ -58,6 +58,11 @@ class Catalogue:
             raise KeyError(f"message {key!r} missing from the {self.lang} catalogue") from None
         return template.format(**fields)
 
+    def sym(self, name: str) -> str:
+        """How this language writes the quantity ``name`` (``r_(S−N)`` for ``rhumb``); the name itself without one."""
+        key = "sym." + name
+        return self.t(key) if key in self.messages else name
+
     def point(self, text: str) -> str:
         return text.replace(".", ",") if self.lang == "ru" else text
 

@@ -31,7 +31,7 @@ from mpmath import mp
 from .angles import parse_dms
 from .catalogue import Catalogue
 from .errors import EOError
-from .exercise import localise, symbol
+from .exercise import localise
 from .numbers import parse_decimal
 from .precision import to_mpf, working_precision
 
@@ -372,7 +372,7 @@ def answer_names(problem: dict) -> dict[str, str]:
 
     names = {}
     for n in problem["ask"]:
-        shown = [n] + [Catalogue(lang).t("sym." + n) for lang in LANGUAGES if "sym." + n in Catalogue(lang).messages]
+        shown = [n] + [Catalogue(lang).sym(n) for lang in LANGUAGES]
         for text in shown + [t.split(",")[0] for t in shown]:
             if names.setdefault(_plain(text), n) != n:
                 raise EOError("internal", f"problem {problem['id']!r}: {text!r} names both {names[_plain(text)]} and {n}")
@@ -392,7 +392,7 @@ def _by_key_names(problem: dict, given: dict, cat: Catalogue) -> dict:
         else:
             out[n] = value
     if unknown:
-        sheet = ", ".join(symbol(cat, n) for n in problem["ask"])
+        sheet = ", ".join(cat.sym(n) for n in problem["ask"])
         raise EOError("bad-case", f"--answers: problem {problem['id']!r}: {', '.join(unknown)} not asked; "
                                   f"the names on the sheet: {sheet}")
     return out
@@ -433,10 +433,10 @@ def command(args):
     for res in results:
         lines.append(cat.t("check.problem", id=res["problem"]))
         for r in res["steps"]:
-            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=symbol(cat, r["name"]), given=r["given"],
+            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=cat.sym(r["name"]), given=r["given"],
                                       expected=localise(cat, r["expected"])))
         if res["first_wrong"]:
-            lines.append("  " + cat.t("check.first", name=symbol(cat, res["first_wrong"])))
+            lines.append("  " + cat.t("check.first", name=cat.sym(res["first_wrong"])))
             if res["cause"]:
                 lines.append("  " + cat.t("check.cause", cause=cat.t(res["cause"])))
         else:

@@ -362,16 +362,11 @@ def sheet_markdown(sheet: dict, cat: Catalogue, with_key: bool) -> str:
         lines += ["", cat.t("ex.find"), ""]
         for n in p["ask"]:
             value = localise(cat, p["key"][n]) if with_key else "…"
-            lines.append(f"- {symbol(cat, n)} = {value}")
+            lines.append(f"- {cat.sym(n)} = {value}")
         if with_key:
             lines += ["", cat.t("ex.solve_read", cmd=p["solve"], read=p["read"]) if "read" in p else cat.t("ex.solve", cmd=p["solve"])]
         lines.append("")
     return "\n".join(lines)
-
-
-def symbol(cat: Catalogue, name: str) -> str:
-    """How the sheet names the answer ``name`` (``r_(S−N)`` for ``rhumb``; the name itself without a symbol)."""
-    return cat.t("sym." + name) if "sym." + name in cat.messages else name
 
 
 def localise(cat: Catalogue, text: str) -> str:

@@ -45,7 +45,7 @@ def _round_start(p, big: bool):
 
 
 def _angle_names(cat, names):
-    return [cat.t("sym." + n) if ("sym." + n) in cat.messages else n for n in names]
+    return [cat.sym(n) for n in names]
 
 
 def resection_steps(case: resection.ResectionCase, method: str, lang: str, rounding: Rounding, certified: dict | None = None,
@@ -176,7 +176,7 @@ def _final(cat, d: dict, units: tuple = (None, None)) -> dict:
     sigma0 = _sig_text(cat, (d["sigma0"])) if d["sigma0"] is not None else cat.t("res.no_redundancy")
     std = []
     for k, v in (d.get("std") or {}).items():
-        name = cat.t("sym." + k) if "sym." + k in cat.messages else k
+        name = cat.sym(k)
         if "arcsec" in v:
             std.append(f"m_{name} = {_sig_text(cat, (v['arcsec']))}″")
         else:

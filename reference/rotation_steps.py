@@ -36,14 +36,10 @@ def _mul(A, B):
     return [[mpmath.fsum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
 
 
-def _sym(cat, n):
-    return cat.t("sym." + n) if "sym." + n in cat.messages else n
-
-
 def rotation_steps(name: str, angles=None, matrix=None, tolerance=None, lang: str = "en", rounding: Rounding = Rounding()) -> dict:
     cat = Catalogue(lang)
     conv = rotation.convention(name)
-    names = [_sym(cat, n) for n in conv["angles"]]
+    names = [cat.sym(n) for n in conv["angles"]]
     maps = cat.t("maps." + conv["maps"].replace(" ← ", "_from_"))   # "object ← image" → maps.object_from_image
     places = rounding.places if rounding.mode == "places" else 9
     arc = rounding.arc_places if rounding.mode == "places" else 2

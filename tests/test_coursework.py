@@ -450,7 +450,7 @@ def test_check_accepts_the_names_the_sheet_shows(sheets, capsys, tmp_path, lang)
     key = json.loads((sheets / "tacheometer-v1-key.json").read_text())
     p = key["problems"][0]
     cat = catalogue.Catalogue(lang)
-    ans = {exercise.symbol(cat, n): v for n, v in p["key"].items()}
+    ans = {cat.sym(n): v for n, v in p["key"].items()}
     assert {"r_(S−N)", "ΔX^(S−N)", "γ_(Y−V)"} <= set(ans) and ("четверть" if lang == "ru" else "quarter") in ans
     ans["r_(S-N)"] = ans.pop("r_(S−N)")                 # typed with an ASCII hyphen
     status, res = _check(capsys, sheets / "tacheometer-v1-key.json", _answers(tmp_path, f"s-{lang}.json", {"1": ans}))
@@ -550,4 +550,4 @@ def test_every_topics_sheet_names_lead_back_to_the_keys_names(sheets):
             names = check.answer_names(p)
             for lang in ("ru", "en"):
                 cat = catalogue.Catalogue(lang)
-                assert {names[check._plain(exercise.symbol(cat, n))] for n in p["ask"]} == set(p["ask"])
+                assert {names[check._plain(cat.sym(n))] for n in p["ask"]} == set(p["ask"])
