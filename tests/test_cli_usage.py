@@ -81,10 +81,13 @@ def test_golden_verify_reads_families_as_conform_does_and_counts_as_integers():
     r = run_cli("golden", "verify", "--family", "dms,direction", "--tier", "smoke", "--json")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    assert out["verified"] == {"dms": 10, "direction": 10} and out["cases"] == 20
+    from eo_reference.golden import golden_dir
+    smoke = {f: v["cases"]["smoke"] for f, v in json.loads((golden_dir() / "MANIFEST.json").read_text(encoding="utf-8"))["files"].items()}
+    assert out["verified"] == {"dms": smoke["dms"], "direction": smoke["direction"]}
+    assert out["cases"] == smoke["dms"] + smoke["direction"]
     r = run_cli("golden", "verify", "--family", "dms", "--tier", "smoke")
     assert r.returncode == 0, r.stderr
-    assert [line for line in r.stdout.splitlines() if "verified" in line] == ["dms: 10 cases verified"]
+    assert [line for line in r.stdout.splitlines() if "verified" in line] == [f"dms: {smoke['dms']} cases verified"]
     assert "verify dms" not in r.stderr      # no progress bar when stderr is not a terminal
     assert_refused(run_cli("golden", "verify", "--family", "dms,dms", "--tier", "smoke"), "usage", "twice")
     assert_refused(run_cli("golden", "verify", "--family", "dmx", "--tier", "smoke"), "usage", "'dmx'", "direction")
