@@ -150,8 +150,20 @@ class _Fixed:
     def dot(self, other: "_Fixed") -> mpmath.mpf:
         return _exact(sum(map(operator.mul, self.m, other.m)), self.e + other.e)
 
+    def dot_raw(self, other: "_Fixed") -> tuple:
+        """:meth:`dot` as mpmath's raw value."""
+        prec, rnd = mp._prec_rounding
+        return from_man_exp(sum(map(operator.mul, self.m, other.m)), self.e + other.e, prec, rnd)
+
     def total(self) -> mpmath.mpf:
         return _exact(sum(self.m), self.e)
+
+
+def _times(c, x: tuple) -> tuple:
+    """c·x as the mpf product c * mpf(x) computes it (raw values; c an mpf or an exact int of the generated
+    derivatives)."""
+    prec, rnd = mp._prec_rounding
+    return mpf_mul_int(x, c, prec, rnd) if type(c) is int else mpf_mul(c._mpf_, x, prec, rnd)
 
 
 def _exact(man: int, exp: int) -> mpmath.mpf:
@@ -250,9 +262,11 @@ def _cross(a, b):
 def _triad(A):
     """Orthonormal frame of a triangle: e1 along A1 − A0, e3 normal to the triangle, e2 = e3 × e1 (columns)."""
     u, w = _sub(A[1], A[0]), _sub(A[2], A[0])
-    e1 = [c / _norm(u) for c in u]
+    lu = _norm(u)
+    e1 = [c / lu for c in u]
     n = _cross(u, w)
-    e3 = [c / _norm(n) for c in n]
+    ln = _norm(n)
+    e3 = [c / ln for c in n]
     e2 = _cross(e3, e1)
     return [[e1[i], e2[i], e3[i]] for i in range(3)]
 
@@ -315,6 +329,7 @@ class _Problem:
         self._triples = None             # (precision, triples())
         self._coarse = None              # the case at START_DIGITS (closed_form_starts)
         self._quartics: dict = {}        # _p3p_quartic's answers by (precision, triple)
+        self._real: dict = {}            # _quartic_real_roots' answers by (precision, triple)
         self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
@@ -517,32 +532,38 @@ class _Problem:
         N, g = _congruence(W, Nr), _apply(W, gr)
         if not newton:
             return N, g, vtpv
-        Hr = [list(r) for r in Nr]
+        # from here on the mpf expressions of the second-order term, each operation its own libmp call on raw
+        # values in the same order (the same numbers as those expressions; H itself is confirmed by independent
+        # routes, tests/test_resection_newton.py)
+        Hr = [[x._mpf_ for x in r] for r in Nr]
         Z = [_Fixed.of(col, bits) for col in z_cols]
         E = [WV.pairs(R[i]) for i in range(6)]     # per point w·(v_x·r_x + v_y·r_y)
         for i in range(6):
             for j in range(6):
-                cij = E[i].dot(Z[j])
-                Hr[i][j] += cij
-                Hr[j][i] += cij
-        H = _congruence(W, Hr)
+                cij = E[i].dot_raw(Z[j])
+                Hr[i][j] = ADD(Hr[i][j], cij, prec, rnd)
+                Hr[j][i] = ADD(Hr[j][i], cij, prec, rnd)
+        make = mp.make_mpf
+        H = [[x._mpf_ for x in r] for r in _congruence(W, [[make(x) for x in r] for r in Hr])]
         L = [_Fixed.of(col, bits) for col in lam]
         if weighted:
             w1 = _Fixed.of(self.w, bits)
             L = [w1.times(col) for col in L]
         D = [_Fixed.of(col, bits) for col in dcols]
-        Lam = [col.total() for col in L]
-        Q = [[L[a].dot(D[b]) for b in range(3)] for a in range(3)]
+        L0, L1, L2 = (col.total()._mpf_ for col in L)
+        Q = [L[a].dot_raw(D[b]) for a in range(3) for b in range(3)]      # Q_ab at 3·a + b
         for kk, dM in enumerate(rot.dM):          # positions × angles: −(∂M/∂t_k)ᵀ·Λ
             for j in range(3):
-                s = -(dM[0][j] * Lam[0] + dM[1][j] * Lam[1] + dM[2][j] * Lam[2])
-                H[j][3 + kk] -= s
-                H[3 + kk][j] -= s
-        for (kk, ll), d2M in zip(PAIRS, rot.d2M):  # angles × angles: Σ (∂²M/∂t_k∂t_l)_ab·Q_ab
-            s = mpmath.fsum(d2M[a][b] * Q[a][b] for a in range(3) for b in range(3))
-            H[3 + kk][3 + ll] -= s
+                s = mpf_neg(ADD(ADD(_times(dM[0][j], L0), _times(dM[1][j], L1), prec, rnd), _times(dM[2][j], L2),
+                                prec, rnd))
+                H[j][3 + kk] = SUB(H[j][3 + kk], s, prec, rnd)
+                H[3 + kk][j] = SUB(H[3 + kk][j], s, prec, rnd)
+        for (kk, ll), d2M in zip(PAIRS, rot.d2M):  # angles × angles: Σ (∂²M/∂t_k∂t_l)_ab·Q_ab (fsum: mpf_sum)
+            s = mpf_sum([_times(d2M[a][b], Q[3 * a + b]) for a in range(3) for b in range(3)], prec, rnd)
+            H[3 + kk][3 + ll] = SUB(H[3 + kk][3 + ll], s, prec, rnd)
             if kk != ll:
-                H[3 + ll][3 + kk] -= s
+                H[3 + ll][3 + kk] = SUB(H[3 + ll][3 + kk], s, prec, rnd)
+        H = [[make(x) for x in r] for r in H]
         if interior:                               # f × (positions, angles): g_j / f
             for j in range(6):
                 s = g[j] / f
@@ -616,22 +637,29 @@ class _Problem:
         S = _sub(P[0], _mat_vec(R, Q[0]))
         return self.pose_from_rotation(R, S)
 
-    def p3p_poses(self, idx, near_real: bool = False):
+    def p3p_poses(self, idx, near_real: bool = False, quick: bool = False):
         """The P3P poses of the triple ``idx`` one by one, each with its quartic root: (pose, v).
 
         ``near_real`` (every search of the closed-form starts): also the pose of the real part of a complex pair whose imaginary part is at most
         :data:`NEAR_REAL` of its size — near the danger cylinder the true pose is a double root, which the
-        data's rounding splits into such a pair (solver fuzz, finding 12)."""
+        data's rounding splits into such a pair (solver fuzz, finding 12).
+
+        ``quick`` (with ``near_real``; the search at START_DIGITS): the roots from :func:`_real_roots` (in
+        integers; the fourth-point start has found them already) and, where they leave a quadratic factor, its
+        two roots — :func:`_deflated_pair`; mpmath's polyroots only where that does not account for every root
+        (no real root or an odd count: a root of even multiplicity, which has no sign change)."""
         (j, P, k), coeffs = self._p3p_quartic(idx)
         coeffs = list(coeffs)
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
             coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
         if len(coeffs) < 2:
             return
-        try:
-            roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
-        except mpmath.libmp.NoConvergence:
-            return
+        roots = _deflated_roots(coeffs, self._quartic_real_roots(idx)) if quick and near_real else None
+        if roots is None:
+            try:
+                roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
+            except mpmath.libmp.NoConvergence:
+                return
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
         for root in roots:
             if abs(mpmath.im(root)) > (NEAR_REAL if near_real else tiny) * (1 + abs(root)):
@@ -642,6 +670,13 @@ class _Problem:
             pose = self._p3p_pose(j, P, k, v, tiny)
             if pose is not None:
                 yield pose, v
+
+    def _quartic_real_roots(self, idx) -> list:
+        """:func:`_real_roots` of the triple's quartic (its leading coefficient nonzero), once per precision."""
+        key = (mp.prec, tuple(idx))
+        if key not in self._real:
+            self._real[key] = _real_roots(self._p3p_quartic(idx)[1])
+        return self._real[key]
 
     def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
         """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
@@ -715,7 +750,7 @@ class _Problem:
         jd = self.bearing(d)
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
         ray = mpmath.mpf(10) ** (2 - EXACT_START)
-        for v in _real_roots(coeffs):
+        for v in self._quartic_real_roots(t):
             s = self._p3p_distances(k, v, tiny)
             if s is None:
                 continue
@@ -738,6 +773,17 @@ class _Problem:
     def cost(self, p):
         """(points behind the camera, vᵀPv) at p."""
         return self.fit(p)[0]
+
+    def start_cost(self, start):
+        """:meth:`cost` of a closed-form start as the search that found it computed it (at START_DIGITS, on the
+        problem read there: :meth:`closed_form_starts` projected every candidate, and remembers it); of any other
+        pose at the working precision.  It ranks starts, which need no more digits than they were found with."""
+        coarse = self._coarse
+        if coarse is not None and mp.dps > START_DIGITS:
+            with mp.workdps(START_DIGITS):
+                if (mp.prec, tuple(start)) in coarse._projected:
+                    return coarse.cost(start)
+        return self.cost(start)
 
     def fit(self, p):
         """(:meth:`cost`, the rms image residual) from one projection."""
@@ -826,7 +872,7 @@ class _Problem:
             refine = outer > START_DIGITS and len(coarse.P) > 3 and not every
             exact = None
             for t in coarse.triples():
-                for pose, v in coarse.p3p_poses(t, near_real=True):
+                for pose, v in coarse.p3p_poses(t, near_real=True, quick=not every):
                     candidates.append(pose)
                     origins.append((t, v))
                     fits.append(coarse.fit(pose))
@@ -855,6 +901,29 @@ class _Problem:
                 if got[0] == 0 and got[1] <= fits[exact][0][1]:   # it fits at least as well as the coarse pose
                     out[0] = self.exact_start = refined
         return out
+
+
+def _deflated_roots(coeffs, real: list) -> list | None:
+    """Every root of the quartic ``coeffs`` (highest degree first, the first nonzero) from its ``real`` roots
+    (:func:`_real_roots`, each once): those and, with two found, the two roots of the quadratic left by
+    dividing out (v − r₁)(v − r₂) — a complex pair (mpc) or two real roots that have no sign change between
+    them (a double root split by less than the working precision); None for any other count (a quartic with
+    no sign change, an odd count or another degree), where the caller finds the roots by mpmath.polyroots."""
+    if len(coeffs) != 5 or len(real) not in (2, 4):
+        return None
+    if len(real) == 4:
+        return list(real)
+    r1, r2 = real
+    s, q = r1 + r2, r1 * r2
+    a = coeffs[0]                                   # synthetic division by v² − s·v + q
+    b = coeffs[1] + s * a
+    c = coeffs[2] + s * b - q * a
+    disc = b * b - 4 * a * c
+    if disc >= 0:
+        w = mpmath.sqrt(disc)
+        return [r1, r2, (-b - w) / (2 * a), (-b + w) / (2 * a)]
+    re, im = -b / (2 * a), mpmath.sqrt(-disc) / abs(2 * a)
+    return [r1, r2, mpmath.mpc(re, im), mpmath.mpc(re, -im)]
 
 
 def _real_roots(coeffs) -> list:
@@ -1454,13 +1523,13 @@ def _least_of_rival_minima(prob: _Problem, closed, start, p, it, hist, tried: li
     as well, and the least vᵀPv reached (at least 10⁻⁶ lower, relative) wins.  Generic geometry has no
     such rival (the other P3P branches misproject the other points), so it costs nothing there.
     ``tried`` (a list) receives every start iterated from."""
-    first = prob.cost(start)
+    first = prob.start_cost(start)
     if first[0] != 0:
         return start, p, it, hist
     bound = first[1] * RIVAL_START_FACTOR
     best = prob.cost(p)[1]
     for rival in closed[1:]:
-        got = prob.cost(rival)
+        got = prob.start_cost(rival)
         if got[0] != 0 or got[1] > bound:
             continue
         if tried is not None:

@@ -54,6 +54,47 @@ def test_real_roots_in_integers_are_polyroots_real_roots():
             assert all(abs(a - b) <= mpmath.mpf(10) ** -20 * scale for a, b in zip(ours, theirs)), trial
 
 
+def test_deflated_roots_are_the_constructed_roots():
+    """The search's quick roots (the integer real roots, the quadratic left by dividing two of them out) are
+    the roots a quartic was built from — real ones and complex pairs, also pairs 10⁻⁷ from real (there
+    mpmath's polyroots, which the search used before, is the less accurate: 5e-17 off in one such draw) —
+    and None where they cannot be all of them (no real root; another degree)."""
+    rng = random.Random(29)
+    with mp.workdps(25):
+        for trial in range(60):
+            real = [mpmath.mpf(rng.randint(-4000, 4000)) / rng.choice([7, 100, 1000]) for _ in range(rng.choice([0, 2, 4]))]
+            roots = [mpmath.mpc(r) for r in real]
+            coeffs = [mpmath.mpf(rng.randint(1, 9))]
+            for r in real:
+                coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
+            while len(coeffs) < 5:        # (x − a)² + b² with b > 0: the pair a ± ib
+                a, b = mpmath.mpf(rng.randint(-300, 300)) / 7, mpmath.mpf(rng.randint(1, 300)) / rng.choice([7, 10**6, 10**9])
+                roots += [mpmath.mpc(a, b), mpmath.mpc(a, -b)]
+                coeffs = [c + (-2 * a) * d + (a * a + b * b) * e for c, d, e in
+                          zip(coeffs + [0, 0], [0] + coeffs + [0], [0, 0] + coeffs)]
+            ours = resection._deflated_roots(coeffs, resection._real_roots(coeffs))
+            if not real:
+                assert ours is None, trial
+                continue
+            assert ours is not None and len(ours) == 4, trial
+            key = lambda z: (mpmath.re(z), mpmath.im(z))
+            for a, b in zip(sorted(map(mpmath.mpc, ours), key=key), sorted(roots, key=key)):
+                assert abs(a - b) <= mpmath.mpf(10) ** -15 * (1 + abs(b)), (trial, ours, roots)
+        assert resection._deflated_roots([mpmath.mpf(1), 0, -1, 0], [mpmath.mpf(-1), 0, mpmath.mpf(1)]) is None  # a cubic
+
+
+def test_quick_roots_give_the_searched_poses_of_polyroots(monkeypatch):
+    """Every triple's P3P poses from the quick roots are polyroots' poses (noisy data, all triples searched)."""
+    with working_precision(60):
+        prob = resection._Problem(_noisy_case(8, seed=2))
+        with mp.workdps(resection.START_DIGITS):
+            for t in prob.triples():
+                quick = sorted((tuple(p) for p, _ in prob.p3p_poses(t, near_real=True, quick=True)))
+                slow = sorted((tuple(p) for p, _ in prob.p3p_poses(t, near_real=True)))
+                assert len(quick) == len(slow) > 0, t
+                assert all(abs(a - b) <= mpmath.mpf(10) ** -18 * (1 + abs(b)) for q, s in zip(quick, slow) for a, b in zip(q, s))
+
+
 @pytest.mark.parametrize("n,weighted", [(4, False), (6, False), (9, True)])
 def test_error_free_start_through_a_fourth_point_is_the_searched_start(monkeypatch, n, weighted):
     case = _exact_case(n, seed=n, weighted=weighted)
