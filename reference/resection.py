@@ -271,9 +271,10 @@ def _triad(A):
     return [[e1[i], e2[i], e3[i]] for i in range(3)]
 
 
-def _triad_rotation(Q, P):
-    """The rotation taking triangle Q onto the congruent triangle P (R·(Q_k − Q_0) = P_k − P_0): R = F_P·F_Qᵀ."""
-    FP, FQ = _triad(P), _triad(Q)
+def _triad_rotation(Q, P, FP=None):
+    """The rotation taking triangle Q onto the congruent triangle P (R·(Q_k − Q_0) = P_k − P_0): R = F_P·F_Qᵀ
+    (``FP``: _triad(P), where known)."""
+    FP, FQ = FP or _triad(P), _triad(Q)
     return [[_dot(FP[i], FQ[j]) for j in range(3)] for i in range(3)]
 
 
@@ -627,13 +628,14 @@ class _Problem:
         s1 = mpmath.sqrt(c2 / den)
         return [s1, u * s1, v * s1]
 
-    def _p3p_pose(self, j, P, quartic, v, tiny):
-        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None."""
+    def _p3p_pose(self, j, P, quartic, v, tiny, FP=None):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None (``FP``: the object
+        triangle's frame, _triad(P), the same for every root of the triple)."""
         s = self._p3p_distances(quartic, v, tiny)
         if s is None:
             return None
         Q = [[s[k] * c for c in j[k]] for k in range(3)]
-        R = _triad_rotation(Q, P)
+        R = _triad_rotation(Q, P, FP)
         S = _sub(P[0], _mat_vec(R, Q[0]))
         return self.pose_from_rotation(R, S)
 
@@ -661,13 +663,14 @@ class _Problem:
             except mpmath.libmp.NoConvergence:
                 return
         tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        FP = _triad(P)
         for root in roots:
             if abs(mpmath.im(root)) > (NEAR_REAL if near_real else tiny) * (1 + abs(root)):
                 continue
             if near_real and mpmath.im(root) < 0:     # one pose per pair
                 continue
             v = mpmath.re(root)
-            pose = self._p3p_pose(j, P, k, v, tiny)
+            pose = self._p3p_pose(j, P, k, v, tiny, FP)
             if pose is not None:
                 yield pose, v
 
@@ -1563,10 +1566,10 @@ def possibly_ill_conditioned(prob: _Problem, p, N: list | None = None) -> bool:
     if None in d:
         return True
     try:
-        Q = symmetric.spd_inverse([[N[i][j] * d[i] * d[j] for j in range(u)] for i in range(u)])
+        diagonal = symmetric.spd_inverse_diagonal([[N[i][j] * d[i] * d[j] for j in range(u)] for i in range(u)])
     except ZeroDivisionError:
         return True
-    return u * mpmath.fsum(Q[i][i] for i in range(u)) > ILL_CONDITIONED
+    return u * mpmath.fsum(diagonal) > ILL_CONDITIONED
 
 
 def _least_over_every_start(prob: _Problem, tried: list, start, p, it, hist):

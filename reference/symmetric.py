@@ -51,21 +51,36 @@ def spd_inverse(A, L=None):
     """A⁻¹ of a symmetric positive definite A (lists) from its Cholesky factor: A⁻¹ = L⁻ᵀ·L⁻¹ (exactly
     symmetric).  ZeroDivisionError when A is not numerically positive definite (as mpmath.inverse).
     ``L``: :func:`cholesky` of A, if already computed."""
-    L = L if L is not None else cholesky(A)
-    if L is None:
-        raise ZeroDivisionError("matrix is numerically singular")
+    K = _inverse_factor(A, L)
     n = len(A)
-    K = [[mpmath.mpf(0)] * n for _ in range(n)]   # K = L⁻¹, lower triangular
-    for j in range(n):
-        K[j][j] = 1 / L[j][j]
-        for i in range(j + 1, n):
-            K[i][j] = -mpmath.fdot(L[i][j:i], [K[k][j] for k in range(j, i)]) / L[i][i]
     Q = [[None] * n for _ in range(n)]
     for i in range(n):
         for j in range(i, n):
             m = max(i, j)
             Q[i][j] = Q[j][i] = mpmath.fdot([K[k][i] for k in range(m, n)], [K[k][j] for k in range(m, n)])
     return Q
+
+
+def spd_inverse_diagonal(A) -> list:
+    """The diagonal of :func:`spd_inverse` (A) alone, the same numbers."""
+    K = _inverse_factor(A)
+    n = len(A)
+    return [mpmath.fdot([K[k][i] for k in range(i, n)], [K[k][i] for k in range(i, n)]) for i in range(n)]
+
+
+def _inverse_factor(A, L=None):
+    """K = L⁻¹ (lower triangular), L the Cholesky factor of A (given, or :func:`cholesky`); ZeroDivisionError
+    when A is not numerically positive definite."""
+    L = L if L is not None else cholesky(A)
+    if L is None:
+        raise ZeroDivisionError("matrix is numerically singular")
+    n = len(A)
+    K = [[mpmath.mpf(0)] * n for _ in range(n)]
+    for j in range(n):
+        K[j][j] = 1 / L[j][j]
+        for i in range(j + 1, n):
+            K[i][j] = -mpmath.fdot(L[i][j:i], [K[k][j] for k in range(j, i)]) / L[i][i]
+    return K
 
 
 def tridiagonal(A):

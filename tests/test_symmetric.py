@@ -45,6 +45,7 @@ def test_extreme_eigenvalues_and_inverse_agree_with_mpmath(dps):
             big = max(abs(R[i, j]) for i in range(n) for j in range(n))
             assert max(abs(Q[i][j] - R[i, j]) for i in range(n) for j in range(n)) <= 100 * mp.eps * big * ev[-1] / ev[0]
             assert all(Q[i][j] == Q[j][i] for i in range(n) for j in range(n))
+            assert symmetric.spd_inverse_diagonal(A) == [Q[i][i] for i in range(n)]    # the same numbers
 
 
 def test_spd_inverse_refuses_a_singular_matrix():
@@ -52,6 +53,8 @@ def test_spd_inverse_refuses_a_singular_matrix():
         A = [[mpmath.mpf(1), mpmath.mpf(2)], [mpmath.mpf(2), mpmath.mpf(4)]]
         with pytest.raises(ZeroDivisionError):
             symmetric.spd_inverse(A)
+        with pytest.raises(ZeroDivisionError):
+            symmetric.spd_inverse_diagonal(A)
         lo, hi = symmetric.extreme_eigenvalues(A, semidefinite=True)
         assert abs(lo) <= 10 * mp.eps * 5 and abs(hi - 5) <= 10 * mp.eps * 5
 
