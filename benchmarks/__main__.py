@@ -436,15 +436,24 @@ def golden_verify(rounds: int, tiers: list[str]) -> dict:
     """`eo-reference golden verify --tier T --jobs 2` as a user runs it: a fresh process (its start-up, imports and
     pool included), not a call inside this process, whose state (the float64 section's numpy and OpenCV, caches of
     earlier rounds) is not the user's.  CPU time: that of the command and its workers (the children's rusage)."""
-    def job(t):
+    def job(t, tolerances=True):
+        argv = ["golden", "verify", "--tier", t, "--jobs", "2", "--no-progress"]
+        # without the tolerance step: the command with verify.tolerance_problem replaced before the workers fork
+        cmd = ([PY, "-m", "eo_reference", *argv] if tolerances else
+               [PY, "-c", "import sys; from eo_reference.golden import verify; verify.tolerance_problem = lambda *a: None; "
+                f"from eo_reference.cli import main; sys.exit(main({argv!r}))"])
+
         def run():
-            r = subprocess.run([PY, "-m", "eo_reference", "golden", "verify", "--tier", t, "--jobs", "2", "--no-progress"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+            r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
             if r.returncode != 0:
                 raise RuntimeError(f"golden verify failed: status {r.returncode}: {r.stdout[-300:]} {r.stderr[-300:]}")
         return run
-    jobs = {f"eo-reference golden verify --tier {t} --jobs 2 (a fresh process; every family; manifest, schema, fields, "
-            f"draws, values recomputed, tolerances re-derived)": job(t) for t in tiers}
+    jobs = {}
+    for t in tiers:
+        jobs[f"eo-reference golden verify --tier {t} --jobs 2 (a fresh process; every family; manifest, schema, fields, "
+             f"draws, values recomputed, tolerances re-derived)"] = job(t)
+        jobs[f"the same without re-deriving the tolerances (not a user option: the three perturbed evaluations per line "
+             f"left out, to show their share)"] = job(t, tolerances=False)
     return paired(jobs, rounds, warm=False, children=True)
 
 

@@ -400,6 +400,7 @@ def target_rows(r: dict) -> list[list[str]]:
     batch = next((v for k, v in solvers.items() if k.startswith("batch")), None)
     sqpnp = next((v for k, v in solvers.items() if "SQPnP" in k), None)
     verify = next(iter((r.get("golden_verify") or {}).values()), None)
+    values_only = next((v for k, v in (r.get("golden_verify") or {}).items() if k.startswith("the same without")), None)
     overhead = (r.get("conform") or {}).get("overhead per 10,000 cases (end to end − candidate alone), s")
     noisy = [(v["60-digit run (closed-form start)"], v["120-digit run, warm (from the 60-digit pose)"])
              for k, v in (r.get("iterations") or {}).items() if "noisy" in k]
@@ -425,7 +426,13 @@ def target_rows(r: dict) -> list[list[str]]:
         if target == "conform --cmd overhead per 10,000 cases":
             return None if overhead is None else (f"{overhead['median']} s", overhead["median"] <= limit)
         if target == "golden verify, tier full":
-            return None if verify is None else (f"{verify['median_s']} s", verify["median_s"] <= limit)
+            if verify is None:
+                return None
+            if values_only is None:
+                return f"{verify['median_s']} s", verify["median_s"] <= limit
+            return (f"{verify['median_s']} s; {values_only['median_s']} s without re-deriving the tolerances",
+                    "yes" if verify["median_s"] <= limit else
+                    "without the tolerances yes, full no" if values_only["median_s"] <= limit else "no")
         if target == "iterations of each run on noisy data" and noisy:
             worst = max(noisy, key=max)
             return f"{worst[0]} (60 digits), {worst[1]} (120 digits, warm) at most", max(worst) <= limit

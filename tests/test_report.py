@@ -32,5 +32,9 @@ def test_the_targets_table_judges_each_target_by_its_figure():
                    "golden verify, tier full ≤ 14 s": "yes", "conform --cmd overhead per 10,000 cases ≤ 2 s": "no",
                    "resection 1,000 noisy points certified at 50 digits ≤ 3 s": "no",
                    "iterations of each run on noisy data ≤ 6": "no"}
+    r["golden_verify"] = {"verify": job(30.2), "the same without re-deriving the tolerances (…)": job(12.0)}
+    assert {row[0]: row[2] for row in target_rows(r)}["golden verify, tier full ≤ 14 s"] == "without the tolerances yes, full no"
+    r["golden_verify"] = {"verify": job(30.2), "the same without re-deriving the tolerances (…)": job(14.5)}
+    assert {row[0]: row[2] for row in target_rows(r)}["golden verify, tier full ≤ 14 s"] == "no"
     assert report._limit("≤ 20 ms") == Fraction(1, 50) and report._limit("≤ 6") == 6
     assert report._limit("below OpenCV SQPnP's, 0 wrong poses") is None
