@@ -326,11 +326,11 @@ class _Problem:
         self.depth_sign = cam["depth_sign"]
         self._one, self._zero = mpmath.mpf(1), mpmath.mpf(0)
         self._projected: dict = {}       # project()'s answers by (precision, pose)
+        self._fits: dict = {}            # fit()'s answers by (precision, pose)
         self.exact_start = None          # the closed-form start refined at the working precision (error-free data)
         self._triples = None             # (precision, triples())
         self._coarse = None              # the case at START_DIGITS (closed_form_starts)
         self._quartics: dict = {}        # _p3p_quartic's answers by (precision, triple)
-        self._real: dict = {}            # _quartic_real_roots' answers by (precision, triple)
         self.last_step = None            # (precision, pose reached, N, vᵀPv, residuals, max|δ|) of the last _step
         self.ids = [p.id for p in case.points]
         self.obs = [[to_mpf(v) for v in p.image] for p in case.points]
@@ -597,8 +597,8 @@ class _Problem:
         return p
 
     def _p3p_quartic(self, idx):
-        """(:meth:`_p3p_setup`, the quartic's coefficients) of the triple ``idx``, once per precision (the
-        fourth-point start and the search both solve the first triple)."""
+        """(:meth:`_p3p_setup`, the quartic's coefficients) of the triple ``idx``, once per precision (the search
+        and the refinement of its exact root both solve it)."""
         key = (mp.prec, tuple(idx))
         if key not in self._quartics:
             j, P, k = self._p3p_setup(idx)
@@ -646,17 +646,17 @@ class _Problem:
         :data:`NEAR_REAL` of its size — near the danger cylinder the true pose is a double root, which the
         data's rounding splits into such a pair (solver fuzz, finding 12).
 
-        ``quick`` (with ``near_real``; the search at START_DIGITS): the roots from :func:`_real_roots` (in
-        integers; the fourth-point start has found them already) and, where they leave a quadratic factor, its
-        two roots — :func:`_deflated_pair`; mpmath's polyroots only where that does not account for every root
-        (no real root or an odd count: a root of even multiplicity, which has no sign change)."""
+        ``quick`` (with ``near_real``; the search at START_DIGITS): a quartic's roots from :func:`_real_roots` (in
+        integers) and, where two are real, the two of the quadratic left by dividing those out —
+        :func:`_deflated_roots`; mpmath's polyroots only where that does not account for every root (no real root
+        or an odd count: a root of even multiplicity has no sign change) and for a lower degree."""
         (j, P, k), coeffs = self._p3p_quartic(idx)
         coeffs = list(coeffs)
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
             coeffs.pop(0)                      # would divide by it: ZeroDivisionError without a text)
         if len(coeffs) < 2:
             return
-        roots = _deflated_roots(coeffs, self._quartic_real_roots(idx)) if quick and near_real else None
+        roots = _deflated_roots(coeffs, _real_roots(coeffs)) if quick and near_real and len(coeffs) == 5 else None
         if roots is None:
             try:
                 roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
@@ -673,13 +673,6 @@ class _Problem:
             pose = self._p3p_pose(j, P, k, v, tiny, FP)
             if pose is not None:
                 yield pose, v
-
-    def _quartic_real_roots(self, idx) -> list:
-        """:func:`_real_roots` of the triple's quartic (its leading coefficient nonzero), once per precision."""
-        key = (mp.prec, tuple(idx))
-        if key not in self._real:
-            self._real[key] = _real_roots(self._p3p_quartic(idx)[1])
-        return self._real[key]
 
     def p3p_refined(self, idx, v) -> list[mpmath.mpf] | None:
         """The P3P pose of the triple ``idx`` whose quartic root is near ``v`` (from a lower precision), at the
@@ -707,64 +700,6 @@ class _Problem:
             self._coarse = _Problem(self.case, checked=True, geometry_checked=True)
         return self._coarse
 
-    def _exact_closed_form_start(self) -> list | None:
-        """[the start] of error-free data, found without the general search (``closed_form_starts``), or None.
-
-        On the search's first triple (the best spread) the quartic's real roots are found in integers at
-        START_DIGITS (:func:`_real_roots`); a root whose three distances put a fourth control point on its own
-        ray (to 10^(2 − EXACT_START) in direction) is refined at the working precision as the search refines
-        its exact root (``p3p_refined``), and its pose is taken where it meets the search's test for error-free
-        data — every point in front, the rms image residual at most 10^−EXACT_START of the extent.  Noisy data
-        find no such root (a fourth point misses its ray by the noise): then None, at the cost of one 25-digit
-        quartic whatever the working precision, and the search runs as before, bit for bit (its 25-digit start
-        decides the rounding of the published digits).  This saves mpmath's polyroots and the other roots'
-        poses."""
-        with mp.workdps(START_DIGITS):
-            t = self._coarse_problem().triples()[0]
-            found = self._coarse_problem()._root_through_a_fourth_point(t)
-        if found is None:
-            return None
-        found = self.p3p_refined(t, found)
-        if found is None:
-            return None
-        (behind, _), rms = self.fit(found)
-        if behind or rms > self.extent() / 10**EXACT_START:
-            return None
-        self.exact_start = found
-        return [found]
-
-    def _root_through_a_fourth_point(self, t) -> mpmath.mpf | None:
-        """The first real root of triple t's quartic whose distances place the first other point on its
-        observed ray (to 10^(2 − EXACT_START) in direction), or None.  That point d is fixed to the triangle (a, b, c) by
-        P_d − P_a = α·(P_b − P_a) + β·(P_c − P_a) + γ·(P_b − P_a) × (P_c − P_a), which a rotation keeps, so in
-        the camera frame it lies at Q_a + α·(Q_b − Q_a) + β·(Q_c − Q_a) + γ·(Q_b − Q_a) × (Q_c − Q_a)."""
-        (j, P, k), coeffs = self._p3p_quartic(t)
-        if coeffs[0] == 0:
-            return None
-        d = next(i for i in range(len(self.P)) if i not in t)
-        e1, e2, r = _sub(P[1], P[0]), _sub(P[2], P[0]), _sub(self.P[d], P[0])
-        nrm = _cross(e1, e2)
-        g11, g12, g22, nn = _dot(e1, e1), _dot(e1, e2), _dot(e2, e2), _dot(nrm, nrm)
-        det = g11 * g22 - g12 * g12
-        if det <= 0 or nn == 0:
-            return None
-        r1, r2 = _dot(r, e1), _dot(r, e2)
-        alpha, beta, gamma = (r1 * g22 - r2 * g12) / det, (r2 * g11 - r1 * g12) / det, _dot(r, nrm) / nn
-        jd = self.bearing(d)
-        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
-        ray = mpmath.mpf(10) ** (2 - EXACT_START)
-        for v in self._quartic_real_roots(t):
-            s = self._p3p_distances(k, v, tiny)
-            if s is None:
-                continue
-            Q = [[s[m] * c for c in j[m]] for m in range(3)]
-            f1, f2 = _sub(Q[1], Q[0]), _sub(Q[2], Q[0])
-            nq = _cross(f1, f2)
-            Qd = [Q[0][i] + alpha * f1[i] + beta * f2[i] + gamma * nq[i] for i in range(3)]
-            if _dot(Qd, jd) > 0 and _norm(_cross(Qd, jd)) <= ray * _norm(Qd):
-                return v
-        return None
-
     def rms(self, p):
         res = self.residuals(p)
         return mpmath.sqrt(mpmath.fsum(vx * vx + vy * vy for vx, vy in res) / len(res))
@@ -779,17 +714,24 @@ class _Problem:
 
     def start_cost(self, start):
         """:meth:`cost` of a closed-form start as the search that found it computed it (at START_DIGITS, on the
-        problem read there: :meth:`closed_form_starts` projected every candidate, and remembers it); of any other
+        problem read there: :meth:`closed_form_starts` fitted every candidate, and :meth:`fit` remembers it); of any other
         pose at the working precision.  It ranks starts, which need no more digits than they were found with."""
         coarse = self._coarse
         if coarse is not None and mp.dps > START_DIGITS:
             with mp.workdps(START_DIGITS):
-                if (mp.prec, tuple(start)) in coarse._projected:
+                if (mp.prec, tuple(start)) in coarse._fits:
                     return coarse.cost(start)
         return self.cost(start)
 
     def fit(self, p):
-        """(:meth:`cost`, the rms image residual) from one projection."""
+        """(:meth:`cost`, the rms image residual) from one projection (remembered with it, per pose and precision:
+        a start is ranked by the search and again among the rivals)."""
+        key = (mp.prec, tuple(p))
+        if key not in self._fits:
+            self._fits[key] = self._fit(p)
+        return self._fits[key]
+
+    def _fit(self, p):
         res, front = self.project(p)
         behind = sum(1 for ok in front if not ok)
         sq = [vx * vx + vy * vy for vx, vy in res]
@@ -855,10 +797,6 @@ class _Problem:
         # A start needs no more than START_DIGITS: Gauss–Newton converges quadratically from it at the
         # working precision (the same problem, re-read at that precision, is refined from there).
         outer = mp.dps
-        if outer > START_DIGITS and len(self.P) > 3 and not every:
-            quick = self._exact_closed_form_start()
-            if quick is not None:
-                return quick
         # ``every`` works at the working precision: near a double root of the quartic (a telephoto plane) a real
         # root's imaginary part at 25 digits exceeds the 10^(−dps/2) that tells it from a complex one, and the
         # pose that fits exactly is lost (solver fuzz, finding 12)
@@ -935,8 +873,9 @@ def _real_roots(coeffs) -> list:
     coefficients of y scaled to at most one, as integers with F = prec + 64 fractional bits, every root is
     isolated between consecutive roots of the derivative (recursively; Gauss–Lucas keeps them inside the
     bound) where the polynomial changes sign, and found there by Newton's iteration kept inside the bracket
-    by bisection, to 2^−prec of the unit (at most :data:`_ROOT_STEPS` steps).  A root of even multiplicity (no sign change) is not found; the caller
-    (:meth:`_Problem._exact_closed_form_start`) then falls back to the general search."""
+    by bisection, to 2^−prec of the unit (at most :data:`_ROOT_STEPS` steps).  A root of even multiplicity (no sign
+    change) is not found; the caller (:func:`_deflated_roots`, then :meth:`_Problem.p3p_poses`) then falls back to
+    mpmath's polyroots."""
     lead = coeffs[0]
     deg = len(coeffs) - 1
     # Fujiwara's bound |root| ≤ 2·max |a_i/a_0|^(1/i), as a power of two (mag: |x| < 2^mag, within one)
@@ -1105,13 +1044,19 @@ def _confirm_step(prob: "_Problem", p: list, newton: bool, residuals: list, fron
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
-                 confirm: list | None = None, keep: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+                 confirm: list | None = None, keep: list | None = None,
+                 cold: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
     Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
     Newton's where the quadratic model is trusted (:func:`linearised_step`), so that noisy data
     converge quadratically too (Gauss–Newton alone: linearly, 11–17 iterations at 60 digits); the
     fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose.
+
+    ``cold`` (a closed-form or a user's start, far from the solution): the first correction is Gauss–Newton's.
+    Newton's second-order term there is that of a pose ~10⁻⁴ of the scene off, and its step lands no nearer
+    (benchmark problems of 6–1,000 noisy points: the Gauss–Newton step ends 1–8 times nearer, the iteration
+    as long, each later error as small or smaller), at half the cost of a Newton correction.
 
     ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
     the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
@@ -1126,7 +1071,7 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
             N, vtpv, delta, p, L = _confirm_step(prob, p, newton and it == 1, res, front)
             confirm[:] = [(N, vtpv, res, L, front)]
         else:
-            N, _, vtpv, delta, p = _step(prob, p, newton)
+            N, _, vtpv, delta, p = _step(prob, p, newton and not (cold and it == 1))
         if keep is not None:
             keep[:] = [N]
         step = max(abs(delta[i]) for i in range(prob.u))
@@ -1168,13 +1113,16 @@ def _statistics(prob: _Problem, p, sums: tuple | None = None, carry: dict | None
     std_arcsec = {k: v * 648000 / mpmath.pi for k, v in std.items() if k in prob.conv["angles"]} if std else None
     # Q is exactly symmetric, so (i, j) and (j, i) are the same operations: the upper triangle, mirrored
     u = len(names)
+    # Q_ij / √(Q_ii·Q_jj) on raw values, the mpf expression's libmp calls
+    prec, rnd = mp._prec_rounding
+    Qr = [[x._mpf_ for x in row] for row in Q]
     rho = [[None] * u for _ in range(u)]
     for i in range(u):
         for j in range(i, u):
-            rho[i][j] = rho[j][i] = Q[i][j] / mpmath.sqrt(Q[i][i] * Q[j][j])
+            rho[i][j] = rho[j][i] = mp.make_mpf(mpf_div(Qr[i][j], mpf_sqrt(mpf_mul(Qr[i][i], Qr[j][j], prec, rnd),
+                                                                           prec, rnd), prec, rnd))
     corr = {a: {b: rho[i][j] for j, b in enumerate(names)} for i, a in enumerate(names)}
-    d = [1 / mpmath.sqrt(N[i][i]) for i in range(prob.u)]
-    scaled = [[N[i][j] * d[i] * d[j] for j in range(prob.u)] for i in range(prob.u)]
+    scaled = _unit_diagonal(N, prob.u)
     smallest, largest = symmetric.extreme_eigenvalues(scaled, semidefinite=True,
                                                       near=carry.get("spectrum") if carry else None)
     if carry is not None:
@@ -1431,7 +1379,7 @@ def _refine(prob: _Problem):
         reason = _start_problem(prob, user)
         if reason is None:
             try:
-                p, it, hist, ok = gauss_newton(prob, user)
+                p, it, hist, ok = gauss_newton(prob, user, cold=True)
             except EOError as exc:
                 if exc.code != "degenerate-geometry":
                     raise
@@ -1485,7 +1433,7 @@ def _closed_route(prob: _Problem):
     try:
         # from the refined start of error-free data Gauss–Newton's step is Newton's (the second-order term is
         # proportional to the residuals, ≤ 10^-17 of the image there), and costs half as much
-        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start, keep=last)
+        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start, keep=last, cold=True)
     except EOError as exc:
         if exc.code != "degenerate-geometry":
             raise
@@ -1547,7 +1495,7 @@ def _minimum_from(prob: _Problem, start):
     """(vᵀPv, p, iterations, history) of Gauss–Newton from ``start`` where it converges to a pose facing every
     point with f > 0; else None."""
     try:
-        q, it, hist, ok = gauss_newton(prob, start)
+        q, it, hist, ok = gauss_newton(prob, start, cold=True)
     except EOError:
         return None
     if not ok or not all(prob.in_front(q)) or prob.interior(q)[0] <= 0:
@@ -1562,14 +1510,22 @@ def possibly_ill_conditioned(prob: _Problem, p, N: list | None = None) -> bool:
     (or at a pose within the last converged correction of it), if known."""
     N = prob.sums(p)[0] if N is None else N
     u = prob.u
-    d = [1 / mpmath.sqrt(N[i][i]) if N[i][i] > 0 else None for i in range(u)]
-    if None in d:
+    if not all(N[i][i] > 0 for i in range(u)):
         return True
     try:
-        diagonal = symmetric.spd_inverse_diagonal([[N[i][j] * d[i] * d[j] for j in range(u)] for i in range(u)])
+        diagonal = symmetric.spd_inverse_diagonal(_unit_diagonal(N, u))
     except ZeroDivisionError:
         return True
     return u * mpmath.fsum(diagonal) > ILL_CONDITIONED
+
+
+def _unit_diagonal(N, u: int) -> list:
+    """D·N·D with D = diag(1/√N_ii) (N_ii > 0): N scaled to unit diagonal — the numbers of N[i][j]·d[i]·d[j] with
+    d[i] = 1/mpmath.sqrt(N[i][i]), on raw values."""
+    prec, rnd = mp._prec_rounding
+    d = [mpf_rdiv_int(1, mpf_sqrt(N[i][i]._mpf_, prec, rnd), prec, rnd) for i in range(u)]
+    make = mp.make_mpf
+    return [[make(mpf_mul(mpf_mul(N[i][j]._mpf_, d[i], prec, rnd), d[j], prec, rnd)) for j in range(u)] for i in range(u)]
 
 
 def _least_over_every_start(prob: _Problem, tried: list, start, p, it, hist):

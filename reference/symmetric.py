@@ -16,23 +16,35 @@ import math
 
 import mpmath
 from mpmath import mp
+from mpmath.libmp import fzero, mpf_div, mpf_gt, mpf_mul, mpf_neg, mpf_rdiv_int, mpf_sqrt, mpf_sub, mpf_sum
 
 
 def cholesky(A):
     """The lower triangular L with L·Lᵀ = A (lists), or None when a pivot is ≤ ``floor`` = ‖A‖₁·eps (A not
     numerically positive definite: mpmath's LU refuses a pivot below the same bound)."""
     n = len(A)
-    floor = max(mpmath.fsum(abs(A[i][j]) for i in range(n)) for j in range(n)) * mp.eps
-    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    floor = (max(mpmath.fsum(abs(A[i][j]) for i in range(n)) for j in range(n)) * mp.eps)._mpf_
+    # each step the mpf expression's own libmp calls on raw values (fdot: the exact products' mpf_sum), so the
+    # numbers of (A[j][j] − fdot(L[j][:j], L[j][:j])), sqrt, (A[i][j] − fdot(…)) / d; tests/test_symmetric.py
+    prec, rnd = mp._prec_rounding
+    A = [[a._mpf_ for a in row] for row in A]
+    L = [[fzero] * n for _ in range(n)]
     for j in range(n):
         Lj = L[j]
-        s = A[j][j] - mpmath.fdot(Lj[:j], Lj[:j])
-        if not s > floor:
+        s = mpf_sub(A[j][j], _fdot(Lj[:j], Lj[:j]), prec, rnd)
+        if not mpf_gt(s, floor):
             return None
-        d = Lj[j] = mpmath.sqrt(s)
+        d = Lj[j] = mpf_sqrt(s, prec, rnd)
         for i in range(j + 1, n):
-            L[i][j] = (A[i][j] - mpmath.fdot(L[i][:j], Lj[:j])) / d
-    return L
+            L[i][j] = mpf_div(mpf_sub(A[i][j], _fdot(L[i][:j], Lj[:j]), prec, rnd), d, prec, rnd)
+    make = mp.make_mpf
+    return [[make(x) for x in row] for row in L]
+
+
+def _fdot(a, b):
+    """mpmath.fdot(a, b) of raw values, as a raw value: the exact products summed and rounded once (mpf_sum)."""
+    prec, rnd = mp._prec_rounding
+    return mpf_sum([mpf_mul(x, y) for x, y in zip(a, b)], prec, rnd)
 
 
 def cholesky_solve(L, b):
@@ -53,11 +65,12 @@ def spd_inverse(A, L=None):
     ``L``: :func:`cholesky` of A, if already computed."""
     K = _inverse_factor(A, L)
     n = len(A)
+    make = mp.make_mpf
     Q = [[None] * n for _ in range(n)]
     for i in range(n):
         for j in range(i, n):
             m = max(i, j)
-            Q[i][j] = Q[j][i] = mpmath.fdot([K[k][i] for k in range(m, n)], [K[k][j] for k in range(m, n)])
+            Q[i][j] = Q[j][i] = make(_fdot([K[k][i] for k in range(m, n)], [K[k][j] for k in range(m, n)]))
     return Q
 
 
@@ -65,21 +78,24 @@ def spd_inverse_diagonal(A) -> list:
     """The diagonal of :func:`spd_inverse` (A) alone, the same numbers."""
     K = _inverse_factor(A)
     n = len(A)
-    return [mpmath.fdot([K[k][i] for k in range(i, n)], [K[k][i] for k in range(i, n)]) for i in range(n)]
+    return [mp.make_mpf(_fdot([K[k][i] for k in range(i, n)], [K[k][i] for k in range(i, n)])) for i in range(n)]
 
 
 def _inverse_factor(A, L=None):
-    """K = L⁻¹ (lower triangular), L the Cholesky factor of A (given, or :func:`cholesky`); ZeroDivisionError
-    when A is not numerically positive definite."""
+    """K = L⁻¹ (lower triangular, raw values), L the Cholesky factor of A (given, or :func:`cholesky`):
+    the numbers of 1/L[j][j] and −fdot(L[i][j:i], K[j:i][j])/L[i][i]; ZeroDivisionError when A is not
+    numerically positive definite."""
     L = L if L is not None else cholesky(A)
     if L is None:
         raise ZeroDivisionError("matrix is numerically singular")
+    prec, rnd = mp._prec_rounding
     n = len(A)
-    K = [[mpmath.mpf(0)] * n for _ in range(n)]
+    L = [[x._mpf_ for x in row] for row in L]
+    K = [[fzero] * n for _ in range(n)]
     for j in range(n):
-        K[j][j] = 1 / L[j][j]
+        K[j][j] = mpf_rdiv_int(1, L[j][j], prec, rnd)
         for i in range(j + 1, n):
-            K[i][j] = -mpmath.fdot(L[i][j:i], [K[k][j] for k in range(j, i)]) / L[i][i]
+            K[i][j] = mpf_div(mpf_neg(_fdot(L[i][j:i], [K[k][j] for k in range(j, i)])), L[i][i], prec, rnd)
     return K
 
 
@@ -160,20 +176,29 @@ def _laguerre(d, e2, x, sign):
 
     The characteristic polynomial and its derivatives are evaluated in integers (:func:`_characteristic`) in
     the unit c = 2^k above every |d_i|, |e_i| and |x| (so that every t_i and e²_i is at most a few units),
-    with 64 bits more than the working precision, and Laguerre's step from them in the same integers (in the
-    unit c it is c⁻¹ times the step in x, exactly: a power of two); x moves in mpf."""
+    with F = 64 bits more than the working precision, and Laguerre's step from them in the same integers (in
+    the unit c it is c⁻¹ times the step in x, exactly: a power of two); x moves in mpf.
+
+    The integers' resolution is absolute, 2^−F of the unit, and p(x) vanishes as x nears the eigenvalue: where
+    p(x) has fewer than prec + 8 + log2(n) bits at F, F grows by what is missing (the step then has those bits), up
+    to 4·prec + 64; beyond that (p(x) is tiny for another reason: a determinant of 10⁻⁶⁰ at 40 digits, eigenvalues
+    10⁻¹⁷…1 of the unit) the iteration goes on in mpf, with relative precision (:func:`_laguerre_mpf`)."""
     n = len(d)
     big = max(abs(x), max(abs(v) for v in d))
     top = max([big] + [mpmath.sqrt(v) for v in e2])
     if top == 0:
         return x
     k = int(mpmath.mag(top))
+    need, limit = mp.prec + 8 + n.bit_length(), 4 * mp.prec + 64
     F = mp.prec + 64
-    D = [_fixed(v, F - k) for v in d]
-    E = [_fixed(v, F - 2 * k) for v in e2]
+    D, E = _in_unit(d, e2, k, F)
     for it in range(200):
         P, Q, R = _characteristic(D, E, _fixed(x, F - k), F)
-        if abs(P).bit_length() < mp.prec + 8 + n.bit_length():   # p(x) not known to the working precision
+        while abs(P).bit_length() < need and F < limit:      # p(x) not known to the working precision at F
+            F = min(limit, F + need - abs(P).bit_length() + 64)
+            D, E = _in_unit(d, e2, k, F)
+            P, Q, R = _characteristic(D, E, _fixed(x, F - k), F)
+        if abs(P).bit_length() < need:
             found = _laguerre_mpf(d, e2, x, sign)
             return x if found is None and it > 0 else found
         # Laguerre's step n/(G ± √((n−1)(n·H − G²))), G = p′/p, H = G² − p″/p, in the same integers
@@ -192,6 +217,11 @@ def _laguerre(d, e2, x, sign):
         if abs(step) <= big * mp.eps:
             return x
     return x
+
+
+def _in_unit(d, e2, k: int, F: int) -> tuple[list[int], list[int]]:
+    """The diagonal d and the squared off-diagonal e2 in the unit 2^k with F fractional bits (:func:`_fixed`)."""
+    return [_fixed(v, F - k) for v in d], [_fixed(v, F - 2 * k) for v in e2]
 
 
 def _laguerre_mpf(d, e2, x, sign):

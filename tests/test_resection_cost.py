@@ -96,22 +96,27 @@ def test_quick_roots_give_the_searched_poses_of_polyroots(monkeypatch):
 
 
 @pytest.mark.parametrize("n,weighted", [(4, False), (6, False), (9, True)])
-def test_error_free_start_through_a_fourth_point_is_the_searched_start(monkeypatch, n, weighted):
+def test_error_free_start_is_the_exact_root_refined(n, weighted):
+    """Error-free data: the search's first start is its exact P3P root refined at the working precision (``exact_start``),
+    the true pose to the working precision (the points were imaged from examples.POSE), and Gauss–Newton confirms it
+    in one iteration."""
     case = _exact_case(n, seed=n, weighted=weighted)
     with working_precision(60):
         prob = resection._Problem(case)
-        quick = prob._exact_closed_form_start()
-        assert quick is not None and prob.exact_start is quick[0]
-    monkeypatch.setattr(resection._Problem, "_exact_closed_form_start", lambda self: None)
-    with working_precision(60):
-        searched = resection._Problem(case).closed_form_starts()[0]
-    with working_precision(60):                      # the same root, refined in mpf by the search
-        assert all(abs(a - b) <= mpmath.mpf(10) ** -55 * (1 + abs(b)) for a, b in zip(quick[0], searched))
+        start = prob.closed_form_starts()[0]
+        assert prob.exact_start is start
+        truth = [to_mpf(c) for c in examples.CENTRE] + [mpmath.radians(to_mpf(a)) for a in examples.ANGLES_DEG]
+        assert all(abs(a - b) <= mpmath.mpf(10) ** -50 * (1 + abs(b)) for a, b in zip(start, truth))
+        p, it, _, ok = resection.gauss_newton(prob, start, newton=False)
+        assert ok and it == 1
+        assert prob.rms(p) <= mpmath.mpf(10) ** -55 * prob.extent()
 
 
-def test_noisy_data_find_no_start_through_a_fourth_point():
+def test_noisy_data_have_no_exact_start():
     with working_precision(60):
-        assert resection._Problem(_noisy_case(8, seed=2))._exact_closed_form_start() is None
+        prob = resection._Problem(_noisy_case(8, seed=2))
+        prob.closed_form_starts()
+        assert prob.exact_start is None
 
 
 @pytest.mark.parametrize("weighted", [False, True])

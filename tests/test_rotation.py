@@ -188,3 +188,26 @@ def test_conventions_list_has_the_required_names():
     d = json.loads(run_cli("conventions", "--json").stdout)
     names = {c["name"] for c in d}
     assert {"lecture-first-system", "wolf-opk", "photo-theodolite"} <= names and len(names) == 27
+
+
+def test_wrap_in_range_is_the_formula():
+    """rotation._wrap returns an angle of [−3, 3] unchanged: the reduction formula gives it bit for bit there."""
+    import random
+
+    def formula(a):
+        two_pi = 2 * mp.pi
+        r = a - two_pi * mpmath.floor((a + mp.pi) / two_pi)
+        if r <= -mp.pi + mpmath.mpf(10) ** (-(mp.dps // 2)):
+            r += two_pi
+        return r
+    rng = random.Random(3)
+    for dps in (15, 30, 60, 120):
+        with mp.workdps(dps):
+            for _ in range(400):
+                a = mpmath.mpf(rng.uniform(-3, 3)) + mpmath.mpf(rng.random()) * mpmath.mpf(10) ** -rng.randint(0, dps)
+                a = max(min(a, mpmath.mpf(3)), mpmath.mpf(-3))
+                assert rotation._wrap(a) == formula(a)
+            for a in (mpmath.mpf(3), mpmath.mpf(-3), mpmath.mpf(0), mpmath.mpf(10) ** -dps):
+                assert rotation._wrap(a) == formula(a)
+            for a in (mp.pi, -mp.pi, mpmath.mpf(4), mpmath.mpf(-7)):      # outside: the formula itself
+                assert -mp.pi < rotation._wrap(a) <= mp.pi

@@ -133,3 +133,48 @@ def test_the_smallest_eigenvalue_is_found_where_the_determinant_is_below_the_int
         low, high = symmetric.extreme_eigenvalues(A, semidefinite=True)
         ev = sorted(mpmath.eigsy(mpmath.matrix(A), eigvals_only=True))
         assert low > 0 and abs(low - ev[0]) <= mpmath.mpf(10) ** -36 and abs(high - ev[-1]) <= mpmath.mpf(10) ** -36
+
+
+def _cholesky_in_mpf(A):
+    """symmetric.cholesky as mpf expressions (fdot, sqrt, operators): the reference for its raw-value loops."""
+    n = len(A)
+    floor = max(mpmath.fsum(abs(A[i][j]) for i in range(n)) for j in range(n)) * mp.eps
+    L = [[mpmath.mpf(0)] * n for _ in range(n)]
+    for j in range(n):
+        s = A[j][j] - mpmath.fdot(L[j][:j], L[j][:j])
+        if not s > floor:
+            return None
+        L[j][j] = mpmath.sqrt(s)
+        for i in range(j + 1, n):
+            L[i][j] = (A[i][j] - mpmath.fdot(L[i][:j], L[j][:j])) / L[j][j]
+    return L
+
+
+def _inverse_in_mpf(L):
+    n = len(L)
+    K = [[mpmath.mpf(0)] * n for _ in range(n)]
+    for j in range(n):
+        K[j][j] = 1 / L[j][j]
+        for i in range(j + 1, n):
+            K[i][j] = -mpmath.fdot(L[i][j:i], [K[k][j] for k in range(j, i)]) / L[i][i]
+    return [[mpmath.fdot([K[k][i] for k in range(max(i, j), n)], [K[k][j] for k in range(max(i, j), n)])
+             for j in range(n)] for i in range(n)]
+
+
+@pytest.mark.parametrize("dps", [20, 60, 120])
+def test_cholesky_and_inverse_on_raw_values_are_the_mpf_expressions(dps):
+    rng = random.Random(dps + 7)
+    with mp.workdps(dps):
+        for trial in range(60):
+            n = rng.choice([1, 2, 3, 6, 9])
+            A = _spd(rng, n, rng.randint(0, 40) if trial % 3 == 0 else None, 1 if trial % 7 == 0 else 0)
+            L, ref = symmetric.cholesky(A), _cholesky_in_mpf(A)
+            assert (L is None) == (ref is None), trial
+            if L is None:
+                with pytest.raises(ZeroDivisionError):
+                    symmetric.spd_inverse(A)
+                continue
+            assert L == ref, trial
+            Q, Qref = symmetric.spd_inverse(A), _inverse_in_mpf(ref)
+            assert Q == Qref and symmetric.spd_inverse(A, L) == Qref, trial
+            assert symmetric.spd_inverse_diagonal(A) == [Qref[i][i] for i in range(n)]
