@@ -1044,19 +1044,13 @@ def _confirm_step(prob: "_Problem", p: list, newton: bool, residuals: list, fron
 
 
 def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
-                 confirm: list | None = None, keep: list | None = None,
-                 cold: bool = False) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
+                 confirm: list | None = None, keep: list | None = None) -> tuple[list[mpmath.mpf], int, list[mpmath.mpf], bool]:
     """[L] Q8: iterate the linearised least squares from p. Returns (p, iterations, history, converged).
 
     Stops when max|δ| ≤ 10^(8 − dps)·(1 + max|p|).  ``newton`` (the default): each correction is
     Newton's where the quadratic model is trusted (:func:`linearised_step`), so that noisy data
     converge quadratically too (Gauss–Newton alone: linearly, 11–17 iterations at 60 digits); the
     fixed point is the same, g = AᵀPv = 0 (∇vᵀPv = 0), so is the least-squares pose.
-
-    ``cold`` (a closed-form or a user's start, far from the solution): the first correction is Gauss–Newton's.
-    Newton's second-order term there is that of a pose ~10⁻⁴ of the scene off, and its step lands no nearer
-    (benchmark problems of 6–1,000 noisy points: the Gauss–Newton step ends 1–8 times nearer, the iteration
-    as long, each later error as small or smaller), at half the cost of a Newton correction.
 
     ``confirm`` (a list; the certification's higher run, from the lower run's pose): every correction after
     the first is Gauss–Newton's — the first one's Newton step has brought p to the square of the lower run's
@@ -1071,7 +1065,7 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
             N, vtpv, delta, p, L = _confirm_step(prob, p, newton and it == 1, res, front)
             confirm[:] = [(N, vtpv, res, L, front)]
         else:
-            N, _, vtpv, delta, p = _step(prob, p, newton and not (cold and it == 1))
+            N, _, vtpv, delta, p = _step(prob, p, newton)
         if keep is not None:
             keep[:] = [N]
         step = max(abs(delta[i]) for i in range(prob.u))
@@ -1379,7 +1373,7 @@ def _refine(prob: _Problem):
         reason = _start_problem(prob, user)
         if reason is None:
             try:
-                p, it, hist, ok = gauss_newton(prob, user, cold=True)
+                p, it, hist, ok = gauss_newton(prob, user)
             except EOError as exc:
                 if exc.code != "degenerate-geometry":
                     raise
@@ -1433,7 +1427,7 @@ def _closed_route(prob: _Problem):
     try:
         # from the refined start of error-free data Gauss–Newton's step is Newton's (the second-order term is
         # proportional to the residuals, ≤ 10^-17 of the image there), and costs half as much
-        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start, keep=last, cold=True)
+        p, it, hist, ok = gauss_newton(prob, start, newton=start is not prob.exact_start, keep=last)
     except EOError as exc:
         if exc.code != "degenerate-geometry":
             raise
@@ -1495,7 +1489,7 @@ def _minimum_from(prob: _Problem, start):
     """(vᵀPv, p, iterations, history) of Gauss–Newton from ``start`` where it converges to a pose facing every
     point with f > 0; else None."""
     try:
-        q, it, hist, ok = gauss_newton(prob, start, cold=True)
+        q, it, hist, ok = gauss_newton(prob, start)
     except EOError:
         return None
     if not ok or not all(prob.in_front(q)) or prob.interior(q)[0] <= 0:

@@ -16,18 +16,20 @@ import math
 
 import mpmath
 from mpmath import mp
-from mpmath.libmp import fzero, mpf_div, mpf_gt, mpf_mul, mpf_neg, mpf_rdiv_int, mpf_sqrt, mpf_sub, mpf_sum
+from mpmath.libmp import fzero, mpf_abs, mpf_div, mpf_gt, mpf_mul, mpf_neg, mpf_rdiv_int, mpf_sqrt, mpf_sub, mpf_sum
 
 
 def cholesky(A):
     """The lower triangular L with L·Lᵀ = A (lists), or None when a pivot is ≤ ``floor`` = ‖A‖₁·eps (A not
     numerically positive definite: mpmath's LU refuses a pivot below the same bound)."""
     n = len(A)
-    floor = (max(mpmath.fsum(abs(A[i][j]) for i in range(n)) for j in range(n)) * mp.eps)._mpf_
-    # each step the mpf expression's own libmp calls on raw values (fdot: the exact products' mpf_sum), so the
-    # numbers of (A[j][j] − fdot(L[j][:j], L[j][:j])), sqrt, (A[i][j] − fdot(…)) / d; tests/test_symmetric.py
+    # each step the mpf expression's own libmp calls on raw values (fsum: mpf_sum; fdot: the exact products'
+    # mpf_sum), so the numbers of max(fsum(|A_ij|))·eps, (A[j][j] − fdot(L[j][:j], L[j][:j])), sqrt and
+    # (A[i][j] − fdot(…)) / d; tests/test_symmetric.py compares them with those expressions
     prec, rnd = mp._prec_rounding
     A = [[a._mpf_ for a in row] for row in A]
+    floor = mpf_mul(max((mpf_sum([mpf_abs(A[i][j]) for i in range(n)], prec, rnd) for j in range(n)),
+                        key=mp.make_mpf), mp.eps._mpf_, prec, rnd)
     L = [[fzero] * n for _ in range(n)]
     for j in range(n):
         Lj = L[j]
