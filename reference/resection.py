@@ -148,10 +148,10 @@ class _Fixed:
         return _Fixed([a[i] * b[i] + a[i + 1] * b[i + 1] for i in range(0, len(a), 2)], self.e + other.e)
 
     def dot(self, other: "_Fixed") -> mpmath.mpf:
-        return _exact(sum(map(operator.mul, self.m, other.m)), self.e + other.e)
+        return mp.make_mpf(self.dot_raw(other))
 
     def dot_raw(self, other: "_Fixed") -> tuple:
-        """:meth:`dot` as mpmath's raw value."""
+        """:meth:`dot` as mpmath's raw value (the exact sum rounded once: :func:`_exact`'s number)."""
         prec, rnd = mp._prec_rounding
         return from_man_exp(sum(map(operator.mul, self.m, other.m)), self.e + other.e, prec, rnd)
 
