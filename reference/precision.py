@@ -58,6 +58,18 @@ def working_precision(digits: int) -> Iterator[int]:
         yield digits
 
 
+_TEN_POWERS: dict = {}
+
+
+def ten_power(k: int) -> mpmath.mpf:
+    """mpmath.mpf(10) ** k at the working precision — the same number, computed once per precision and k (the
+    solvers' thresholds ask for the same few powers at every iteration)."""
+    key = (mp.prec, k)
+    if key not in _TEN_POWERS:
+        _TEN_POWERS[key] = mpmath.mpf(10) ** k
+    return _TEN_POWERS[key]
+
+
 def to_mpf(value: int | Fraction | mpmath.mpf) -> mpmath.mpf:
     """Exact input -> mpf, correctly rounded once to the working precision.
 

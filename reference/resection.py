@@ -50,7 +50,7 @@ from ._generated import newton as newton_gen
 from ._generated import resection as closed
 from .angles import ExactAngle, angle_value
 from .errors import EOError
-from .precision import Info, fraction_of, short_text, to_mpf
+from .precision import Info, fraction_of, short_text, ten_power, to_mpf
 
 MAX_ITERATIONS = 100
 START_TRIPLES = 4            # P3P is tried on this many best-spread triples (largest object triangles)
@@ -288,7 +288,7 @@ def _check_geometry(P):
     cols = [[p[i] - c[i] for p in P] for i in range(3)]
     M = [[mpmath.fdot(cols[i], cols[j]) for j in range(3)] for i in range(3)]
     scale = max(abs(x) for p in P for x in p) ** 2      # relative: the units of the object are the case's
-    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    tiny = ten_power(-(mp.dps // 2))
     # coincident: a spread below 10^(-dps/2) of the largest coordinate (the stated limit OBJECT_OFFSET_RATIO
     # at 30 digits); the scatter's eigenvalues are squares of lengths, hence tiny²
     t = M[0][0] + M[1][1] + M[2][2]
@@ -662,7 +662,7 @@ class _Problem:
                 roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
             except mpmath.libmp.NoConvergence:
                 return
-        tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+        tiny = ten_power(-(mp.dps // 2))
         FP = _triad(P)
         for root in roots:
             if abs(mpmath.im(root)) > (NEAR_REAL if near_real else tiny) * (1 + abs(root)):
@@ -691,7 +691,7 @@ class _Problem:
             last = step
             if step <= abs(v) * mp.eps:
                 break
-        return self._p3p_pose(j, P, k, v, mpmath.mpf(10) ** (-(mp.dps // 2)))
+        return self._p3p_pose(j, P, k, v, ten_power(-(mp.dps // 2)))
 
     def _coarse_problem(self) -> "_Problem":
         """The case re-read at START_DIGITS (call it there), once: the start's precision (its geometry was checked
@@ -1034,7 +1034,7 @@ def _confirm_step(prob: "_Problem", p: list, newton: bool, residuals: list, fron
     L = None
     if newton:
         delta = _cholesky_solve(out[3], g)
-        near = mpmath.mpf(10) ** (-(mp.dps // 4)) * (1 + max(abs(a) for a in p))
+        near = ten_power(-(mp.dps // 4)) * (1 + max(abs(a) for a in p))
         if delta is None or max(abs(x) for x in delta) > near:
             delta = _solved(N, g, out[3])
     else:
@@ -1070,7 +1070,7 @@ def gauss_newton(prob: _Problem, p: list[mpmath.mpf], newton: bool = True,
             keep[:] = [N]
         step = max(abs(delta[i]) for i in range(prob.u))
         history.append(step)
-        if step <= mpmath.mpf(10) ** (8 - mp.dps) * (1 + max(abs(a) for a in p)):
+        if step <= ten_power(8 - mp.dps) * (1 + max(abs(a) for a in p)):
             return p, it, history, True
     return p, MAX_ITERATIONS, history, False
 
@@ -1142,7 +1142,7 @@ def _sums_of_last_step(prob: _Problem, p) -> tuple | None:
     last = prob.last_step
     if last is None or last[0] != mp.prec or last[1] != tuple(p):
         return None
-    if last[5] > mpmath.mpf(10) ** (3 - mp.dps) * (1 + max(abs(a) for a in p)):
+    if last[5] > ten_power(3 - mp.dps) * (1 + max(abs(a) for a in p)):
         return None
     res = prob.project(p, M=prob.rotation(p).M)[0]     # with sums()'s M: its residuals, bit for bit
     return last[2], prob.vtpv(res), res
@@ -1165,7 +1165,7 @@ def _pose_result(prob: _Problem, p) -> dict:
 
 
 def _same_pose(a, b, scale) -> bool:
-    tol = mpmath.mpf(10) ** (-(mp.dps // 2))
+    tol = ten_power(-(mp.dps // 2))
     return (max(abs(x - y) for x, y in zip(a[:3], b[:3])) <= tol * scale
             and all(abs(mpmath.sin((x - y) / 2)) <= tol for x, y in zip(a[3:6], b[3:6])))
 
@@ -1239,7 +1239,7 @@ def _residuals_vanish(prob: _Problem, p) -> bool:
     term S (proportional to the residuals) changes a correction δ of the next precision's run, started at p,
     by at most ~10^(5 − dps)·|δ| — below that run's own rounding for |δ| ≈ 10^(−dps) — so that run's
     Gauss–Newton step is Newton's (:func:`_warm`)."""
-    bound = mpmath.mpf(10) ** (5 - mp.dps) * prob.extent()
+    bound = ten_power(5 - mp.dps) * prob.extent()
     return all(abs(vx) <= bound and abs(vy) <= bound for vx, vy in prob.residuals(p))
 
 
@@ -1338,7 +1338,7 @@ def _brief(q: Fraction, sqrt: bool = False) -> str:
 def _start_problem(prob: _Problem, p) -> str | None:
     """Why a user start cannot be iterated from (or None): on a control point, not facing every point."""
     spread = max(_norm(_sub(P, prob.P[0])) for P in prob.P)
-    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    tiny = ten_power(-(mp.dps // 2))
     near = min(range(len(prob.P)), key=lambda i: _norm(_sub(prob.P[i], p[:3])))
     if _norm(_sub(prob.P[near], p[:3])) <= tiny * spread:
         return f"the initial position lies on control point {prob.ids[near]!r}"
@@ -1412,7 +1412,7 @@ def _better_fit(prob: _Problem, a, b) -> bool:
     # residuals are computed to ~10^(−dps) of the image extent, so vᵀPv to ~10^(−2·dps)·Σw·extent²; the floor
     # 10^(−3·dps/2) lies between that noise and a fit to half the digits (10^(−dps), used before, let a local
     # minimum of 1e-25 stand for an exact fit with Σw = 1e12 at 40 digits: solver fuzz, finding 15)
-    floor = mpmath.mpf(10) ** (-(3 * mp.dps) // 2) * mpmath.fsum(prob.w) * prob.extent() ** 2
+    floor = ten_power(-(3 * mp.dps) // 2) * mpmath.fsum(prob.w) * prob.extent() ** 2
     return a < b * (1 - mpmath.mpf(10) ** -6) and b - a > floor
 
 
@@ -1563,7 +1563,7 @@ def design_rank(prob: _Problem, p) -> tuple[int, mpmath.mpf]:
     d = [1 / mpmath.sqrt(x) for x in diag]
     scaled = mpmath.matrix([[N[i, j] * d[i] * d[j] for j in range(u)] for i in range(u)])
     ev = sorted(abs(e) for e in mp.eigsy(scaled, eigvals_only=True))
-    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    tiny = ten_power(-(mp.dps // 2))
     rank = sum(1 for e in ev if e > ev[-1] * tiny)
     return rank, (ev[-1] / ev[0] if ev[0] > 0 else mpmath.inf)
 
@@ -1657,7 +1657,7 @@ def _off_the_points(prob: _Problem, S, spread, it: int) -> list:
     them, where u_a = (P_a − S)/|P_a − S| is undefined (and mpmath would divide by an exact zero)."""
     dist = [_norm(_sub(P, S)) for P in prob.P]
     near = min(range(len(dist)), key=dist.__getitem__)
-    if dist[near] <= mpmath.mpf(10) ** (-(mp.dps // 2)) * spread:
+    if dist[near] <= ten_power(-(mp.dps // 2)) * spread:
         raise EOError("not-converged", f"the equal-angle iteration (9.1) reached control point {prob.ids[near]!r} "
                       f"(iteration {it}), where its ray is undefined")
     return dist
@@ -1674,9 +1674,9 @@ def separate_converged(history: list, floors: list, scale) -> bool:
     correction above 10^(−dps/2)·scale, which cannot pass).  DESIGN.md, "Space resection";
     docs/fuzz-solver.md, finding 7."""
     step = history[-1]
-    if step <= mpmath.mpf(10) ** (8 - mp.dps) * scale:
+    if step <= ten_power(8 - mp.dps) * scale:
         return True
-    half = mpmath.mpf(10) ** (-(mp.dps // 2)) * scale
+    half = ten_power(-(mp.dps // 2)) * scale
     previous, last = floors
     return (len(history) >= 2 and previous is not None and last is not None
             and history[-2] <= previous <= half and step <= last <= half)
@@ -1696,7 +1696,7 @@ def separate_floor(P, S, N, dist: list | None = None) -> mpmath.mpf:
     Ni = mpmath.inverse(N)
     norm = max(mpmath.fsum(abs(Ni[i, j]) for j in range(3)) for i in range(3))
     dist = dist if dist is not None else [_norm(_sub(A, S)) for A in P]
-    return mpmath.mpf(10) ** (-mp.dps) * norm * len(P) * mpmath.fsum(1 / d for d in dist)
+    return ten_power(-mp.dps) * norm * len(P) * mpmath.fsum(1 / d for d in dist)
 
 
 def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full: bool = True) -> dict:
@@ -1720,7 +1720,7 @@ def separate(prob: _Problem, start: list[mpmath.mpf], gn: list[mpmath.mpf], full
             step = max(abs(delta[i]) for i in range(3))
             # the floor matters only for a correction within 10^(-dps/2) of the scale (separate_converged)
             below = (separate_floor(prob.P, S, Nm, dist)
-                     if step <= mpmath.mpf(10) ** (-(mp.dps // 2)) * (1 + max(abs(v) for v in S)) else None)
+                     if step <= ten_power(-(mp.dps // 2)) * (1 + max(abs(v) for v in S)) else None)
         except ZeroDivisionError:
             raise EOError("degenerate-geometry", "the equal-angle equations do not determine the centre") from None
         S = [S[i] + delta[i] for i in range(3)]

@@ -33,6 +33,7 @@ from mpmath import mp
 
 from ._generated import rotation as generated
 from .errors import EOError
+from .precision import ten_power
 
 REGISTRY = generated.REGISTRY
 #: the registry and the conventions of the software/textbook profiles (reference/profiles)
@@ -62,7 +63,7 @@ def _wrap(a: mpmath.mpf) -> mpmath.mpf:
         return a
     two_pi = 2 * mp.pi
     r = a - two_pi * mpmath.floor((a + mp.pi) / two_pi)
-    if r <= -mp.pi + mpmath.mpf(10) ** (-(mp.dps // 2)):
+    if r <= -mp.pi + ten_power(-(mp.dps // 2)):
         r += two_pi   # −π, and what rounding puts next to it, is +π: one side of the cut at both precisions
     return r
 
@@ -87,7 +88,7 @@ def angles_from_matrix(name: str, M: Sequence[Sequence[mpmath.mpf]]) -> AngleSol
     s3, c3 = entry(e["third"][0]), entry(e["third"][1])
     g = mpmath.sqrt(s1 * s1 + c1 * c1)
     proper = e["proper"]
-    tiny = mpmath.mpf(10) ** (-(mp.dps // 2))
+    tiny = ten_power(-(mp.dps // 2))
     if g > tiny:
         t2 = mpmath.atan2(g, m) if proper else mpmath.atan2(m, g)
         first = (_wrap(mpmath.atan2(s1, c1)), t2, _wrap(mpmath.atan2(s3, c3)))

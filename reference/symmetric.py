@@ -18,6 +18,8 @@ import mpmath
 from mpmath import mp
 from mpmath.libmp import fzero, mpf_abs, mpf_div, mpf_gt, mpf_mul, mpf_neg, mpf_rdiv_int, mpf_sqrt, mpf_sub, mpf_sum
 
+from .precision import ten_power
+
 
 def cholesky(A):
     """The lower triangular L with L·Lᵀ = A (lists), or None when a pivot is ≤ ``floor`` = ‖A‖₁·eps (A not
@@ -279,7 +281,7 @@ def extreme_eigenvalues(A, semidefinite: bool = False, near: tuple | None = None
     upper = min(max(d[i] + rad[i] for i in range(n)), frobenius)
     low = high = None
     if near is not None:
-        gap = abs(near[1]) * mpmath.mpf(10) ** (-(mp.dps // 3))
+        gap = abs(near[1]) * ten_power(-(mp.dps // 3))
         low, high = _laguerre(d, e2, near[0] - gap, -1), _laguerre(d, e2, near[1] + gap, 1)
     if low is None and semidefinite:
         low = _laguerre(d, e2, mpmath.mpf(0), -1)

@@ -85,3 +85,14 @@ def _leaves(obj):
             yield from _leaves(v)
     elif isinstance(obj, str):
         yield obj
+
+
+def test_ten_power_is_the_power_at_each_precision():
+    import mpmath
+    from mpmath import mp
+
+    from eo_reference.precision import ten_power
+    for dps in (15, 60, 120, 60, 15):          # a power cached at one precision is not served at another
+        with mp.workdps(dps):
+            for k in (-52, -30, -6, 0, 3, 10):
+                assert ten_power(k) == mpmath.mpf(10) ** k and ten_power(k)._mpf_ == (mpmath.mpf(10) ** k)._mpf_
