@@ -18,9 +18,10 @@ Conventions
   σ0 = √(vᵀPv / r) with redundancy r = 2n − u, the covariance σ0²·N⁻¹, standard deviations and
   correlations (from N⁻¹, so that they are defined on error-free data too), residuals per point,
   and the condition number of N after scaling it to unit diagonal.
-* No guess needed: with ``initial`` null the start is the best P3P pose (Grunert's quartic, the
-  absolute orientation of the three points by SVD) over well-spread triples, judged by the
-  weighted reprojection error of all points.  With exactly three points every P3P pose that
+* No guess needed: with ``initial`` null the start is the best P3P pose (Grunert's quartic — its roots
+  in integers, :func:`_real_roots` and :func:`_deflated_roots` — and the rotation between the two
+  triangles' frames, :func:`_triad_rotation`) over well-spread triples, judged by the weighted
+  reprojection error of all points.  With exactly three points every P3P pose that
   refines to an exact fit is returned and the answer is flagged ambiguous.
 * Separate determination (lecture Q9): the centre from the equal-angle equations (9.1) over all
   n(n−1)/2 pairs (image rays taken from the principal point, the audit's correction of (9.1)),
