@@ -629,14 +629,16 @@ class _Problem:
         s1 = mpmath.sqrt(c2 / den)
         return [s1, u * s1, v * s1]
 
-    def _p3p_pose(self, j, P, quartic, v, tiny, FP=None):
-        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None (``FP``: the object
-        triangle's frame, _triad(P), the same for every root of the triple)."""
+    def _p3p_pose(self, j, P, quartic, v, tiny, frame: list | None = None):
+        """The pose of the quartic's root v (Grunert's u, the distances, the triads), or None.  ``frame``: a list
+        that keeps the object triangle's frame _triad(P) for the triple's other roots (computed here, once)."""
         s = self._p3p_distances(quartic, v, tiny)
         if s is None:
             return None
         Q = [[s[k] * c for c in j[k]] for k in range(3)]
-        R = _triad_rotation(Q, P, FP)
+        if frame is not None and not frame:
+            frame.append(_triad(P))
+        R = _triad_rotation(Q, P, frame[0] if frame else None)
         S = _sub(P[0], _mat_vec(R, Q[0]))
         return self.pose_from_rotation(R, S)
 
@@ -649,8 +651,9 @@ class _Problem:
 
         ``quick`` (with ``near_real``; the search at START_DIGITS): a quartic's roots from :func:`_real_roots` (in
         integers) and, where two are real, the two of the quadratic left by dividing those out —
-        :func:`_deflated_roots`; mpmath's polyroots only where that does not account for every root (no real root
-        or an odd count: a root of even multiplicity has no sign change) and for a lower degree."""
+        :func:`_deflated_roots`; mpmath's polyroots where that does not account for every root (no real root or
+        an odd count: a root of even multiplicity has no sign change), where one of them is not a root to the
+        working precision (:func:`_roots_hold`) and for a lower degree."""
         (j, P, k), coeffs = self._p3p_quartic(idx)
         coeffs = list(coeffs)
         while coeffs and coeffs[0] == 0:      # a vanishing leading coefficient: a lower degree (polyroots
@@ -658,20 +661,22 @@ class _Problem:
         if len(coeffs) < 2:
             return
         roots = _deflated_roots(coeffs, _real_roots(coeffs)) if quick and near_real and len(coeffs) == 5 else None
+        if roots is not None and not _roots_hold(coeffs, roots):
+            roots = None
         if roots is None:
             try:
                 roots = mpmath.polyroots(coeffs, maxsteps=100, extraprec=mp.prec)
             except mpmath.libmp.NoConvergence:
                 return
         tiny = ten_power(-(mp.dps // 2))
-        FP = _triad(P)
-        for root in roots:
+        frame = []           # the object triangle's frame, once, at the first root with distances (a collinear
+        for root in roots:   # triple has none: its frame would divide by its zero area)
             if abs(mpmath.im(root)) > (NEAR_REAL if near_real else tiny) * (1 + abs(root)):
                 continue
             if near_real and mpmath.im(root) < 0:     # one pose per pair
                 continue
             v = mpmath.re(root)
-            pose = self._p3p_pose(j, P, k, v, tiny, FP)
+            pose = self._p3p_pose(j, P, k, v, tiny, frame)
             if pose is not None:
                 yield pose, v
 
@@ -866,6 +871,22 @@ def _deflated_roots(coeffs, real: list) -> list | None:
         return [r1, r2, (-b - w) / (2 * a), (-b + w) / (2 * a)]
     re, im = -b / (2 * a), mpmath.sqrt(-disc) / abs(2 * a)
     return [r1, r2, mpmath.mpc(re, im), mpmath.mpc(re, -im)]
+
+
+#: the backward error :func:`_roots_hold` allows a quick root, in units of the working precision's eps (the golden cases'
+#: 2,352 start quartics: median 0.13, 99 % 9.9, 99.9 % 258; the 5 above it take polyroots)
+ROOT_BACKWARD_ULPS = 2**8
+
+
+def _roots_hold(coeffs, roots) -> bool:
+    """Whether every one of ``roots`` is a root of ``coeffs`` to the working precision: |p(z)| ≤
+    ROOT_BACKWARD_ULPS·eps·Σ|c_i|·|z|^(n−i) (z is an exact root of coefficients moved by that share).  The integer
+    real roots are resolved in a unit above the largest root, so a root many orders smaller keeps few of its bits,
+    and dividing out a pair that holds a huge root leaves a quadratic with fewer still (the quartic's leading
+    coefficient nearly 0: a camera near a triple's equal-angle surface); there mpmath's polyroots is used."""
+    bound = ROOT_BACKWARD_ULPS * mp.eps
+    size = [abs(c) for c in coeffs]
+    return all(abs(mpmath.polyval(coeffs, z)) <= bound * mpmath.polyval(size, abs(z)) for z in roots)
 
 
 def _real_roots(coeffs) -> list:

@@ -59,8 +59,8 @@ def matrix_from_angles(name: str, angles: Sequence[mpmath.mpf]) -> Matrix:
 
 def _wrap(a: mpmath.mpf) -> mpmath.mpf:
     """Reduce to (−π, π]."""
-    if -3 <= a <= 3:     # floor((a + π)/2π) is exactly 0 there, and a − 0 is a: the formula below, without its cost
-        return a
+    if -3 <= a <= 3:     # floor((a + π)/2π) is exactly 0 there, and a − 0 is a rounded: the formula, without its cost
+        return +a
     two_pi = 2 * mp.pi
     r = a - two_pi * mpmath.floor((a + mp.pi) / two_pi)
     if r <= -mp.pi + ten_power(-(mp.dps // 2)):

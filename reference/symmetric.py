@@ -29,8 +29,8 @@ def cholesky(A):
     # mpf_sum), so the numbers of max(fsum(|A_ij|))·eps, (A[j][j] − fdot(L[j][:j], L[j][:j])), sqrt and
     # (A[i][j] − fdot(…)) / d; tests/test_symmetric.py compares them with those expressions
     prec, rnd = mp._prec_rounding
-    A = [[a._mpf_ for a in row] for row in A]
-    floor = mpf_mul(max((mpf_sum([mpf_abs(A[i][j]) for i in range(n)], prec, rnd) for j in range(n)),
+    A = [[a._mpf_ if hasattr(a, "_mpf_") else mpmath.mpf(a)._mpf_ for a in row] for row in A]
+    floor = mpf_mul(max((mpf_sum([mpf_abs(A[i][j], prec, rnd) for i in range(n)], prec, rnd) for j in range(n)),
                         key=mp.make_mpf), mp.eps._mpf_, prec, rnd)
     L = [[fzero] * n for _ in range(n)]
     for j in range(n):
@@ -185,8 +185,8 @@ def _laguerre(d, e2, x, sign):
 
     The integers' resolution is absolute, 2^−F of the unit, and p(x) vanishes as x nears the eigenvalue: where
     p(x) has fewer than prec + 8 + log2(n) bits at F, F grows by what is missing (the step then has those bits), up
-    to 4·prec + 64; beyond that (p(x) is tiny for another reason: a determinant of 10⁻⁶⁰ at 40 digits, eigenvalues
-    10⁻¹⁷…1 of the unit) the iteration goes on in mpf, with relative precision (:func:`_laguerre_mpf`)."""
+    to 4·prec + 64; beyond that (p(x) is tiny for another reason: eigenvalues of 10⁻³⁸…10⁻³⁰ of the unit at 40
+    digits) the iteration goes on in mpf, with relative precision (:func:`_laguerre_mpf`)."""
     n = len(d)
     big = max(abs(x), max(abs(v) for v in d))
     top = max([big] + [mpmath.sqrt(v) for v in e2])

@@ -83,6 +83,90 @@ def test_deflated_roots_are_the_constructed_roots():
         assert resection._deflated_roots([mpmath.mpf(1), 0, -1, 0], [mpmath.mpf(-1), 0, mpmath.mpf(1)]) is None  # a cubic
 
 
+def test_quick_roots_are_refused_where_they_do_not_hold():
+    """A quartic with one root 10²…10²⁴ times the others (Grunert's leading coefficient nearly 0: a camera near a
+    triple's equal-angle surface): the integer real roots resolve the small ones in the large one's unit and the
+    deflated pair inherits that, so the quick roots are taken only where each is a root to the working precision
+    (_roots_hold) — and then every root the quartic was built from is among them; else polyroots decides.
+    Found by review: without the check 167 of 270 such draws lost a real or near-real root."""
+    rng = random.Random(1)
+    taken = refused = 0
+    with mp.workdps(25):
+        for trial in range(300):
+            big = mpmath.mpf(10) ** rng.randint(2, 24) * rng.choice([1, -1]) * (1 + mpmath.mpf(rng.random()))
+            small = [mpmath.mpf(rng.randint(-5000, 5000)) / 1000 for _ in range(3)]
+            kind = trial % 3
+            if kind == 0:
+                roots = [big] + small
+            else:
+                im = mpmath.mpf(10) ** -rng.randint(5, 12) if kind == 2 else abs(small[2]) + mpmath.mpf(1) / 10
+                roots = [big, small[0], mpmath.mpc(small[1], im), mpmath.mpc(small[1], -im)]
+            with mp.workdps(80):
+                coeffs = [mpmath.mpf(1) / abs(big) if trial % 2 else mpmath.mpf(1)]
+                for r in roots:
+                    coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
+                coeffs = [mpmath.re(c) for c in coeffs]
+            coeffs = [+c for c in coeffs]
+            quick = resection._deflated_roots(coeffs, resection._real_roots(coeffs))
+            if quick is None or not resection._roots_hold(coeffs, quick):
+                refused += 1
+                continue
+            taken += 1
+            # a near-double pair (kind 2) is a root of multiplicity ~2: resolved to ~√eps of it at the working precision
+            tol = 10 * mpmath.sqrt(resection.ROOT_BACKWARD_ULPS * mp.eps) if kind == 2 else mpmath.mpf(10) ** -15
+            for r in roots:
+                assert min(abs(mpmath.mpc(z) - r) for z in quick) <= tol * (1 + abs(r)), (trial, roots, quick)
+    assert taken and refused, (taken, refused)
+
+
+@pytest.mark.parametrize("i,j,theta,eps", [(5, 2, 180, -12), (2, 5, 210, -13), (4, 2, 210, 13), (0, 1, 180, 12)])
+def test_quick_poses_are_polyroots_poses_near_the_equal_angle_surface(i, j, theta, eps):
+    """Error-free images of the worked example's camera; the first object point is the camera centre turned by θ
+    about the axis through two other points and moved by 10^eps of X — the camera lies that near the triple's
+    surface where Grunert's leading coefficient vanishes, so one root is ~10^|eps| times the others.  The quick
+    roots must then give way to polyroots (_roots_hold): the triple's poses are polyroots' poses.  Found by review:
+    without the check the true pose was lost or only 1e-4 near."""
+    pts = [tuple(map(Fraction, xyz)) for _, xyz in examples.POINTS]
+    with working_precision(80):
+        S = [to_mpf(c) for c in examples.CENTRE]
+        A, B = ([to_mpf(c) for c in pts[k]] for k in (i, j))
+        k = [b - a for a, b in zip(A, B)]
+        k = [c / mpmath.sqrt(mpmath.fsum(x * x for x in k)) for c in k]
+        v = [p - a for p, a in zip(S, A)]
+        kv, th = mpmath.fsum(x * y for x, y in zip(k, v)), mpmath.radians(theta)
+        kxv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]]
+        P0 = [A[n] + v[n] * mpmath.cos(th) + kxv[n] * mpmath.sin(th) + k[n] * kv * (1 - mpmath.cos(th)) for n in range(3)]
+        P0[0] *= 1 + mpmath.sign(eps) * mpmath.mpf(10) ** -abs(eps)
+        objs = [tuple(Fraction(mpmath.nstr(c, 60)) for c in P0), pts[i], pts[j]] + [p for n, p in enumerate(pts) if n not in (i, j)][:3]
+    case_pts = []
+    with working_precision(60):
+        for n, X in enumerate(objs):
+            x, y = examples.image(tuple(to_mpf(c) for c in X))
+            case_pts.append(resection.ControlPoint(str(n), (fraction_of(x), fraction_of(y)), X))
+    case = resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), case_pts)
+    with working_precision(50), mp.workdps(resection.START_DIGITS):
+        prob = resection._Problem(case)
+        quick = sorted(tuple(p) for p, _ in prob.p3p_poses((0, 1, 2), near_real=True, quick=True))
+        slow = sorted(tuple(p) for p, _ in prob.p3p_poses((0, 1, 2), near_real=True))
+        assert len(quick) == len(slow) > 0
+        assert all(abs(a - b) <= mpmath.mpf(10) ** -15 * (1 + abs(b)) for q, s in zip(quick, slow) for a, b in zip(q, s))
+
+
+def test_a_collinear_start_triple_of_noisy_data_has_no_pose_and_no_error():
+    """Four points, three of them collinear, noisy images: the search reaches the collinear triple, whose roots give
+    no distances, and must not build its (zero-area) frame.  Found by review: ZeroDivisionError."""
+    objs = [(1500, 2300, 100), (1300, 2200, 100), (1100, 2100, 100), (700, 1600, 120)]
+    pts = []
+    with working_precision(60):
+        for k, X in enumerate(objs):
+            x, y = examples.image(tuple(to_mpf(Fraction(c)) for c in X))
+            img = (fraction_of(x) + Fraction(1, 2) * (k % 2), fraction_of(y) - Fraction(1, 2) * (k % 3))
+            pts.append(resection.ControlPoint(str(k), img, tuple(map(Fraction, X))))
+    case = resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
+    out = resection.resect_certified(case, digits=30)
+    assert out["position"]["X"].startswith("1148.1072661826918194693811435")
+
+
 def test_quick_roots_give_the_searched_poses_of_polyroots(monkeypatch):
     """Every triple's P3P poses from the quick roots are polyroots' poses (noisy data, all triples searched)."""
     with working_precision(60):

@@ -178,3 +178,24 @@ def test_cholesky_and_inverse_on_raw_values_are_the_mpf_expressions(dps):
             Q, Qref = symmetric.spd_inverse(A), _inverse_in_mpf(ref)
             assert Q == Qref and symmetric.spd_inverse(A, L) == Qref, trial
             assert symmetric.spd_inverse_diagonal(A) == [Qref[i][i] for i in range(n)]
+
+
+def test_laguerre_goes_on_in_mpf_where_the_integers_cannot_resolve_the_polynomial(monkeypatch):
+    """Eigenvalues of 10⁻³⁸…10⁻²⁰ and 1 at 40 digits: near the smallest, p(x) lies below the integers' resolution even
+    with the most fractional bits allowed (4·prec + 64), so the iteration goes on in mpf (_laguerre_mpf) — and both
+    extremes are eigsy's to the working precision of the matrix's norm."""
+    calls = []
+    real = symmetric._laguerre_mpf
+    monkeypatch.setattr(symmetric, "_laguerre_mpf", lambda *a: calls.append(1) or real(*a))
+    with mp.workdps(40):
+        for seed in range(3):
+            rng = random.Random(seed)
+            values = [mpmath.mpf(10) ** -e for e in (38, 35, 30, 30, 20, 0)]
+            Qm = mpmath.qr(mpmath.matrix([[mpmath.mpf(rng.randint(-1000, 1000)) / 1000 for _ in range(6)] for _ in range(6)]))[0]
+            M = Qm * mpmath.diag(values) * Qm.T
+            A = [[(M[i, j] + M[j, i]) / 2 for j in range(6)] for i in range(6)]
+            lo, hi = symmetric.extreme_eigenvalues(A, semidefinite=True)
+            with mp.workdps(160):
+                ref = sorted(mp.eigsy(mpmath.matrix(A), eigvals_only=True))
+            assert abs(lo - ref[0]) <= 100 * mp.eps and abs(hi - ref[-1]) <= 100 * mp.eps, seed
+    assert calls, "the mpf route was not taken"
