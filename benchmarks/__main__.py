@@ -448,11 +448,13 @@ def golden_verify(rounds: int, tiers: list[str]) -> dict:
             if r.returncode != 0:
                 raise RuntimeError(f"golden verify failed: status {r.returncode}: {r.stdout[-300:]} {r.stderr[-300:]}")
         return run
+    from eo_reference.report import VERIFY_WITHOUT_TOLERANCES
+
     jobs = {}
     for t in tiers:
         jobs[f"eo-reference golden verify --tier {t} --jobs 2 (a fresh process; every family; manifest, schema, fields, "
              f"draws, values recomputed, tolerances re-derived)"] = job(t)
-        jobs[f"the same without re-deriving the tolerances (not a user option: the three perturbed evaluations per line "
+        jobs[f"{VERIFY_WITHOUT_TOLERANCES} (not a user option: the three perturbed evaluations per line "
              f"left out, to show their share)"] = job(t, tolerances=False)
     return paired(jobs, rounds, warm=False, children=True)
 

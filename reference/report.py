@@ -391,6 +391,10 @@ def _limit(want: str) -> Fraction | None:
     return None if m is None else Fraction(m.group(1)) / (1000 if m.group(2) == "ms" else 1)
 
 
+#: how the benchmark's golden verify job without the tolerance step begins (benchmarks.golden_verify names it so)
+VERIFY_WITHOUT_TOLERANCES = "the same without re-deriving the tolerances"
+
+
 def target_rows(r: dict) -> list[list[str]]:
     """[target, the measured figure, yes/no/—] for each of ``r['targets']``, judged against the limit its own text
     states (— where this run did not measure it)."""
@@ -400,7 +404,7 @@ def target_rows(r: dict) -> list[list[str]]:
     batch = next((v for k, v in solvers.items() if k.startswith("batch")), None)
     sqpnp = next((v for k, v in solvers.items() if "SQPnP" in k), None)
     verify = next(iter((r.get("golden_verify") or {}).values()), None)
-    values_only = next((v for k, v in (r.get("golden_verify") or {}).items() if k.startswith("the same without")), None)
+    values_only = next((v for k, v in (r.get("golden_verify") or {}).items() if k.startswith(VERIFY_WITHOUT_TOLERANCES)), None)
     overhead = (r.get("conform") or {}).get("overhead per 10,000 cases (end to end − candidate alone), s")
     noisy = [(v["60-digit run (closed-form start)"], v["120-digit run, warm (from the 60-digit pose)"])
              for k, v in (r.get("iterations") or {}).items() if "noisy" in k]

@@ -69,20 +69,23 @@ def spd_inverse(A, L=None):
     ``L``: :func:`cholesky` of A, if already computed."""
     K = _inverse_factor(A, L)
     n = len(A)
-    make = mp.make_mpf
     Q = [[None] * n for _ in range(n)]
     for i in range(n):
         for j in range(i, n):
-            m = max(i, j)
-            Q[i][j] = Q[j][i] = make(_fdot([K[k][i] for k in range(m, n)], [K[k][j] for k in range(m, n)]))
+            Q[i][j] = Q[j][i] = _inverse_entry(K, i, j)
     return Q
 
 
 def spd_inverse_diagonal(A) -> list:
     """The diagonal of :func:`spd_inverse` (A) alone, the same numbers."""
     K = _inverse_factor(A)
-    n = len(A)
-    return [mp.make_mpf(_fdot([K[k][i] for k in range(i, n)], [K[k][i] for k in range(i, n)])) for i in range(n)]
+    return [_inverse_entry(K, i, i) for i in range(len(A))]
+
+
+def _inverse_entry(K, i: int, j: int) -> mpmath.mpf:
+    """(Kᵀ·K)_ij, i ≤ j, K lower triangular (raw values): fdot over the rows j… where both columns can be nonzero."""
+    rows = range(j, len(K))
+    return mp.make_mpf(_fdot([K[k][i] for k in rows], [K[k][j] for k in rows]))
 
 
 def _inverse_factor(A, L=None):

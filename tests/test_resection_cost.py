@@ -14,6 +14,7 @@ import pytest
 from mpmath import mp
 
 from eo_reference import examples, resection
+from eo_reference.numbers import parse_decimal
 from eo_reference.precision import fraction_of, to_mpf, working_precision
 
 from .test_resection_warm import _cold, _noisy_case, _published
@@ -54,6 +55,14 @@ def test_real_roots_in_integers_are_polyroots_real_roots():
             assert all(abs(a - b) <= mpmath.mpf(10) ** -20 * scale for a, b in zip(ours, theirs)), trial
 
 
+def _from_roots(lead, roots) -> list:
+    """The coefficients, highest degree first, of lead·∏(x − r) (real parts: the roots come in conjugate pairs)."""
+    coeffs = [lead]
+    for r in roots:
+        coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
+    return [mpmath.re(c) for c in coeffs]
+
+
 def test_deflated_roots_are_the_constructed_roots():
     """The search's quick roots (the integer real roots, the quadratic left by dividing two of them out) are
     the roots a quartic was built from — real ones and complex pairs, also pairs 10⁻⁷ from real (there
@@ -63,15 +72,11 @@ def test_deflated_roots_are_the_constructed_roots():
     with mp.workdps(25):
         for trial in range(60):
             real = [mpmath.mpf(rng.randint(-4000, 4000)) / rng.choice([7, 100, 1000]) for _ in range(rng.choice([0, 2, 4]))]
-            roots = [mpmath.mpc(r) for r in real]
-            coeffs = [mpmath.mpf(rng.randint(1, 9))]
-            for r in real:
-                coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
-            while len(coeffs) < 5:        # (x − a)² + b² with b > 0: the pair a ± ib
+            roots, lead = [mpmath.mpc(r) for r in real], mpmath.mpf(rng.randint(1, 9))
+            while len(roots) < 4:         # the pair a ± ib, b > 0
                 a, b = mpmath.mpf(rng.randint(-300, 300)) / 7, mpmath.mpf(rng.randint(1, 300)) / rng.choice([7, 10**6, 10**9])
                 roots += [mpmath.mpc(a, b), mpmath.mpc(a, -b)]
-                coeffs = [c + (-2 * a) * d + (a * a + b * b) * e for c, d, e in
-                          zip(coeffs + [0, 0], [0] + coeffs + [0], [0, 0] + coeffs)]
+            coeffs = _from_roots(lead, roots)
             ours = resection._deflated_roots(coeffs, resection._real_roots(coeffs))
             if not real:
                 assert ours is None, trial
@@ -102,10 +107,7 @@ def test_quick_roots_are_refused_where_they_do_not_hold():
                 im = mpmath.mpf(10) ** -rng.randint(5, 12) if kind == 2 else abs(small[2]) + mpmath.mpf(1) / 10
                 roots = [big, small[0], mpmath.mpc(small[1], im), mpmath.mpc(small[1], -im)]
             with mp.workdps(80):
-                coeffs = [mpmath.mpf(1) / abs(big) if trial % 2 else mpmath.mpf(1)]
-                for r in roots:
-                    coeffs = [a - r * b for a, b in zip(coeffs + [0], [0] + coeffs)]
-                coeffs = [mpmath.re(c) for c in coeffs]
+                coeffs = _from_roots(mpmath.mpf(1) / abs(big) if trial % 2 else mpmath.mpf(1), roots)
             coeffs = [+c for c in coeffs]
             quick = resection._deflated_roots(coeffs, resection._real_roots(coeffs))
             if quick is None or not resection._roots_hold(coeffs, quick):
@@ -145,11 +147,7 @@ def test_quick_poses_are_polyroots_poses_near_the_equal_angle_surface(i, j, thet
             case_pts.append(resection.ControlPoint(str(n), (fraction_of(x), fraction_of(y)), X))
     case = resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), case_pts)
     with working_precision(50), mp.workdps(resection.START_DIGITS):
-        prob = resection._Problem(case)
-        quick = sorted(tuple(p) for p, _ in prob.p3p_poses((0, 1, 2), near_real=True, quick=True))
-        slow = sorted(tuple(p) for p, _ in prob.p3p_poses((0, 1, 2), near_real=True))
-        assert len(quick) == len(slow) > 0
-        assert all(abs(a - b) <= mpmath.mpf(10) ** -15 * (1 + abs(b)) for q, s in zip(quick, slow) for a, b in zip(q, s))
+        _assert_quick_poses_are_polyroots_poses(resection._Problem(case), (0, 1, 2), mpmath.mpf(10) ** -15)
 
 
 def test_a_collinear_start_triple_of_noisy_data_has_no_pose_and_no_error():
@@ -164,19 +162,30 @@ def test_a_collinear_start_triple_of_noisy_data_has_no_pose_and_no_error():
             pts.append(resection.ControlPoint(str(k), img, tuple(map(Fraction, X))))
     case = resection.ResectionCase(examples.CONVENTION, examples.FOCAL, Fraction(0), Fraction(0), pts)
     out = resection.resect_certified(case, digits=30)
-    assert out["position"]["X"].startswith("1148.1072661826918194693811435")
+    with working_precision(60):        # the same least-squares pose by Gauss–Newton from the camera's true pose
+        prob = resection._Problem(case)
+        truth = [to_mpf(c) for c in examples.CENTRE] + [mpmath.radians(to_mpf(a)) for a in examples.ANGLES_DEG]
+        p, _, _, ok = resection.gauss_newton(prob, truth)
+        assert ok
+        for axis, value in zip("XYZ", p[:3]):
+            assert abs(parse_decimal(out["position"][axis]) - fraction_of(value)) <= Fraction(1, 10**25)
 
 
-def test_quick_roots_give_the_searched_poses_of_polyroots(monkeypatch):
+def _assert_quick_poses_are_polyroots_poses(prob, t, tol):
+    """The triple's P3P poses from the quick roots and from polyroots alike (at the working precision of the call)."""
+    quick = sorted(tuple(p) for p, _ in prob.p3p_poses(t, near_real=True, quick=True))
+    slow = sorted(tuple(p) for p, _ in prob.p3p_poses(t, near_real=True))
+    assert len(quick) == len(slow) > 0, t
+    assert all(abs(a - b) <= tol * (1 + abs(b)) for q, s in zip(quick, slow) for a, b in zip(q, s)), t
+
+
+def test_quick_roots_give_the_searched_poses_of_polyroots():
     """Every triple's P3P poses from the quick roots are polyroots' poses (noisy data, all triples searched)."""
     with working_precision(60):
         prob = resection._Problem(_noisy_case(8, seed=2))
         with mp.workdps(resection.START_DIGITS):
             for t in prob.triples():
-                quick = sorted((tuple(p) for p, _ in prob.p3p_poses(t, near_real=True, quick=True)))
-                slow = sorted((tuple(p) for p, _ in prob.p3p_poses(t, near_real=True)))
-                assert len(quick) == len(slow) > 0, t
-                assert all(abs(a - b) <= mpmath.mpf(10) ** -18 * (1 + abs(b)) for q, s in zip(quick, slow) for a, b in zip(q, s))
+                _assert_quick_poses_are_polyroots_poses(prob, t, mpmath.mpf(10) ** -18)
 
 
 @pytest.mark.parametrize("n,weighted", [(4, False), (6, False), (9, True)])
