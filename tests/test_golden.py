@@ -15,7 +15,7 @@ import pytest
 
 from eo_reference import conform
 from eo_reference.candidates import planted
-from eo_reference.golden import binary64, case_id, cases, generate, golden_dir, parametrize, verify
+from eo_reference.golden import TIERS, binary64, case_id, cases, generate, golden_dir, parametrize, verify
 from eo_reference.golden.families import UNITS
 from eo_reference.golden.schema import line_schema
 
@@ -79,24 +79,37 @@ def test_generation_is_deterministic(tmp_path):
         assert (a / f).read_bytes() == (b / f).read_bytes()
 
 
-def test_committed_golden_data_is_what_the_code_generates_now(tmp_path):
-    """Regenerate every family's smoke tier: the committed cases must be byte-for-byte the same lines
+def _regenerated_equals_committed(tier: str, tmp_path):
+    """Regenerate every family up to ``tier``: the committed lines of those tiers must be byte for byte the same
     (guards a code change that would silently change the golden data), and the schemas identical."""
     # as a user runs it: a fresh process (Hypothesis keeps process-wide state between test functions)
     # (through the library: Hypothesis's derandomised draws turn out to depend on the process's
     # memory layout: importing the CLI first shifts one tacheometer draw)
     code = ("import sys, pathlib; from eo_reference.golden import generate; "
-            "generate.generate(None, 'smoke', 2, pathlib.Path(sys.argv[1]), progress=False)")
-    r = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, timeout=600)
+            "generate.generate(None, sys.argv[2], 2, pathlib.Path(sys.argv[1]), progress=False)")
+    r = subprocess.run([sys.executable, "-c", code, str(tmp_path), tier], capture_output=True, text=True, timeout=3600)
     assert r.returncode == 0, r.stderr
     manifest = json.loads((golden_dir() / "MANIFEST.json").read_text(encoding="utf-8"))
+    tiers = TIERS[:TIERS.index(tier) + 1]
     for family in FAMILIES:
         ours = (tmp_path / f"{family}.jsonl").read_bytes().splitlines()
         committed = [line for line in (golden_dir() / f"{family}.jsonl").read_bytes().splitlines()
-                     if json.loads(line)["tier"] == "smoke"]
-        assert len(ours) == manifest["files"][family]["cases"]["smoke"] > 0, family   # an empty family fails
+                     if json.loads(line)["tier"] in tiers]
+        assert len(ours) == manifest["files"][family]["cases"][tier] > 0, family   # (cumulative counts); an empty family fails
         assert ours == committed, family   # the same lines, byte for byte, in the same order
         assert (tmp_path / "schema" / f"{family}.json").read_bytes() == (golden_dir() / "schema" / f"{family}.json").read_bytes()
+
+
+def test_committed_golden_data_is_what_the_code_generates_now(tmp_path):
+    """The smoke tier of every family, regenerated (the full tier: the slow test below)."""
+    _regenerated_equals_committed("smoke", tmp_path)
+
+
+@pytest.mark.slow
+def test_every_committed_golden_line_is_what_the_code_generates_now(tmp_path):
+    """All 11,200 lines regenerated, byte for byte: an oracle change that moves any published digit, tolerance
+    or certificate fails here (a speed-up must keep the data's bytes, or regenerate and say so)."""
+    _regenerated_equals_committed("full", tmp_path)
 
 
 def _copy_golden(tmp_path):

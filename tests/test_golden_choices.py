@@ -554,3 +554,41 @@ def test_the_camera_centre_from_the_readmes_telescope_axes():
                 assert abs(S[i] - mpmath.mpf(exp[k])) < mpmath.mpf(10) ** -25, (case["id"], k)
             checked += 1
     assert checked > 700
+
+
+def test_the_readmes_float64_windows_for_the_tacheometer_branches():
+    """golden/README.md, tacheometer: the published camera-on-plane and undefined-direction cases are exact (three
+    control points, in exact rationals: S on their plane; their plane horizontal), and every valued case lies beyond
+    the README's figures (|l| ≥ 9.2e−5 of the scale, horizontal share of N − S ≥ 0.99999), so that a float64 test
+    between binary64's noise and those figures decides as the oracle does."""
+    def sub(a, b):
+        return [x - y for x, y in zip(a, b)]
+
+    def cross(a, b):
+        return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+    errors = 0
+    for case in cases("tacheometer", "full"):
+        inp = case["inputs"]
+        if case["expected_error"] in ("camera-on-plane", "undefined-direction"):
+            P = [[Fraction(v) for v in p["xyz"]] for p in inp["control_points"]]
+            assert len(P) == 3 and inp["camera_centre"], case["id"]
+            n = cross(sub(P[1], P[0]), sub(P[2], P[0]))
+            if case["expected_error"] == "camera-on-plane":
+                S = [Fraction(v) for v in inp["camera_centre"]]
+                assert sum(a * b for a, b in zip(n, sub(S, P[0]))) == 0, case["id"]
+            else:
+                assert n[0] == n[1] == 0 != n[2], case["id"]
+            errors += 1
+    assert errors == 2
+    valued = 0
+    for case in _valued("tacheometer"):
+        inp, e = case["inputs"], {k: Fraction(v) for k, v in case["expected"].items() if k != "quarter"}
+        coords = [Fraction(x) for p in inp["control_points"] for x in p["xyz"]] + [Fraction(x) for x in inp["station"]]
+        coords += [Fraction(x) for x in inp["camera_centre"] or []]
+        scale = max(max(abs(c) for c in coords), 1)
+        assert abs(e["distance"]) >= Fraction(92, 10**6) * scale, case["id"]
+        horizontal2 = (e["X_N"] - e["X_S"]) ** 2 + (e["Y_N"] - e["Y_S"]) ** 2
+        assert horizontal2 >= Fraction(99999, 10**5) ** 2 * e["distance"] ** 2, case["id"]
+        valued += 1
+    assert valued > 700

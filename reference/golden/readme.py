@@ -95,7 +95,11 @@ CHOICES = {
         "N = S − l·n; the direction S → N by the `direction` family's rule (its quarter rule included), on the "
         "increments N − S = −l·n (in float64 take them as −l·n, or the direction of −n: N − S by subtraction loses "
         "digits when the camera is near the façade); a horizontal component ≤ 10^−P/2·l: `undefined-direction` (a "
-        "horizontal façade).",
+        "horizontal façade).  **float64 windows**: the published `camera-on-plane` case has l exactly 0 and every "
+        "other case |l| ≥ 9.2e−5 of that scale; the `undefined-direction` case is exactly horizontal and every other "
+        "case has a horizontal share |(N − S)_XY|/|l| ≥ 0.99999 — any float64 test above binary64's rounding noise "
+        "(~1e−15) and below those figures (e.g. l ≤ 1e−12·scale, a horizontal component ≤ 1e−12·|l|) reproduces both "
+        "branches.",
         "γ_(Y−V) = (γ − γ_Y) reduced to [0°, 360°) (paper (5)); additive model: α = (γ_(Y−V) + Δα) reduced to "
         "[0°, 360°) (6), ω = ν − Δω (8), κ = Δκ (Table 7); ν, ω, κ and the rhumb are not reduced.",
         "Angles are read in `angle_unit` (deg: decimal degrees; dms: the `dms` family's parser).",
