@@ -382,7 +382,20 @@ def performance_markdown(r: dict) -> str:
         rows = target_rows(r)
         lines += ["Targets set for this release, each against the figure above that decides it:", "",
                   _table(["target", "measured", "met"], rows), ""]
+        if any(row[2].endswith("no") for row in rows):
+            lines += [UNMET_TARGETS, ""]
     return "\n".join(lines).rstrip()
+
+
+#: why a target of the table may stand unmet (docs/performance.md, "Where the full verify stands" and "Where the
+#: 6-point certification stands", has the measurements)
+UNMET_TARGETS = (
+    "Why a target may stand unmet: each line of the golden verify costs four oracle evaluations — the 60-digit "
+    "recomputation and the tolerance rule's three perturbed evaluations at 30 digits, about 1 ms each — and without "
+    "the tolerance step the verify already takes about the 14 s of its target; the rule is kept, because it is what "
+    "catches an edited tolerance. The 6-point certification's remaining time is arithmetic on mpmath's raw values "
+    "(seven Newton steps, the start search, statistics at two precisions); the faster routes that remain would move "
+    "published golden bits or add a second number layer. docs/performance.md gives the measurements.")
 
 
 def _limit(want: str) -> Fraction | None:
