@@ -445,8 +445,9 @@ def _conform(args) -> tuple[object, str]:
     from . import conform
     from .output import check_output_path, write_atomic
 
+    read = conform.report_inputs(args.outputs, args.dir, args.cmd) if args.report else []
     if args.report:   # checked before anything runs: never onto an input, never into a missing folder
-        check_output_path(args.report, conform.report_inputs(args.family, args.outputs, args.dir))
+        check_output_path(args.report, read)
     try:
         summary = conform.conform(args.family, args.tier, args.cmd, args.outputs, args.timeout, args.dir, score=args.score)
     except conform.ConformError as exc:
@@ -459,7 +460,7 @@ def _conform(args) -> tuple[object, str]:
             from .score import score_text
             text += "\n\n" + score_text(summary["score"])
     if args.report:
-        write_atomic(args.report, dumps(summary) + "\n", inputs=conform.report_inputs(args.family, args.outputs, args.dir))
+        write_atomic(args.report, dumps(summary) + "\n", inputs=read)
     status = 0 if summary["failed"] == 0 and summary["cases"] > 0 else 1
     raise _Exit(status, summary, text)
 
@@ -546,6 +547,8 @@ def _run(argv: list[str], want_json: bool) -> int:
         _refuse_unused(args)
         if getattr(args, "figure", None) is not None:   # before the computation, not after it
             _require(("matplotlib",), "figures", "--figure")
+            from .output import check_output_path
+            check_output_path(args.figure, [getattr(args, "input", None)])   # never over the case file it reads
         data, text = COMMANDS[args.command](args)
     except _Exit as done:
         _emit(dumps(done.data) if args.json else done.text)

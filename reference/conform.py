@@ -127,13 +127,14 @@ def command_words(cmd: str) -> list[str]:
 
 
 def read_outputs_file(path: Path) -> bytes:
-    """The bytes of an ``--outputs`` file; ``usage`` if it is missing, a folder or unreadable."""
+    """The bytes of an ``--outputs`` file; ``unreadable`` if it is missing, a folder or not permitted (as every input
+    file); a run that fails (ConformError) if it is larger than MAX_OUTPUT_BYTES."""
     try:
         return read_bytes(path, MAX_OUTPUT_BYTES)
     except EOError as exc:
         if exc.code == "too-large":
             raise ConformError(f"--outputs: {exc.message}") from None
-        raise EOError("usage", f"--outputs: {exc.message}") from None
+        raise EOError(exc.code, f"--outputs: {exc.message}") from None
 
 
 # --- golden cases ------------------------------------------------------------------------------
@@ -689,15 +690,23 @@ def summary_text(s: dict, failed_run: bool | None = None) -> str:
     return "\n".join(lines)
 
 
-def report_inputs(family: str, outputs: Path | None, folder: Path | None) -> list[Path]:
-    """What a run reads (a report must never be written over one of them)."""
+def report_inputs(outputs: Path | None, folder: Path | None, cmd: str | None = None) -> list[Path]:
+    """What a report must never be written over: the ``--outputs`` file, every file of the golden folder (those the
+    run reads and the rest of the data set beside them), and each word of ``--cmd`` that names an existing file (the
+    candidate's program or its data)."""
     from .golden import golden_dir
     g = folder or golden_dir()
     try:
-        names = family_names(family)
-    except EOError:
-        names = [family]
-    return [p for p in (outputs, g / "MANIFEST.json", *(g / f"{n}.jsonl" for n in names)) if p is not None]
+        data = [p for p in g.rglob("*") if p.is_file()] if g.is_dir() else []
+    except OSError:
+        data = []
+    words = []
+    if cmd:
+        try:
+            words = [Path(w) for w in shlex.split(cmd)]
+        except ValueError:       # an unterminated quote: conform refuses the command line itself
+            words = []
+    return [p for p in (outputs, g / "MANIFEST.json", *data, *words) if p is not None]
 
 
 def _manifest(folder: Path | None) -> dict:

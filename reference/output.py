@@ -91,8 +91,9 @@ def _mode_for(target) -> int:
 
 
 def check_output_path(path, inputs=()):
-    """The resolved target of an output ``path``, or ``output-path`` if it is a folder, its folder is
-    missing, or it is one of ``inputs`` (the same file by any name: a link counts too)."""
+    """The resolved target of an output ``path``, or ``output-path`` if it is a folder, something else that is
+    not a regular file (a device such as /dev/null, a FIFO, a socket: the atomic rename would replace it), its folder
+    is missing, or it is one of ``inputs`` (the same file by any name: a link counts too)."""
     import os
     from pathlib import Path
 
@@ -101,6 +102,8 @@ def check_output_path(path, inputs=()):
     path = Path(path)
     if path.is_dir():
         raise EOError("output-path", f"{path} is a folder")
+    if path.exists() and not path.is_file():
+        raise EOError("output-path", f"{path} is not a regular file (a device, FIFO or socket): it is not replaced")
     if not path.parent.resolve().is_dir():
         raise EOError("output-path", f"the folder of {path} does not exist")
     target = path.resolve()

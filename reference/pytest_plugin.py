@@ -71,6 +71,7 @@ def golden_case(request):
 
 def check(case: dict, outputs: dict | None = None, error: str | None = None) -> None:
     """Fail (AssertionError) unless the answer passes the case, naming every failing field."""
+    __tracebackhide__ = True    # pytest shows the failing test's line and this message, not the plugin's source
     from .conform import case_problems
 
     if (outputs is None) == (error is None):

@@ -164,6 +164,24 @@ def test_plugin_marker_typo_is_a_usage_error_naming_the_choices(tmp_path, marker
         assert word in out, out
 
 
+def test_a_failing_golden_check_shows_the_message_not_the_plugins_source(tmp_path):
+    """Review 7, K4: a wrong candidate's failure came after ~20 lines of pytest_plugin.py."""
+    r = run_plugin(tmp_path, """
+        import pytest
+
+        @pytest.mark.eo_golden("direction")
+        def test_x(golden_case, golden_check):
+            if golden_case["expected"] is None:
+                golden_check(golden_case, error=golden_case["expected_error"])
+            else:
+                golden_check(golden_case, {**golden_case["expected"], "rhumb": "1"})
+    """)
+    out = r.stdout + r.stderr
+    assert r.returncode == 1, out
+    assert "failed:" in out and "rhumb" in out, out
+    assert "pytest_plugin.py" not in out and "case_problems" not in out, out
+
+
 def test_golden_check_refuses_outputs_that_are_not_a_dict():
     """Review finding 7: `golden_check(case, [1, 2])` raised AttributeError: 'list' object has no attribute 'items'."""
     from eo_reference.golden import cases

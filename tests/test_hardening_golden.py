@@ -167,10 +167,11 @@ def test_binary_deep_or_duplicate_key_outputs_fail_the_run(g, tmp_path, data):
     assert status == 1 and "FAILED" in out
 
 
-def test_missing_or_folder_outputs_are_usage_errors(g, tmp_path):
+def test_missing_or_folder_outputs_are_unreadable(g, tmp_path):
+    """As every input file (the reading layer's first stage, DESIGN's error table)."""
     for path in (tmp_path / "missing.jsonl", tmp_path):
         status, _, err = conform_outputs(g, path)
-        assert status == 2 and err.startswith("error: usage: ")
+        assert status == 2 and err.startswith("error: unreadable: --outputs: ")
 
 
 @pytest.mark.parametrize("timeout", ["inf", "nan", "1e400", "-1", "0", "-inf", "abc", "1e9"])
@@ -190,6 +191,33 @@ def test_report_never_overwrites_an_input(g, tmp_path):
     assert status == 2 and err.startswith("error: output-path: ")
     (tmp_path / "link.jsonl").unlink()
     assert snapshot(tmp_path) == before
+
+
+def test_report_never_overwrites_the_data_set_or_the_candidate(g, tmp_path):
+    """A family file the run does not read is still part of the golden folder in use, and a file --cmd names is the
+    candidate's program: a report path naming either (a typo) is refused, nothing written."""
+    a = write_lines(tmp_path / "A.jsonl", answers(g))
+    program = tmp_path / "cand.py"
+    program.write_text("import sys\nfor line in sys.stdin: pass\n", encoding="utf-8")
+    before = snapshot(tmp_path)
+    status, _, err = conform_outputs(g, a, "--report", str(g / "nadir.jsonl"))    # the run reads dms only
+    assert status == 2 and err.startswith("error: output-path: ")
+    status, _, err = run("conform", "--family", "dms", "--tier", "smoke", "--dir", str(g), "--cmd",
+                         f"{sys.executable} {program}", "--report", str(program))
+    assert status == 2 and err.startswith("error: output-path: ")
+    assert snapshot(tmp_path) == before
+
+
+def test_report_onto_a_device_or_fifo_is_refused_not_replaced(g, tmp_path):
+    """The atomic write renames a temporary file into place: over a FIFO (or a device such as /dev/null, as root)
+    that would replace the node by a regular file."""
+    import stat
+    a = write_lines(tmp_path / "A.jsonl", answers(g))
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    status, _, err = conform_outputs(g, a, "--report", str(fifo))
+    assert status == 2 and err.startswith("error: output-path: ") and "not a regular file" in err
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
 
 
 def test_report_into_a_missing_folder_is_refused_and_a_good_report_is_written(g, tmp_path):
