@@ -666,6 +666,12 @@ def _counts(s: dict, failed_run: bool) -> str:
             f"{s['failed']} failed" + (f" ({', '.join(why)})" if why else ""))
 
 
+#: what the judge's "worst ulps" measures (the --score table measures from the correctly rounded value instead)
+WORST_ULPS_NOTE = ("(worst ulps: the worst case's error from the exact expected value, in ulps of that value's binary64; "
+                   "--score ranks every case by its ulps from the correctly rounded binary64, so its max may come from "
+                   "another case, and a correctly rounded answer scores 0)")
+
+
 def summary_text(s: dict, failed_run: bool | None = None) -> str:
     """The summary as text; a failed run (``run_error``) opens with its reason."""
     top = failed_run is None
@@ -681,6 +687,8 @@ def summary_text(s: dict, failed_run: bool | None = None) -> str:
     for k, v in s["fields"].items():
         lines.append(f"{k:22s} {v['cases']:6d} {v['failed']:6d} {v['worst_error']:>12s} {v['worst_ulps']:>11s}  "
                      f"{v['worst_case']:28s}  {UNIT_WORDS[v['unit']]}")
+    if s["fields"]:
+        lines.append(WORST_ULPS_NOTE)
     for f in s["failures"][:20]:
         lines.append(f"FAIL {f['id']}: " + "; ".join(f"{p['field']}: {p['message']}" for p in f["problems"]))
     if len(s["failures"]) > 20:
