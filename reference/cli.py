@@ -282,7 +282,7 @@ def _resection_text(d: dict) -> str:
     lines += [f"  {k} = {_short_dms(a['deg'])}   ({a['deg']}°)" for k, a in d["angles"].items()]
     if d.get("interior"):
         lines += [f"  {k} = {v}" for k, v in d["interior"].items()]
-    sigma0 = _brief(d["sigma0"]) if d["sigma0"] is not None else "undefined (no redundancy)"
+    sigma0 = _brief(d["sigma0"]) if d["sigma0"] is not None else "undefined"
     lines.append(f"sigma0 = {sigma0} (redundancy {d['redundancy']}); scaled condition number {_brief(d['condition_number'])}")
     if d.get("std"):
         lines.append("std: " + ", ".join(
