@@ -18,7 +18,14 @@ Conventions
   (another quarter's formula, or 180° off), radians written as degrees (or degrees taken for
   radians inside a sine), the sign of f in the collinearity equations, a transposed matrix, an
   unnormalised normal in (2)–(3), a sign slip, a missing reduction to 0…360°.
-* Exit status 0 when every given answer passes, 1 when a step is wrong, 2 for bad input.
+* Answer values are JSON text or numbers; ``null``, lists, objects and booleans are refused
+  (``bad-case``): an unanswered name is left out.  The key is checked against :data:`KEY_SCHEMA`
+  before use (``bad-case`` naming the field), so a malformed key never reaches the checker.
+* A verdict shows the expected value at the key's precision, as "from your previous figures"
+  only when the replay changed it (the student's earlier figures differ from the exact ones),
+  as "expected" otherwise.
+* Exit status 0 when every given answer passes, 1 when a step is wrong or nothing at all is
+  answered (the report says so: "no answers given"), 2 for bad input.
 """
 
 from __future__ import annotations
@@ -37,6 +44,32 @@ from .precision import to_mpf, working_precision
 
 DEFAULT_TOLERANCES = {"length": "0.0005", "angle": "0.1", "coef": "5e-7", "image": "0.0005", "matrix": "5e-7"}
 KIND_OF = {"len": "length", "mm": "length", "coef": "coef", "ang": "angle"}
+#: the problem kinds an exercise key holds (reference.exercise)
+KEY_KINDS = ("tacheometer", "direction", "dms", "rotation-angles", "rotation-matrix", "projection", "resection")
+_TEXT = {"type": "string"}
+#: what ``check`` reads of an exercise key; the answers are judged against ``exact``, shown as ``key``
+KEY_SCHEMA = {
+    "type": "object",
+    "required": ["problems"],
+    "properties": {"problems": {"type": "array", "minItems": 1, "items": {
+        "type": "object",
+        "required": ["id", "kind", "case", "ask", "key", "exact"],
+        "properties": {
+            "id": _TEXT, "kind": {"enum": list(KEY_KINDS)}, "case": {"type": "object"},
+            "ask": {"type": "array", "items": _TEXT, "minItems": 1},
+            "key": {"type": "object", "additionalProperties": _TEXT},
+            "exact": {"type": "object"},
+        },
+        "allOf": [
+            {"if": {"properties": {"kind": {"const": "rotation-angles"}}},
+             "then": {"properties": {"case": {"required": ["angles"], "properties": {
+                 "angles": {"type": "array", "items": _TEXT, "minItems": 3, "maxItems": 3}}}}}},
+            {"if": {"properties": {"kind": {"const": "rotation-matrix"}}},
+             "then": {"properties": {"case": {"required": ["matrix"], "properties": {
+                 "matrix": {"type": "array", "items": _TEXT, "minItems": 9, "maxItems": 9}}}}}},
+        ],
+    }}},
+}
 
 
 def parse_tolerances(items) -> dict:
@@ -57,14 +90,15 @@ def angle_radians(text, field: str) -> mpmath.mpf:
     """A student's angle: DMS text or decimal degrees (decimal comma accepted), in radians."""
     if not isinstance(text, str):
         raise EOError("bad-case", f"{field}: expected text, got {type(text).__name__}")
-    t = text.strip()
+    t = text.strip().replace("−", "-")
     if any(ch in t for ch in "°'\"′″ ") or "d" in t:
         return to_mpf(parse_dms(t, field)) * mp.pi / 180
     return to_mpf(parse_decimal(t, field)) * mp.pi / 180
 
 
 def number(text, field: str) -> mpmath.mpf:
-    return to_mpf(parse_decimal(text, field))
+    """A student's decimal (a decimal comma and the minus sign − accepted)."""
+    return to_mpf(parse_decimal(text.replace("−", "-") if isinstance(text, str) else text, field))
 
 
 def quarter_of(text, field: str) -> str:
@@ -162,7 +196,8 @@ def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
             ok = _close_angle(student, value, limit) or _close_angle(student, exact[name], limit)
         else:
             ok = abs(student - value) <= limit or abs(student - exact[name]) <= limit
-        rows.append({"name": name, "given": given, "expected": _show(value, kind), "ok": bool(ok),
+        rows.append({"name": name, "given": given, "expected": _show(value, name), "ok": bool(ok),
+                     "replayed": value != exact[name],
                      "cause": None if ok else _chain_causes(name, student, value, kind, carried, tol)})
         carried[name] = student
         return student
@@ -191,13 +226,16 @@ def _plane_scale(answers: dict, exact: dict, tol: dict):
     return k if ok else None
 
 
-def _show(value, kind) -> str:
+def _show(value, name) -> str:
+    """A chain value at the key's precision (reference.exercise.CHAIN_ANSWERS)."""
     from .angles import format_dms
+    from .exercise import CHAIN_ANSWERS
     from .precision import fraction_of, fraction_text
 
+    kind, places = CHAIN_ANSWERS[name]
     if kind == "ang":
-        return format_dms(fraction_of(value * 180 / mp.pi), 2, normalise=True)
-    return fraction_text(fraction_of(value), -7)
+        return format_dms(fraction_of(value * 180 / mp.pi), places, normalise=True)
+    return fraction_text(fraction_of(value), -places)
 
 
 # --- problems judged against the key ----------------------------------------------------------
@@ -398,9 +436,50 @@ def _by_key_names(problem: dict, given: dict, cat: Catalogue) -> dict:
     return out
 
 
-def check(key: dict, answers: dict, tol: dict, lang: str = "en") -> list[dict]:
+def _json_kind(value) -> str:
+    """How a JSON value is spelled in a message: null, true, a list, an object."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list):
+        return "a list"
+    return "an object" if isinstance(value, dict) else type(value).__name__
+
+
+def validate_key(key) -> None:
+    """``bad-case`` naming what is wrong when ``key`` is not an exercise key (:data:`KEY_SCHEMA`, and every
+    asked name with its key and exact value)."""
+    from . import casefile
+
     if not isinstance(key, dict) or "problems" not in key:
         raise EOError("bad-case", "--key: not an exercise key (no problems)")
+    try:
+        casefile.validate(key, KEY_SCHEMA)
+    except EOError as exc:
+        raise EOError("bad-case", f"--key: not an exercise key: {exc.message}") from None
+    ids = set()
+    for i, p in enumerate(key["problems"]):
+        if p["id"] in ids:
+            raise EOError("bad-case", f"--key: not an exercise key: problems[{i}]: id {p['id']!r} is repeated")
+        ids.add(p["id"])
+        for n in p["ask"]:
+            if n not in p["key"] or not isinstance(p["exact"].get(n), str):
+                raise EOError("bad-case", f"--key: not an exercise key: problems[{i}]: the asked {n!r} has no key "
+                                          "and exact value")
+
+
+def _answer_text(value, pid: str, name: str):
+    """A given answer: JSON text or a number (kept as its text); anything else is refused."""
+    if isinstance(value, str):
+        return value
+    what = _json_kind(value)
+    hint = "; leave an unanswered name out" if value is None else ""
+    raise EOError("bad-case", f"--answers: problem {pid!r}: {name}: expected text or a number, got {what}{hint}")
+
+
+def check(key: dict, answers: dict, tol: dict, lang: str = "en") -> list[dict]:
+    validate_key(key)
     given = answers.get("problems") if isinstance(answers, dict) else None
     if not isinstance(given, dict):
         raise EOError("bad-case", "--answers: expected {\"problems\": {\"<id>\": {\"<name>\": \"<value>\"}}}")
@@ -412,11 +491,13 @@ def check(key: dict, answers: dict, tol: dict, lang: str = "en") -> list[dict]:
         if not isinstance(ans, dict):
             raise EOError("bad-case", f"--answers: problem {pid!r}: expected an object of answers")
         p = by_id[pid]
-        ans = _by_key_names(p, ans, Catalogue(lang))
+        ans = _by_key_names(p, {n: _answer_text(v, pid, n) for n, v in ans.items()}, Catalogue(lang))
         rows = check_chain(p, ans, tol) if p["kind"] == "tacheometer" else check_against_key(p, ans, tol)
         first = next((r for r in rows if not r["ok"]), None)
+        # a problem with no answer is not passed: a blank sheet must not read as a full pass
         out.append({"problem": pid, "steps": rows, "first_wrong": first["name"] if first else None,
-                    "cause": first["cause"] if first else None, "passed": first is None})
+                    "cause": first["cause"] if first else None, "passed": bool(rows) and first is None,
+                    "answered": len(rows), "asked": len(p["ask"])})
     return out
 
 
@@ -429,20 +510,25 @@ def command(args):
     tol = parse_tolerances(args.tolerance)
     cat = Catalogue(args.lang)
     results = check(key, answers, tol, args.lang)
-    lines = []
+    lines = [] if results else [cat.t("check.no_answers")]
     for res in results:
         lines.append(cat.t("check.problem", id=res["problem"]))
         for r in res["steps"]:
-            lines.append("  " + cat.t("check.ok" if r["ok"] else "check.wrong", name=cat.sym(r["name"]), given=r["given"],
+            verdict = "check.ok" if r["ok"] else "check.wrong_replayed" if r.get("replayed") else "check.wrong"
+            lines.append("  " + cat.t(verdict, name=cat.sym(r["name"]), given=r["given"],
                                       expected=localise(cat, r["expected"])))
         if res["first_wrong"]:
             lines.append("  " + cat.t("check.first", name=cat.sym(res["first_wrong"])))
             if res["cause"]:
                 lines.append("  " + cat.t("check.cause", cause=cat.t(res["cause"])))
+        elif not res["steps"]:
+            lines.append("  " + cat.t("check.no_answers"))
         else:
-            lines.append("  " + cat.t("check.passed"))
+            lines.append("  " + cat.t("check.passed", n=res["answered"], asked=res["asked"]))
     for res in results:
         if res["cause"]:
             res["cause_text"] = cat.t(res["cause"])
-    status = 0 if all(r["passed"] for r in results) else 1
-    raise _Exit(status, {"results": results, "tolerances": {k: str(v) for k, v in tol.items()}}, "\n".join(lines))
+    # nothing answered at all, or a wrong step: 1 (docs/coursework.md)
+    status = 0 if results and all(r["passed"] for r in results) else 1
+    raise _Exit(status, {"results": results, "answered": sum(r["answered"] for r in results),
+                         "tolerances": {k: str(v) for k, v in tol.items()}}, "\n".join(lines))
