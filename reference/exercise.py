@@ -212,7 +212,7 @@ def _problems(topic: str, r: random.Random) -> list[dict]:
                         "exact": {"rhumb": exact["rhumb"]["deg"], "quarter": exact["quarter"],
                                   "direction": exact["direction"]["deg"]},
                         "solve": f"python: eo_reference.angles.direction_from_increments(mpf('{_dec(dX, 3)}'), "
-                                 f"mpf('{_dec(dY, 3)}')) — paper (4)"})
+                                 f"mpf('{_dec(dY, 3)}'))"})
         a = _rand_angle(r, 0, 359)
         exact = render(certify(lambda: {"deg": to_mpf(a), "rad": to_mpf(a) * mp.pi / 180}))
         out.append({"id": "5", "kind": "dms", "case": {"angle": format_dms(a, 1)}, "ask": ["deg", "rad"],
@@ -245,6 +245,8 @@ def _problems(topic: str, r: random.Random) -> list[dict]:
                 ex[f"{k}_{pid}"] = v
         for pid, P in exact["object"].items():
             for k, v in P.items():
+                if k == "Z":                   # the given plane of the image point: not asked
+                    continue
                 ask.append(f"{k}_{pid}")
                 key[f"{k}_{pid}"] = _dec(Fraction(v), 3)
                 ex[f"{k}_{pid}"] = v
@@ -309,14 +311,17 @@ def generate(topic: str, seed: int, variant: int) -> dict:
     return {"topic": topic, "seed": seed, "variant": variant, "problems": _problems(topic, r)}
 
 
-def _given_lines(cat: Catalogue, p: dict) -> list[str]:
+def _given_lines(cat: Catalogue, p: dict, topic: str) -> list[str]:
+    """The data a problem states: only what its "Find" list needs (the ``plane`` topic, paper (1)–(3),
+    needs no angular calibration)."""
     c = p["case"]
     if p["kind"] == "tacheometer":
         lines = [cat.t("ex.points")] + [f"  {q['id']}: " + "; ".join(cat.point(v) for v in q["xyz"]) for q in c["control_points"]]
         lines.append(cat.t("ex.offset", v="; ".join(cat.point(v) for v in c["camera_offset"])))
         lines.append(cat.t("ex.readings", g=_seed(cat, c["horizontal_angle"]), t=_seed(cat, c["zenith_distance"]),
                            mz=c["zenith_place"]))
-        lines.append(cat.t("ex.calibration", **{k: _seed(cat, v) for k, v in c["calibration"].items()}))
+        if topic != "plane":
+            lines.append(cat.t("ex.calibration", **{k: _seed(cat, v) for k, v in c["calibration"].items()}))
         return lines
     if p["kind"] == "direction":
         return [cat.t("ex.increments", dX=cat.point(c["dX"]), dY=cat.point(c["dY"]))]
@@ -357,16 +362,28 @@ def sheet_markdown(sheet: dict, cat: Catalogue, with_key: bool) -> str:
                  v=sheet["variant"], seed=sheet["seed"])
     lines = [f"# {head}", ""]
     for p in sheet["problems"]:
-        lines += [f"## {cat.t('ex.problem', id=p['id'])}", "", cat.t(f"ex.task.{p['kind']}"), ""]
-        lines += [f"    {line}" for line in _given_lines(cat, p)]
+        task = "plane" if sheet["topic"] == "plane" else p["kind"]
+        lines += [f"## {cat.t('ex.problem', id=p['id'])}", "", cat.t(f"ex.task.{task}"), ""]
+        lines += [f"    {line}" for line in _given_lines(cat, p, sheet["topic"])]
         lines += ["", cat.t("ex.find"), ""]
         for n in p["ask"]:
             value = localise(cat, p["key"][n]) if with_key else "…"
             lines.append(f"- {cat.sym(n)} = {value}")
         if with_key:
-            lines += ["", cat.t("ex.solve_read", cmd=p["solve"], read=p["read"]) if "read" in p else cat.t("ex.solve", cmd=p["solve"])]
+            lines += ["", _solution_line(cat, p)]
         lines.append("")
     return "\n".join(lines)
+
+
+def _solution_line(cat: Catalogue, p: dict) -> str:
+    """How a key names the solution: the command (with ``--lang`` of the sheet where it prints ``--steps``, the
+    worked solution to show), or the Python call of paper (4), whose angles are in radians."""
+    cmd = p["solve"]
+    if p["kind"] == "direction":
+        return cat.t("ex.solve_python", cmd=cmd)
+    if "--steps" in cmd and cat.lang != "en":
+        cmd += f" --lang {cat.lang}"
+    return cat.t("ex.solve_read", cmd=cmd, read=p["read"]) if "read" in p else cat.t("ex.solve", cmd=cmd)
 
 
 def localise(cat: Catalogue, text: str) -> str:

@@ -11,7 +11,9 @@ Conventions
   oracle's own design matrix and normal matrix (reference.resection._Problem.normal, the
   SymPy-derived Jacobian); iterations are shown until the corrections fall below 1e-15 of
   the unknowns, i.e. while they still change a shown digit; the final values, σ0 and the
-  standard deviations are the certified ones of the command's JSON.
+  standard deviations are the certified ones of the command's JSON, whose own run (from the
+  oracle's unrounded start, to full precision) may take more or fewer iterations: the result's
+  title names both counts.
 * The shown pose must agree with the certified one (``not-converged`` otherwise): the steps
   never show a different minimum than the oracle publishes.
 """
@@ -104,7 +106,8 @@ def resection_steps(case: resection.ResectionCase, method: str, lang: str, round
         records.append(_rec(cat, "q9", pairs=n * (n - 1) // 2, history=", ".join(cat.point(h) for h in data["history"]),
                             iterations=data["iterations"]))
         records.append(_rec(cat, "q9_angles"))
-    records.append(_final(cat, data, units))
+    shown = sum(1 for r in records if r["key"] == "iteration")
+    records.append(_final(cat, data, units, shown))
     heading = cat.t("res.heading", conv=case.convention, method=cat.t("method." + method))
     return {"lang": lang, "round": rounding.mode, "steps": records, "text": steps_text(records, cat, heading)}
 
@@ -168,7 +171,9 @@ def _design(cat, prob, p, shown) -> dict:
     return _rec(cat, "design", rows=header + "\n" + "\n".join(lines))
 
 
-def _final(cat, d: dict, units: tuple = (None, None)) -> dict:
+def _final(cat, d: dict, units: tuple = (None, None), shown: int = 0) -> dict:
+    """The certified result.  Its title says how many iterations the steps show and how many the oracle's own
+    run took (from its own start, to full precision): the two counts differ, and neither is hidden."""
     units = tuple(cat.t(f"unit.{u}") if u and f"unit.{u}" in cat.messages else u for u in units)
     pos = ", ".join(f"{k}_S = {cat.point(_short(v, 4))}" for k, v in d["position"].items())
     ang = ", ".join(f"{cat.t('sym.' + k) if 'sym.' + k in cat.messages else k} = "
@@ -183,8 +188,9 @@ def _final(cat, d: dict, units: tuple = (None, None)) -> dict:
             unit = (units[1] or cat.t("unit.object")) if v["unit"].startswith("object") else (units[0] or cat.t("unit.image"))
             std.append(f"m_{name} = {_sig_text(cat, (v['value']))} {unit}")
     res = "; ".join(f"{k}: {_sig_text(cat, (v['vx']))}, {_sig_text(cat, (v['vy']))}" for k, v in d["residuals"].items())
+    note = cat.t("res.final.iterations", iterations=d["iterations"], shown=shown) if shown else ""
     return _rec(cat, "final", pos=pos, ang=ang, sigma0=sigma0, std=", ".join(std) or "—", res=res,
-                iterations=d["iterations"], image_unit=units[0] or cat.t("unit.image"))
+                note=note, image_unit=units[0] or cat.t("unit.image"))
 
 
 def _short(text: str, places: int) -> str:

@@ -19,6 +19,8 @@ Conventions
 
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable
@@ -339,9 +341,18 @@ def steps_text(records: list[dict], cat: Catalogue, heading: str) -> str:
         lines.append(f"{i}. {r['title']} — {r['ref']}")
         lines += ["   " + line for line in f"{r['formula']}\n{r['substitution']}".split("\n") if line]
         for p in r.get("paper", ()):
-            lines.append("   " + cat.t("paper.same" if p["same"] else "paper.differs", name=cat.t("sym." + p["name"]),
-                                          printed=p["printed"]))
-    return "\n".join(lines)
+            verdict = "paper.same" if p["same"] else "paper.differs"
+            if p["name"] == "quarter":       # "III четверть" names itself: not "четверть = III четверть"
+                lines.append("   " + cat.t(verdict + "_quarter", printed=p["printed"]))
+            else:
+                lines.append("   " + cat.t(verdict, name=cat.t("sym." + p["name"]), printed=p["printed"]))
+    text = "\n".join(lines)
+    return _MINUS.sub("−", text) if cat.lang == "ru" else text
+
+
+#: an ASCII hyphen used as the sign of a number (``-5,14452``, ``(-0,002732)``): the Russian text writes
+#: the minus sign − there, as its formulas do; hyphens inside names (``r_(S-N)``) are left alone
+_MINUS = re.compile(r"(?<![\w.,])-(?=\d)")
 
 
 def certified_render(build: Callable[[], object], digits: int = 40):

@@ -40,7 +40,7 @@ def test_solve_steps_paper_rounding_prints_every_equation_with_the_paper_figures
     same, differs = ("воспроизведено", "расходится") if lang == "ru" else ("reproduced", "differs")
     # the paper's own figures, where the hand computation reproduces them (every figure of
     # paper.figures() that its replay reproduces, except the two that need no step)
-    for figure in ("0,1906342" if lang == "ru" else "0.1906342", "-5,14452" if lang == "ru" else "-5.14452",
+    for figure in ("0,1906342" if lang == "ru" else "0.1906342", "−5,14452" if lang == "ru" else "-5.14452",
                    "3,02254·10⁻⁷" if lang == "ru" else "3.02254e-7"):
         assert figure in out
     assert out.count(same) == 19 and out.count(differs) == 2   # γ_(Y−V) (the paper's slip) and α (carries it)
@@ -476,7 +476,8 @@ def test_the_keys_solution_commands_run_as_printed(sheets, capsys):
         md = (sheets / f"{t}-v1-key.md").read_text()
         for p in key["problems"]:
             assert "{" not in p["solve"] and "file" not in p, p["solve"]
-            assert f"`{p['solve']}`" in md
+            lang = " --lang ru" if "--steps" in p["solve"] else ""        # the sheets are Russian: so is the worked solution
+            assert f"`{p['solve']}{lang}`" in md
             if p["kind"] == "direction":
                 continue                                    # a Python call, with its values filled in
             argv = shlex.split(p["solve"])
