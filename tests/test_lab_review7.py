@@ -135,3 +135,94 @@ def test_chain_values_are_echoed_at_the_keys_precision(sheets, capsys, tmp_path)
     status, out, _ = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"), "--answers", f, "--json")
     rows = {r["name"]: r["expected"] for r in json.loads(out)["results"][0]["steps"]}
     assert rows == {"l": p["key"]["l"], "gamma_YV": p["key"]["gamma_YV"]}
+
+
+# --- C2: each topic's statement asks only what its "Find" list asks ---------------------------
+
+#: what a chain statement may mention, by the names of its Find list (ru and en words and symbols)
+_CHAIN_WORDS = {"rhumb": ("румб", "rhumb"), "quarter": ("четверт", "quarter"), "gamma_Y": ("γ_Y",),
+                "gamma_YV": ("γ_(Y−V)",), "alpha": ("α", "Δα"), "omega": ("ω", "Δω"), "kappa": ("κ", "Δκ"),
+                "nu": ("ν",), "dX": ("приращения координат", "the increments")}
+
+
+@pytest.mark.parametrize("lang", ["ru", "en"])
+@pytest.mark.parametrize("topic", ["plane", "tacheometer"])
+def test_a_chain_statement_mentions_only_what_its_find_list_asks(tmp_path, capsys, lang, topic):
+    """C2: the plane sheet asked for the rhumb, γ_Y … κ and gave Δα, Δω, Δκ, though "Find" lists only A … Z_N."""
+    status, _, err = cli(capsys, "exercise", "--topic", topic, "--seed", "2026", "--lang", lang, "--out", str(tmp_path))
+    assert status == 0, err
+    sheet = (tmp_path / f"{topic}-v1-sheet.md").read_text(encoding="utf-8")
+    statement = sheet.split("Найти:" if lang == "ru" else "Find:")[0]
+    asked = json.loads((tmp_path / f"{topic}-v1-key.json").read_text(encoding="utf-8"))["problems"][0]["ask"]
+    for name, words in _CHAIN_WORDS.items():
+        assert any(w in statement for w in words) == (name in asked), (topic, name)
+    assert "(1)" in statement and "(3)" in statement and ("(8)" in statement) == (topic == "tacheometer")
+
+
+# --- C3: a Russian key's commands print Russian; the Python call says radians -----------------
+
+def test_russian_keys_solve_in_russian_and_say_the_calls_unit(sheets, capsys):
+    """C3: `Решение: … --steps` printed English; "— paper (4)" was untranslated; the call's radians unsaid."""
+    for f in sheets.glob("*-key.md"):
+        md = f.read_text(encoding="utf-8")
+        for line in (line for line in md.splitlines() if line.startswith("Решение")):
+            assert "paper" not in line
+            if "--steps" in line:
+                assert line.endswith("--steps --lang ru`"), line
+    dms = (sheets / "dms-v1-key.md").read_text(encoding="utf-8")
+    assert dms.count("возвращаются в радианах") == 4 and dms.count("формула (4) статьи): `python: ") == 4
+    status, out, err = cli(capsys, "solve", "tacheometer", "--input", str(sheets / "tacheometer-v1-p1.json"),
+                           "--steps", "--lang", "ru")
+    assert status == 0 and "Плоскость фасада" in out, err
+
+
+# --- C4: resect --steps does not claim iterations it does not show -----------------------------
+
+@pytest.mark.parametrize("digits", [None, "30"])
+def test_resection_steps_name_the_shown_and_the_oracles_iterations(capsys, digits):
+    """C4: "Result after 3 iterations" followed "Iteration 1", "Iteration 2" and nothing else."""
+    argv = ["resect", "--input", AERIAL, "--steps"] + (["--digits", digits] if digits else [])
+    status, out, err = cli(capsys, *argv, "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    shown = sum(1 for r in d["steps"] if r["key"] == "iteration")
+    status, text, err = cli(capsys, *argv)
+    final = next(line for line in text.splitlines() if ". Result" in line)
+    assert shown >= 1 and len(re.findall(r"^\d+\. Iteration \d+:", text, re.M)) == shown
+    assert f"took {d['iterations']} iterations" in final and f"the {shown} shown above" in final, final
+    assert not re.search(r"after \d+ iterations", text)
+
+
+# --- C15: DESIGN says what `exercise --out` does ----------------------------------------------
+
+def test_design_says_exercise_creates_its_out_folder():
+    """C15: DESIGN.md said "an existing folder DIR", docs/coursework.md (and the code) create it."""
+    line = next(line for line in (ROOT / "DESIGN.md").read_text(encoding="utf-8").splitlines()
+                if line.startswith("| `exercise"))
+    assert "existing folder" not in line and "created with its parents" in line
+
+
+# --- K1: the Russian wording ------------------------------------------------------------------
+
+def test_russian_sheets_and_steps_read_as_russian(sheets, capsys):
+    """K1: "способ: способ …", "заверенные", "Расхождение … с плоскостью", "четверть = III четверть",
+    the ASCII hyphen as a minus, "(seed 2026)", Z_a asked though it is the given plane."""
+    res = (sheets / "resection-v1-sheet.md").read_text(encoding="utf-8")
+    assert "способ: способ" not in res and "; способ наименьших квадратов с итерациями" in res
+    for f in sheets.glob("*-v1-*.md"):
+        text = f.read_text(encoding="utf-8")
+        assert "seed" not in text and "(начальное число генератора 2026)" in text.splitlines()[0]
+    col = _key(sheets, "collinearity")["problems"][0]
+    planes = {q["id"] for q in col["case"]["image_points"]}
+    assert not {f"Z_{i}" for i in planes} & set(col["ask"]) and {f"X_{i}" for i in planes} <= set(col["ask"])
+    assert "изображения точек местности на снимке" in (sheets / "collinearity-v1-sheet.md").read_text(encoding="utf-8")
+
+    status, out, err = cli(capsys, "solve", "tacheometer", "--input", str(ROOT / "examples" / "tacheometer-357.json"),
+                           "--steps", "--lang", "ru", "--round", "paper")
+    assert status == 0, err
+    assert "Отклонение опорной точки 100 от плоскости" in out and "Расхождение" not in out
+    assert "в статье: III четверть — воспроизведено" in out and "четверть = " not in out
+    assert not re.search(r"(?<![\w.,])-\d", out) and "ΔX = −5,14452 − (−0,002732) = −5,141788 м" in out
+    status, out, err = cli(capsys, "resect", "--input", AERIAL, "--steps", "--lang", "ru")
+    assert status == 0 and "сертифицированные значения — в выводе JSON" in out and "заверенные" not in out
+    assert not re.search(r"(?<![\w.,])-\d", out)
