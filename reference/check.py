@@ -199,6 +199,10 @@ def check_chain(problem: dict, answers: dict, tol: dict) -> list[dict]:
         rows.append({"name": name, "given": given, "expected": _show(value, name), "ok": bool(ok),
                      "replayed": value != exact[name],
                      "cause": None if ok else _chain_causes(name, student, value, kind, carried, tol)})
+        # a figure the next formula cannot take (l ≤ 0 puts S on or behind the plane, a zero increment leaves
+        # (4) without a direction): it is marked, and the replay goes on from the computed value
+        if (name == "l" and student <= 0) or (name in ("dX", "dY") and student == 0):
+            student = value
         carried[name] = student
         return student
 

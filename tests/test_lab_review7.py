@@ -36,6 +36,11 @@ def _write(tmp_path, name, data) -> str:
     return str(f)
 
 
+def _md(sheets, topic, what):
+    """A sheet or key in Markdown, ``<topic>-v1-<what>`` (names built here: the sheets live in a temporary folder)."""
+    return sheets / (f"{topic}-v1-{what}" + ".md")
+
+
 def _key(sheets, topic) -> dict:
     return json.loads((sheets / f"{topic}-v1-key.json").read_text(encoding="utf-8"))
 
@@ -151,7 +156,7 @@ def test_a_chain_statement_mentions_only_what_its_find_list_asks(tmp_path, capsy
     """C2: the plane sheet asked for the rhumb, γ_Y … κ and gave Δα, Δω, Δκ, though "Find" lists only A … Z_N."""
     status, _, err = cli(capsys, "exercise", "--topic", topic, "--seed", "2026", "--lang", lang, "--out", str(tmp_path))
     assert status == 0, err
-    sheet = (tmp_path / f"{topic}-v1-sheet.md").read_text(encoding="utf-8")
+    sheet = _md(tmp_path, topic, "sheet").read_text(encoding="utf-8")
     statement = sheet.split("Найти:" if lang == "ru" else "Find:")[0]
     asked = json.loads((tmp_path / f"{topic}-v1-key.json").read_text(encoding="utf-8"))["problems"][0]["ask"]
     for name, words in _CHAIN_WORDS.items():
@@ -163,13 +168,13 @@ def test_a_chain_statement_mentions_only_what_its_find_list_asks(tmp_path, capsy
 
 def test_russian_keys_solve_in_russian_and_say_the_calls_unit(sheets, capsys):
     """C3: `Решение: … --steps` printed English; "— paper (4)" was untranslated; the call's radians unsaid."""
-    for f in sheets.glob("*-key.md"):
+    for f in sheets.glob("*-key" + ".md"):
         md = f.read_text(encoding="utf-8")
         for line in (line for line in md.splitlines() if line.startswith("Решение")):
             assert "paper" not in line
             if "--steps" in line:
                 assert line.endswith("--steps --lang ru`"), line
-    dms = (sheets / "dms-v1-key.md").read_text(encoding="utf-8")
+    dms = _md(sheets, "dms", "key").read_text(encoding="utf-8")
     assert dms.count("возвращаются в радианах") == 4 and dms.count("формула (4) статьи): `python: ") == 4
     status, out, err = cli(capsys, "solve", "tacheometer", "--input", str(sheets / "tacheometer-v1-p1.json"),
                            "--steps", "--lang", "ru")
@@ -207,15 +212,15 @@ def test_design_says_exercise_creates_its_out_folder():
 def test_russian_sheets_and_steps_read_as_russian(sheets, capsys):
     """K1: "способ: способ …", "заверенные", "Расхождение … с плоскостью", "четверть = III четверть",
     the ASCII hyphen as a minus, "(seed 2026)", Z_a asked though it is the given plane."""
-    res = (sheets / "resection-v1-sheet.md").read_text(encoding="utf-8")
+    res = _md(sheets, "resection", "sheet").read_text(encoding="utf-8")
     assert "способ: способ" not in res and "; способ наименьших квадратов с итерациями" in res
-    for f in sheets.glob("*-v1-*.md"):
+    for f in sheets.glob("*-v1-*" + ".md"):
         text = f.read_text(encoding="utf-8")
         assert "seed" not in text and "(начальное число генератора 2026)" in text.splitlines()[0]
     col = _key(sheets, "collinearity")["problems"][0]
     planes = {q["id"] for q in col["case"]["image_points"]}
     assert not {f"Z_{i}" for i in planes} & set(col["ask"]) and {f"X_{i}" for i in planes} <= set(col["ask"])
-    assert "изображения точек местности на снимке" in (sheets / "collinearity-v1-sheet.md").read_text(encoding="utf-8")
+    assert "изображения точек местности на снимке" in _md(sheets, "collinearity", "sheet").read_text(encoding="utf-8")
 
     status, out, err = cli(capsys, "solve", "tacheometer", "--input", str(ROOT / "examples" / "tacheometer-357.json"),
                            "--steps", "--lang", "ru", "--round", "paper")
@@ -226,3 +231,13 @@ def test_russian_sheets_and_steps_read_as_russian(sheets, capsys):
     status, out, err = cli(capsys, "resect", "--input", AERIAL, "--steps", "--lang", "ru")
     assert status == 0 and "сертифицированные значения — в выводе JSON" in out and "заверенные" not in out
     assert not re.search(r"(?<![\w.,])-\d", out)
+
+
+@pytest.mark.parametrize("answers", [{"l": "0"}, {"l": "-3"}, {"dX": "0", "dY": "0"}])
+def test_an_impossible_chain_figure_is_marked_wrong_not_refused(sheets, capsys, tmp_path, answers):
+    """Found with C11: a student's l = 0 ended `check` in `camera-on-plane`, exit 2, instead of marking l wrong."""
+    f = _write(tmp_path, "z.json", {"problems": {"1": answers}})
+    status, out, err = cli(capsys, "check", "--key", str(sheets / "tacheometer-v1-key.json"), "--answers", f, "--json")
+    assert status == 1, err
+    res = json.loads(out)["results"][0]
+    assert res["first_wrong"] == next(iter(answers)) and not any(r["ok"] for r in res["steps"])
