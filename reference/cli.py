@@ -53,6 +53,15 @@ def _count(option: str, low: int, high: int):
     return lambda text: parse_count(text, option, low, high)
 
 
+def _folder(option: str):
+    """argparse type for a folder path: an empty text is refused (Path("") would be the current folder)."""
+    def parse(text: str) -> Path:
+        if not text.strip():
+            raise EOError("usage", f"{option}: an empty path (name a folder; '.' for the current one)")
+        return Path(text)
+    return parse
+
+
 _SEP = "\x1f"
 
 
@@ -124,7 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--variants", type=int, default=1)
     p.add_argument("--lang", choices=["ru", "en"], default=None, help="language of the Markdown sheets (default en)")
     p.add_argument("--format", choices=["md", "json"], default="md")
-    p.add_argument("--out", type=Path, required=True, help="folder for the sheets and keys")
+    p.add_argument("--out", type=_folder("--out"), required=True, help="folder for the sheets and keys")
     _common(p, digits=False)
 
     p = sub.add_parser("check", help="check a student's answers step by step against a key")

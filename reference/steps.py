@@ -334,9 +334,15 @@ def _against_printed(cat: Catalogue, name: str, value, kind: str, printed: str) 
     return {"name": name, "printed": shown, "same": same}
 
 
+#: a printed figure the paper computed from another printed figure (paper (6): α = γ_(Y−V) + Δα from Table 7's
+#: γ_(Y−V)): where both differ from the chain, the first one's difference is carried (paper.py's replay shows it)
+CARRIED = {"alpha": "gamma_YV"}
+
+
 def steps_text(records: list[dict], cat: Catalogue, heading: str) -> str:
     """Numbered steps: title — source, then the formula and substitution lines, then the paper's figures."""
     lines = [heading, ""]
+    differed = set()
     for i, r in enumerate(records, 1):
         lines.append(f"{i}. {r['title']} — {r['ref']}")
         lines += ["   " + line for line in f"{r['formula']}\n{r['substitution']}".split("\n") if line]
@@ -346,6 +352,11 @@ def steps_text(records: list[dict], cat: Catalogue, heading: str) -> str:
                 lines.append("   " + cat.t(verdict + "_quarter", printed=p["printed"]))
             else:
                 lines.append("   " + cat.t(verdict, name=cat.t("sym." + p["name"]), printed=p["printed"]))
+            source = CARRIED.get(p["name"])
+            if not p["same"] and source in differed:
+                lines.append("   " + cat.t("paper.carries", name=cat.t("sym." + p["name"]), source=cat.t("sym." + source)))
+            if not p["same"]:
+                differed.add(p["name"])
     text = "\n".join(lines)
     return _MINUS.sub("−", text) if cat.lang == "ru" else text
 

@@ -209,6 +209,14 @@ def test_design_says_exercise_creates_its_out_folder():
 
 # --- K1: the Russian wording ------------------------------------------------------------------
 
+def test_an_empty_out_folder_is_a_usage_error(capsys, tmp_path, monkeypatch):
+    """C15: --out "" wrote into the current folder (Path("") is "."): it is refused, nothing written."""
+    monkeypatch.chdir(tmp_path)
+    status = main(["exercise", "--topic", "dms", "--seed", "1", "--out", ""])
+    assert status == 2 and capsys.readouterr().err.startswith("error: usage: --out: an empty path")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_russian_sheets_and_steps_read_as_russian(sheets, capsys):
     """K1: "способ: способ …", "заверенные", "Расхождение … с плоскостью", "четверть = III четверть",
     the ASCII hyphen as a minus, "(seed 2026)", Z_a asked though it is the given plane."""
@@ -241,3 +249,17 @@ def test_an_impossible_chain_figure_is_marked_wrong_not_refused(sheets, capsys, 
     assert status == 1, err
     res = json.loads(out)["results"][0]
     assert res["first_wrong"] == next(iter(answers)) and not any(r["ok"] for r in res["steps"])
+
+
+# --- C14: solve --round paper and example 357 agree on why α differs ----------------------------
+
+@pytest.mark.parametrize("lang, says", [("en", "the paper computed α from its printed γ_(Y−V)"),
+                                        ("ru", "в статье α вычислено от напечатанного γ_(Y−V)")])
+def test_paper_rounding_steps_say_the_papers_alpha_carries_its_gamma_yv(capsys, lang, says):
+    """C14: `example 357` calls α reproduced (replayed from the printed γ_(Y−V)), the steps said only "differs"."""
+    status = main(["solve", "tacheometer", "--input", str(ROOT / "examples" / "tacheometer-357.json"), "--steps",
+                   "--round", "paper", "--lang", lang])
+    out = capsys.readouterr().out
+    assert status == 0
+    alpha_step = out[out.index("α = γ_(Y−V) + Δα"):]
+    assert says in alpha_step.split("\n16.")[0], alpha_step[:600]
