@@ -28,6 +28,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Sequence
 
 import mpmath
 from mpmath import mp
@@ -126,10 +127,25 @@ def parse_angle(text: object, unit: str = "dms", field: str = "angle") -> ExactA
         angle = ExactAngle(parse_decimal(text, field), unit)   # a decimal: number-syntax, not dms-syntax
     else:
         raise EOError("usage", f"unknown angle unit {unit!r}; use one of {', '.join(UNITS)}")
-    turn = {"deg": 360, "gon": 400, "rad": Fraction(710, 113)}[angle.unit]   # 710/113 > 2π: a generous bound
-    if abs(angle.value) > MAX_TURNS * turn:
-        raise EOError("out-of-range", f"{where(text, field)}: {text!r} is more than {MAX_TURNS} turns (docs/limits.md)")
+    check_turns(angle.value, angle.unit, text, field)
     return angle
+
+
+#: one turn in each unit, exact; 710/113 > 2π: a generous bound in radians
+TURN = {"deg": 360, "gon": 400, "rad": Fraction(710, 113)}
+
+
+def check_turns(value: Fraction, unit: str, text: object, field: str) -> None:
+    """``out-of-range`` for an angle of ``value`` ``unit`` (deg, rad, gon) beyond :data:`MAX_TURNS` turns."""
+    if abs(value) > MAX_TURNS * TURN[unit]:
+        raise EOError("out-of-range", f"{where(text, field)}: {text!r} is more than {MAX_TURNS} turns (docs/limits.md)")
+
+
+def check_rotation_vector(values: Sequence[Fraction], field: str) -> None:
+    """``out-of-range`` for a rotation vector (radians) whose length, its angle, exceeds :data:`MAX_TURNS` turns."""
+    if sum(v * v for v in values) > (MAX_TURNS * TURN["rad"]) ** 2:
+        raise EOError("out-of-range", f"{field}: the rotation vector's length (its angle in radians) is more than "
+                                      f"{MAX_TURNS} turns (docs/limits.md)")
 
 
 def check_domain(angle: ExactAngle, field: str, low_deg, high_deg, closed_high: bool = False) -> None:

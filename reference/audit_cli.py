@@ -17,10 +17,15 @@ def run(args):
         return result, render_text(result)
     if args.angle_values is None:
         raise EOError("usage", "--matrix needs --angle-values A B C (the angles it was made from)")
+    from . import rotation
+    from .angles import check_turns
     from .identify import identify
     from .numbers import parse_decimal
 
     tol = parse_decimal(args.tolerance, "--tolerance")
+    rotation.check_tolerance(tol, "--tolerance")   # [0, 1), as rotation --tolerance and identify's tolerance
+    for k, text in enumerate(args.angle_values):   # 1,000 turns, as every angle read (docs/limits.md)
+        check_turns(parse_decimal(text, f"--angle-values[{k}]"), args.unit or "deg", text, f"--angle-values[{k}]")
     pair = {"angles": list(args.angle_values), "matrix": [args.matrix[0:3], args.matrix[3:6], args.matrix[6:9]]}
     result = identify([pair], tol, args.unit)
     return result, render_identification(result)

@@ -9,7 +9,9 @@ Conventions
   P (profile camera = P · photogrammetric camera) and world axes W (profile world = W · object),
   and its position form.  Then R_prof = M (camera ← world) or Mᵀ (world ← camera) and
   R_c = Pᵀ · R_prof · W; the target is built by the inverse steps.  Translation t = −R_prof·C_prof.
-* Angles are read in the profile's unit unless ``unit`` overrides it (deg, rad, gon, dms); the
+* Angles are read in the profile's unit unless ``unit`` overrides it (deg, rad, gon, dms; only
+  for an Euler source: a matrix, quaternion or rotation vector (radians) refuses it, ``usage``).
+  Angles, and a rotation vector's length, are at most ``angles.MAX_TURNS`` turns.  The
   answer gives both Euler solutions (or the gimbal-lock family), the canonical quaternion and
   rotation vector (other sign / half turn flagged), and is certified at two precisions.
 * Euler angles are answered in degrees (and radians, DMS) *and* in the target profile's own
@@ -28,7 +30,7 @@ import mpmath
 
 from . import representations as rep
 from . import rotation
-from .angles import angle_value, parse_angle
+from .angles import angle_value, check_rotation_vector, parse_angle
 from .errors import EOError
 from .numbers import parse_decimal
 from .precision import GUARD_DIGITS, MIN_CERTIFIED_DIGITS, Certified, certify, certify_leaf, to_mpf, working_precision
@@ -63,7 +65,14 @@ def parse_rotation(p: dict, texts: Sequence[str], unit: str | None = None) -> li
         raise EOError("usage", f"{p['name']} ({p['representation']}) takes {n} rotation numbers, got {len(texts)}")
     if p["representation"] == "euler":
         return [parse_angle(t, unit or p["unit"], f"rotation[{i}]") for i, t in enumerate(texts)]
-    return [parse_decimal(t, f"rotation[{i}]") for i, t in enumerate(texts)]
+    if unit is not None:   # a vector, quaternion or matrix has no unit to choose: ignoring it would change the pose
+        euler = ", ".join(q["name"] for q in profiles().values() if q["representation"] == "euler")
+        raise EOError("usage", f"--unit applies only to a source of Euler angles ({euler}); {p['name']} gives a "
+                               f"{p['representation']}" + (", always in radians" if p["representation"] == "rotation-vector" else ""))
+    values = [parse_decimal(t, f"rotation[{i}]") for i, t in enumerate(texts)]
+    if p["representation"] == "rotation-vector":
+        check_rotation_vector(values, "--rotation")
+    return values
 
 
 def published_matrix(p: dict, values: Sequence) -> tuple:

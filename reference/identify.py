@@ -22,6 +22,9 @@ Conventions
   is decided on two fixed generic probe triples (:data:`PROBES`) to 12 digits: distinct
   compositions of these trigonometric products differ there by far more.
 * Screening runs at 20 digits, and a survivor is confirmed at the working precision.
+* Inputs: the tolerance lies in [0, 1) (0: an exact match only), as for ``rotation --tolerance``;
+  every angle is at most ``angles.MAX_TURNS`` turns in the pairs' unit, and a rotation vector's
+  length at most that many turns in radians (``out-of-range``).
 * Every matrix is checked first: ``not-rotation`` if max |MᵀM − I| exceeds max(tolerance, 1e-3) (rounded matrices pass)
   or det M ≤ 0.
 * Flags: a pair is ``identity`` when every angle is zero (within the tolerance), ``small-angles``
@@ -220,9 +223,7 @@ def identify_file(path, digits: int = 30) -> dict:
     casefile.refuse_too_many(data, "pairs", rotation.MAX_PAIRS, "pairs")
     casefile.validate(data, SCHEMA)
     tol = parse_decimal(data.get("tolerance", "1e-9"), "tolerance")
-    if tol <= 0:
-        raise EOError("out-of-range", "the tolerance must be positive")
-    rotation.check_tolerance(tol)
+    rotation.check_tolerance(tol, "tolerance")   # [0, 1), as rotation --tolerance and audit --matrix
     out = identify(data["pairs"], tol, data.get("unit", "deg"), digits=max(30, min(digits, 60)))
     # the registry entries that match exactly as published (or transposed), in the given unit and order
     out["matches"] = [{"convention": e["convention"], "variant": "transposed" if e["transposed"] else "as published"}
@@ -232,12 +233,17 @@ def identify_file(path, digits: int = 30) -> dict:
     return out
 
 
-def _pair_angles(pair: dict, i: int) -> dict:
+def _pair_angles(pair: dict, i: int, given_unit: str) -> dict:
+    """The pair's angles in radians as read in each unit; ``out-of-range`` beyond
+    :data:`angles.MAX_TURNS` turns in the unit the pairs are given in."""
+    from .angles import check_turns
     from .numbers import parse_decimal
 
     vals = [parse_decimal(v, f"pairs[{i}].angles") for v in pair["angles"]]
     if len(vals) != 3:
         raise EOError("bad-case", f"pairs[{i}].angles must hold 3 numbers")
+    for k, (v, text) in enumerate(zip(vals, pair["angles"])):
+        check_turns(v, given_unit, text, f"pairs[{i}].angles[{k}]")
     return {u: [_to_rad(v, u) for v in vals] for u in UNITS}
 
 
@@ -256,7 +262,7 @@ def identify(pairs: Sequence[dict], tolerance: Fraction, given_unit: str = "deg"
         for i, tg in enumerate(targets):
             for label, T in tg:
                 check_rotation(T, tol, f"pairs[{i}] ({label})")
-        pairs_rad = [_pair_angles(p, i) if "angles" in p else None for i, p in enumerate(pairs)]
+        pairs_rad = [_pair_angles(p, i, given_unit) if "angles" in p else None for i, p in enumerate(pairs)]
         if any(p is None for p in pairs_rad):
             return _identify_rvec(pairs, targets, tol)
         with working_precision(20):
@@ -365,8 +371,11 @@ def _identify_rvec(pairs, targets, tol) -> dict:
     for i, (p, tg) in enumerate(zip(pairs, targets)):
         if "rotation_vector" not in p:
             raise EOError("bad-case", f"pairs[{i}] has neither angles nor rotation_vector")
+        from .angles import check_rotation_vector
         from .numbers import parse_decimal
-        R = rep.matrix_from_rotation_vector([to_mpf(parse_decimal(v, f"pairs[{i}].rotation_vector")) for v in p["rotation_vector"]])
+        r = [parse_decimal(v, f"pairs[{i}].rotation_vector") for v in p["rotation_vector"]]
+        check_rotation_vector(r, f"pairs[{i}].rotation_vector")
+        R = rep.matrix_from_rotation_vector([to_mpf(v) for v in r])
         for t in (False, True):
             worst[t] = max(worst[t], min(_deviation(_variant_matrix(R, FLIPS[0], t), T) for _, T in tg))
     expl = [{"composition": ("transposed " if t else "") + "rotation vector (OpenCV Rodrigues: R = exp([r]×), radians)",

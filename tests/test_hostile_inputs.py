@@ -112,3 +112,94 @@ def test_documented_forms_keep_their_verdicts(sympy, text, verdict):
     """The verdicts of the SymPy-evaluated reading before the parser (checked on main's code)."""
     from eo_reference.audit_expr import audit_matrix_expr
     assert audit_matrix_expr(text, "a")["verdict"].startswith(verdict)
+
+
+# --- C5: convert --unit only where the source reads angles in a unit ------------------------
+
+@pytest.mark.parametrize("source, rotation", [("opencv-rvec", ["1.5707963267948966", "0", "0"]),
+                                              ("colmap", ["1", "0", "0", "0"]),
+                                              ("pix4d-calibrated", ["1", "0", "0", "0", "1", "0", "0", "0", "1"])])
+def test_convert_refuses_a_unit_it_would_ignore(source, rotation, capsys):
+    """C5: --unit deg was accepted and ignored for a rotation vector, quaternion or matrix source."""
+    from eo_reference.profiles import profiles
+    assert profiles()[source]["representation"] != "euler"
+    argv = ["convert", "--from", source, "--to", "pix4d-opk", "--rotation", *rotation, "--position", "0", "0", "0"]
+    assert main(argv + ["--unit", "deg"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: usage: --unit applies only to a source of Euler angles") and "pix4d-opk" in err
+    assert main(argv) == 0
+
+
+def test_convert_still_takes_a_unit_for_euler_angles(capsys):
+    argv = ["convert", "--from", "pix4d-opk", "--to", "pix4d-opk", "--rotation", "1", "0", "0", "--position", "0", "0", "0", "--json"]
+    assert main(argv + ["--unit", "rad"]) == 0
+    rad = json.loads(capsys.readouterr().out)
+    assert main(argv) == 0
+    assert rad != json.loads(capsys.readouterr().out)
+
+
+# --- C6: 1,000 turns for every angle read ---------------------------------------------------
+
+def test_rotation_vector_beyond_a_thousand_turns_is_refused(capsys):
+    """C6: convert accepted a rotation vector of 1e10 rad."""
+    argv = ["convert", "--from", "opencv-rvec", "--to", "pix4d-opk", "--position", "0", "0", "0", "--rotation"]
+    assert main(argv + ["0", "1e10", "0"]) == 2
+    assert capsys.readouterr().err.startswith("error: out-of-range: --rotation:")
+    assert main(argv + ["3000", "4000", "6000"]) == 2   # |r| = 7810 rad: 1243 turns
+    assert capsys.readouterr().err.startswith("error: out-of-range: --rotation:")
+    assert main(argv + ["3000", "4000", "0"]) == 0      # |r| = 5000 rad: 796 turns
+
+
+@pytest.mark.parametrize("values, unit", [(["1e400", "0", "0"], "deg"), (["0", "0", "360001"], "deg"),
+                                          (["0", "6284", "0"], "rad"), (["400001", "0", "0"], "gon")])
+def test_audit_matrix_angle_values_beyond_a_thousand_turns(values, unit, capsys):
+    """C6: audit --matrix --angle-values 1e400 0 0 ran the search."""
+    assert main(["audit", "--matrix", "1", "0", "0", "0", "1", "0", "0", "0", "1", "--angle-values", *values, "--unit", unit]) == 2
+    assert capsys.readouterr().err.startswith("error: out-of-range: --angle-values[")
+
+
+def _pairs_file(tmp_path, change):
+    data = json.loads((__import__("pathlib").Path(__file__).parent.parent / "examples" / "pairs.json").read_text())
+    change(data)
+    path = tmp_path / "pairs.json"
+    path.write_text(json.dumps(data))
+    return path
+
+
+def test_identify_pair_angle_beyond_a_thousand_turns(tmp_path, capsys):
+    """C6: conventions identify took an angle of 1e400 and answered "nearest …"."""
+    path = _pairs_file(tmp_path, lambda d: d["pairs"][0]["angles"].__setitem__(0, "1e400"))
+    assert main(["conventions", "identify", "--input", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: out-of-range:") and "pairs[0].angles[0]" in err
+
+
+def test_identify_rotation_vector_beyond_a_thousand_turns(tmp_path, capsys):
+    path = tmp_path / "rvec.json"
+    path.write_text(json.dumps({"pairs": [{"rotation_vector": ["1e10", "0", "0"],
+                                           "matrix": [["1", "0", "0"], ["0", "1", "0"], ["0", "0", "1"]]}]}))
+    assert main(["conventions", "identify", "--input", str(path)]) == 2
+    assert capsys.readouterr().err.startswith("error: out-of-range: pairs[0].rotation_vector:")
+
+
+# --- C9: one tolerance domain, [0, 1) --------------------------------------------------------
+
+@pytest.mark.parametrize("tol, status", [("0", 0), ("1e-9", 0), ("1", 2), ("-1e-9", 2)])
+def test_identify_tolerance_domain(tmp_path, tol, status, capsys):
+    """C9: identify refused tolerance 0 ("must be positive") where docs/limits.md says [0, 1)."""
+    path = _pairs_file(tmp_path, lambda d: d.__setitem__("tolerance", tol))
+    assert main(["conventions", "identify", "--input", str(path)]) == status
+    if status:
+        assert capsys.readouterr().err.startswith("error: out-of-range: tolerance: ")
+
+
+@pytest.mark.parametrize("tol, status", [("0", 0), ("1e-9", 0), ("1", 2), ("-1", 2)])
+def test_audit_matrix_and_rotation_tolerance_domain(tol, status, capsys):
+    """C9: audit --matrix accepted any tolerance; it now agrees with rotation --tolerance."""
+    identity = ["1", "0", "0", "0", "1", "0", "0", "0", "1"]
+    audit = main(["audit", "--matrix", *identity, "--angle-values", "10", "20", "30", "--tolerance", tol])
+    rot = main(["rotation", "--convention", "wolf-opk", "--matrix", *identity, "--tolerance", tol])
+    assert (audit, rot) == (status, status)
+    if status:
+        err = capsys.readouterr().err.splitlines()
+        assert err[0].startswith("error: out-of-range: --tolerance: ") and err[0] == err[1]
