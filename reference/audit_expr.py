@@ -27,6 +27,7 @@ Conventions
 from __future__ import annotations
 
 import itertools
+import operator
 import random
 import re
 from typing import Sequence
@@ -153,21 +154,19 @@ class _Parser:
         return out
 
     def expr(self):
-        value, height = self.term()
-        while self.peek("+") or self.peek("-"):
-            op = self.tokens[self.i][1]
-            self.i += 1
-            other, h = self.term()
-            value, height = (value + other if op == "+" else value - other), max(height, h)
-        return value, height
+        return self.chain(self.term, {"+": operator.add, "-": operator.sub})
 
     def term(self):
-        value, height = self.unary()
-        while self.peek("*") or self.peek("/"):
+        return self.chain(self.unary, {"*": operator.mul, "/": operator.truediv})
+
+    def chain(self, operand, ops: dict):
+        """operand (op operand)*, left to right, for the binary operators ``ops`` of one precedence."""
+        value, height = operand()
+        while any(self.peek(op) for op in ops):
             op = self.tokens[self.i][1]
             self.i += 1
-            other, h = self.unary()
-            value, height = (value * other if op == "*" else value / other), max(height, h)
+            other, h = operand()
+            value, height = ops[op](value, other), max(height, h)
         return value, height
 
     def unary(self):
