@@ -144,18 +144,32 @@ MAX_WORK = 50_000
 
 
 class _Work:
-    """The evaluations counted against :data:`MAX_WORK`."""
+    """The evaluations counted against :data:`MAX_WORK`; ``weak``: the flag (:func:`_angle_flag`) of each pair."""
 
-    def __init__(self, tol) -> None:
+    def __init__(self, tol, weak: list) -> None:
         self.done = 0
         self.tol = tol
+        self.weak = weak
 
     def spend(self, n: int = 1) -> None:
         self.done += n
         if self.done > MAX_WORK:
-            raise EOError("too-large", f"the pairs do not discriminate the compositions within the tolerance "
-                          f"{mpmath.nstr(self.tol, 3)}: more than {MAX_WORK:,} compositions × pairs would be "
-                          "evaluated; tighten the tolerance, or add pairs with larger angles (docs/limits.md)")
+            head = (f"the pairs do not discriminate the compositions within the tolerance {mpmath.nstr(self.tol, 3)}: "
+                    f"more than {MAX_WORK:,} compositions × pairs would be evaluated")
+            if all(self.weak):           # a tighter tolerance cannot help: the angles themselves are (nearly) zero
+                names = " or ".join(f"`{n}`" for n in sorted(set(self.weak)))
+                raise EOError("too-large", f"{head}; every pair is {names} (its angles too small to tell the compositions "
+                              "apart): use a pair with larger angles (docs/limits.md)")
+            raise EOError("too-large", f"{head}; tighten the tolerance, or use pairs with larger angles (docs/limits.md)")
+
+
+def _angle_flag(angles, tol) -> str | None:
+    """``identity`` when every angle is within the tolerance of 0, ``small-angles`` when the largest one's square is
+    (the products of angles the compositions differ by are then below it), else None."""
+    biggest = max(abs(v) for v in angles)
+    if biggest <= tol:
+        return "identity"
+    return "small-angles" if biggest ** 2 <= tol else None
 
 
 def _explanations(conv, pairs_rad, targets, tol, orders, signs_all, flips, given_unit, work: _Work):
@@ -266,7 +280,7 @@ def identify(pairs: Sequence[dict], tolerance: Fraction, given_unit: str = "deg"
         if any(p is None for p in pairs_rad):
             return _identify_rvec(pairs, targets, tol)
         with working_precision(20):
-            work = _Work(tol)
+            work = _Work(tol, [_angle_flag(a[given_unit], tol) for a in pairs_rad])
             screened = [e for c in names for e in _explanations(c, pairs_rad, targets, tol * 2 + mpmath.mpf("1e-15"), orders, signs_all, flips, given_unit, work)]
         confirmed = []
         for e in screened:
@@ -331,12 +345,7 @@ def _flags(pairs_rad, confirmed, tol, unit) -> list[list[str]]:
     out = []
     for i, angles in enumerate(pairs_rad):
         a = angles[unit]
-        f = []
-        biggest = max(abs(v) for v in a)
-        if biggest <= tol:
-            f.append("identity")
-        elif biggest ** 2 <= tol:
-            f.append("small-angles")
+        f = [flag] if (flag := _angle_flag(a, tol)) else []
         for e in confirmed[:50]:
             aa = angles[e["unit"]]
             mid = e["signs"][1] * aa[e["order"][1]]

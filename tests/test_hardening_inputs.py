@@ -336,9 +336,19 @@ def test_identify_of_pairs_that_do_not_discriminate_is_refused_not_run_for_minut
     with monkeypatch.context() as m:          # the same refusal, met sooner (the real limit costs ~9 s of CPU)
         m.setattr(identify, "MAX_WORK", 5_000)
         assert code_of(run_file(tmp_path, "identify", loose)) == "too-large"
-    work = identify._Work(1)
+    work = identify._Work(1, [None])
     with pytest.raises(EOError, match="too-large"):
         work.spend(identify.MAX_WORK + 1)
     pairs = identify_base()["pairs"][:1] * 30
     out = identify.identify_file(_write(tmp_path, dict(identify_base(), pairs=pairs)), 30)
     assert out["explanations"] and out["explanations"][0]["convention"] == "sxyz"
+
+
+def test_pairs_whose_angles_are_all_zero_are_refused_saying_why(capsys):
+    """Review 7, C8: `audit --matrix` of the identity from angles 0 0 0 met the work limit and advised adding pairs (that
+    command takes one) or tightening the tolerance (no help for zero angles); it now names the flag.  (identify with a
+    small search still answers such a pair, flagged: tests/test_identify.py)"""
+    status = main(["audit", "--matrix", "1", "0", "0", "0", "1", "0", "0", "0", "1", "--angle-values", "0", "0", "0"])
+    err = capsys.readouterr().err
+    assert status == 2 and err.startswith("error: too-large: ") and "every pair is `identity`" in err, err
+    assert "tighten the tolerance" not in err and "add pairs" not in err
