@@ -167,7 +167,7 @@ def lecture_q2() -> list[dict]:
     for ref, name, P, derived, dname in (
         ("lecture.Q2.Pi_alpha", "Π_α", S.PI_ALPHA, elementary(2, al), "R_Z(α)"),
         ("lecture.Q2.Pi_omega", "Π_ω", S.PI_OMEGA, A_omega, "R_X(ω)"),
-        ("lecture.Q2.Pi_kappa", "Π_ℵ", S.PI_KAPPA, elementary(1, ka), "R_Y(ℵ)"),
+        ("lecture.Q2.Pi_kappa", "Π_ℵ", S.PI_KAPPA, elementary(1, ka), "R_Y(κ)"),
     ):
         out.append(_matrix_check(ref, name, P, derived, dname,
                                  "The text says α turns about Y, but Π_α is built about Z." if "alpha" in ref else ""))
