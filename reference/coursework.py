@@ -40,16 +40,16 @@ def resect_extras(args, case, data: dict, text: str):
     units = (raw.get("image_unit"), raw.get("object_unit"))
     data, text = steps.attach(args, data, text,
                               lambda r: resection_steps.resection_steps(case, args.method, args.lang, r, data, units))
-    extra = _figure(args, _draw_resection, case, data)
+    extra = _figure(args, _draw_resection, case, data, units[0])
     if extra:
         text += f"\nfigure: {args.figure}"
     return {**data, **extra}, text
 
 
-def _draw_resection(path, case, data, lang):
+def _draw_resection(path, case, data, image_unit, lang):
     from . import figures
 
-    return figures.resection_figure(case, data, path, lang)
+    return figures.resection_figure(case, data, path, lang, image_unit)
 
 
 

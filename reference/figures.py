@@ -199,8 +199,9 @@ def tacheometer_figure(case, path, lang: str = "en") -> list[str]:
     return list(GIDS_TACHEOMETER) + [f"control-{pid}" for pid, _ in pts] + [f"residual-{pid}" for pid, _ in pts]
 
 
-def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
-    """Image plane of a resection: the measured points and their residual vectors (scaled)."""
+def resection_figure(case, data: dict, path, lang: str = "en", image_unit: str | None = None) -> list[str]:
+    """Image plane of a resection: the measured points and their residual vectors (scaled); the axes in the case's
+    ``image_unit`` (mm and m in the language's spelling; "image units" when the case names none)."""
     from .numbers import parse_decimal
 
     plt = _pyplot()
@@ -233,8 +234,9 @@ def resection_figure(case, data: dict, path, lang: str = "en") -> list[str]:
         pp.set_gid("principal-point")
         ax.set_title(cat.t("fig.resection", k=cat.sig(scale, 3)), fontsize=10)
         ax.set_aspect("equal")
-        ax.set_xlabel("x")
-        ax.set_ylabel("y")
+        unit = cat.t(f"unit.{image_unit}") if image_unit in ("mm", "m") else image_unit or cat.t("unit.image")
+        ax.set_xlabel(f"x, {unit}")
+        ax.set_ylabel(f"y, {unit}")
         fig.tight_layout()
     _save(fig, path)
     plt.close(fig)

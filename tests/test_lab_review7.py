@@ -263,3 +263,18 @@ def test_paper_rounding_steps_say_the_papers_alpha_carries_its_gamma_yv(capsys, 
     assert status == 0
     alpha_step = out[out.index("α = γ_(Y−V) + Δα"):]
     assert says in alpha_step.split("\n16.")[0], alpha_step[:600]
+
+
+# --- K5: the resection figure's axes say their unit ------------------------------------------------
+
+@pytest.mark.parametrize("lang, unit, says", [("ru", "mm", "x, мм"), ("en", "mm", "x, mm"), ("ru", None, "x, ед. снимка")])
+def test_the_resection_figure_labels_its_axes_with_the_image_unit(capsys, tmp_path, lang, unit, says):
+    pytest.importorskip("matplotlib")
+    case = json.loads((ROOT / "examples" / "resection-aerial.json").read_text(encoding="utf-8"))
+    if unit:
+        case["image_unit"] = unit
+    (tmp_path / "case.json").write_text(json.dumps(case), encoding="utf-8")
+    svg = tmp_path / "f.svg"
+    assert main(["resect", "--input", str(tmp_path / "case.json"), "--figure", str(svg), "--lang", lang]) == 0
+    capsys.readouterr()
+    assert f"<!-- {says} -->" in svg.read_text(encoding="utf-8")
