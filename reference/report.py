@@ -566,6 +566,12 @@ def hardening_section() -> str:
         "\"uncertified: X\": refused because the two precisions agreed on too few digits of X, with the advice "
         "to raise `--digits` — an honest refusal, not an error.",
         "",
+        "Beyond what the fuzz draws: a symbolic matrix given to `audit --matrix-expr` is read by its own grammar "
+        "(numbers, the angle names, sin, cos, tan, sqrt, pi, arithmetic and small integer powers) and never "
+        "evaluated as Python; no command writes over a file it reads (a link or another name included) or over a "
+        "file that is not a regular file (a device, a FIFO); tests/test_hostile_inputs.py and "
+        "tests/test_output_paths.py hold the cases a user's review found.",
+        "",
     ])
 
 
