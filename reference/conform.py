@@ -708,13 +708,28 @@ def report_inputs(outputs: Path | None, folder: Path | None, cmd: str | None = N
         data = [p for p in g.rglob("*") if p.is_file()] if g.is_dir() else []
     except OSError:
         data = []
-    words = []
-    if cmd:
-        try:
-            words = [Path(w) for w in shlex.split(cmd)]
-        except ValueError:       # an unterminated quote: conform refuses the command line itself
-            words = []
-    return [p for p in (outputs, g / "MANIFEST.json", *data, *words) if p is not None]
+    return [p for p in (outputs, g / "MANIFEST.json", *data, *_named_files(cmd or "")) if p is not None]
+
+
+def _named_files(cmd: str, depth: int = 2) -> list[Path]:
+    """The paths a candidate's command line may name: each word, the part after ``=`` of an option
+    (``--data=file``), the words of a word that is itself a command line (``sh -c '… cand.py'``, one level
+    deeper), and for ``-m module`` its ``module.py`` and package folder."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError:       # an unterminated quote: conform refuses the command line itself
+        return []
+    out = []
+    for i, w in enumerate(words):
+        out.append(Path(w))
+        if "=" in w:
+            out.append(Path(w.split("=", 1)[1]))
+        if depth > 1 and any(c.isspace() for c in w):
+            out += _named_files(w, depth - 1)
+        if w == "-m" and i + 1 < len(words):
+            module = Path(*words[i + 1].split("."))
+            out += [module.with_suffix(".py"), module / "__init__.py", module / "__main__.py"]
+    return out
 
 
 def _manifest(folder: Path | None) -> dict:

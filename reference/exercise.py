@@ -33,7 +33,7 @@ from mpmath import mp
 from .angles import direction_from_increments, format_dms, parse_dms
 from .catalogue import Catalogue
 from .errors import EOError
-from .output import dumps, render, write_atomic
+from .output import check_output_path, dumps, render, write_atomic
 from .precision import certify, fraction_of, fraction_text, to_mpf, working_precision
 
 TOPICS = ("dms", "plane", "tacheometer", "rotation", "collinearity", "resection")
@@ -418,7 +418,7 @@ def command(args) -> tuple[dict, str]:
     out: Path = args.out
     _make_folder(out)
     cat = Catalogue(args.lang)
-    written = []
+    pending = []                      # (path, text) of every file, in the order written
     for t in topics:
         for v in range(1, args.variants + 1):
             sheet = generate(t, args.seed, v)
@@ -428,15 +428,17 @@ def command(args) -> tuple[dict, str]:
                     name = out / f"{stem}-p{p['id']}.json"
                     p["file"] = name.name
                     p["solve"] = p["solve"].replace("{file}", name.name)
-                    write_atomic(name, dumps(p["case"]) + "\n")
-                    written.append(name.name)
+                    pending.append((name, dumps(p["case"]) + "\n"))
             public = {**sheet, "problems": [{k: v for k, v in p.items() if k not in ("key", "exact")} for p in sheet["problems"]]}
             if args.format == "json":
                 files = ((f"{stem}-sheet.json", dumps(public)), (f"{stem}-key.json", dumps(sheet)))
             else:
                 files = ((f"{stem}-sheet.md", sheet_markdown(public, cat, False)), (f"{stem}-key.md", sheet_markdown(sheet, cat, True)),
                          (f"{stem}-key.json", dumps(sheet)))
-            for fname, text in files:
-                write_atomic(out / fname, text if text.endswith("\n") else text + "\n")
-                written.append(fname)
+            pending += [(out / fname, text if text.endswith("\n") else text + "\n") for fname, text in files]
+    for path, _ in pending:           # every name checked before the first is written (no half-written lab)
+        check_output_path(path)
+    for path, text in pending:
+        write_atomic(path, text)
+    written = [path.name for path, _ in pending]
     return {"written": written, "out": str(out)}, "\n".join(f"wrote {out / w}" for w in written)

@@ -51,10 +51,11 @@ def short_dms(deg_text: str, places: int = 4) -> str:
 
 def write_atomic(path, text: str | bytes, inputs=()) -> None:
     """Write ``text`` (UTF-8; or ``bytes`` as they are, e.g. a PNG) to ``path`` atomically (a temporary
-    file beside it, then a rename), with the mode a new file gets from the umask (or the file's own).
+    file beside the target — beside where a link points, so that the rename stays on one file system —,
+    then a rename), with the mode a new file gets from the umask (or the file's own).
 
-    Refused with ``output-path`` when the folder is missing, the path is a folder, or the path is
-    one of ``inputs`` (a command never writes over what it reads).
+    Refused with ``output-path`` as :func:`check_output_path` says, and when the temporary file cannot be
+    made or renamed into place.
     """
     import os
     import tempfile
@@ -64,8 +65,8 @@ def write_atomic(path, text: str | bytes, inputs=()) -> None:
 
     path = Path(path)
     target = check_output_path(path, inputs)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent.resolve())
+    try:   # a short name: a target of the longest legal name still leaves room for it
+        fd, tmp = tempfile.mkstemp(prefix=".eo-", suffix=".tmp", dir=target.parent)
     except OSError as exc:
         raise EOError("output-path", f"{path} cannot be written: {exc.strerror or exc}") from None
     try:
@@ -73,10 +74,11 @@ def write_atomic(path, text: str | bytes, inputs=()) -> None:
             fh.write(text)
         os.chmod(tmp, _mode_for(target))   # mkstemp makes 0600; keep the file's mode, or the umask's default
         os.replace(tmp, target)
-    except BaseException:
+    except OSError as exc:
+        raise EOError("output-path", f"{path} cannot be written: {exc.strerror or exc}") from None
+    finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        raise
 
 
 def _mode_for(target) -> int:
@@ -100,18 +102,25 @@ def check_output_path(path, inputs=()):
     from .errors import EOError
 
     path = Path(path)
-    if path.is_dir():
-        raise EOError("output-path", f"{path} is a folder")
-    if path.exists() and not path.is_file():
-        raise EOError("output-path", f"{path} is not a regular file (a device, FIFO or socket): it is not replaced")
-    if not path.parent.resolve().is_dir():
-        raise EOError("output-path", f"the folder of {path} does not exist")
-    target = path.resolve()
+    try:
+        target = path.resolve()
+        if path.is_dir():
+            raise EOError("output-path", f"{path} is a folder")
+        if path.exists() and not path.is_file():
+            raise EOError("output-path", f"{path} is not a regular file (a device, FIFO or socket): it is not replaced")
+        if not target.parent.is_dir():    # a link's target counts: that is where the file goes
+            raise EOError("output-path", f"the folder of {path}{'' if target == path.absolute() else f' (-> {target})'} "
+                          "does not exist")
+    except (OSError, RuntimeError) as exc:    # a symlink loop (RuntimeError on Python 3.11), a name too long, …
+        raise EOError("output-path", f"{path} cannot be written: {getattr(exc, 'strerror', None) or exc}") from None
     for other in inputs:
         if other is None:
             continue
         other = Path(other)
-        same = other.resolve() == target
+        try:
+            same = other.resolve() == target
+        except (OSError, RuntimeError):    # an input that is a symlink loop is no file this path can name
+            continue
         if not same and path.exists() and other.exists():
             try:
                 same = os.path.samefile(path, other)

@@ -598,5 +598,14 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
 
 def write_report(path: Path, digits: int = DEFAULT_DIGITS) -> str:
     text = build_report(digits)
-    write_atomic(path, text)
+    write_atomic(path, text, inputs=report_inputs())
     return text
+
+
+def report_inputs() -> list[Path]:
+    """What the report is built from, never written over by ``--output``: the checkout's benchmarks/ and docs/
+    (results, fuzz figures, the committed figures) and the golden data."""
+    from .golden import golden_dir
+
+    folders = (_checkout() / "benchmarks", _checkout() / "docs", golden_dir())
+    return [f for folder in folders if folder.is_dir() for f in folder.rglob("*") if f.is_file()]

@@ -10,6 +10,7 @@ import hashlib
 import os
 import shutil
 import stat
+from pathlib import Path
 
 import pytest
 
@@ -58,3 +59,62 @@ def test_an_atomic_write_still_replaces_a_regular_file_and_keeps_its_mode(tmp_pa
     target.chmod(0o640)
     write_atomic(target, "new\n")
     assert target.read_text(encoding="utf-8") == "new\n" and stat.S_IMODE(target.stat().st_mode) == 0o640
+
+
+# --- the red team's routes (session 7) ------------------------------------------------------------
+
+def test_a_symlink_loop_or_a_link_into_a_missing_folder_is_output_path_not_internal(capsys, tmp_path):
+    pytest.importorskip("matplotlib")
+    loop = tmp_path / "loop.svg"
+    loop.symlink_to(loop.name)
+    dangling = tmp_path / "dangling.svg"
+    dangling.symlink_to(tmp_path / "no-folder" / "x.svg")
+    for figure in (loop, dangling):
+        status = main(["solve", "tacheometer", "--input", str(EXAMPLE_357), "--figure", str(figure)])
+        err = capsys.readouterr().err
+        assert status == 2 and err.startswith("error: output-path: "), err
+    assert not (tmp_path / "no-folder").exists()
+
+
+def test_a_link_to_a_new_file_elsewhere_is_written_there_beside_its_target(tmp_path):
+    """The temporary file is made beside the link's target, so the rename never crosses file systems."""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    link = tmp_path / "a" / "out.json"
+    link.symlink_to(tmp_path / "b" / "real.json")
+    write_atomic(link, "{}\n")
+    assert (tmp_path / "b" / "real.json").read_text(encoding="utf-8") == "{}\n" and link.is_symlink()
+    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["real.json"]     # no temporary file left
+
+
+def test_the_longest_legal_file_name_can_be_written(tmp_path):
+    name = tmp_path / ("r" * 250 + ".json")            # 255 bytes: the temporary name must be shorter
+    write_atomic(name, "{}\n")
+    assert name.read_text(encoding="utf-8") == "{}\n"
+
+
+def test_exercise_checks_every_name_before_writing_any(capsys, tmp_path):
+    os.mkfifo(tmp_path / "resection-v1-key.json")
+    status = main(["exercise", "--topic", "all", "--seed", "1", "--out", str(tmp_path)])
+    assert status == 2 and capsys.readouterr().err.startswith("error: output-path: ")
+    assert [p.name for p in tmp_path.iterdir()] == ["resection-v1-key.json"]
+
+
+def test_a_report_is_refused_over_files_the_candidates_command_names_inside_its_words(tmp_path):
+    """`sh -c '… cand.py'`, `--data=file` and `-m module` name files too."""
+    from eo_reference.conform import report_inputs
+
+    named = {p for p in report_inputs(None, tmp_path, "sh -c 'python cand.py --x 1' --data=table.txt -m pkg.mod")}
+    for want in ("cand.py", "table.txt", "pkg/mod.py", "pkg/mod/__main__.py"):
+        assert Path(want) in named, want
+
+
+def test_the_report_command_never_writes_over_what_the_report_is_built_from():
+    from eo_reference.output import check_output_path
+    from eo_reference.report import report_inputs
+
+    inputs = report_inputs()
+    for built_from in (ROOT / "benchmarks" / "results.json", ROOT / "docs" / "fuzz-results.json"):
+        with pytest.raises(EOError) as exc:
+            check_output_path(built_from, inputs)
+        assert exc.value.code == "output-path"
