@@ -108,6 +108,8 @@ def check_output_path(path, inputs=()):
             raise EOError("output-path", f"{path} is a folder")
         if path.exists() and not path.is_file():
             raise EOError("output-path", f"{path} is not a regular file (a device, FIFO or socket): it is not replaced")
+        if path.exists() and not os.access(target, os.W_OK):   # the rename would replace it all the same
+            raise EOError("output-path", f"{path} is read-only for this user: it is not replaced")
         if not target.parent.is_dir():    # a link's target counts: that is where the file goes
             raise EOError("output-path", f"the folder of {path}{'' if target == path.absolute() else f' (-> {target})'} "
                           "does not exist")

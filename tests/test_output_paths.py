@@ -118,3 +118,13 @@ def test_the_report_command_never_writes_over_what_the_report_is_built_from():
         with pytest.raises(EOError) as exc:
             check_output_path(built_from, inputs)
         assert exc.value.code == "output-path"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write any file: the access test cannot refuse")
+def test_a_read_only_file_is_not_replaced(tmp_path):
+    target = tmp_path / "kept.json"
+    target.write_text("{}\n", encoding="utf-8")
+    target.chmod(0o444)
+    with pytest.raises(EOError) as exc:
+        write_atomic(target, "new\n")
+    assert exc.value.code == "output-path" and target.read_text(encoding="utf-8") == "{}\n"
