@@ -35,10 +35,10 @@ from fractions import Fraction
 import mpmath
 from mpmath import mp
 
-from .angles import parse_dms
+from .angles import parse_angle, parse_dms
 from .catalogue import Catalogue
 from .errors import EOError
-from .exercise import localise
+from .exercise import CHAIN_ANSWERS, localise
 from .numbers import parse_decimal
 from .precision import to_mpf, working_precision
 
@@ -47,6 +47,26 @@ KIND_OF = {"len": "length", "mm": "length", "coef": "coef", "ang": "angle"}
 #: the problem kinds an exercise key holds (reference.exercise)
 KEY_KINDS = ("tacheometer", "direction", "dms", "rotation-angles", "rotation-matrix", "projection", "resection")
 _TEXT = {"type": "string"}
+#: the names a problem of each kind may ask (reference.exercise); a projection asks ``x_<id>``/``y_<id>`` of an
+#: object point and ``X_<id>``/``Y_<id>``/``Z_<id>`` of an image point, with ids from its case (:func:`validate_key`)
+ASKED_NAMES = {
+    "tacheometer": list(CHAIN_ANSWERS),
+    "direction": ["rhumb", "quarter", "direction"],
+    "dms": ["deg", "rad"],
+    "rotation-angles": [f"{row}{col}" for row in "abc" for col in "123"],
+    "rotation-matrix": ["alpha", "omega", "kappa"],
+    "resection": ["X_S", "Y_S", "Z_S", "alpha", "omega", "kappa", "sigma0"],
+}
+#: exact values a wrong answer's cause-finder reads besides the asked one's: (kind, asked name) → the other name
+EXACT_ALSO_READ = {("direction", "direction"): "rhumb", ("dms", "rad"): "deg"}
+
+
+def _asks(kind: str, items: dict) -> dict:
+    """The schema clause: a problem of ``kind`` asks only names that match ``items``."""
+    return {"if": {"required": ["kind"], "properties": {"kind": {"const": kind}}},
+            "then": {"properties": {"ask": {"items": items}}}}
+
+
 #: what ``check`` reads of an exercise key; the answers are judged against ``exact``, shown as ``key``
 KEY_SCHEMA = {
     "type": "object",
@@ -56,7 +76,7 @@ KEY_SCHEMA = {
         "required": ["id", "kind", "case", "ask", "key", "exact"],
         "properties": {
             "id": _TEXT, "kind": {"enum": list(KEY_KINDS)}, "case": {"type": "object"},
-            "ask": {"type": "array", "items": _TEXT, "minItems": 1},
+            "ask": {"type": "array", "items": _TEXT, "minItems": 1, "uniqueItems": True},
             "key": {"type": "object", "additionalProperties": _TEXT},
             "exact": {"type": "object"},
         },
@@ -67,6 +87,8 @@ KEY_SCHEMA = {
             {"if": {"properties": {"kind": {"const": "rotation-matrix"}}},
              "then": {"properties": {"case": {"required": ["matrix"], "properties": {
                  "matrix": {"type": "array", "items": _TEXT, "minItems": 9, "maxItems": 9}}}}}},
+            *(_asks(kind, {"enum": names}) for kind, names in ASKED_NAMES.items()),
+            _asks("projection", {"pattern": "^[xyXYZ]_"}),
         ],
     }}},
 }
@@ -293,34 +315,51 @@ def _kind_tol(kind, name) -> str:
     return "length"
 
 
+def _exact_value(problem: dict, name: str):
+    """``exact[name]`` as a number, or None when the key has no decimal there (the cause that needs it is skipped)."""
+    value = problem["exact"].get(name)
+    if not isinstance(value, str):
+        return None
+    try:
+        return to_mpf(parse_decimal(value))
+    except EOError:
+        return None
+
+
 def _key_cause(problem: dict, name: str, given: str, tol: dict) -> str | None:
+    """The likely cause of a wrong answer judged against the key (a message key), or None.  A cause whose
+    data the key lacks, or whose variant the geometry cannot take (a point behind the camera, a matrix too far
+    from a rotation), is skipped: it is not named, and the answer stays wrong."""
     kind = problem["kind"]
-    if kind == "direction" and name == "direction":
-        r = to_mpf(parse_decimal(problem["exact"]["rhumb"])) * mp.pi / 180
+    rhumb = _exact_value(problem, "rhumb")
+    if kind == "direction" and name == "direction" and rhumb is not None:
+        r = rhumb * mp.pi / 180
         student = angle_radians(given, name)
         for value in (r, mp.pi - r, mp.pi + r, 2 * mp.pi - r):
             if _close_angle(student, value, to_mpf(tol["angle"])):
                 return "cause.quarter"
-    if kind in ("direction", "rotation-matrix", "resection") or (kind == "dms" and name == "deg"):
-        student = angle_radians(given, name)
-        expected_rad = to_mpf(parse_decimal(problem["exact"][name])) * mp.pi / 180
+    expected = _exact_value(problem, name)
+    if _is_angle(kind, name) and expected is not None:
+        student, expected_rad = angle_radians(given, name), expected * mp.pi / 180
         if abs(student * 180 / mp.pi - expected_rad) <= mpmath.mpf(10) ** -4 * (1 + abs(expected_rad)):
             return "cause.rad_as_deg"
-    if kind == "dms" and name == "rad":
-        if abs(number(given, name) - to_mpf(parse_decimal(problem["exact"]["deg"]))) <= mpmath.mpf(10) ** -6:
+    deg = _exact_value(problem, "deg")
+    if kind == "dms" and name == "rad" and deg is not None:
+        if abs(number(given, name) - deg) <= mpmath.mpf(10) ** -6:
             return "cause.deg_as_rad"
-    if kind == "rotation-angles":
-        return _matrix_cause(problem, name, number(given, name), tol)
-    if kind == "rotation-matrix":
-        return _angles_transposed(problem, name, angle_radians(given, name), tol)
-    if kind == "projection":
-        return _projection_cause(problem, name, number(given, name), tol)
-    return None
+    finders = {"rotation-angles": (_matrix_cause, number), "rotation-matrix": (_angles_transposed, angle_radians),
+               "projection": (_projection_cause, number)}
+    if kind not in finders:
+        return None
+    finder, read = finders[kind]
+    try:
+        return finder(problem, name, read(given, name), tol)
+    except EOError:
+        return None
 
 
 def _matrix_cause(problem, name, student, tol):
     from . import rotation
-    from .angles import parse_angle
 
     i, j = "abc".index(name[0]), int(name[1]) - 1
     angles = [parse_angle(a, "dms") for a in problem["case"]["angles"]]
@@ -417,7 +456,8 @@ def answer_names(problem: dict) -> dict[str, str]:
         shown = [n] + [Catalogue(lang).sym(n) for lang in LANGUAGES]
         for text in shown + [t.split(",")[0] for t in shown]:
             if names.setdefault(_plain(text), n) != n:
-                raise EOError("internal", f"problem {problem['id']!r}: {text!r} names both {names[_plain(text)]} and {n}")
+                raise EOError("bad-case", f"--key: not an exercise key: problem {problem['id']!r}: the asked "
+                                          f"{names[_plain(text)]!r} and {n!r} share the sheet name {text!r}")
     return names
 
 
@@ -453,7 +493,8 @@ def _json_kind(value) -> str:
 
 def validate_key(key) -> None:
     """``bad-case`` naming what is wrong when ``key`` is not an exercise key (:data:`KEY_SCHEMA`, and every
-    asked name with its key and exact value)."""
+    asked name with its key and exact value, and every exact value a cause-finder reads as a decimal, or a
+    quarter I–IV); ``number-syntax`` or ``too-large`` naming the exact value that is not a decimal."""
     from . import casefile
 
     if not isinstance(key, dict) or "problems" not in key:
@@ -467,10 +508,57 @@ def validate_key(key) -> None:
         if p["id"] in ids:
             raise EOError("bad-case", f"--key: not an exercise key: problems[{i}]: id {p['id']!r} is repeated")
         ids.add(p["id"])
-        for n in p["ask"]:
-            if n not in p["key"] or not isinstance(p["exact"].get(n), str):
-                raise EOError("bad-case", f"--key: not an exercise key: problems[{i}]: the asked {n!r} has no key "
-                                          "and exact value")
+        _validate_problem(p, f"problems[{i}]")
+
+
+def _validate_problem(p: dict, where: str) -> None:
+    """One problem of a key past :data:`KEY_SCHEMA`: what its judging and its cause-finders read is there."""
+    from . import casefile
+
+    bad = f"--key: not an exercise key: {where}"
+    for n in p["ask"]:
+        if n not in p["key"] or not isinstance(p["exact"].get(n), str):
+            raise EOError("bad-case", f"{bad}: the asked {n!r} has no key and exact value")
+    answer_names(p)                        # two asked names with one sheet name: bad-case
+    if p["kind"] == "projection":
+        _validate_projection_names(p, bad)
+    if p["kind"] == "rotation-angles":     # the cause-finders read the case's angles and matrix
+        for k, a in enumerate(p["case"]["angles"]):
+            parse_angle(a, "dms", f"--key: {where}.case.angles[{k}]")
+    if p["kind"] == "rotation-matrix":
+        for k, v in enumerate(p["case"]["matrix"]):
+            parse_decimal(v, f"--key: {where}.case.matrix[{k}]")
+    if p["kind"] == "tacheometer":         # the chain is judged from its case, not from ``exact``
+        casefile.tacheometer_case(p["case"])
+        return
+    read = {n: n for n in p["ask"]}
+    read.update({EXACT_ALSO_READ[p["kind"], n]: n for n in p["ask"] if (p["kind"], n) in EXACT_ALSO_READ})
+    for n, asked in read.items():
+        value = p["exact"].get(n)
+        field = f"{where}.exact.{n}"
+        if not isinstance(value, str):
+            said = "missing" if n not in p["exact"] else f"got {_json_kind(value)}"
+            raise EOError("bad-case", f"--key: not an exercise key: {field}: expected a decimal string "
+                                      f"(judging {asked!r} reads it), {said}")
+        if n == "quarter":
+            if value not in ("I", "II", "III", "IV") or p["key"][n] != value:
+                raise EOError("bad-case", f"--key: not an exercise key: {field}: {value!r} is not a quarter I–IV "
+                                          f"equal to key.quarter {p['key'][n]!r}")
+        else:
+            parse_decimal(value, f"--key: {field}")
+
+
+def _validate_projection_names(p: dict, bad: str) -> None:
+    """A projection asks x_/y_ of its case's object points and X_/Y_/Z_ of its image points."""
+    from . import project
+
+    case = project.read_case(p["case"])
+    ids = {"x": {i for i, _ in case["objects"]}, "y": {i for i, _ in case["objects"]}}
+    ids.update(dict.fromkeys("XYZ", {i for i, _, _ in case["images"]}))
+    for n in p["ask"]:
+        if n[2:] not in ids[n[0]]:
+            points = "object_points" if n[0] in "xy" else "image_points"
+            raise EOError("bad-case", f"{bad}: the asked {n!r} names no point of case.{points}")
 
 
 def _answer_text(value, pid: str, name: str):
