@@ -20,7 +20,11 @@ Conventions
   unnormalised normal in (2)–(3), a sign slip, a missing reduction to 0…360°.
 * Answer values are JSON text or numbers; ``null``, lists, objects and booleans are refused
   (``bad-case``): an unanswered name is left out.  The key is checked against :data:`KEY_SCHEMA`
-  before use (``bad-case`` naming the field), so a malformed key never reaches the checker.
+  and :func:`validate_key` before use (``bad-case`` naming the field), so a malformed key never reaches
+  the checker: each kind asks only its own names (:data:`ASKED_NAMES`; a projection's point ids from its
+  case), each once, and every exact value the judging or a cause-finder reads is a decimal string
+  (:data:`EXACT_ALSO_READ`), a quarter I–IV equal to the key's.  A cause-finder whose variant the geometry
+  cannot take (a point behind the camera, a matrix too far from a rotation) names no cause.
 * A verdict shows the expected value at the key's precision, as "from your previous figures"
   only when the replay changed it (the student's earlier figures differ from the exact ones),
   as "expected" otherwise.
@@ -517,8 +521,11 @@ def _validate_problem(p: dict, where: str) -> None:
 
     bad = f"--key: not an exercise key: {where}"
     for n in p["ask"]:
-        if n not in p["key"] or not isinstance(p["exact"].get(n), str):
+        if n not in p["key"] or n not in p["exact"]:
             raise EOError("bad-case", f"{bad}: the asked {n!r} has no key and exact value")
+        if not isinstance(p["exact"][n], str):
+            raise EOError("bad-case", f"{bad}.exact.{n}: expected {'text' if n == 'quarter' else 'a decimal string'}, "
+                                      f"got {_json_kind(p['exact'][n])}")
     answer_names(p)                        # two asked names with one sheet name: bad-case
     if p["kind"] == "projection":
         _validate_projection_names(p, bad)
@@ -535,17 +542,16 @@ def _validate_problem(p: dict, where: str) -> None:
     read.update({EXACT_ALSO_READ[p["kind"], n]: n for n in p["ask"] if (p["kind"], n) in EXACT_ALSO_READ})
     for n, asked in read.items():
         value = p["exact"].get(n)
-        field = f"{where}.exact.{n}"
         if not isinstance(value, str):
             said = "missing" if n not in p["exact"] else f"got {_json_kind(value)}"
-            raise EOError("bad-case", f"--key: not an exercise key: {field}: expected a decimal string "
-                                      f"(judging {asked!r} reads it), {said}")
+            raise EOError("bad-case", f"{bad}.exact.{n}: expected a decimal string (judging {asked!r} reads it), "
+                                      f"{said}")
         if n == "quarter":
             if value not in ("I", "II", "III", "IV") or p["key"][n] != value:
-                raise EOError("bad-case", f"--key: not an exercise key: {field}: {value!r} is not a quarter I–IV "
-                                          f"equal to key.quarter {p['key'][n]!r}")
+                raise EOError("bad-case", f"{bad}.exact.quarter: {value!r} is not a quarter I–IV equal to "
+                                          f"key.quarter {p['key'][n]!r}")
         else:
-            parse_decimal(value, f"--key: {field}")
+            parse_decimal(value, f"--key: {where}.exact.{n}")
 
 
 def _validate_projection_names(p: dict, bad: str) -> None:
@@ -553,8 +559,8 @@ def _validate_projection_names(p: dict, bad: str) -> None:
     from . import project
 
     case = project.read_case(p["case"])
-    ids = {"x": {i for i, _ in case["objects"]}, "y": {i for i, _ in case["objects"]}}
-    ids.update(dict.fromkeys("XYZ", {i for i, _, _ in case["images"]}))
+    objects, images = {i for i, _ in case["objects"]}, {i for i, _, _ in case["images"]}
+    ids = {"x": objects, "y": objects, "X": images, "Y": images, "Z": images}
     for n in p["ask"]:
         if n[2:] not in ids[n[0]]:
             points = "object_points" if n[0] in "xy" else "image_points"
