@@ -104,8 +104,8 @@ def test_a_report_is_refused_over_files_the_candidates_command_names_inside_its_
     """`sh -c '… cand.py'`, `--data=file` and `-m module` name files too."""
     from eo_reference.conform import report_inputs
 
-    named = {p for p in report_inputs(None, tmp_path, "sh -c 'python cand.py --x 1' --data=table.txt -m pkg.mod")}
-    for want in ("cand.py", "table.txt", "pkg/mod.py", "pkg/mod/__main__.py"):
+    named = {p for p in report_inputs(None, tmp_path, "sh -c 'python cand.py --x 1' --data=table.dat -m pkg.mod")}
+    for want in ("cand.py", "table.dat", "pkg/mod.py", "pkg/mod/__main__.py"):
         assert Path(want) in named, want
 
 
