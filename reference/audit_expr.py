@@ -444,8 +444,9 @@ def exact_zero(e, syms):
     scale = {}
     for t in syms:
         dens = [sp.Rational(f.args[0].coeff(t)).q for f in e.atoms(sp.sin, sp.cos)]
-        if dens and sp.ilcm(*dens) > 1:
-            scale[t] = sp.ilcm(*dens) * t
+        lcm = sp.ilcm(1, 1, *dens)
+        if lcm > 1:
+            scale[t] = lcm * t
     e = sp.expand(sp.expand_trig(sp.expand(e.subs(scale, simultaneous=True))))
     unknowns = {}
     for k, c in enumerate(sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos, sp.tan) if not f.free_symbols}, key=str)):

@@ -114,6 +114,128 @@ def test_documented_forms_keep_their_verdicts(sympy, text, verdict):
     assert audit_matrix_expr(text, "a")["verdict"].startswith(verdict)
 
 
+
+# --- red team 7: audit --matrix-expr crashes, hangs and wrong verdicts ---------------------
+
+def _diag(entry: str) -> str:
+    return f"[[{entry}, 0, 0], [0, 1, 0], [0, 0, 1]]"
+
+
+def _refused(text: str, names: str = "a") -> str:
+    from eo_reference.audit_expr import audit_matrix_expr
+    with pytest.raises(EOError) as e:
+        audit_matrix_expr(text, names)
+    return e.value.code
+
+
+@pytest.mark.parametrize("text", [_diag("(" * 150 + "1" + ")" * 150), _diag("-" * 990 + "1"),
+                                  _diag("sin(" * 60 + "a" + ")" * 60)])
+def test_deep_nesting_is_too_large_not_a_recursion_error(sympy, text):
+    """W1: 150 parentheses or 990 signs raised RecursionError (exit 3)."""
+    assert _refused(text) == "too-large"
+
+
+def test_a_recursion_error_is_too_large_even_past_the_depth_limit(sympy, monkeypatch):
+    import eo_reference.audit_expr as audit_expr
+    monkeypatch.setattr(audit_expr, "MAX_DEPTH", 10 ** 6)
+    assert _refused(_diag("(" * 5000 + "1" + ")" * 5000)) == "too-large"
+
+
+@pytest.mark.parametrize("entry", ["sqrt(-1)", "sqrt(-2)", "sqrt(1 - sqrt(5))", "1/(sin(a)+2)", "sqrt(sin(a))",
+                                   "1/(sin(a)**2+cos(a)**2-1)", "sin(a)**-1", "tan(a)", "sin(a*w)", "cos(sqrt(2)*a)",
+                                   "1/(sin(pi/7)**2+cos(pi/7)**2-1)", "(sin(pi/7)**2+cos(pi/7)**2-1)**-2", "tan(pi/2)"])
+def test_complex_non_constant_and_zero_denominators_are_bad_cases(sympy, entry):
+    """W2 (TypeError, exit 3), W3 (PolynomialError, exit 3), W7 (tan judged 'no'), C2 (det = zoo, exit 0)."""
+    assert _refused(_diag(entry), "a,w") == "bad-case"
+
+
+@pytest.mark.parametrize("entry", ["１.５", "٣.٠", "１", "９**２", "2**٨"])
+def test_non_ascii_digits_are_refused(sympy, entry):
+    """W4: `１.５` raised ValueError (exit 3) while `９**２` was read as 81."""
+    assert _refused(_diag(entry)) == "bad-case"
+
+
+@pytest.mark.parametrize("entry", ["1e9999999", "1e99999999999999", "1e999999", "1e-9999999", "1e401", "1E-401"])
+def test_huge_decimal_exponents_are_refused_at_once(sympy, entry):
+    """W5: 1e9999999 hung over 70 s in sp.Float; 1e99999999999999 was a MemoryError."""
+    start = time.perf_counter()
+    assert _refused(_diag(entry)) == "too-large"
+    assert time.perf_counter() - start < 2
+
+
+@pytest.mark.parametrize("text, names", [
+    ("[[sin(2*a+2*w+2*k), cos(2*a+2*w+2*k), sin(2*a-2*w+2*k)], [cos(2*a-2*w+2*k), sin(2*a+2*w-2*k), cos(2*a+2*w-2*k)],"
+     " [sin(2*a-2*w-2*k), cos(2*a-2*w-2*k), sin(-2*a+2*w+2*k)]]", "a,w,k"),
+    ("[[sin(a+w+k), cos(a+w+k), sin(a-w+k)], [cos(a-w+k), sin(a+w-k), cos(a+w-k)], [sin(a-w-k), cos(a-w-k), sin(w+k-a)]]",
+     "a,w,k"),
+    ("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]", "a,w,k"),
+])
+def test_inputs_within_the_caps_end_quickly(sympy, text, names):
+    """W6 (over 70 s, in sp.simplify of the determinant) and C1 (12.7 s and 4.7 s); now about 1 s each."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    start = time.perf_counter()
+    r = audit_matrix_expr(text, names)
+    assert time.perf_counter() - start < 20
+    assert r["verdict"].startswith("not a rotation" if "sin" in text else "orthogonal, not")
+
+
+@pytest.mark.parametrize("entry", ["1+1e-20", "1+1e-400", "1.0000000000000000000001"])
+def test_decimals_are_read_exactly(sympy, entry):
+    """W8: 1+1e-20 was the Float 1.0, and a non-rotation was 'proved exactly' a rotation."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    r = audit_matrix_expr(f"[[cos(a)*({entry}), -sin(a), 0], [sin(a), cos(a), 0], [0, 0, 1]]", "a")
+    assert r["verdict"].startswith("not a rotation") and r["orthogonal"] is False and not r["products"]
+
+
+def test_an_identity_that_cannot_be_decided_is_undecided_not_no(sympy):
+    """W7: an identity the exact test could not settle was answered 'no'.  2(cos π/7 + cos 3π/7 + cos 5π/7) = 1."""
+    from eo_reference.audit_expr import audit_matrix_expr, render_text
+    r = audit_matrix_expr("[[cos(a), -sin(a), 0], [sin(a), cos(a), 0], [0, 0, 2*(cos(pi/7)+cos(3*pi/7)+cos(5*pi/7))]]", "a")
+    assert r["orthogonal"] is None and r["det_is_1"] is None and r["verdict"].startswith("undecided")
+    assert [p["proved"] for p in r["products"]] == [None, None]
+    assert "not proved exactly" in render_text(r) and "MᵀM = I: undecided" in render_text(r)
+
+
+@pytest.mark.parametrize("text", [
+    "[[cos(a/2)**2-sin(a/2)**2, -2*sin(a/2)*cos(a/2), 0], [2*sin(a/2)*cos(a/2), cos(a/2)**2-sin(a/2)**2, 0], [0, 0, 1]]",
+    "[[cos(a+pi/7)*cos(pi/7)+sin(a+pi/7)*sin(pi/7), -sin(a), 0], [sin(a), cos(a-pi/5)*cos(pi/5)-sin(a-pi/5)*sin(pi/5), 0],"
+    " [0, 0, 1]]",
+    "[[cos(a), -sin(a)*tan(pi/4), 0], [sin(a), cos(a), 0], [0, 0, 1]]",
+])
+def test_half_angles_and_constant_tangents_are_proved(sympy, text):
+    """R_Z(a) in half angles was judged 'not a rotation' (trig_zero fell back to simplify on a/2)."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    r = audit_matrix_expr(text, "a")
+    assert r["products"] and all(p["proved"] for p in r["products"]) and r["verdict"].startswith("a rotation")
+
+
+def test_a_huge_numeric_determinant_is_printed_short(sympy):
+    """K1: det = 1e400 was printed with all 401 digits (1e9999: 10,174 bytes)."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    assert audit_matrix_expr(_diag("1e400"), "a")["determinant"] == "1.00000000000000e+400"
+
+
+def test_the_determinant_is_never_1_unless_proved(sympy):
+    """W7: the JSON said "determinant": "1" beside "det_is_1": false."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    r = audit_matrix_expr(_diag("1+1e-30"), "a")
+    assert r["det_is_1"] is False and r["determinant"] != "1"
+
+
+def test_angle_names_are_normalised_and_must_read_as_one_name(sympy):
+    """C8: e + combining acute was accepted by --angles, then 'é' in the text was an unknown name."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    assert audit_matrix_expr(_diag("é"), "e\u0301")["angles"] == ["é"]
+    with pytest.raises(EOError) as e:
+        audit_matrix_expr(_diag("a·b"), "a·b")
+    assert e.value.code == "usage" and "cannot name an angle" in str(e.value)
+
+
+def test_space_separated_angles_are_told_to_use_commas(sympy, capsys):
+    """K5: `--angles a w k` was refused without saying why."""
+    assert main(["audit", "--angles", "a", "w", "k", "--matrix-expr", _diag("1")]) == 2
+    assert "separate the angle names with commas" in capsys.readouterr().err
+
 # --- C5: convert --unit only where the source reads angles in a unit ------------------------
 
 @pytest.mark.parametrize("source, rotation", [("opencv-rvec", ["1.5707963267948966", "0", "0"]),
