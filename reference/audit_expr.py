@@ -67,7 +67,8 @@ MAX_EXPONENT = 8
 #: the largest degree, and number of terms, of an entry as a polynomial in the sines and cosines
 #: of the angles once expanded (bounds read off the expression, :func:`_size`; sin(3a) counts
 #: degree 3 and 4 terms, a product adds degrees, a power multiplies them).  The exact proofs
-#: expand det M and MᵀM, whose cost grows as the terms cubed: at these limits about 10 s.
+#: expand det M and MᵀM (only when the test points do not refute them), at a cost that grows as the
+#: terms cubed: inputs at these limits measured 1–3 s.
 #: A rotation's entries need degree 3 (6 in half angles) and a few terms.
 MAX_DEGREE = 6
 MAX_TERMS = 32
