@@ -155,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
 
     p = sub.add_parser("audit", help="every formula printed in the seeds, or your own matrix, held against the derivation")
-    p.add_argument("--matrix-expr", help="a 3×3 matrix: rows of numbers, the --angles names, sin cos tan sqrt pi, + - * / and integer powers, e.g. \"[[cos(a), 0, sin(a)], [0, 1, 0], [-sin(a), 0, cos(a)]]\" (read as data, never run; needs the audit extra)")
+    p.add_argument("--matrix-expr", help="a 3×3 matrix: rows of numbers, the --angles names, sin and cos of angle sums, pi, + - *, integer powers; / sqrt tan of constants only; e.g. \"[[cos(a), 0, sin(a)], [0, 1, 0], [-sin(a), 0, cos(a)]]\" (read as data, never run; needs the audit extra)")
     p.add_argument("--angles", help="with --matrix-expr: the angle names it uses, e.g. a,w,k")
     p.add_argument("--matrix", type=_tokens(9), metavar="M11 … M33", help="a numeric matrix (with --angle-values): which composition made it")
     p.add_argument("--angle-values", type=_tokens(3), metavar="A B C", help="with --matrix: the three angles it was made from")
