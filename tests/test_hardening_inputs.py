@@ -344,10 +344,12 @@ def test_identify_of_pairs_that_do_not_discriminate_is_refused_not_run_for_minut
     assert out["explanations"] and out["explanations"][0]["convention"] == "sxyz"
 
 
-def test_pairs_whose_angles_are_all_zero_are_refused_saying_why(capsys):
+def test_pairs_whose_angles_are_all_zero_are_refused_saying_why(capsys, monkeypatch):
     """Review 7, C8: `audit --matrix` of the identity from angles 0 0 0 met the work limit and advised adding pairs (that
     command takes one) or tightening the tolerance (no help for zero angles); it now names the flag.  (identify with a
     small search still answers such a pair, flagged: tests/test_identify.py)"""
+    from eo_reference import identify
+    monkeypatch.setattr(identify, "MAX_WORK", 5_000)      # the same refusal, met sooner (the real limit: ~4 s)
     status = main(["audit", "--matrix", "1", "0", "0", "0", "1", "0", "0", "0", "1", "--angle-values", "0", "0", "0"])
     err = capsys.readouterr().err
     assert status == 2 and err.startswith("error: too-large: ") and "every pair is `identity`" in err, err
