@@ -7,7 +7,7 @@ Conventions
   with ``missing-extra``.
 * The text is data, not code: a 3×3 matrix written as a list of rows (``[[…], […], […]]``,
   optionally inside ``Matrix(…)``) of expressions in numbers, the named angles, sin, cos, tan,
-  sqrt, pi, + - * / ** and parentheses.  Each entry is a polynomial in sines and cosines: the
+  sqrt, pi, + - * / ** and parentheses.  Each entry is a polynomial in sines and cosines (and in bare angles): the
   argument of sin and cos is a sum of rational multiples of the angles and a constant, while a
   denominator, a negative power, a sqrt and a tan take constants only (real and nonzero).
   Numbers are ASCII digits, read exactly (``0.1`` is 1/10), with a decimal exponent of at most
@@ -364,7 +364,10 @@ def parse(text: str, names: Sequence[str]):
         raise EOError("bad-case", "--matrix-expr has an entry that is not finite (a division by zero?)")
     if any(e.has(sp.I) for e in M):
         raise EOError("bad-case", "--matrix-expr has a complex entry (a sqrt of a negative number?)")
-    degree, terms = max(_size(sp, e)[0] for e in M), max(_size(sp, e)[1] for e in M)
+    # the proofs rescale each angle so that its multiples are integers (exact_zero: a/1000 → a, so cos(a) → cos(1000a)):
+    # the caps hold for the entries as the proofs will see them
+    rescaled = [e.subs(_integer_multiples(sp, M, syms), simultaneous=True) for e in M]
+    degree, terms = max(_size(sp, e)[0] for e in rescaled), max(_size(sp, e)[1] for e in rescaled)
     if degree > MAX_DEGREE or terms > MAX_TERMS:
         raise EOError("too-large", f"--matrix-expr: an entry of degree up to {degree} with up to {terms} terms in the "
                                    f"sines and cosines once expanded (at most degree {MAX_DEGREE} and {MAX_TERMS} terms, "
@@ -428,6 +431,18 @@ def _product_table(n: int, points) -> list[tuple]:
                 for axes, perm, signs in _products(n)]
 
 
+def _integer_multiples(sp, e, syms) -> dict:
+    """{t: m·t} for each angle t whose multiples in the sines and cosines of ``e`` (an expression or a matrix) have
+    denominators with least common multiple m > 1: the substitution that makes them all integers."""
+    scale = {}
+    for t in syms:
+        dens = [sp.Rational(f.args[0].coeff(t)).q for f in e.atoms(sp.sin, sp.cos)]
+        lcm = sp.ilcm(1, 1, *dens)
+        if lcm > 1:
+            scale[t] = lcm * t
+    return scale
+
+
 def exact_zero(e, syms):
     """True when e ≡ 0 is proved, False when it is refuted, None when undecided (never a guess).
 
@@ -442,13 +457,7 @@ def exact_zero(e, syms):
     from .derivations.rotations import trig_zero
 
     e = sp.expand(e)
-    scale = {}
-    for t in syms:
-        dens = [sp.Rational(f.args[0].coeff(t)).q for f in e.atoms(sp.sin, sp.cos)]
-        lcm = sp.ilcm(1, 1, *dens)
-        if lcm > 1:
-            scale[t] = lcm * t
-    e = sp.expand(sp.expand_trig(sp.expand(e.subs(scale, simultaneous=True))))
+    e = sp.expand(sp.expand_trig(sp.expand(e.subs(_integer_multiples(sp, e, syms), simultaneous=True))))
     unknowns = {}
     for k, c in enumerate(sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos, sp.tan) if not f.free_symbols}, key=str)):
         u = sp.Symbol(f"_u{k}", real=True)
@@ -462,7 +471,8 @@ def exact_zero(e, syms):
 
 
 def decide(e, syms, values) -> bool | None:
-    """e ≡ 0: refuted at once when a value of e at the test points exceeds REFUTE, else :func:`exact_zero`."""
+    """e ≡ 0: refuted at once when a value of e at the test points (``values``: relative to the size of the terms that
+    cancel in e there) exceeds REFUTE, else :func:`exact_zero`."""
     if any(abs(v) > REFUTE for v in values):
         return False
     return exact_zero(e, syms)
@@ -588,12 +598,18 @@ def audit_matrix_expr(text: str, angle_names: str) -> dict:
     det_M = M.det()
     if det_M.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
         raise EOError("bad-case", "--matrix-expr: the determinant is not finite")
+    # the values at the test points are compared relative to the size of the terms that cancel in them (the rows'
+    # norms for the determinant, Hadamard's bound; the columns' for MᵀM): 40 digits resolve 1e-40 of that size, and a
+    # refutation needs REFUTE of it, so huge entries that cancel exactly are never refuted by rounding
     with mpmath.workdps(40):
         dets = [_det3(v) for v in values]
-        det_one = decide(det_M - 1, syms, [d - 1 for d in dets])
-        det_minus = decide(det_M + 1, syms, [d + 1 for d in dets])
+        hadamard = [1 + mpmath.fprod(mpmath.sqrt(mpmath.fsum(x * x for x in row)) for row in v) for v in values]
+        det_one = decide(det_M - 1, syms, [(d - 1) / h for d, h in zip(dets, hadamard)])
+        det_minus = decide(det_M + 1, syms, [(d + 1) / h for d, h in zip(dets, hadamard)])
         MtM = M.T * M
-        gram = {(i, j): [mpmath.fsum(v[m][i] * v[m][j] for m in range(3)) - int(i == j) for v in values]
+        norms = [[mpmath.sqrt(mpmath.fsum(v[m][i] ** 2 for m in range(3))) for i in range(3)] for v in values]
+        gram = {(i, j): [(mpmath.fsum(v[m][i] * v[m][j] for m in range(3)) - int(i == j)) / (1 + n[i] * n[j])
+                         for v, n in zip(values, norms)]
                 for i in range(3) for j in range(i, 3)}
     if any(abs(x) > REFUTE for g in gram.values() for x in g):
         orthogonal = False

@@ -259,7 +259,6 @@ def _plane_scale(answers: dict, exact: dict, tol: dict):
 def _show(value, name) -> str:
     """A chain value at the key's precision (reference.exercise.CHAIN_ANSWERS)."""
     from .angles import format_dms
-    from .exercise import CHAIN_ANSWERS
     from .precision import fraction_of, fraction_text
 
     kind, places = CHAIN_ANSWERS[name]

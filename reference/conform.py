@@ -699,16 +699,19 @@ def summary_text(s: dict, failed_run: bool | None = None) -> str:
 
 
 def report_inputs(outputs: Path | None, folder: Path | None, cmd: str | None = None) -> list[Path]:
-    """What a report must never be written over: the ``--outputs`` file, every file of the golden folder (those the
-    run reads and the rest of the data set beside them), and each word of ``--cmd`` that names an existing file (the
-    candidate's program or its data)."""
+    """What a report must never be written over: the ``--outputs`` file, the golden folder's data set (MANIFEST.json,
+    README.md, the family files and schemas — the files the run reads and the rest of the set beside them; only where
+    the folder holds a manifest, so that a mistaken ``--dir`` is not walked), and each file that ``--cmd`` names and
+    that exists (the candidate's program or its data)."""
     from .golden import golden_dir
     g = folder or golden_dir()
     try:
-        data = [p for p in g.rglob("*") if p.is_file()] if g.is_dir() else []
+        data = ([*g.glob("*.jsonl"), *g.glob("schema/*.json"), g / "README.md"]
+                if (g / "MANIFEST.json").is_file() else [])
+        named = [p for p in _named_files(cmd or "") if p.is_file()]
     except OSError:
-        data = []
-    return [p for p in (outputs, g / "MANIFEST.json", *data, *_named_files(cmd or "")) if p is not None]
+        data, named = [], []
+    return [p for p in (outputs, g / "MANIFEST.json", *data, *named) if p is not None]
 
 
 def _named_files(cmd: str, depth: int = 2) -> list[Path]:

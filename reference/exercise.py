@@ -400,9 +400,9 @@ def localise(cat: Catalogue, text: str) -> str:
 
 def _make_folder(out: Path) -> None:
     """``--out``: an existing folder, or one created here with its parents; a file there stays refused."""
-    if out.exists() and not out.is_dir():
-        raise EOError("output-path", f"--out {out}: exists and is not a folder")
-    try:
+    try:      # (a name the file system refuses, e.g. too long, raises from exists() too)
+        if out.exists() and not out.is_dir():
+            raise EOError("output-path", f"--out {out}: exists and is not a folder")
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise EOError("output-path", f"--out {out}: cannot create the folder ({exc.strerror or exc})") from None

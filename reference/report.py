@@ -382,20 +382,25 @@ def performance_markdown(r: dict) -> str:
         rows = target_rows(r)
         lines += ["Targets set for this release, each against the figure above that decides it:", "",
                   _table(["target", "measured", "met"], rows), ""]
-        if any(row[2].endswith("no") for row in rows):
-            lines += [UNMET_TARGETS, ""]
+        why = [text for row in rows if row[2].endswith("no") for start, text in UNMET_TARGETS.items()
+               if row[0].startswith(start)]
+        if why:
+            lines += ["Why a target stands unmet (docs/performance.md gives the measurements): " + " ".join(why), ""]
     return "\n".join(lines).rstrip()
 
 
-#: why a target of the table may stand unmet (docs/performance.md, "Where the full verify stands" and "Where the
-#: 6-point certification stands", has the measurements)
-UNMET_TARGETS = (
-    "Why a target may stand unmet: each line of the golden verify costs four oracle evaluations — the 60-digit "
-    "recomputation and the tolerance rule's three perturbed evaluations at 30 digits, about 1 ms each — and without "
-    "the tolerance step the verify already takes about the 14 s of its target; the rule is kept, because it is what "
-    "catches an edited tolerance. The 6-point certification's remaining time is arithmetic on mpmath's raw values "
-    "(seven Newton steps, the start search, statistics at two precisions); the faster routes that remain would move "
-    "published golden bits or add a second number layer. docs/performance.md gives the measurements.")
+#: why a target of the table may stand unmet, by the start of its text (docs/performance.md, "Where the full verify
+#: stands" and "Where the 6-point certification stands", has the measurements)
+UNMET_TARGETS = {
+    "golden verify": (
+        "each line of the golden verify costs four oracle evaluations — the 60-digit recomputation and the tolerance "
+        "rule's three perturbed evaluations at 30 digits, about 1 ms each —, and without the tolerance step the verify "
+        "already takes about the 14 s of its target; the rule is kept, because it is what catches an edited tolerance."),
+    "resection 6 points": (
+        "the 6-point certification's remaining time is arithmetic on mpmath's raw values (seven Newton steps, the start "
+        "search, statistics at two precisions); the faster routes that remain would move published golden bits or add "
+        "a second number layer."),
+}
 
 
 def _limit(want: str) -> Fraction | None:
@@ -598,11 +603,11 @@ def build_report(digits: int = DEFAULT_DIGITS) -> str:
 
 def write_report(path: Path, digits: int = DEFAULT_DIGITS) -> str:
     text = build_report(digits)
-    write_atomic(path, text, inputs=report_inputs())
+    write_atomic(path, text, inputs=built_from())
     return text
 
 
-def report_inputs() -> list[Path]:
+def built_from() -> list[Path]:
     """What the report is built from, never written over by ``--output``: the checkout's benchmarks/ and docs/
     (results, fuzz figures, the committed figures) and the golden data."""
     from .golden import golden_dir

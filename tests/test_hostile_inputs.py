@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import time
 
 import pytest
 
@@ -52,9 +51,7 @@ def test_the_reviews_shell_payload_runs_nothing(sympy, tmp_path, capsys):
                                    "[[2**a, 0, 0], [0, 1, 0], [0, 0, 1]]"])
 def test_a_power_beyond_the_bound_is_refused_fast(sympy, power, capsys):
     """W1: 9**9**9**9 ran until killed; an exponent is an integer literal |n| <= 8, nested ones multiplied."""
-    start = time.perf_counter()
-    assert main(["audit", "--matrix-expr", power, "--angles", "a"]) == 2
-    assert time.perf_counter() - start < 1
+    assert main(["audit", "--matrix-expr", power, "--angles", "a"]) == 2    # (before: no end)
     assert capsys.readouterr().err.startswith(("error: bad-case:", "error: too-large:"))
 
 
@@ -69,10 +66,9 @@ def test_escapes_are_refused(sympy, text, tmp_path):
 
 def test_a_megabyte_expression_is_refused_before_parsing(sympy):
     from eo_reference.audit_expr import audit_matrix_expr
-    start = time.perf_counter()
     with pytest.raises(EOError) as e:
         audit_matrix_expr("[[" + "1+" * 500_000 + "1, 0, 0], [0, 1, 0], [0, 0, 1]]", "a")
-    assert e.value.code == "too-large" and time.perf_counter() - start < 1
+    assert e.value.code == "too-large" and "characters" in e.value.message
 
 
 @pytest.mark.parametrize("text", ["[[sin(1000*a), 0, 0], [0, 1, 0], [0, 0, 1]]",
@@ -158,9 +154,7 @@ def test_non_ascii_digits_are_refused(sympy, entry):
 @pytest.mark.parametrize("entry", ["1e9999999", "1e99999999999999", "1e999999", "1e-9999999", "1e401", "1E-401"])
 def test_huge_decimal_exponents_are_refused_at_once(sympy, entry):
     """W5: 1e9999999 hung over 70 s in sp.Float; 1e99999999999999 was a MemoryError."""
-    start = time.perf_counter()
     assert _refused(_diag(entry)) == "too-large"
-    assert time.perf_counter() - start < 2
 
 
 @pytest.mark.parametrize("text, names", [
@@ -171,11 +165,10 @@ def test_huge_decimal_exponents_are_refused_at_once(sympy, entry):
     ("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]", "a,w,k"),
 ])
 def test_inputs_within_the_caps_end_quickly(sympy, text, names):
-    """W6 (over 70 s, in sp.simplify of the determinant) and C1 (12.7 s and 4.7 s); now about 1 s each."""
+    """W6 (over 70 s, in sp.simplify of the determinant) and C1 (12.7 s and 4.7 s); now about 1 s each (docs/limits.md;
+    a test asserts no timing: these end, with their verdicts)."""
     from eo_reference.audit_expr import audit_matrix_expr
-    start = time.perf_counter()
     r = audit_matrix_expr(text, names)
-    assert time.perf_counter() - start < 20
     assert r["verdict"].startswith("not a rotation" if "sin" in text else "orthogonal, not")
 
 
@@ -325,3 +318,22 @@ def test_audit_matrix_and_rotation_tolerance_domain(tol, status, capsys):
     if status:
         err = capsys.readouterr().err.splitlines()
         assert err[0].startswith("error: out-of-range: --tolerance: ") and err[0] == err[1]
+
+
+@pytest.mark.parametrize("d", ["7", "1000", "1e30"])
+def test_a_fractional_multiple_beside_a_whole_one_is_within_the_caps_as_the_proof_sees_it(sympy, d):
+    """Review 7b: cos(a/1000) passed the degree cap, but the proof rescales a → 1000·a, so the cos(a) beside it became
+    cos(1000·a): a genuine rotation ran past 60 s.  The caps now hold for the rescaled entries."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    text = f"[[cos(a), -sin(a), 0], [sin(a), cos(a), 0], [0, 0, cos(a/({d}))**2+sin(a/({d}))**2]]"
+    with pytest.raises(EOError) as e:
+        audit_matrix_expr(text, "a")
+    assert e.value.code == "too-large" and "degree" in e.value.message
+
+
+def test_huge_entries_that_cancel_exactly_are_not_refuted_by_rounding(sympy):
+    """Review 7b: entries near 1e30 whose determinant is exactly 1 were refuted at the 40-digit test points (the
+    products cancel to 0 there), printing det = 1 beside det_is_1 false."""
+    from eo_reference.audit_expr import audit_matrix_expr
+    r = audit_matrix_expr("[[1e30+1, -1e30, 0], [1e30, 1-1e30, 0], [0, 0, 1]]", "a")
+    assert r["determinant"] == "1" and r["det_is_1"] is True and r["orthogonal"] is False

@@ -100,23 +100,28 @@ def test_exercise_checks_every_name_before_writing_any(capsys, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["resection-v1-key.json"]
 
 
-def test_a_report_is_refused_over_files_the_candidates_command_names_inside_its_words(tmp_path):
-    """`sh -c '… cand.py'`, `--data=file` and `-m module` name files too."""
+def test_a_report_is_refused_over_files_the_candidates_command_names_inside_its_words(tmp_path, monkeypatch):
+    """`sh -c '… cand.py'`, `--data=file` and `-m module` name files too (those that exist)."""
     from eo_reference.conform import report_inputs
 
-    named = {p for p in report_inputs(None, tmp_path, "sh -c 'python cand.py --x 1' --data=table.dat -m pkg.mod")}
-    for want in ("cand.py", "table.dat", "pkg/mod.py", "pkg/mod/__main__.py"):
+    monkeypatch.chdir(tmp_path)
+    wanted = ("cand.py", "table.dat", "pkg/mod.py", "other/__main__.py")
+    for name in wanted:
+        Path(name).parent.mkdir(exist_ok=True)
+        Path(name).write_text("", encoding="utf-8")
+    named = set(report_inputs(None, tmp_path, "sh -c 'python cand.py --x 1' --data=table.dat -m pkg.mod -m other"))
+    for want in wanted:
         assert Path(want) in named, want
 
 
 def test_the_report_command_never_writes_over_what_the_report_is_built_from():
     from eo_reference.output import check_output_path
-    from eo_reference.report import report_inputs
+    from eo_reference.report import built_from
 
-    inputs = report_inputs()
-    for built_from in (ROOT / "benchmarks" / "results.json", ROOT / "docs" / "fuzz-results.json"):
+    inputs = built_from()
+    for source in (ROOT / "benchmarks" / "results.json", ROOT / "docs" / "fuzz-results.json"):
         with pytest.raises(EOError) as exc:
-            check_output_path(built_from, inputs)
+            check_output_path(source, inputs)
         assert exc.value.code == "output-path"
 
 
@@ -128,3 +133,26 @@ def test_a_read_only_file_is_not_replaced(tmp_path):
     with pytest.raises(EOError) as exc:
         write_atomic(target, "new\n")
     assert exc.value.code == "output-path" and target.read_text(encoding="utf-8") == "{}\n"
+
+
+def test_the_read_only_guard_refuses_where_the_user_may_not_write(tmp_path, monkeypatch):
+    """The same guard under any user (as root every file is writable, so the test above is skipped there)."""
+    target = tmp_path / "kept.json"
+    target.write_text("{}\n", encoding="utf-8")
+    monkeypatch.setattr(os, "access", lambda path, mode: False)
+    with pytest.raises(EOError) as exc:
+        write_atomic(target, "new\n")
+    assert exc.value.code == "output-path" and target.read_text(encoding="utf-8") == "{}\n"
+
+
+def test_an_out_folder_name_the_file_system_refuses_is_output_path(capsys, tmp_path):
+    status = main(["exercise", "--topic", "dms", "--seed", "1", "--out", str(tmp_path / ("n" * 300))])
+    assert status == 2 and capsys.readouterr().err.startswith("error: output-path: ")
+
+
+def test_a_report_may_take_a_name_the_command_line_uses_for_no_existing_file(tmp_path):
+    """Only the files --cmd names that exist are protected (a word like `python` or a file the candidate writes)."""
+    from eo_reference.conform import report_inputs
+    from eo_reference.output import check_output_path
+
+    check_output_path(tmp_path / "summary.json", report_inputs(None, tmp_path, f"./cand --write {tmp_path / 'summary.json'}"))
