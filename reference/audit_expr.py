@@ -42,7 +42,7 @@ from typing import Sequence
 
 import mpmath
 
-from . import rotation
+from . import reading, rotation
 from .errors import EOError
 
 AXES = "xyz"
@@ -74,8 +74,8 @@ MAX_DEGREE = 6
 MAX_TERMS = 32
 #: parentheses, function calls and unary signs nested deeper than this are refused (``too-large``)
 MAX_DEPTH = 50
-#: the decimal exponent of a number literal, as the reading layer (reading.MAX_EXPONENT)
-MAX_LITERAL_EXPONENT = 400
+#: the decimal exponent of a number literal: at most the reading layer's
+MAX_LITERAL_EXPONENT = reading.MAX_EXPONENT
 #: a value at a test point above this refutes an identity (the points carry 40 digits)
 REFUTE = 10 ** -20
 _CAP = 10 ** 6   # the term counts stop growing here (they are only compared with MAX_TERMS)

@@ -48,8 +48,6 @@ from .precision import to_mpf, working_precision
 
 DEFAULT_TOLERANCES = {"length": "0.0005", "angle": "0.1", "coef": "5e-7", "image": "0.0005", "matrix": "5e-7"}
 KIND_OF = {"len": "length", "mm": "length", "coef": "coef", "ang": "angle"}
-#: the problem kinds an exercise key holds (reference.exercise)
-KEY_KINDS = ("tacheometer", "direction", "dms", "rotation-angles", "rotation-matrix", "projection", "resection")
 _TEXT = {"type": "string"}
 #: the names a problem of each kind may ask (reference.exercise); a projection asks ``x_<id>``/``y_<id>`` of an
 #: object point and ``X_<id>``/``Y_<id>``/``Z_<id>`` of an image point, with ids from its case (:func:`validate_key`)
@@ -61,6 +59,8 @@ ASKED_NAMES = {
     "rotation-matrix": ["alpha", "omega", "kappa"],
     "resection": ["X_S", "Y_S", "Z_S", "alpha", "omega", "kappa", "sigma0"],
 }
+#: the problem kinds an exercise key holds (reference.exercise): those above and the projection
+KEY_KINDS = (*ASKED_NAMES, "projection")
 #: exact values a wrong answer's cause-finder reads besides the asked one's: (kind, asked name) → the other name
 EXACT_ALSO_READ = {("direction", "direction"): "rhumb", ("dms", "rad"): "deg"}
 

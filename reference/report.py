@@ -572,7 +572,8 @@ def hardening_section() -> str:
         "to raise `--digits` — an honest refusal, not an error.",
         "",
         "Beyond what the fuzz draws: a symbolic matrix given to `audit --matrix-expr` is read by its own grammar "
-        "(numbers, the angle names, sin, cos, tan, sqrt, pi, arithmetic and small integer powers) and never "
+        "(numbers, the angle names, sines and cosines of sums of their multiples, pi, arithmetic, small integer powers, "
+        "and division, sqrt and tan of constants only) and never "
         "evaluated as Python; no command writes over a file it reads (a link or another name included) or over a "
         "file that is not a regular file (a device, a FIFO); tests/test_hostile_inputs.py and "
         "tests/test_output_paths.py hold the cases a user's review found.",

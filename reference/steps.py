@@ -20,7 +20,6 @@ Conventions
 from __future__ import annotations
 
 import re
-
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable
